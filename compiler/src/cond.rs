@@ -1,0 +1,306 @@
+//! Checked rules in normal form: every condition is a set of values per
+//! feature. `Range < 2.5` becomes `Range ∈ [-∞, 2.5)`, `Identity = {Robot,
+//! Target}` the bit set `0b0011`, `Stall = false` the bit set `0b01`.
+//! Several tests of one feature are intersected into one.
+//!
+//! This form is what the checker reasons about (empty or shadowed
+//! conditions, [`subsumes`]), what lowering compiles, and what the learner
+//! uses to delete subsumed rules.
+
+use serde::{Deserialize, Serialize};
+
+use crate::ast::Span;
+
+/// An interval of the real line; either end may be open or infinite.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Interval {
+    pub lo: f64,
+    pub lo_closed: bool,
+    pub hi: f64,
+    pub hi_closed: bool,
+}
+
+impl Interval {
+    /// All reals.
+    pub const ALL: Interval = Interval {
+        lo: f64::NEG_INFINITY,
+        lo_closed: false,
+        hi: f64::INFINITY,
+        hi_closed: false,
+    };
+
+    /// `[lo, hi]`.
+    pub fn closed(lo: f64, hi: f64) -> Self {
+        Interval { lo, lo_closed: true, hi, hi_closed: true }
+    }
+
+    /// Whether `v` lies in the interval.
+    pub fn contains(&self, v: f64) -> bool {
+        let above = if self.lo_closed { v >= self.lo } else { v > self.lo };
+        let below = if self.hi_closed { v <= self.hi } else { v < self.hi };
+        above && below
+    }
+
+    /// Whether no value lies in the interval.
+    pub fn is_empty(&self) -> bool {
+        self.lo > self.hi || (self.lo == self.hi && !(self.lo_closed && self.hi_closed))
+    }
+
+    /// The values in both.
+    pub fn intersect(&self, other: &Interval) -> Interval {
+        let (lo, lo_closed) = if self.lo > other.lo || (self.lo == other.lo && !self.lo_closed) {
+            (self.lo, self.lo_closed)
+        } else {
+            (other.lo, other.lo_closed)
+        };
+        let (hi, hi_closed) = if self.hi < other.hi || (self.hi == other.hi && !self.hi_closed) {
+            (self.hi, self.hi_closed)
+        } else {
+            (other.hi, other.hi_closed)
+        };
+        Interval { lo, lo_closed, hi, hi_closed }
+    }
+
+    /// Whether every value of `self` lies in `other`. An empty interval is a
+    /// subset of everything.
+    pub fn is_subset(&self, other: &Interval) -> bool {
+        if self.is_empty() {
+            return true;
+        }
+        let lo_ok = self.lo > other.lo || (self.lo == other.lo && (other.lo_closed || !self.lo_closed));
+        let hi_ok = self.hi < other.hi || (self.hi == other.hi && (other.hi_closed || !self.hi_closed));
+        lo_ok && hi_ok
+    }
+}
+
+/// The values a test admits.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum ValueSet {
+    /// For ints and reals.
+    Range(Interval),
+    /// For bools and enums: bit `i` set admits value `i`.
+    Members(u64),
+}
+
+impl ValueSet {
+    /// Whether the run-time value `v` is admitted. A bool or enum value is its
+    /// index; anything else is not a member.
+    pub fn contains(&self, v: f64) -> bool {
+        match self {
+            ValueSet::Range(i) => i.contains(v),
+            ValueSet::Members(m) => v >= 0.0 && v < 64.0 && v.fract() == 0.0 && m & (1u64 << v as u32) != 0,
+        }
+    }
+
+    /// The values in both; the two must be of the same kind.
+    pub fn intersect(&self, other: &ValueSet) -> ValueSet {
+        match (self, other) {
+            (ValueSet::Range(a), ValueSet::Range(b)) => ValueSet::Range(a.intersect(b)),
+            (ValueSet::Members(a), ValueSet::Members(b)) => ValueSet::Members(a & b),
+            _ => panic!("intersecting value sets of different kinds"),
+        }
+    }
+
+    /// Whether no value is admitted.
+    pub fn is_empty(&self) -> bool {
+        match self {
+            ValueSet::Range(i) => i.is_empty(),
+            ValueSet::Members(m) => *m == 0,
+        }
+    }
+
+    /// Whether every value admitted by `self` is admitted by `other`.
+    pub fn is_subset(&self, other: &ValueSet) -> bool {
+        match (self, other) {
+            (ValueSet::Range(a), ValueSet::Range(b)) => a.is_subset(b),
+            (ValueSet::Members(a), ValueSet::Members(b)) => a & !b == 0,
+            _ => false,
+        }
+    }
+}
+
+/// One feature's test: its value must lie in `set`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Test {
+    /// The feature's id: a sensor id at top level, a track attribute id in a group.
+    pub feature: usize,
+    pub set: ValueSet,
+    /// The first predicate that made this test, for diagnostics.
+    pub span: Span,
+}
+
+/// A conjunction of tests, at most one per feature, sorted by feature id.
+/// The empty conjunction always holds.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Conj {
+    pub tests: Vec<Test>,
+}
+
+impl Conj {
+    /// Adds a test, intersecting it with an existing test of the same feature.
+    pub fn add(&mut self, test: Test) {
+        match self.tests.binary_search_by_key(&test.feature, |t| t.feature) {
+            Ok(i) => self.tests[i].set = self.tests[i].set.intersect(&test.set),
+            Err(i) => self.tests.insert(i, test),
+        }
+    }
+
+    /// The test of `feature`, if any.
+    pub fn test(&self, feature: usize) -> Option<&Test> {
+        self.tests
+            .binary_search_by_key(&feature, |t| t.feature)
+            .ok()
+            .map(|i| &self.tests[i])
+    }
+
+    /// Whether the values (indexed by feature id) satisfy every test.
+    pub fn matches(&self, values: &[f64]) -> bool {
+        self.tests.iter().all(|t| t.set.contains(values[t.feature]))
+    }
+
+    /// Whether some test admits no value, so the conjunction never holds.
+    pub fn is_unsatisfiable(&self) -> bool {
+        self.tests.iter().any(|t| t.set.is_empty())
+    }
+
+    /// Whether every assignment satisfying `self` satisfies `other`: for each
+    /// test of `other`, `self` tests the same feature within it. Sound, and
+    /// complete for satisfiable conjunctions over unbounded domains; a test of
+    /// `other` that admits a feature's whole declared range should be
+    /// dropped by the checker before asking.
+    pub fn implies(&self, other: &Conj) -> bool {
+        self.is_unsatisfiable()
+            || other
+                .tests
+                .iter()
+                .all(|o| self.test(o.feature).is_some_and(|s| s.set.is_subset(&o.set)))
+    }
+}
+
+/// `EXIST (conj)` or `NOT EXIST (conj)` over the tracks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Group {
+    pub negated: bool,
+    pub conj: Conj,
+    /// The `EXIST` in the source, for diagnostics.
+    pub span: Span,
+}
+
+/// A rule's whole condition: tests of own sensors, and track groups in
+/// source order.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Condition {
+    pub own: Conj,
+    pub groups: Vec<Group>,
+}
+
+impl Condition {
+    /// Whether the state (own sensor values; tracks as rows of attribute
+    /// values) satisfies the condition.
+    pub fn matches(&self, sensors: &[f64], tracks: &[&[f64]]) -> bool {
+        self.own.matches(sensors)
+            && self
+                .groups
+                .iter()
+                .all(|g| tracks.iter().any(|t| g.conj.matches(t)) != g.negated)
+    }
+}
+
+/// Whether every state in which `b` holds also makes `a` hold, provably:
+/// `a`'s own tests are implied by `b`'s; each `EXIST` group of `a` is implied
+/// by some `EXIST` group of `b`; each `NOT EXIST` group of `a` implies some
+/// `NOT EXIST` group of `b`. Used for shadowed-rule warnings and for the
+/// learner's deletion of subsumed rules.
+pub fn subsumes(a: &Condition, b: &Condition) -> bool {
+    if !b.own.implies(&a.own) {
+        return false;
+    }
+    a.groups.iter().all(|ga| {
+        b.groups.iter().any(|gb| {
+            gb.negated == ga.negated
+                && if ga.negated {
+                    ga.conj.implies(&gb.conj)
+                } else {
+                    gb.conj.implies(&ga.conj)
+                }
+        })
+    })
+}
+
+/// A rule after checking: resolved ids and a normal-form condition.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CheckedRule {
+    pub name: String,
+    pub strength: f64,
+    pub condition: Condition,
+    /// The action's id in the vocabulary.
+    pub action: usize,
+    /// One value per declared parameter, in declaration order.
+    pub params: Vec<f64>,
+    /// The index in `condition.groups` of the `EXIST` group whose matching
+    /// track the action steers to: the first group implying the action's
+    /// `NEEDS`, or else the first `EXIST` group; `None` without one.
+    pub witness: Option<usize>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn range(lo: f64, lo_closed: bool, hi: f64, hi_closed: bool) -> ValueSet {
+        ValueSet::Range(Interval { lo, lo_closed, hi, hi_closed })
+    }
+
+    fn conj(tests: &[(usize, ValueSet)]) -> Conj {
+        let mut c = Conj::default();
+        for (f, s) in tests {
+            c.add(Test { feature: *f, set: *s, span: 0..0 });
+        }
+        c
+    }
+
+    #[test]
+    fn range_below_one_and_above_two_is_empty() {
+        let c = conj(&[(0, range(f64::NEG_INFINITY, false, 1.0, false)), (0, range(2.0, false, f64::INFINITY, false))]);
+        assert!(c.is_unsatisfiable());
+    }
+
+    #[test]
+    fn open_and_closed_ends_meet_correctly() {
+        assert!(Interval { lo: 1.0, lo_closed: true, hi: 1.0, hi_closed: true }.contains(1.0));
+        assert!(Interval { lo: 1.0, lo_closed: false, hi: 1.0, hi_closed: true }.is_empty());
+        let lt = Interval { lo: f64::NEG_INFINITY, lo_closed: false, hi: 2.0, hi_closed: false };
+        let le = Interval { hi_closed: true, ..lt };
+        assert!(lt.is_subset(&le));
+        assert!(!le.is_subset(&lt));
+    }
+
+    #[test]
+    fn a_wider_rule_subsumes_a_narrower_one() {
+        let wide = Condition {
+            own: conj(&[(0, ValueSet::Members(0b01))]),
+            groups: vec![Group { negated: false, conj: conj(&[(0, range(f64::NEG_INFINITY, false, 2.5, false))]), span: 0..0 }],
+        };
+        let narrow = Condition {
+            own: conj(&[(0, ValueSet::Members(0b01)), (2, range(0.0, false, 32.0, true))]),
+            groups: vec![Group {
+                negated: false,
+                conj: conj(&[(0, range(f64::NEG_INFINITY, false, 1.0, false)), (3, ValueSet::Members(0b1))]),
+                span: 0..0,
+            }],
+        };
+        assert!(subsumes(&wide, &narrow));
+        assert!(!subsumes(&narrow, &wide));
+    }
+
+    #[test]
+    fn not_exist_subsumption_runs_the_other_way() {
+        let no_near = |r: f64| Condition {
+            own: Conj::default(),
+            groups: vec![Group { negated: true, conj: conj(&[(0, range(f64::NEG_INFINITY, false, r, false))]), span: 0..0 }],
+        };
+        // "nothing within 2 m" implies "nothing within 1 m".
+        assert!(subsumes(&no_near(1.0), &no_near(2.0)));
+        assert!(!subsumes(&no_near(2.0), &no_near(1.0)));
+    }
+}

@@ -1,0 +1,119 @@
+//! A vocabulary: what a robot platform can sense and do, with types, units
+//! and ranges. Built from `PLATFORM`/`SENSOR`/`TRACK`/`ACTION` declarations
+//! (see [`crate::check::vocabulary`]); the standard one is
+//! `stdlib/pioneer3at.srm`.
+//!
+//! At run time every value is an `f64`: a bool is 0 or 1, an enum value is
+//! its index in declaration order, an int or real is itself.
+
+use serde::{Deserialize, Serialize};
+
+use crate::cond::Conj;
+
+/// The text of the standard vocabulary, `stdlib/pioneer3at.srm`.
+pub const STANDARD_SOURCE: &str = include_str!("../../stdlib/pioneer3at.srm");
+/// The file name the standard vocabulary is reported under.
+pub const STANDARD_PATH: &str = "stdlib/pioneer3at.srm";
+/// The `PLATFORM` name of the standard vocabulary, which `USE` can name.
+pub const STANDARD_NAME: &str = "Pioneer3AT";
+
+/// A platform's sensors, track attributes and actions.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Vocabulary {
+    /// The `PLATFORM` name.
+    pub platform: String,
+    /// The robot's own sensors, in declaration order (their index is their id).
+    pub sensors: Vec<Feature>,
+    /// The attributes every track has, in declaration order.
+    pub tracks: Vec<Feature>,
+    /// The actions, in declaration order.
+    pub actions: Vec<ActionDef>,
+}
+
+/// A sensor, a track attribute or an action parameter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Feature {
+    pub name: String,
+    pub ty: FeatureType,
+    /// The unit as declared (`m`, `deg/s`), if any.
+    pub unit: Option<String>,
+}
+
+/// The type of a feature, with its declared range.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum FeatureType {
+    Bool,
+    Int { lo: f64, hi: f64 },
+    Real { lo: f64, hi: f64 },
+    /// The variant names, in declaration order (at most 64).
+    Enum(Vec<String>),
+}
+
+impl FeatureType {
+    /// The number of distinct values of a bool or enum, `None` for numbers.
+    pub fn cardinality(&self) -> Option<usize> {
+        match self {
+            FeatureType::Bool => Some(2),
+            FeatureType::Enum(v) => Some(v.len()),
+            FeatureType::Int { .. } | FeatureType::Real { .. } => None,
+        }
+    }
+
+    /// The declared range of a number, `None` for bools and enums.
+    pub fn range(&self) -> Option<(f64, f64)> {
+        match *self {
+            FeatureType::Int { lo, hi } | FeatureType::Real { lo, hi } => Some((lo, hi)),
+            FeatureType::Bool | FeatureType::Enum(_) => None,
+        }
+    }
+
+    /// The names of the values of a bool (`false`, `true`) or an enum.
+    pub fn value_names(&self) -> Vec<&str> {
+        match self {
+            FeatureType::Bool => vec!["false", "true"],
+            FeatureType::Enum(v) => v.iter().map(String::as_str).collect(),
+            FeatureType::Int { .. } | FeatureType::Real { .. } => Vec::new(),
+        }
+    }
+
+    /// The run-time value of a named bool or enum value.
+    pub fn value_index(&self, name: &str) -> Option<usize> {
+        self.value_names().iter().position(|v| *v == name)
+    }
+}
+
+/// An action the rule engine can choose.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ActionDef {
+    pub name: String,
+    /// Typed parameters; a rule gives each exactly once.
+    pub params: Vec<Feature>,
+    /// `NEEDS EXIST (...)`: the track attributes a rule's witness group must
+    /// imply, if the action steers to a track.
+    pub needs: Option<Conj>,
+}
+
+impl Vocabulary {
+    /// The id of the sensor called `name`.
+    pub fn sensor(&self, name: &str) -> Option<usize> {
+        self.sensors.iter().position(|f| f.name == name)
+    }
+
+    /// The id of the track attribute called `name`.
+    pub fn track(&self, name: &str) -> Option<usize> {
+        self.tracks.iter().position(|f| f.name == name)
+    }
+
+    /// The id of the action called `name`.
+    pub fn action(&self, name: &str) -> Option<usize> {
+        self.actions.iter().position(|a| a.name == name)
+    }
+
+    /// A hash of everything a compiled program depends on: names, types,
+    /// ranges and action parameters in order. Bytecode records it, and the
+    /// loader refuses a program compiled against another vocabulary.
+    pub fn hash(&self) -> u64 {
+        let canonical = serde_json::to_vec(self).expect("a vocabulary always serializes");
+        srm_runtime::hash(&canonical)
+    }
+}

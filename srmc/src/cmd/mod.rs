@@ -1,0 +1,4 @@
+//! One module per subcommand. Each has an `Args` (clap) and a `run(Args) -> ExitCode`.
+//!
+//! Exit codes, for every command: 0 success, 1 the input has errors (or, with
+//! `--check`, is not formatted), 2 usage or I/O errors.
