@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cmd;
+mod fsutil;
 
 /// Simulation-based Rules Mining: check, format, compile, run and evolve robot
 /// control rules.
