@@ -61,6 +61,13 @@ codes! {
     /// The file is not UTF-8.
     NotUtf8 = "E004", Error, "file is not UTF-8",
         "A .srm file must be UTF-8 text. Re-save it as UTF-8.";
+    /// The formatter refused: its output would not mean the same or would lose a comment.
+    FormatUnsafe = "E005", Error, "formatting would change the file",
+        "`srmc fmt` checks its own output before writing it: the formatted text must parse to \
+         the same rules and declarations and carry the same comments, in the same order. This \
+         time it would not, so the file was left untouched. This is a bug in the formatter; \
+         please report it with the file. Until it is fixed, move the comment the label points \
+         at to a line of its own.";
 }
 
 impl Serialize for Code {

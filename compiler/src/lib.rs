@@ -6,11 +6,15 @@
 
 pub mod ast;
 pub mod codes;
+pub mod comments;
 pub mod diag;
+pub mod fmt;
 pub mod lex;
 pub mod parse;
+pub mod print;
 
 pub use diag::{Diagnostic, Severity};
+pub use fmt::{FormatError, format_source};
 pub use parse::parse;
 pub mod cond;
 pub mod vocab;
