@@ -1,0 +1,85 @@
+//! Bit sets as slices of 64-bit words: bit `i` lives in word `i / 64` at
+//! position `i % 64`. The engine keeps its sets in [`crate::Scratch`] and
+//! works on them in place, so nothing here allocates.
+
+/// The number of words that hold `bits` bits.
+pub const fn words_for(bits: usize) -> usize {
+    bits.div_ceil(64)
+}
+
+/// Whether bit `i` is set.
+#[inline]
+pub fn contains(set: &[u64], i: usize) -> bool {
+    set[i / 64] & (1 << (i % 64)) != 0
+}
+
+/// Sets bit `i`.
+#[inline]
+pub fn insert(set: &mut [u64], i: usize) {
+    set[i / 64] |= 1 << (i % 64);
+}
+
+/// The number of bits set.
+pub fn count(set: &[u64]) -> usize {
+    set.iter().map(|w| w.count_ones() as usize).sum()
+}
+
+/// Whether no bit is set.
+#[inline]
+pub fn is_empty(set: &[u64]) -> bool {
+    set.iter().all(|&w| w == 0)
+}
+
+/// `set &= other`, word by word.
+#[inline]
+pub fn and_assign(set: &mut [u64], other: &[u64]) {
+    for (a, b) in set.iter_mut().zip(other) {
+        *a &= b;
+    }
+}
+
+/// The indices of the bits set, ascending.
+pub fn ones(set: &[u64]) -> impl Iterator<Item = usize> + '_ {
+    set.iter().enumerate().flat_map(|(i, &word)| {
+        let mut w = word;
+        std::iter::from_fn(move || {
+            (w != 0).then(|| {
+                let bit = w.trailing_zeros() as usize;
+                w &= w - 1;
+                i * 64 + bit
+            })
+        })
+    })
+}
+
+/// A set of `n` bits, all set (the padding bits of the last word clear).
+pub fn full(n: usize) -> Vec<u64> {
+    let mut set = vec![0; words_for(n)];
+    for i in 0..n {
+        insert(&mut set, i);
+    }
+    set
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ones_lists_bits_across_words() {
+        let mut s = vec![0; 3];
+        for i in [0, 5, 63, 64, 130] {
+            insert(&mut s, i);
+        }
+        assert_eq!(ones(&s).collect::<Vec<_>>(), vec![0, 5, 63, 64, 130]);
+        assert_eq!(count(&s), 5);
+        assert!(contains(&s, 63) && !contains(&s, 62));
+    }
+
+    #[test]
+    fn full_leaves_padding_clear() {
+        let s = full(65);
+        assert_eq!(s, vec![u64::MAX, 1]);
+        assert_eq!(count(&full(0)), 0);
+    }
+}

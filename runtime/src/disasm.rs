@@ -1,0 +1,194 @@
+//! A program as a readable table: a row per rule (and a row per further
+//! track group), a column per tested feature. Each entry is read back from
+//! the decision table itself, from the cells whose bit the rule sets, so it
+//! shows what the engine will do: `-` is an untested feature.
+
+use std::fmt::Write as _;
+
+use crate::bitset;
+use crate::column::{Cell, Column, Kind};
+use crate::program::{FORMAT_VERSION, FeatureInfo, Program};
+
+impl Program {
+    /// The program as text: a summary line, then the table.
+    pub fn disasm(&self) -> String {
+        let t = &self.table;
+        let sig = &t.signature;
+        let mut header = vec!["rule".to_string(), "strength".to_string()];
+        header.extend(
+            t.own
+                .iter()
+                .map(|c| sig.sensors[c.feature as usize].name.clone()),
+        );
+        if self.layers > 0 {
+            header.push("group".to_string());
+            header.extend(
+                t.track
+                    .iter()
+                    .map(|c| sig.track_attrs[c.feature as usize].name.clone()),
+            );
+        }
+        header.push("action".to_string());
+        let mut rows = vec![header];
+
+        for (r, rule) in t.rules.iter().enumerate() {
+            let mut row = vec![rule.name.clone(), format!("{}", t.strengths[r])];
+            row.extend(
+                t.own
+                    .iter()
+                    .map(|c| describe(c, &sig.sensors[c.feature as usize], r)),
+            );
+            let mut extra = Vec::new();
+            if self.layers > 0 {
+                if rule.groups.is_empty() {
+                    row.push("-".to_string());
+                    row.extend(t.track.iter().map(|_| String::new()));
+                }
+                for (k, &negated) in rule.groups.iter().enumerate() {
+                    let mut cells = vec![match (negated, rule.witness == Some(k as u32)) {
+                        (true, _) => "NOT EXIST".to_string(),
+                        (false, true) => "EXIST (witness)".to_string(),
+                        (false, false) => "EXIST".to_string(),
+                    }];
+                    let bit = k * 64 * self.rule_words + r;
+                    cells.extend(
+                        t.track
+                            .iter()
+                            .map(|c| describe(c, &sig.track_attrs[c.feature as usize], bit)),
+                    );
+                    if k == 0 {
+                        row.extend(cells);
+                    } else {
+                        let mut more = vec![String::new(); 2 + t.own.len()];
+                        more.extend(cells);
+                        more.push(String::new());
+                        extra.push(more);
+                    }
+                }
+            }
+            row.push(action_text(self, r));
+            rows.push(row);
+            rows.extend(extra);
+        }
+
+        let groups: usize = t.rules.iter().map(|r| r.groups.len()).sum();
+        let mut out = format!(
+            "; srm program, format {FORMAT_VERSION}, vocabulary {:016x}: {} rules, {} track groups\n",
+            t.vocab_hash,
+            t.rules.len(),
+            groups
+        );
+        let widths: Vec<usize> = (0..rows[0].len())
+            .map(|i| {
+                rows.iter()
+                    .map(|row| row[i].chars().count())
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        for row in &rows {
+            let mut line = String::new();
+            for (i, cell) in row.iter().enumerate() {
+                let pad = if i + 1 == row.len() {
+                    0
+                } else {
+                    widths[i] - cell.chars().count()
+                };
+                let _ = write!(line, "{cell}{}  ", " ".repeat(pad));
+            }
+            out.push_str(line.trim_end());
+            out.push('\n');
+        }
+        out
+    }
+}
+
+/// `Action (P = v, ...)` of rule `r`.
+fn action_text(p: &Program, r: usize) -> String {
+    let a = &p.table.signature.actions[p.action(r)];
+    if a.params.is_empty() {
+        return a.name.clone();
+    }
+    let args: Vec<String> = a
+        .params
+        .iter()
+        .zip(p.params(r))
+        .map(|(n, v)| format!("{n} = {v}"))
+        .collect();
+    format!("{} ({})", a.name, args.join(", "))
+}
+
+/// What bit `bit` admits in column `c`: `-` when everything (untested).
+fn describe(c: &Column, feature: &FeatureInfo, bit: usize) -> String {
+    let admitted: Vec<bool> = (0..c.kind.n_cells())
+        .map(|i| bitset::contains(c.cell_bits(i), bit))
+        .collect();
+    if admitted.iter().all(|&a| a) {
+        return "-".to_string();
+    }
+    let parts: Vec<String> = match &c.kind {
+        Kind::Values(_) => {
+            let names: Vec<&str> = (0..admitted.len() - 1)
+                .filter(|&i| admitted[i])
+                .map(|i| feature.values[i].as_str())
+                .collect();
+            match names.as_slice() {
+                [] => Vec::new(),
+                [one] => vec![one.to_string()],
+                many => vec![format!("{{{}}}", many.join(", "))],
+            }
+        }
+        Kind::Points(_) => {
+            let mut runs = Vec::new();
+            let mut i = 0;
+            while i + 1 < admitted.len() {
+                if !admitted[i] {
+                    i += 1;
+                    continue;
+                }
+                let start = i;
+                while i + 2 < admitted.len() && admitted[i + 1] {
+                    i += 1;
+                }
+                runs.push(interval_text(c.kind.cell(start), c.kind.cell(i)));
+                i += 1;
+            }
+            runs
+        }
+    };
+    if parts.is_empty() {
+        "none".to_string()
+    } else {
+        parts.join(" or ")
+    }
+}
+
+/// The interval from the start of cell `first` to the end of cell `last`.
+fn interval_text(first: Cell, last: Cell) -> String {
+    let (lo, lo_closed) = match first {
+        Cell::Point(p) => (p, true),
+        Cell::Between(a, _) => (a, false),
+        _ => (f64::NEG_INFINITY, false),
+    };
+    let (hi, hi_closed) = match last {
+        Cell::Point(p) => (p, true),
+        Cell::Between(_, b) => (b, false),
+        _ => (f64::INFINITY, false),
+    };
+    let op =
+        |closed: bool, strict: &str, loose: &str| if closed { loose } else { strict }.to_string();
+    match (
+        lo == f64::NEG_INFINITY && !lo_closed,
+        hi == f64::INFINITY && !hi_closed,
+    ) {
+        (true, true) => "any number".to_string(),
+        (true, false) => format!("{} {hi}", op(hi_closed, "<", "<=")),
+        (false, true) => format!("{} {lo}", op(lo_closed, ">", ">=")),
+        (false, false) if lo == hi => format!("= {lo}"),
+        (false, false) => format!(
+            "{}{lo}, {hi}{}",
+            if lo_closed { "[" } else { "(" },
+            if hi_closed { "]" } else { ")" }
+        ),
+    }
+}

@@ -1,0 +1,227 @@
+//! The interpreter: one decision per robot per time step (section 4.2 of
+//! the paper).
+//!
+//! 1. **Match.** The active set A(s) starts as every rule and is ANDed with
+//!    the cell of each own-sensor column. For the track groups of the rules
+//!    still active, each track ANDs the cells of its attribute values into a
+//!    set of the groups it satisfies, and the sets of all tracks are ORed; a
+//!    track stops early once its set is empty, and the scan stops once every
+//!    group that matters is satisfied. A rule then holds when each of its
+//!    `EXIST` groups is satisfied and none of its `NOT EXIST` groups is.
+//! 2. **Fire.** The active rule of highest strength fires. When several
+//!    share the highest strength, one of them is drawn uniformly with the
+//!    caller's RNG: the RNG is used only then (one `random_range` call), so a
+//!    rulebase without ties never advances it. A NaN strength counts as -∞.
+//! 3. **Witness.** The fired rule's witness is the first track, in percept
+//!    order, that satisfies its witness group. Percepts list tracks nearest
+//!    first, so the witness is the nearest such track.
+//!
+//! Everything works in a [`Scratch`] made once per program and robot:
+//! a decision allocates nothing.
+
+use rand::Rng;
+
+use crate::Percept;
+use crate::bitset;
+use crate::program::Program;
+
+/// One robot's working memory for one program.
+#[derive(Clone, Debug)]
+pub struct Scratch {
+    active: Vec<u64>,
+    /// Groups satisfied by some track, per layer.
+    satisfied: Vec<u64>,
+    /// Groups that matter and are not satisfied yet.
+    pending: Vec<u64>,
+    /// The groups the current track satisfies.
+    track: Vec<u64>,
+}
+
+/// What fired.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Decision {
+    /// The rule that fired.
+    pub rule: usize,
+    /// Its action's id in the vocabulary.
+    pub action: usize,
+    /// The index in the percept of the first track satisfying the rule's
+    /// witness group; `None` if the rule has none.
+    pub witness: Option<usize>,
+}
+
+impl Scratch {
+    /// Working memory sized for `program`.
+    pub fn new(program: &Program) -> Scratch {
+        let groups = program.layers * program.rule_words;
+        Scratch {
+            active: vec![0; program.rule_words],
+            satisfied: vec![0; groups],
+            pending: vec![0; groups],
+            track: vec![0; groups],
+        }
+    }
+
+    /// The active set A(s) of the last decision: bit `r` is rule `r`.
+    pub fn active(&self) -> &[u64] {
+        &self.active
+    }
+
+    /// The rules of the active set, ascending.
+    pub fn active_rules(&self) -> impl Iterator<Item = usize> + '_ {
+        bitset::ones(&self.active)
+    }
+
+    /// Whether rule `rule` was in the active set.
+    pub fn is_active(&self, rule: usize) -> bool {
+        bitset::contains(&self.active, rule)
+    }
+
+    fn fits(&self, program: &Program) -> bool {
+        self.active.len() == program.rule_words
+            && self.satisfied.len() == program.layers * program.rule_words
+    }
+}
+
+/// Computes the active set A(s) into `scratch` and returns it.
+///
+/// # Panics
+/// If the percept does not have the program's numbers of sensors and track
+/// attributes, or `scratch` was made for another program.
+pub fn match_rules<'s>(
+    program: &Program,
+    percept: &Percept,
+    scratch: &'s mut Scratch,
+) -> &'s [u64] {
+    assert!(
+        percept.sensors.len() == program.n_sensors() && percept.stride() == program.n_track_attrs(),
+        "the percept has {} sensors and {} track attributes, the program {} and {}",
+        percept.sensors.len(),
+        percept.stride(),
+        program.n_sensors(),
+        program.n_track_attrs()
+    );
+    assert!(
+        scratch.fits(program),
+        "the scratch was made for another program"
+    );
+    let table = &program.table;
+    let active = &mut scratch.active;
+    active.copy_from_slice(&program.valid);
+    for c in &table.own {
+        bitset::and_assign(active, c.bits_for(percept.sensors[c.feature as usize]));
+    }
+    if program.layers == 0 || bitset::is_empty(active) {
+        return active;
+    }
+
+    let w = program.rule_words;
+    for (k, pending) in scratch.pending.chunks_exact_mut(w).enumerate() {
+        for ((p, a), h) in pending
+            .iter_mut()
+            .zip(active.iter())
+            .zip(&program.has_group[k * w..])
+        {
+            *p = a & h;
+        }
+    }
+    scratch.satisfied.fill(0);
+    for t in 0..percept.n_tracks() {
+        if bitset::is_empty(&scratch.pending) {
+            break;
+        }
+        let row = percept.track(t);
+        let here = &mut scratch.track;
+        here.copy_from_slice(&scratch.pending);
+        for &i in &program.track_order {
+            let c = &table.track[i];
+            bitset::and_assign(here, c.bits_for(row[c.feature as usize]));
+            if bitset::is_empty(here) {
+                break;
+            }
+        }
+        for ((s, p), h) in scratch
+            .satisfied
+            .iter_mut()
+            .zip(scratch.pending.iter_mut())
+            .zip(here.iter())
+        {
+            *s |= h;
+            *p &= !h;
+        }
+    }
+
+    for k in 0..program.layers {
+        let layer = k * w..(k + 1) * w;
+        let parts = scratch.satisfied[layer.clone()]
+            .iter()
+            .zip(&program.has_group[layer.clone()])
+            .zip(&program.negated[layer]);
+        for (a, ((s, h), n)) in active.iter_mut().zip(parts) {
+            // Rules without a group in this layer pass; others need their
+            // group satisfied, or unsatisfied if negated.
+            *a &= !h | (s ^ n);
+        }
+    }
+    active
+}
+
+/// The rule to fire among `active`: the highest strength, ties drawn with
+/// `rng` (only when there is a tie). `None` when `active` is empty.
+pub fn fire<R: Rng + ?Sized>(strengths: &[f64], active: &[u64], rng: &mut R) -> Option<usize> {
+    let key = |r: usize| {
+        let s = strengths[r];
+        if s.is_nan() { f64::NEG_INFINITY } else { s }
+    };
+    let (mut best, mut ties) = (f64::NEG_INFINITY, 0usize);
+    for r in bitset::ones(active) {
+        let s = key(r);
+        if s > best {
+            (best, ties) = (s, 1);
+        } else if s == best {
+            ties += 1;
+        }
+    }
+    let pick = match ties {
+        0 => return None,
+        1 => 0,
+        n => rng.random_range(0..n),
+    };
+    bitset::ones(active).filter(|&r| key(r) == best).nth(pick)
+}
+
+/// The first track of `percept` that satisfies rule `rule`'s witness group;
+/// `None` if the rule has no witness group or no track satisfies it.
+pub fn witness(program: &Program, rule: usize, percept: &Percept) -> Option<usize> {
+    let bit = program.witness_group(rule)? * 64 * program.rule_words + rule;
+    (0..percept.n_tracks()).find(|&t| {
+        let row = percept.track(t);
+        program
+            .table
+            .track
+            .iter()
+            .all(|c| bitset::contains(c.bits_for(row[c.feature as usize]), bit))
+    })
+}
+
+/// One decision: matches the rules, fires one, finds its witness. `None`
+/// when no rule matches. `strengths` has one entry per rule (the program's
+/// own, or the learner's copy). The active set is left in `scratch`.
+///
+/// # Panics
+/// As [`match_rules`]; also if `strengths` does not have one entry per rule.
+pub fn decide<R: Rng + ?Sized>(
+    program: &Program,
+    strengths: &[f64],
+    percept: &Percept,
+    rng: &mut R,
+    scratch: &mut Scratch,
+) -> Option<Decision> {
+    assert_eq!(strengths.len(), program.n_rules(), "one strength per rule");
+    let active = match_rules(program, percept, scratch);
+    let rule = fire(strengths, active, rng)?;
+    Some(Decision {
+        rule,
+        action: program.action(rule),
+        witness: witness(program, rule, percept),
+    })
+}

@@ -1,0 +1,224 @@
+//! A compiled rulebase: the decision table, the rules' names, actions,
+//! parameters and initial strengths, and the names of the vocabulary it was
+//! compiled against (so that disassembly and traces need nothing else).
+//!
+//! # File format
+//!
+//! A program file is a 32-byte header followed by a payload, integers little
+//! endian:
+//!
+//! | bytes  | field                                               |
+//! | ------ | --------------------------------------------------- |
+//! | 0..4   | magic `SRMB`                                        |
+//! | 4..8   | format version, [`FORMAT_VERSION`]                  |
+//! | 8..16  | hash of the vocabulary compiled against             |
+//! | 16..24 | payload length in bytes                             |
+//! | 24..32 | checksum of the payload ([`crate::hash`])           |
+//!
+//! The payload is the table serialized with postcard. Loading
+//! ([`Program::from_bytes`]) checks the header, then every index and length
+//! in the payload, so a loaded program can never read out of bounds.
+
+use serde::{Deserialize, Serialize};
+
+use crate::bitset;
+use crate::column::Column;
+
+/// The first four bytes of every program file.
+pub const MAGIC: [u8; 4] = *b"SRMB";
+/// The version of the file format this crate reads and writes.
+pub const FORMAT_VERSION: u32 = 1;
+/// The length of the header in bytes.
+pub const HEADER_LEN: usize = 32;
+
+/// The names of the vocabulary a program was compiled against: what
+/// disassembly and traces print. Ids are positions in these lists.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Signature {
+    pub sensors: Vec<FeatureInfo>,
+    pub track_attrs: Vec<FeatureInfo>,
+    pub actions: Vec<ActionInfo>,
+}
+
+/// A sensor or track attribute.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FeatureInfo {
+    pub name: String,
+    /// The value names of a bool (`false`, `true`) or an enum, in index
+    /// order; empty for a number.
+    pub values: Vec<String>,
+}
+
+/// An action and its parameters' names.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ActionInfo {
+    pub name: String,
+    pub params: Vec<String>,
+}
+
+/// What the table knows of one rule besides its tests.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct RuleEntry {
+    pub name: String,
+    pub action: u32,
+    pub params: Vec<f64>,
+    /// One entry per track group of the rule, in source order: whether it is
+    /// a `NOT EXIST`. Group `k` of rule `r` is bit `k * 64 * rule_words + r`
+    /// of the track columns' bit sets ("layer" `k`).
+    pub groups: Vec<bool>,
+    /// The group whose first satisfying track is the witness.
+    pub witness: Option<u32>,
+}
+
+/// The serialized part of a program.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Table {
+    pub vocab_hash: u64,
+    pub signature: Signature,
+    pub rules: Vec<RuleEntry>,
+    /// The initial strengths, one per rule.
+    pub strengths: Vec<f64>,
+    /// Own-sensor columns, by increasing sensor id; bit `r` is rule `r`.
+    pub own: Vec<Column>,
+    /// Track-attribute columns, by increasing attribute id; bits are groups.
+    pub track: Vec<Column>,
+}
+
+/// A validated, compiled rulebase, ready for [`crate::decide`].
+///
+/// Made by [`Program::build`] or [`Program::from_bytes`] (or serde), which
+/// validate, so every `Program` is safe to run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Table", into = "Table")]
+pub struct Program {
+    pub(crate) table: Table,
+    /// Words per set of rules.
+    pub(crate) rule_words: usize,
+    /// The most track groups any rule has.
+    pub(crate) layers: usize,
+    /// The bits of the rules that exist.
+    pub(crate) valid: Vec<u64>,
+    /// Per layer (`rule_words` words each): the rules that have a group there.
+    pub(crate) has_group: Vec<u64>,
+    /// Per layer: the rules whose group there is a `NOT EXIST`.
+    pub(crate) negated: Vec<u64>,
+    /// Track columns in the order the engine probes them: bools and enums
+    /// (one look-up, usually selective) before numbers.
+    pub(crate) track_order: Vec<usize>,
+}
+
+impl From<Program> for Table {
+    fn from(p: Program) -> Table {
+        p.table
+    }
+}
+
+impl Program {
+    /// The number of rules.
+    pub fn n_rules(&self) -> usize {
+        self.table.rules.len()
+    }
+
+    /// The name of rule `rule`.
+    pub fn rule_name(&self, rule: usize) -> &str {
+        &self.table.rules[rule].name
+    }
+
+    /// The vocabulary id of rule `rule`'s action.
+    pub fn action(&self, rule: usize) -> usize {
+        self.table.rules[rule].action as usize
+    }
+
+    /// Rule `rule`'s action parameters, one per declared parameter.
+    pub fn params(&self, rule: usize) -> &[f64] {
+        &self.table.rules[rule].params
+    }
+
+    /// The index among rule `rule`'s track groups of its witness group.
+    pub fn witness_group(&self, rule: usize) -> Option<usize> {
+        self.table.rules[rule].witness.map(|w| w as usize)
+    }
+
+    /// The strengths as compiled, one per rule. Learning keeps its own copy
+    /// and passes it to [`crate::decide`].
+    pub fn strengths(&self) -> &[f64] {
+        &self.table.strengths
+    }
+
+    /// The hash of the vocabulary the program was compiled against.
+    pub fn vocab_hash(&self) -> u64 {
+        self.table.vocab_hash
+    }
+
+    /// The number of own sensors a percept must have.
+    pub fn n_sensors(&self) -> usize {
+        self.table.signature.sensors.len()
+    }
+
+    /// The number of attributes per track a percept must have.
+    pub fn n_track_attrs(&self) -> usize {
+        self.table.signature.track_attrs.len()
+    }
+
+    /// The names of the vocabulary compiled against.
+    pub fn signature(&self) -> &Signature {
+        &self.table.signature
+    }
+
+    /// The rule index called `name`, if any.
+    pub fn rule_index(&self, name: &str) -> Option<usize> {
+        self.table.rules.iter().position(|r| r.name == name)
+    }
+
+    /// The program as a file: header, then payload.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let payload = postcard::to_allocvec(&self.table).expect("a table always serializes");
+        let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
+        out.extend_from_slice(&MAGIC);
+        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&self.table.vocab_hash.to_le_bytes());
+        out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        out.extend_from_slice(&crate::hash(&payload).to_le_bytes());
+        out.extend_from_slice(&payload);
+        out
+    }
+
+    /// Fills the derived fields of a table already checked by
+    /// [`crate::load`]'s validation.
+    pub(crate) fn index(mut table: Table) -> Program {
+        let rule_words = bitset::words_for(table.rules.len());
+        let layers = table
+            .rules
+            .iter()
+            .map(|r| r.groups.len())
+            .max()
+            .unwrap_or(0);
+        let mut has_group = vec![0; layers * rule_words];
+        let mut negated = vec![0; layers * rule_words];
+        for (r, rule) in table.rules.iter().enumerate() {
+            for (k, &neg) in rule.groups.iter().enumerate() {
+                bitset::insert(&mut has_group, k * 64 * rule_words + r);
+                if neg {
+                    bitset::insert(&mut negated, k * 64 * rule_words + r);
+                }
+            }
+        }
+        for c in &mut table.own {
+            c.index(rule_words);
+        }
+        for c in &mut table.track {
+            c.index(layers * rule_words);
+        }
+        let mut track_order: Vec<usize> = (0..table.track.len()).collect();
+        track_order.sort_by_key(|&i| matches!(table.track[i].kind, crate::column::Kind::Points(_)));
+        Program {
+            valid: bitset::full(table.rules.len()),
+            table,
+            rule_words,
+            layers,
+            has_group,
+            negated,
+            track_order,
+        }
+    }
+}
