@@ -1,0 +1,434 @@
+//! Reproducible scenario generation, and the Table 1 setups as generated.
+//!
+//! Robots start on a lattice of points in the layout's start zone (`S`),
+//! 0.75 m apart, picked in a seeded random order, with random headings.
+//! Targets lie uniformly on the floor reachable from the start zone, outside
+//! the start zone and doorways, at least 0.3 m from walls and 1 m from each
+//! other (and from positions to avoid). Everything comes from one
+//! `ChaCha8Rng` seeded by the caller: same seed, same scenario.
+
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::geometry::{Point, Pose};
+use crate::layout::{CellKind, Layout};
+use crate::robot::RADIUS;
+use crate::scenario::{BUILTIN_LAYOUTS, Scenario};
+
+/// The spacing of the start lattice, m.
+const START_SPACING: f64 = 0.75;
+/// A target's least distance to a wall face, m.
+const TARGET_CLEARANCE: f64 = 0.3;
+/// The least distance between two targets, m.
+const TARGET_SPACING: f64 = 1.0;
+
+/// Generates the robots' start poses and the target positions of one
+/// scenario. `avoid` lists positions no target may come within 1 m of.
+pub fn generate(
+    layout: &Layout,
+    robots: usize,
+    targets: usize,
+    avoid: &[Point],
+    rng: &mut ChaCha8Rng,
+) -> Result<(Vec<Pose>, Vec<Point>), String> {
+    let starts = start_lattice(layout);
+    if starts.len() < robots {
+        return Err(format!(
+            "the start zone of {:?} holds {} robots, not {robots}",
+            layout.name,
+            starts.len()
+        ));
+    }
+    let mut order: Vec<usize> = (0..starts.len()).collect();
+    let mut poses = Vec::with_capacity(robots);
+    for k in 0..robots {
+        let pick = rng.random_range(k..order.len());
+        order.swap(k, pick);
+        let p = starts[order[k]];
+        let heading = rng.random_range(-180.0..180.0f64).round();
+        poses.push(Pose::new(round2(p.x), round2(p.y), heading.to_radians()));
+    }
+    let cells: Vec<(usize, usize)> = reachable_floor(layout);
+    if cells.is_empty() {
+        return Err(format!(
+            "{:?} has no floor outside the start zone and doorways",
+            layout.name
+        ));
+    }
+    let mut spots: Vec<Point> = Vec::with_capacity(targets);
+    let mut tries = 0;
+    while spots.len() < targets {
+        tries += 1;
+        if tries > 100_000 {
+            return Err(format!(
+                "cannot place {targets} targets 1 m apart in {:?}",
+                layout.name
+            ));
+        }
+        let (i, j) = cells[rng.random_range(0..cells.len())];
+        let p = Point::new(
+            round2((i as f64 + rng.random::<f64>()) * layout.cell),
+            round2((j as f64 + rng.random::<f64>()) * layout.cell),
+        );
+        let (ci, cj) = layout.cell_of(p);
+        if (ci, cj) != (i as isize, j as isize)
+            || layout.disc_hits_wall(p, TARGET_CLEARANCE)
+            || spots
+                .iter()
+                .chain(avoid)
+                .any(|q| (q - p).norm() < TARGET_SPACING)
+        {
+            continue;
+        }
+        spots.push(p);
+    }
+    Ok((poses, spots))
+}
+
+fn round2(x: f64) -> f64 {
+    (x * 100.0).round() / 100.0
+}
+
+/// Candidate start positions: a lattice over the start zone, clear of walls.
+fn start_lattice(layout: &Layout) -> Vec<Point> {
+    let (w, h) = layout.size();
+    let mut out = Vec::new();
+    let mut y = START_SPACING / 2.0;
+    while y < h {
+        let mut x = START_SPACING / 2.0;
+        while x < w {
+            let p = Point::new(round2(x), round2(y));
+            let (i, j) = layout.cell_of(p);
+            if layout.cell_kind(i, j) == CellKind::Start && !layout.disc_hits_wall(p, RADIUS + 0.05)
+            {
+                out.push(p);
+            }
+            x += START_SPACING;
+        }
+        y += START_SPACING;
+    }
+    out
+}
+
+/// Floor cells (not start, not doorway) reachable from the start zone.
+fn reachable_floor(layout: &Layout) -> Vec<(usize, usize)> {
+    let (cols, rows) = (layout.cols, layout.rows);
+    let mut seen = vec![false; cols * rows];
+    let mut stack: Vec<(usize, usize)> = layout.cells_where(|c| c == CellKind::Start).collect();
+    for &(i, j) in &stack {
+        seen[j * cols + i] = true;
+    }
+    while let Some((i, j)) = stack.pop() {
+        for (di, dj) in [(1isize, 0isize), (-1, 0), (0, 1), (0, -1)] {
+            let (ni, nj) = (i as isize + di, j as isize + dj);
+            if layout.cell_kind(ni, nj).is_solid() || seen[nj as usize * cols + ni as usize] {
+                continue;
+            }
+            seen[nj as usize * cols + ni as usize] = true;
+            stack.push((ni as usize, nj as usize));
+        }
+    }
+    layout
+        .cells_where(|c| c == CellKind::Floor)
+        .filter(|&(i, j)| seen[j * cols + i])
+        .collect()
+}
+
+/// How one built-in setup of Table 1 is generated.
+#[derive(Clone, Copy, Debug)]
+pub struct SetupSpec {
+    pub id: &'static str,
+    pub purpose: &'static str,
+    /// The layout's file name in `examples/layouts/`.
+    pub layout: &'static str,
+    pub robots: usize,
+    pub targets: usize,
+    pub scenarios: usize,
+    pub max_steps: usize,
+    pub seed: u64,
+    /// How the targets are chosen.
+    pub targets_from: TargetsFrom,
+}
+
+/// Where a setup's target positions come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TargetsFrom {
+    /// Fresh positions.
+    New,
+    /// Fresh positions at least 1 m from every target of setup 1.
+    NotInSetup1,
+    /// Setup 1's positions, scenario by scenario (only robots change).
+    Setup1,
+}
+
+/// Table 1 of the paper. Setups 3 and 4b keep setup 1's targets so that only
+/// the robot count, or only the door width, changes.
+pub const TABLE1: &[SetupSpec] = &[
+    spec(
+        "1",
+        "learning",
+        "8rooms.toml",
+        10,
+        10,
+        6,
+        1,
+        TargetsFrom::New,
+    ),
+    spec(
+        "2",
+        "generalization: different target positions",
+        "8rooms.toml",
+        10,
+        10,
+        6,
+        2,
+        TargetsFrom::NotInSetup1,
+    ),
+    spec(
+        "3-15",
+        "generalization: 15 robots",
+        "8rooms.toml",
+        15,
+        10,
+        6,
+        315,
+        TargetsFrom::Setup1,
+    ),
+    spec(
+        "3-20",
+        "generalization: 20 robots",
+        "8rooms.toml",
+        20,
+        10,
+        6,
+        320,
+        TargetsFrom::Setup1,
+    ),
+    spec(
+        "3-25",
+        "generalization: 25 robots",
+        "8rooms.toml",
+        25,
+        10,
+        6,
+        325,
+        TargetsFrom::Setup1,
+    ),
+    spec(
+        "3-30",
+        "generalization: 30 robots",
+        "8rooms.toml",
+        30,
+        10,
+        6,
+        330,
+        TargetsFrom::Setup1,
+    ),
+    spec(
+        "3-35",
+        "generalization: 35 robots",
+        "8rooms.toml",
+        35,
+        10,
+        6,
+        335,
+        TargetsFrom::Setup1,
+    ),
+    spec(
+        "4a",
+        "generalization: 6-room layout",
+        "6rooms.toml",
+        10,
+        10,
+        6,
+        41,
+        TargetsFrom::New,
+    ),
+    spec(
+        "4b",
+        "generalization: 8 rooms, narrower doors",
+        "8rooms_narrow.toml",
+        10,
+        10,
+        6,
+        42,
+        TargetsFrom::Setup1,
+    ),
+    spec(
+        "4c",
+        "generalization: 10-room layout",
+        "10rooms.toml",
+        10,
+        12,
+        6,
+        43,
+        TargetsFrom::New,
+    ),
+    spec(
+        "5a",
+        "generalization: 12 rooms, 20 robots",
+        "12rooms.toml",
+        20,
+        15,
+        6,
+        51,
+        TargetsFrom::New,
+    ),
+    spec(
+        "5b",
+        "generalization: 16 rooms, 20 robots",
+        "16rooms.toml",
+        20,
+        15,
+        6,
+        52,
+        TargetsFrom::New,
+    ),
+    spec(
+        "5c",
+        "generalization: 30 rooms, 35 robots",
+        "30rooms.toml",
+        35,
+        30,
+        2,
+        53,
+        TargetsFrom::New,
+    ),
+    spec(
+        "6",
+        "hardware transfer (noise model on)",
+        "5rooms.toml",
+        5,
+        4,
+        5,
+        6,
+        TargetsFrom::New,
+    ),
+];
+
+#[allow(clippy::too_many_arguments)]
+const fn spec(
+    id: &'static str,
+    purpose: &'static str,
+    layout: &'static str,
+    robots: usize,
+    targets: usize,
+    scenarios: usize,
+    seed: u64,
+    targets_from: TargetsFrom,
+) -> SetupSpec {
+    SetupSpec {
+        id,
+        purpose,
+        layout,
+        robots,
+        targets,
+        scenarios,
+        max_steps: 1000,
+        seed,
+        targets_from,
+    }
+}
+
+/// The text of the setup file for `spec`, generated from its seed: what
+/// `examples/setups/setup{id}.toml` holds.
+pub fn setup_file(spec: &SetupSpec) -> Result<String, String> {
+    let layout = builtin_layout_text(spec.layout)?;
+    let setup1 = if spec.targets_from == TargetsFrom::New {
+        Vec::new()
+    } else {
+        setup1_targets()?
+    };
+    let all1: Vec<Point> = setup1.iter().flatten().copied().collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    let mut out = String::new();
+    let _ = writeln!(out, "# Setup {} of Table 1: {}.", spec.id, spec.purpose);
+    let _ = writeln!(
+        out,
+        "# Generated from the seed below by `srm_sim::generate` (see sim/tests/setups.rs);"
+    );
+    let _ = writeln!(
+        out,
+        "# regenerate with `SRM_WRITE_SETUPS=1 cargo test -p srm-sim --test setups`."
+    );
+    let _ = writeln!(
+        out,
+        "# Robots: [x m, y m, heading deg]; targets: [x m, y m]."
+    );
+    let _ = writeln!(out, "id = {:?}\npurpose = {:?}", spec.id, spec.purpose);
+    let _ = writeln!(
+        out,
+        "layout = \"../layouts/{}\"\nmax_steps = {}\nseed = {}",
+        spec.layout, spec.max_steps, spec.seed
+    );
+    for k in 0..spec.scenarios {
+        let (robots, mut targets) = match spec.targets_from {
+            TargetsFrom::New => generate(&layout, spec.robots, spec.targets, &[], &mut rng)?,
+            TargetsFrom::NotInSetup1 => {
+                generate(&layout, spec.robots, spec.targets, &all1, &mut rng)?
+            }
+            TargetsFrom::Setup1 => generate(&layout, spec.robots, 0, &[], &mut rng)?,
+        };
+        if spec.targets_from == TargetsFrom::Setup1 {
+            targets = setup1[k].clone();
+        }
+        let _ = writeln!(out, "\n[[scenario]]\nrobots = [");
+        for r in &robots {
+            let _ = writeln!(
+                out,
+                "  [{:?}, {:?}, {:?}],",
+                r.position.x,
+                r.position.y,
+                r.heading.to_degrees().round()
+            );
+        }
+        let _ = writeln!(out, "]\ntargets = [");
+        for t in &targets {
+            let _ = writeln!(out, "  [{:?}, {:?}],", t.x, t.y);
+        }
+        let _ = writeln!(out, "]");
+    }
+    Ok(out)
+}
+
+fn builtin_layout_text(file: &str) -> Result<Layout, String> {
+    let text = BUILTIN_LAYOUTS
+        .iter()
+        .find(|(f, _)| *f == file)
+        .map(|(_, t)| *t)
+        .ok_or(format!("no layout {file}"))?;
+    crate::layout::parse_layout(file, text).map_err(|e| e.to_string())
+}
+
+/// Setup 1's targets, scenario by scenario, as generated.
+fn setup1_targets() -> Result<Vec<Vec<Point>>, String> {
+    let s1 = TABLE1[0];
+    let layout = builtin_layout_text(s1.layout)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(s1.seed);
+    (0..s1.scenarios)
+        .map(|_| generate(&layout, s1.robots, s1.targets, &[], &mut rng).map(|(_, t)| t))
+        .collect()
+}
+
+/// A scenario generated on any layout (for `srmc sim --layout`): robots in
+/// its start zone and targets on its floor, from `seed`.
+pub fn scenario(
+    layout: Arc<Layout>,
+    robots: usize,
+    targets: usize,
+    max_steps: usize,
+    seed: u64,
+) -> Result<Scenario, String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (r, t) = generate(&layout, robots, targets, &[], &mut rng)?;
+    Ok(Scenario {
+        name: format!("{} (seed {seed})", layout.name),
+        layout,
+        robots: r,
+        targets: t,
+        max_steps,
+    })
+}
