@@ -68,6 +68,165 @@ codes! {
          time it would not, so the file was left untouched. This is a bug in the formatter; \
          please report it with the file. Until it is fixed, move the comment the label points \
          at to a line of its own.";
+
+    /// A name declared twice in one namespace.
+    DuplicateDecl = "E101", Error, "name declared twice",
+        "Sensors, track attributes and actions each have their own namespace, and so do the \
+         variants of one enum and the parameters of one action: in each, a name may be declared \
+         only once. The secondary label shows the first declaration (or the message names the \
+         used vocabulary that already declares it).\n\nRename or delete one of the two \
+         declarations.";
+    /// A declared range `[lo, hi]` with `lo > hi`.
+    EmptyDeclRange = "E102", Error, "declared range is empty",
+        "A declared range `int [lo, hi]` or `real [lo, hi]` must have lo <= hi, for example \
+         `real [-90, 90] deg`. Swap the two bounds.";
+    /// An `int [lo, hi]` whose bound is not an integer.
+    IntBound = "E103", Error, "int bound is not an integer",
+        "The bounds of an `int [lo, hi]` type must be integers, such as `int [0, 32]`. Round \
+         the bound, or declare the feature `real` if it takes fractional values.";
+    /// An enum with more than 64 variants.
+    EnumSize = "E104", Error, "too many enum variants",
+        "An enum has between 1 and 64 variants: the rule engine keeps a set of enum values as \
+         one 64-bit mask. Merge variants, or split the feature into two enums.";
+    /// `NEEDS EXIST (...)` testing something other than track attributes.
+    NeedsNotTrack = "E105", Error, "NEEDS may only test track attributes",
+        "`ACTION Name NEEDS EXIST (c)` says what kind of track the action steers to, so `c` \
+         is a conjunction of tests of track attributes (declared with TRACK), such as \
+         `NEEDS EXIST (Identity = Target)`. It may not test the robot's own sensors, and may not \
+         hold another EXIST. Move sensor tests into the rules that use the action.";
+    /// More than one `USE` or more than one `PLATFORM` in a file.
+    DuplicateHeader = "E106", Error, "more than one USE or PLATFORM",
+        "A file uses at most one vocabulary (`USE Pioneer3AT` or `USE \"path.srm\"`) and \
+         declares at most one platform name (`PLATFORM Name`). Delete the extra one; to add \
+         sensors, tracks or actions to a used vocabulary, declare them in this file after the \
+         USE.";
+    /// The file named by `USE "path"` could not be read.
+    UseUnreadable = "E107", Error, "cannot read the used vocabulary",
+        "`USE \"path.srm\"` names a vocabulary file relative to the file that uses it. That \
+         file could not be read: the message says why (it does not exist, it is not readable, \
+         it is not UTF-8). Fix the path, or write `USE Pioneer3AT` for the standard vocabulary.";
+    /// The file named by `USE "path"` has errors of its own.
+    UseHasErrors = "E108", Error, "the used vocabulary has errors",
+        "The vocabulary file named by this USE does not check: its first error is quoted in \
+         the message. The rules of this file are not checked until it does. Run `srmc check` \
+         on the vocabulary file to see all its errors, and fix them there.";
+    /// A used vocabulary file that itself has a `USE`.
+    UseChained = "E109", Error, "a used vocabulary may not USE another",
+        "A vocabulary named by `USE \"path.srm\"` must be self-contained: it may not itself \
+         USE another vocabulary. Copy the declarations it needs into it, or USE the other \
+         vocabulary directly and declare the extra sensors, tracks and actions in this file.";
+    /// An action parameter that is not a number.
+    ParamType = "E110", Error, "an action parameter must be int or real",
+        "Action parameters are given as numbers in a rule (`TurnLeft (Speed = 0, Turn_rate = \
+         30)`), so each is declared `int [lo, hi]` or `real [lo, hi]`, with a unit if it has \
+         one. A choice between named options is better written as separate actions.";
+
+    /// A sensor or track attribute name that is not declared.
+    UnknownFeature = "E201", Error, "unknown sensor or track attribute",
+        "The name tested by a predicate must be declared in the vocabulary: a SENSOR when the \
+         test is at the top level of the condition, a TRACK attribute inside `EXIST ( ... )`. \
+         Check the spelling (names are case-sensitive); the help suggests the closest declared \
+         name. `srmc check stdlib/pioneer3at.srm` shows the standard vocabulary.";
+    /// An action name that is not declared.
+    UnknownAction = "E202", Error, "unknown action",
+        "`THEN Action = Name (...)` must name an ACTION of the vocabulary. Check the spelling \
+         (names are case-sensitive); the help suggests the closest declared action.";
+    /// An argument naming no parameter of the action.
+    UnknownParam = "E203", Error, "unknown action parameter",
+        "Each argument of `Action = Name (P = v, ...)` must name a parameter declared for that \
+         action, such as `Speed` or `Turn_rate` of `TurnLeft`. Check the spelling, or delete \
+         the argument.";
+    /// An enum or bool value that is not one of the type's values.
+    UnknownValue = "E204", Error, "unknown enum or bool value",
+        "A bool is compared with `true` or `false`; an enum with one of its declared variants \
+         (`Identity = Robot`) or a set of them (`Identity = {Robot, Target}`). Check the \
+         spelling: values are case-sensitive.";
+    /// `USE Name` naming no known vocabulary.
+    UnknownVocabulary = "E205", Error, "unknown vocabulary",
+        "`USE Name` names a vocabulary shipped with srm by its PLATFORM name; the standard one \
+         is `Pioneer3AT`. For a vocabulary file of your own, write its path in quotes: \
+         `USE \"robots/my_robot.srm\"`.";
+    /// A sensor tested inside `EXIST`, or a track attribute outside it.
+    WrongPlace = "E206", Error, "sensor or track attribute in the wrong place",
+        "A rule's condition tests the robot's own sensors at its top level, and the attributes \
+         of tracked objects inside `EXIST ( ... )` (\"some track has ...\") or \
+         `NOT EXIST ( ... )` (\"no track has ...\"):\n\n    IF Stall = false AND EXIST ( Range < 2.5 AND Identity = Robot )\n\nMove a track attribute test into an EXIST group, and a sensor test out of it.";
+    /// Two rules with the same name.
+    DuplicateRule = "E207", Error, "duplicate rule name",
+        "Rule names identify rules in reports, traces and evolved rulebases, so each name is \
+         used once per file. Rename one of the two rules.";
+    /// A declared parameter that the rule does not give.
+    MissingParam = "E208", Error, "missing action parameter",
+        "A rule gives every declared parameter of its action exactly once: \
+         `TurnLeft (Speed = 0, Turn_rate = 30)`. Add the missing one; the help shows its \
+         range.";
+    /// A parameter given twice.
+    RepeatedParam = "E209", Error, "action parameter given twice",
+        "A rule gives every declared parameter of its action exactly once. Delete one of the \
+         two values.";
+
+    /// An operator that does not apply to the feature's type.
+    BadOperator = "E301", Error, "operator does not fit the type",
+        "Which comparisons a predicate may use depends on the feature's type:\n\n  bool        `= true`, `= false`\n  enum        `= Value`, `= {A, B}`\n  int, real   `<`, `<=`, `>`, `>=`, `= x`, `= [lo, hi]`\n\nAn interval or a set is only ever compared with `=`. Rewrite the predicate with an \
+         operator its type takes.";
+    /// A value of the wrong kind for the feature's type.
+    BadValue = "E302", Error, "value does not fit the type",
+        "A bool is compared with `true` or `false`, an enum with its variant names, and an \
+         int or real with numbers: `Stall = false`, `Identity = Robot`, `Range < 2.5`. Write a \
+         value of the feature's type (the label shows the type).";
+    /// A literal outside the declared range.
+    OutOfRange = "E303", Error, "value outside the declared range",
+        "Every number in a predicate or an action argument must lie inside the range declared \
+         for the feature or parameter, such as `real [0, 4] m` for Range: a value outside it \
+         can never be sensed or executed. Use a value inside the range; a test meant to hold \
+         always can simply be deleted.";
+    /// An int compared with, or set to, a non-integer.
+    NotInteger = "E304", Error, "int compared with a non-integer",
+        "An `int` feature or parameter only takes whole numbers, so it is compared with \
+         integers: `No_of_tracks > 0`, not `No_of_tracks > 0.5`. Round the number.";
+    /// An interval `[lo, hi]` with `lo > hi`.
+    EmptyInterval = "E305", Error, "empty interval",
+        "In `Name = [lo, hi]` the lower bound comes first: `Bearing = [-15, 15]`. An interval \
+         with lo > hi admits no value. Swap the bounds.";
+    /// A strength outside [0, 1].
+    BadStrength = "E306", Error, "strength outside [0, 1]",
+        "A rule's strength is its priority (the highest strength fires), a number between 0 \
+         and 1 that reinforcement learning tunes. Write a strength in [0, 1].";
+    /// An action whose `NEEDS` the rule's condition does not meet.
+    NeedsUnmet = "E307", Error, "the action needs a matching EXIST group",
+        "Some actions steer to a track: `ACTION ApproachTarget ... NEEDS EXIST (Identity = \
+         Target)`. A rule firing such an action must have an `EXIST ( ... )` group whose \
+         condition implies the one needed, so that there is a track to steer to; that group's \
+         track is the action's witness. Add the group, for example `EXIST (Identity = Target \
+         AND Range < 2)`, or narrow an existing one.";
+    /// `EXIST` inside `EXIST`.
+    NestedExist = "E308", Error, "EXIST inside EXIST",
+        "`EXIST ( ... )` asks whether some track satisfies its condition; its body tests one \
+         track's attributes, so it cannot hold another EXIST. Write the groups side by side: \
+         `EXIST (Identity = Robot) AND EXIST (Identity = Target)`.";
+
+    /// A test that admits every declared value.
+    AlwaysHolds = "W401", Warning, "test always holds",
+        "This test admits every value the feature can take (for example `Range <= 4` with \
+         Range declared `real [0, 4] m`), or this `NOT EXIST ( ... )` asks for a track that \
+         cannot exist, so it always holds and tests nothing. It is dropped from the rule's \
+         normal form. Delete it, or tighten it to what was meant.";
+    /// A condition that can never hold.
+    NeverHolds = "W402", Warning, "condition can never hold",
+        "No state satisfies this condition, so the rule never fires: two tests of one feature \
+         admit no common value (`Range < 1 AND Range > 2`), a test admits no declared value, \
+         or an `EXIST (g)` stands with a `NOT EXIST (h)` where every track meeting g also meets \
+         h. Fix the bounds, or delete the rule.";
+    /// Two rules with the same condition and action.
+    DuplicateRuleBody = "W403", Warning, "duplicate rule",
+        "This rule has the same condition (in normal form: the same set of states) and the \
+         same action with the same parameters as an earlier rule, whatever their names and \
+         strengths. Delete one of them.";
+    /// A rule that a stronger rule always overrides.
+    Shadowed = "W404", Warning, "rule can never fire",
+        "A stronger rule's condition provably holds whenever this one's does, and the rule \
+         engine fires the strongest matching rule, so this rule never fires. Raise its \
+         strength above the other's, narrow the other rule, or delete this one.";
 }
 
 impl Serialize for Code {

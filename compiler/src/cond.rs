@@ -61,6 +61,15 @@ impl Interval {
         Interval { lo, lo_closed, hi, hi_closed }
     }
 
+    /// The integers of the interval, as a closed interval with integer bounds:
+    /// `(0, 3.5]` gives `[1, 3]`. An interval without integers gives an
+    /// empty one.
+    pub fn integers(&self) -> Interval {
+        let lo = if self.lo_closed { self.lo.ceil() } else { self.lo.floor() + 1.0 };
+        let hi = if self.hi_closed { self.hi.floor() } else { self.hi.ceil() - 1.0 };
+        Interval::closed(lo, hi)
+    }
+
     /// Whether every value of `self` lies in `other`. An empty interval is a
     /// subset of everything.
     pub fn is_subset(&self, other: &Interval) -> bool {
@@ -88,7 +97,7 @@ impl ValueSet {
     pub fn contains(&self, v: f64) -> bool {
         match self {
             ValueSet::Range(i) => i.contains(v),
-            ValueSet::Members(m) => v >= 0.0 && v < 64.0 && v.fract() == 0.0 && m & (1u64 << v as u32) != 0,
+            ValueSet::Members(m) => (0.0..64.0).contains(&v) && v.fract() == 0.0 && m & (1u64 << v as u32) != 0,
         }
     }
 
@@ -204,6 +213,18 @@ impl Condition {
                 .iter()
                 .all(|g| tracks.iter().any(|t| g.conj.matches(t)) != g.negated)
     }
+
+    /// Whether the condition provably never holds: an own test or an `EXIST`
+    /// group admits nothing, or an `EXIST (g)` stands with a `NOT EXIST (h)`
+    /// where `g` implies `h`.
+    pub fn never_holds(&self) -> bool {
+        self.own.is_unsatisfiable()
+            || self.groups.iter().any(|g| {
+                !g.negated
+                    && (g.conj.is_unsatisfiable()
+                        || self.groups.iter().any(|h| h.negated && g.conj.implies(&h.conj)))
+            })
+    }
 }
 
 /// Whether every state in which `b` holds also makes `a` hold, provably:
@@ -237,6 +258,9 @@ pub struct CheckedRule {
     pub action: usize,
     /// One value per declared parameter, in declaration order.
     pub params: Vec<f64>,
+    /// The rule's name in the source, for diagnostics (`0..0` for a rule
+    /// made by the learner).
+    pub name_span: Span,
     /// The index in `condition.groups` of the `EXIST` group whose matching
     /// track the action steers to: the first group implying the action's
     /// `NEEDS`, or else the first `EXIST` group; `None` without one.

@@ -5,6 +5,7 @@
 //! diagnostics and strings.
 
 pub mod ast;
+pub mod check;
 pub mod codes;
 pub mod comments;
 pub mod diag;

@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::cond::Conj;
+use crate::cond::{Conj, Interval, ValueSet};
 
 /// The text of the standard vocabulary, `stdlib/pioneer3at.srm`.
 pub const STANDARD_SOURCE: &str = include_str!("../../stdlib/pioneer3at.srm");
@@ -80,6 +80,37 @@ impl FeatureType {
     pub fn value_index(&self, name: &str) -> Option<usize> {
         self.value_names().iter().position(|v| *v == name)
     }
+
+    /// Every value the type admits: `[lo, hi]`, or the set of all bool or
+    /// enum values.
+    pub fn domain(&self) -> ValueSet {
+        match self {
+            FeatureType::Int { lo, hi } | FeatureType::Real { lo, hi } => {
+                ValueSet::Range(Interval::closed(*lo, *hi))
+            }
+            FeatureType::Bool | FeatureType::Enum(_) => {
+                let n = self.cardinality().unwrap_or(0);
+                ValueSet::Members(if n >= 64 { u64::MAX } else { (1u64 << n) - 1 })
+            }
+        }
+    }
+
+    /// `set` kept inside the declared domain and, for an int, given closed
+    /// integer bounds (`> 0` on `int [0, 32]` is `[1, 32]`), so that subset
+    /// tests between normalized sets are exact. `set` must be of the type's
+    /// kind (a range for numbers, members for bools and enums).
+    pub fn normalize(&self, set: ValueSet) -> ValueSet {
+        match (self, set.intersect(&self.domain())) {
+            (FeatureType::Int { .. }, ValueSet::Range(i)) => ValueSet::Range(i.integers()),
+            (_, clamped) => clamped,
+        }
+    }
+
+    /// Whether `set` admits every declared value, so that a test with it
+    /// always holds.
+    pub fn admits_all(&self, set: &ValueSet) -> bool {
+        self.domain().is_subset(set)
+    }
 }
 
 /// An action the rule engine can choose.
@@ -94,6 +125,16 @@ pub struct ActionDef {
 }
 
 impl Vocabulary {
+    /// A vocabulary called `platform` with nothing in it yet.
+    pub fn empty(platform: impl Into<String>) -> Self {
+        Vocabulary {
+            platform: platform.into(),
+            sensors: Vec::new(),
+            tracks: Vec::new(),
+            actions: Vec::new(),
+        }
+    }
+
     /// The id of the sensor called `name`.
     pub fn sensor(&self, name: &str) -> Option<usize> {
         self.sensors.iter().position(|f| f.name == name)
