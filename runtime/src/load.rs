@@ -269,3 +269,161 @@ fn check_padding(p: &Program) -> Result<(), LoadError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::build::{GroupSpec, RuleSpec, Set, TestSpec};
+    use crate::program::{ActionInfo, Signature};
+
+    fn program() -> Program {
+        let sig = Signature {
+            sensors: vec![FeatureInfo {
+                name: "Speed".into(),
+                values: vec![],
+            }],
+            track_attrs: vec![FeatureInfo {
+                name: "Kind".into(),
+                values: vec!["A".into(), "B".into()],
+            }],
+            actions: vec![ActionInfo {
+                name: "Go".into(),
+                params: vec!["Speed".into()],
+            }],
+        };
+        let rule = RuleSpec {
+            name: "R".into(),
+            strength: 0.5,
+            action: 0,
+            params: vec![1.0],
+            own: vec![TestSpec {
+                feature: 0,
+                set: Set::Range {
+                    lo: 0.0,
+                    lo_closed: true,
+                    hi: 2.0,
+                    hi_closed: false,
+                },
+            }],
+            groups: vec![GroupSpec {
+                negated: false,
+                tests: vec![TestSpec {
+                    feature: 0,
+                    set: Set::Members(0b10),
+                }],
+            }],
+            witness: Some(0),
+        };
+        Program::build(7, sig, &[rule]).unwrap()
+    }
+
+    /// The error for `program()`'s table changed by `edit`, going through bytes.
+    fn refused(edit: impl FnOnce(&mut Table)) -> String {
+        let mut table = program().table;
+        edit(&mut table);
+        let unchecked = Program { table, ..program() };
+        Program::from_bytes(&unchecked.to_bytes(), None)
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn a_valid_program_loads_back_equal() {
+        let p = program();
+        assert_eq!(Program::from_bytes(&p.to_bytes(), Some(7)), Ok(p));
+    }
+
+    #[test]
+    fn every_index_and_number_is_checked() {
+        let cases: Vec<(Box<dyn FnOnce(&mut Table)>, &str)> = vec![
+            (
+                Box::new(|t| t.own[0].feature = 3),
+                "sensor 3, which does not exist",
+            ),
+            (
+                Box::new(|t| t.track[0].feature = 1),
+                "track attribute 1, which does not exist",
+            ),
+            (
+                Box::new(|t| t.own.push(t.own[0].clone())),
+                "not in increasing order",
+            ),
+            (
+                Box::new(|t| t.own[0].kind = Kind::Points(vec![2.0, 0.0])),
+                "not increasing",
+            ),
+            (
+                Box::new(|t| t.own[0].kind = Kind::Points(vec![0.0, f64::NAN])),
+                "NaN end point",
+            ),
+            (
+                Box::new(|t| t.own[0].kind = Kind::Values(2)),
+                "does not fit its type",
+            ),
+            (
+                Box::new(|t| t.track[0].kind = Kind::Values(3)),
+                "has 3 values, the type has 2",
+            ),
+            (
+                Box::new(|t| t.own[0].cells.pop().map(|_| ()).unwrap()),
+                "holds 5 words, not 6 cells of 1",
+            ),
+            (
+                Box::new(|t| t.own[0].cells[0] = 0b10),
+                "bits of rules that do not exist",
+            ),
+            (
+                Box::new(|t| t.track[0].cells[1] = 0b11),
+                "bits of rules that do not exist",
+            ),
+            (
+                Box::new(|t| t.rules[0].action = 1),
+                "action 1 does not exist",
+            ),
+            (
+                Box::new(|t| t.rules[0].params.clear()),
+                "0 parameters for `Go`, which takes 1",
+            ),
+            (
+                Box::new(|t| t.rules[0].params[0] = f64::NAN),
+                "parameter value NaN",
+            ),
+            (Box::new(|t| t.strengths[0] = f64::NAN), "strength NaN"),
+            (
+                Box::new(|t| t.strengths.push(1.0)),
+                "2 strengths for 1 rules",
+            ),
+            (
+                Box::new(|t| t.rules[0].witness = Some(1)),
+                "witness group 1 does not exist",
+            ),
+            (
+                Box::new(|t| t.rules[0].groups[0] = true),
+                "witness group 0 is a NOT EXIST",
+            ),
+        ];
+        for (edit, expected) in cases {
+            let message = refused(edit);
+            assert!(
+                message.contains(expected),
+                "{message:?} should say {expected:?}"
+            );
+            assert!(message.starts_with("the program is invalid: "), "{message}");
+        }
+    }
+
+    #[test]
+    fn header_and_payload_must_name_the_same_vocabulary() {
+        // The header is written from the table; patch it back to 7.
+        let p = program();
+        let mut table = p.table.clone();
+        table.vocab_hash = 8;
+        let mut bytes = Program { table, ..p }.to_bytes();
+        bytes[8..16].copy_from_slice(&7u64.to_le_bytes());
+        let message = Program::from_bytes(&bytes, None).unwrap_err().to_string();
+        assert!(
+            message.contains("the header names vocabulary 0000000000000007"),
+            "{message}"
+        );
+    }
+}
