@@ -335,7 +335,8 @@ mod tests {
 
     #[test]
     fn every_index_and_number_is_checked() {
-        let cases: Vec<(Box<dyn FnOnce(&mut Table)>, &str)> = vec![
+        type Edit = Box<dyn FnOnce(&mut Table)>;
+        let cases: Vec<(Edit, &str)> = vec![
             (
                 Box::new(|t| t.own[0].feature = 3),
                 "sensor 3, which does not exist",
