@@ -6,4 +6,11 @@
 //! checkpoints, logs and plots are returned as bytes and text for `srmc` to
 //! write.
 
+pub mod checkpoint;
 pub mod config;
+pub mod create;
+pub mod delete;
+pub mod report;
+pub mod rl;
+pub mod rulebase;
+pub mod select;

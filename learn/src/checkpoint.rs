@@ -1,0 +1,165 @@
+//! Checkpoints: the whole learning state after a generation, so that an
+//! interrupted run resumes to exactly the result of an uninterrupted one.
+//!
+//! Layout: magic `SRMCKPT1`, then little-endian u64 fields — configuration
+//! fingerprint, payload length, payload checksum — then the postcard
+//! payload. A file that is truncated, corrupted (checksum), of another
+//! format version, or written under another configuration is refused.
+//! Writing it atomically is the caller's job (`srmc` writes a temporary file
+//! and renames it).
+
+use serde::{Deserialize, Serialize};
+
+use crate::report::GenerationRecord;
+use crate::rulebase::Rulebase;
+
+const MAGIC: &[u8; 8] = b"SRMCKPT1";
+const HEADER: usize = 8 + 3 * 8;
+
+/// The learning state between two generations.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// [`crate::config::Config::fingerprint`] of the run.
+    pub config_fingerprint: u64,
+    /// Generations completed.
+    pub generation: usize,
+    /// The population entering the next generation.
+    pub population: Vec<Rulebase>,
+    /// The best rulebase seen so far and the generation it was scored in.
+    pub best: Option<(Rulebase, usize)>,
+    /// One record per completed generation.
+    pub log: Vec<GenerationRecord>,
+    /// Whether the stopping condition held.
+    pub done: bool,
+}
+
+/// Why a checkpoint was refused.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CheckpointError {
+    NotACheckpoint,
+    Truncated { expected: usize, got: usize },
+    Corrupted,
+    Foreign { expected: u64, found: u64 },
+    Undecodable(String),
+}
+
+impl std::fmt::Display for CheckpointError {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            CheckpointError::NotACheckpoint => {
+                write!(f, "not an srm checkpoint of this version (bad magic)")
+            }
+            CheckpointError::Truncated { expected, got } => {
+                write!(f, "checkpoint is truncated: {got} of {expected} bytes")
+            }
+            CheckpointError::Corrupted => write!(f, "checkpoint is corrupted (checksum mismatch)"),
+            CheckpointError::Foreign { expected, found } => write!(
+                f,
+                "checkpoint belongs to another configuration (fingerprint {found:016x}, \
+                 this configuration is {expected:016x}); start afresh without --resume"
+            ),
+            CheckpointError::Undecodable(e) => write!(f, "checkpoint cannot be decoded: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for CheckpointError {}
+
+impl Checkpoint {
+    /// The checkpoint as bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let payload = postcard::to_allocvec(self).expect("a checkpoint serializes");
+        let mut out = Vec::with_capacity(HEADER + payload.len());
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&self.config_fingerprint.to_le_bytes());
+        out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        out.extend_from_slice(&srm_runtime::hash(&payload).to_le_bytes());
+        out.extend_from_slice(&payload);
+        out
+    }
+
+    /// Reads a checkpoint written under the configuration with fingerprint
+    /// `expected`.
+    pub fn from_bytes(bytes: &[u8], expected: u64) -> Result<Checkpoint, CheckpointError> {
+        if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
+            return Err(CheckpointError::NotACheckpoint);
+        }
+        if bytes.len() < HEADER {
+            return Err(CheckpointError::Truncated { expected: HEADER, got: bytes.len() });
+        }
+        let field = |i: usize| {
+            let at = MAGIC.len() + 8 * i;
+            u64::from_le_bytes(bytes[at..at + 8].try_into().expect("eight bytes"))
+        };
+        let (found, len, sum) = (field(0), field(1), field(2));
+        if found != expected {
+            return Err(CheckpointError::Foreign { expected, found });
+        }
+        let expected_len = usize::try_from(len)
+            .ok()
+            .and_then(|l| l.checked_add(HEADER))
+            .unwrap_or(usize::MAX);
+        if bytes.len() != expected_len {
+            return Err(CheckpointError::Truncated { expected: expected_len, got: bytes.len() });
+        }
+        let payload = &bytes[HEADER..];
+        if srm_runtime::hash(payload) != sum {
+            return Err(CheckpointError::Corrupted);
+        }
+        let cp: Checkpoint = postcard::from_bytes(payload)
+            .map_err(|e| CheckpointError::Undecodable(e.to_string()))?;
+        if cp.config_fingerprint != expected {
+            return Err(CheckpointError::Foreign { expected, found: cp.config_fingerprint });
+        }
+        Ok(cp)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Checkpoint {
+        Checkpoint {
+            config_fingerprint: 42,
+            generation: 3,
+            population: vec![Rulebase::default(), Rulebase { rules: Vec::new(), fitness: Some(0.25) }],
+            best: None,
+            log: Vec::new(),
+            done: false,
+        }
+    }
+
+    #[test]
+    fn a_checkpoint_reads_back_exactly() {
+        let cp = sample();
+        assert_eq!(Checkpoint::from_bytes(&cp.to_bytes(), 42), Ok(cp));
+    }
+
+    #[test]
+    fn foreign_truncated_and_corrupted_checkpoints_are_refused() {
+        let bytes = sample().to_bytes();
+        assert!(matches!(Checkpoint::from_bytes(&bytes, 43), Err(CheckpointError::Foreign { .. })));
+        assert!(matches!(
+            Checkpoint::from_bytes(&bytes[..bytes.len() - 1], 42),
+            Err(CheckpointError::Truncated { .. })
+        ));
+        assert_eq!(Checkpoint::from_bytes(b"hello", 42), Err(CheckpointError::NotACheckpoint));
+        for i in HEADER..bytes.len() {
+            let mut bad = bytes.clone();
+            bad[i] ^= 0x10;
+            assert_eq!(Checkpoint::from_bytes(&bad, 42), Err(CheckpointError::Corrupted), "byte {i}");
+        }
+    }
+
+    #[test]
+    fn any_prefix_or_garbage_is_an_error_not_a_panic() {
+        let bytes = sample().to_bytes();
+        for n in 0..bytes.len() {
+            assert!(Checkpoint::from_bytes(&bytes[..n], 42).is_err());
+        }
+        let mut huge = bytes.clone();
+        huge[16..24].copy_from_slice(&u64::MAX.to_le_bytes());
+        assert!(Checkpoint::from_bytes(&huge, 42).is_err());
+    }
+}

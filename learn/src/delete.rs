@@ -1,0 +1,84 @@
+//! The delete half of CreateAndDeleteRules (LearnRules line 6): keeps a
+//! rulebase small by removing weak rules, rules subsumed by a rule of about
+//! the same strength, and, beyond the cap, the weakest rules.
+
+use srm_compiler::cond::subsumes;
+
+use crate::rulebase::Rulebase;
+
+/// Limits on what deletion keeps.
+#[derive(Clone, Copy, Debug)]
+pub struct DeletePolicy {
+    /// Rules weaker than this are removed.
+    pub below: f64,
+    /// A rule subsumed by another with the same action and parameters whose
+    /// strength is within this distance is removed.
+    pub subsumed_within: f64,
+    /// At most this many rules remain.
+    pub max_rules: usize,
+}
+
+/// Deletes rules by `policy`; returns how many were deleted. Never empties a
+/// rulebase: the strongest rule survives the strength threshold, and a
+/// subsumed rule goes only while its subsumer stays.
+pub fn delete_rules(rb: &mut Rulebase, policy: DeletePolicy) -> usize {
+    let before = rb.rules.len();
+    let strongest = rb
+        .rules
+        .iter()
+        .enumerate()
+        .max_by(|(i, a), (j, b)| a.strength.total_cmp(&b.strength).then(j.cmp(i)))
+        .map(|(i, _)| i);
+    let mut keep: Vec<bool> = rb
+        .rules
+        .iter()
+        .enumerate()
+        .map(|(i, r)| r.strength >= policy.below || Some(i) == strongest)
+        .collect();
+
+    // Subsumption: the more specific of two same-action rules of similar
+    // strength adds nothing; on a tie of conditions the later one goes.
+    for b in 0..rb.rules.len() {
+        if !keep[b] {
+            continue;
+        }
+        let rb_b = &rb.rules[b];
+        let redundant = rb.rules.iter().enumerate().any(|(a, ra)| {
+            a != b
+                && keep[a]
+                && ra.checked.action == rb_b.checked.action
+                && ra.checked.params == rb_b.checked.params
+                && (ra.strength - rb_b.strength).abs() <= policy.subsumed_within
+                && subsumes(&ra.checked.condition, &rb_b.checked.condition)
+                && (!subsumes(&rb_b.checked.condition, &ra.checked.condition) || a < b)
+        });
+        if redundant {
+            keep[b] = false;
+        }
+    }
+
+    retain_marked(&mut rb.rules, &keep);
+
+    if rb.rules.len() > policy.max_rules {
+        // Stable: among equal strengths the older (earlier) rule stays.
+        let mut order: Vec<usize> = (0..rb.rules.len()).collect();
+        order.sort_by(|&x, &y| {
+            rb.rules[y]
+                .strength
+                .total_cmp(&rb.rules[x].strength)
+                .then(x.cmp(&y))
+        });
+        let mut keep = vec![false; rb.rules.len()];
+        for &x in &order[..policy.max_rules] {
+            keep[x] = true;
+        }
+        retain_marked(&mut rb.rules, &keep);
+    }
+    before - rb.rules.len()
+}
+
+/// Keeps the elements whose flag is set.
+fn retain_marked<T>(v: &mut Vec<T>, keep: &[bool]) {
+    let mut flags = keep.iter();
+    v.retain(|_| *flags.next().expect("one flag per element"));
+}

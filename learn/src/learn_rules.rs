@@ -1,0 +1,354 @@
+//! Algorithm LearnRules (section 4.3 of the paper):
+//!
+//! ```text
+//! WHILE not done                                   -- the GA loop, one generation
+//!   FOR each rulebase r                            -- in parallel, one random stream each
+//!     e := Evaluate(r)                             -- line 5
+//!     r := CreateAndDeleteRules(r, e)              -- line 6
+//!     FOR i in 1..MAX_EPISODES                     -- the RL loop
+//!       e := Evaluate(r); r := DistributeReward(r, e)
+//!     Evaluate(r)                                  -- line 11: fitness
+//!   done := CheckStoppingCondition
+//!   p := Crossover(Select(p))
+//! ```
+//!
+//! Choices where the paper is silent: fitness (line 11) is the mean reward
+//! over all configured scenarios, from episode keys shared by every
+//! rulebase of a generation, so rulebases are compared from identical
+//! starts; the other episodes rotate through the scenarios; the best
+//! rulebase ever scored is the result; selection keeps `elitism` best
+//! rulebases unchanged. Every random stream is derived from the master seed
+//! and (purpose, generation, rulebase, episode), so results do not depend
+//! on the number of threads, and a run resumed from a checkpoint ends
+//! exactly as an uninterrupted one.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use srm_compiler::ast;
+use srm_compiler::vocab::Vocabulary;
+
+use crate::checkpoint::Checkpoint;
+use crate::config::Config;
+use crate::create::{self, Operator};
+use crate::delete::{DeletePolicy, delete_rules};
+use crate::evaluate::{Episode, Evaluate, Evaluation};
+use crate::report::GenerationRecord;
+use crate::rl::distribute_reward;
+use crate::rulebase::{LearnedRule, Lineage, RuleStats, Rulebase};
+use crate::select::{crossover, roulette, select};
+
+/// What a stream of random numbers is for; part of every derived seed.
+#[derive(Clone, Copy)]
+#[repr(u64)]
+enum Purpose {
+    Initial = 1,
+    Create = 2,
+    Explore = 3,
+    Fitness = 4,
+    Select = 5,
+}
+
+/// A seed for one purpose and position, from the master seed.
+fn derive(master: u64, purpose: Purpose, parts: &[u64]) -> u64 {
+    let mut bytes = Vec::with_capacity(8 * (parts.len() + 2));
+    bytes.extend_from_slice(&master.to_le_bytes());
+    bytes.extend_from_slice(&(purpose as u64).to_le_bytes());
+    for p in parts {
+        bytes.extend_from_slice(&p.to_le_bytes());
+    }
+    srm_runtime::hash(&bytes)
+}
+
+fn rng(master: u64, purpose: Purpose, parts: &[u64]) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(derive(master, purpose, parts))
+}
+
+/// Progress reports, sent from worker threads.
+#[derive(Clone, Copy, Debug)]
+pub enum Progress {
+    /// One more episode simulated.
+    Episode,
+    /// A generation finished.
+    Generation { generation: usize, best: f64, mean: f64 },
+}
+
+/// Everything a run needs besides its state.
+pub struct Learner<'a> {
+    pub config: &'a Config,
+    pub vocab: Arc<Vocabulary>,
+    /// The a priori rules every initial rulebase starts from.
+    pub apriori: &'a [ast::Rule],
+    pub evaluator: &'a dyn Evaluate,
+}
+
+impl Learner<'_> {
+    /// Episodes simulated per rulebase per generation.
+    pub fn episodes_per_rulebase(&self) -> usize {
+        1 + self.config.rl.max_episodes + self.config.scenarios.len()
+    }
+
+    /// Episodes simulated by a whole run that goes to the last generation.
+    pub fn total_episodes(&self) -> usize {
+        self.episodes_per_rulebase() * self.config.ga.population * self.config.ga.generations
+    }
+
+    /// The state before generation 1: each rulebase holds the a priori rules
+    /// and its own random rules (line 2).
+    pub fn initial(&self) -> Result<Checkpoint, String> {
+        let c = self.config;
+        let mut population = Vec::with_capacity(c.ga.population);
+        for i in 0..c.ga.population {
+            let mut rules = Vec::new();
+            for rule in self.apriori {
+                let lineage = Lineage { operator: Operator::Apriori, parent: None, born: 0 };
+                rules.push(LearnedRule::new(rule.clone(), &self.vocab, lineage)?);
+            }
+            let mut rng = rng(c.seed, Purpose::Initial, &[i as u64]);
+            for k in 0..c.ga.initial_random_rules {
+                let name = format!("Random_0_{i}_{k}");
+                let rule = create::random_rule(&self.vocab, &name, c.rl.default_strength, &mut rng);
+                let lineage = Lineage { operator: Operator::Random, parent: None, born: 0 };
+                rules.push(LearnedRule::new(rule, &self.vocab, lineage)?);
+            }
+            population.push(Rulebase { rules, fitness: None });
+        }
+        Ok(Checkpoint {
+            config_fingerprint: c.fingerprint(),
+            generation: 0,
+            population,
+            best: None,
+            log: Vec::new(),
+            done: false,
+        })
+    }
+
+    /// Runs generations from `state` until the stopping condition, calling
+    /// `after_generation` with the state after each one (to checkpoint it);
+    /// an error from it stops the run.
+    pub fn run<E>(
+        &self,
+        mut state: Checkpoint,
+        progress: &(dyn Fn(Progress) + Sync),
+        after_generation: &mut dyn FnMut(&Checkpoint) -> Result<(), E>,
+    ) -> Result<Checkpoint, E> {
+        while !state.done {
+            self.generation(&mut state, progress);
+            after_generation(&state)?;
+        }
+        Ok(state)
+    }
+
+    /// One generation of the GA loop (lines 4–18).
+    pub fn generation(&self, state: &mut Checkpoint, progress: &(dyn Fn(Progress) + Sync)) {
+        let started = Instant::now();
+        let c = self.config;
+        let g = state.generation + 1;
+        let results: Vec<(Rulebase, Counts)> = state
+            .population
+            .par_iter()
+            .enumerate()
+            .map(|(i, rb)| self.improve(rb.clone(), g, i, progress))
+            .collect();
+
+        let mut counts = Counts::default();
+        let mut population = Vec::with_capacity(results.len());
+        for (rb, n) in results {
+            counts.add(n);
+            population.push(rb);
+        }
+        let fitness: Vec<f64> = population.iter().map(|r| r.fitness.unwrap_or(0.0)).collect();
+        for rb in &population {
+            let f = rb.fitness.unwrap_or(0.0);
+            if state.best.as_ref().is_none_or(|(b, _)| f > b.fitness.unwrap_or(0.0)) {
+                state.best = Some((rb.clone(), g));
+            }
+        }
+        let sizes: Vec<usize> = population.iter().map(|r| r.rules.len()).collect();
+        let best = fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mean = fitness.iter().sum::<f64>() / fitness.len() as f64;
+
+        // Lines 13–18.
+        state.done = g >= c.ga.generations || best >= c.ga.stop_at_fitness;
+        let mut exchanged = 0;
+        if !state.done {
+            let mut rng = rng(c.seed, Purpose::Select, &[g as u64]);
+            population = select(&population, c.ga.elitism, &mut rng);
+            exchanged = crossover(&mut population, c.ga.elitism, c.ga.crossover_rules);
+        }
+        state.population = population;
+        state.generation = g;
+        state.log.push(GenerationRecord {
+            generation: g,
+            best,
+            mean,
+            worst: fitness.iter().copied().fold(f64::INFINITY, f64::min),
+            min_rules: sizes.iter().copied().min().unwrap_or(0),
+            mean_rules: sizes.iter().sum::<usize>() as f64 / sizes.len().max(1) as f64,
+            max_rules: sizes.iter().copied().max().unwrap_or(0),
+            created: counts.created,
+            deleted: counts.deleted,
+            exchanged,
+            episodes: counts.episodes,
+            seconds: started.elapsed().as_secs_f64(),
+        });
+        progress(Progress::Generation { generation: g, best, mean });
+    }
+
+    /// Lines 5–11 for rulebase `i` of generation `g`.
+    fn improve(
+        &self,
+        mut rb: Rulebase,
+        g: usize,
+        i: usize,
+        progress: &(dyn Fn(Progress) + Sync),
+    ) -> (Rulebase, Counts) {
+        let c = self.config;
+        let n_scen = c.scenarios.len();
+        let mut counts = Counts::default();
+        let mut run = |rb: &Rulebase, episode: Episode| {
+            counts.episodes += 1;
+            let e = self.evaluate(rb, episode);
+            progress(Progress::Episode);
+            e
+        };
+        let explore = |k: usize| Episode {
+            scenario: (g + i + k) % n_scen,
+            key: derive(c.seed, Purpose::Explore, &[g as u64, i as u64, k as u64]),
+        };
+
+        // Lines 5 and 6.
+        let e = run(&rb, explore(0));
+        let mut rng = rng(c.seed, Purpose::Create, &[g as u64, i as u64]);
+        let (created, deleted) = self.create_and_delete(&mut rb, &e, g, i, &mut rng);
+        counts.created += created;
+        counts.deleted += deleted;
+
+        // Lines 7–10.
+        for k in 1..=c.rl.max_episodes {
+            let e = run(&rb, explore(k));
+            distribute_reward(&mut rb, &e.active, e.reward, c.rl.learning_rate);
+        }
+
+        // Line 11: fitness from episodes shared by the whole generation.
+        let mut total = 0.0;
+        let mut stats = vec![RuleStats::default(); rb.rules.len()];
+        for (s, _) in c.scenarios.iter().enumerate() {
+            let key = derive(c.seed, Purpose::Fitness, &[g as u64, s as u64]);
+            let e = run(&rb, Episode { scenario: s, key });
+            total += e.reward;
+            for (st, (a, f)) in stats.iter_mut().zip(e.active.iter().zip(&e.fired)) {
+                st.active += a;
+                st.fired += f;
+            }
+        }
+        for (rule, st) in rb.rules.iter_mut().zip(stats) {
+            rule.stats = st;
+        }
+        rb.fitness = Some(total / n_scen as f64);
+        (rb, counts)
+    }
+
+    /// Compiles and runs one episode.
+    fn evaluate(&self, rb: &Rulebase, episode: Episode) -> Evaluation {
+        let program = srm_compiler::lower::lower(&rb.checked(), &self.vocab);
+        self.evaluator.evaluate(&program, &rb.strengths(), episode)
+    }
+
+    /// CreateAndDeleteRules (line 6), driven by the experience `e`: covers
+    /// states no rule matched and mutates rules that were active, then
+    /// deletes. Returns (created, deleted).
+    fn create_and_delete(
+        &self,
+        rb: &mut Rulebase,
+        e: &Evaluation,
+        g: usize,
+        i: usize,
+        rng: &mut ChaCha8Rng,
+    ) -> (usize, usize) {
+        let c = self.config;
+        let unmatched: Vec<usize> = (0..e.states.len())
+            .filter(|&s| e.states[s].fired.is_none())
+            .collect();
+        let n_cover = if unmatched.is_empty() {
+            0
+        } else {
+            (c.ga.create_per_generation as f64 * c.ga.cover_fraction).round() as usize
+        };
+        let mut created = 0;
+        for k in 0..c.ga.create_per_generation {
+            let made = if k < n_cover {
+                let state = &e.states[unmatched[rng.random_range(0..unmatched.len())]];
+                let name = format!("Cover_{g}_{i}_{k}");
+                let rule =
+                    create::cover(&self.vocab, &state.sample(), &name, c.rl.default_strength, rng);
+                (rule, Lineage { operator: Operator::Cover, parent: None, born: g })
+            } else {
+                let Some(parent) = pick_parent(rb, e, rng) else { continue };
+                let guides: Vec<usize> = (0..e.states.len())
+                    .filter(|&s| e.states[s].is_active(parent))
+                    .collect();
+                let guide = (!guides.is_empty())
+                    .then(|| e.states[guides[rng.random_range(0..guides.len())]].sample());
+                let name = format!("Mutant_{g}_{i}_{k}");
+                let parent_rule = &rb.rules[parent];
+                let (rule, operator) =
+                    create::mutate(&self.vocab, &parent_rule.rule, guide.as_ref(), &name, rng);
+                let lineage = Lineage {
+                    operator,
+                    parent: Some(parent_rule.name().to_string()),
+                    born: g,
+                };
+                (rule, lineage)
+            };
+            let (rule, lineage) = made;
+            let rule = match LearnedRule::new(rule, &self.vocab, lineage) {
+                Ok(r) => r,
+                // The operators build type-correct rules by construction
+                // (property-tested); a rule that still fails is dropped.
+                Err(_) => continue,
+            };
+            if !rb.rules.iter().any(|r| r.same_logic(&rule)) {
+                rb.rules.push(rule);
+                created += 1;
+            }
+        }
+        let policy = DeletePolicy {
+            below: c.ga.delete_below,
+            subsumed_within: c.ga.subsumed_within,
+            max_rules: c.ga.max_rules,
+        };
+        let deleted = delete_rules(rb, policy);
+        rb.fitness = None;
+        (created, deleted)
+    }
+}
+
+/// A parent for mutation: drawn in proportion to strength among the rules
+/// that fired in `e` (all rules if none fired).
+fn pick_parent(rb: &Rulebase, e: &Evaluation, rng: &mut ChaCha8Rng) -> Option<usize> {
+    let fired: Vec<usize> = (0..rb.rules.len())
+        .filter(|&r| e.fired.get(r).is_some_and(|&f| f > 0))
+        .collect();
+    let pool: Vec<usize> = if fired.is_empty() { (0..rb.rules.len()).collect() } else { fired };
+    let weights: Vec<f64> = pool.iter().map(|&r| rb.rules[r].strength.max(0.0)).collect();
+    roulette(&weights, rng).map(|k| pool[k])
+}
+
+#[derive(Clone, Copy, Default)]
+struct Counts {
+    created: usize,
+    deleted: usize,
+    episodes: usize,
+}
+
+impl Counts {
+    fn add(&mut self, o: Counts) {
+        self.created += o.created;
+        self.deleted += o.deleted;
+        self.episodes += o.episodes;
+    }
+}

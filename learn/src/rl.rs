@@ -1,0 +1,19 @@
+//! DistributeReward (LearnRules line 9): equation (1) of the paper,
+//! `S ← S + η (r − S)`, for every rule in the episode's active sets.
+
+use crate::rulebase::Rulebase;
+
+/// Moves the strength of every rule that was active in the episode (per
+/// `active_steps`, by rule index) towards the team reward `reward`.
+///
+/// Every active rule receives the same payoff, as in the paper, so the
+/// update keeps the order of rules that were active in the same episodes;
+/// order changes come from rules active in different episodes.
+pub fn distribute_reward(rb: &mut Rulebase, active_steps: &[u64], reward: f64, eta: f64) {
+    for (rule, &active) in rb.rules.iter_mut().zip(active_steps) {
+        if active > 0 {
+            rule.strength += eta * (reward - rule.strength);
+            rule.strength = rule.strength.clamp(0.0, 1.0);
+        }
+    }
+}
