@@ -11,8 +11,10 @@ pub mod comments;
 pub mod diag;
 pub mod fmt;
 pub mod lex;
+pub mod lower;
 pub mod parse;
 pub mod print;
+pub mod reference;
 
 pub use diag::{Diagnostic, Severity};
 pub use fmt::{FormatError, format_source};
