@@ -365,16 +365,19 @@ pub fn setup_file(spec: &SetupSpec) -> Result<String, String> {
         spec.layout, spec.max_steps, spec.seed
     );
     for k in 0..spec.scenarios {
-        let (robots, mut targets) = match spec.targets_from {
+        let (robots, targets) = match spec.targets_from {
             TargetsFrom::New => generate(&layout, spec.robots, spec.targets, &[], &mut rng)?,
             TargetsFrom::NotInSetup1 => {
                 generate(&layout, spec.robots, spec.targets, &all1, &mut rng)?
             }
-            TargetsFrom::Setup1 => generate(&layout, spec.robots, 0, &[], &mut rng)?,
+            TargetsFrom::Setup1 => {
+                let targets = setup1
+                    .get(k)
+                    .cloned()
+                    .ok_or("setup 1 has fewer scenarios")?;
+                (generate(&layout, spec.robots, 0, &[], &mut rng)?.0, targets)
+            }
         };
-        if spec.targets_from == TargetsFrom::Setup1 {
-            targets = setup1[k].clone();
-        }
         let _ = writeln!(out, "\n[[scenario]]\nrobots = [");
         for r in &robots {
             let _ = writeln!(
