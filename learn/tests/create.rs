@@ -568,3 +568,59 @@ fn operator_names_are_their_config_keys() {
     assert!(toml::from_str::<OperatorRates>("widen = 1").is_err());
     assert_eq!(OperatorRates::default().rate(Operator::Cover), 0.0);
 }
+
+/// A vocabulary with the awkward cases: bounds that are not round, a
+/// one-value enum and a one-value int (neither can be tested), ints below
+/// zero, a bool track attribute, a `NEEDS` with a numeric test, and a
+/// parameter with a single value.
+const ODD: &str = "PLATFORM Odd
+SENSOR Battery : real [0.05, 0.97] %
+SENSOR Mode : enum { Idle }
+SENSOR Hits : int [-3, 7]
+SENSOR Fixed : int [2, 2]
+TRACK Dist : real [0, 12.5] m
+TRACK Kind : enum { Door, Wall, Box }
+TRACK Lit : bool
+ACTION Wait
+ACTION Push (Force : int [1, 5], Angle : real [-0.5, 0.5] rad) NEEDS EXIST (Kind = Box AND Dist < 1)
+ACTION Go (Gear : int [0, 0], Speed : real [-1, 1] m/s)
+";
+
+#[test]
+fn any_vocabulary_gets_rules_that_check_clean() {
+    let (decls, diags) = srm_compiler::parse(ODD);
+    assert!(diags.is_empty(), "{diags:?}");
+    let (vocab, diags) = srm_compiler::check::vocabulary(&decls);
+    assert!(diags.is_empty(), "{diags:?}");
+    let push = vocab.action("Push").unwrap();
+    let clean = |rule: &ast::Rule| -> CheckedRule {
+        let mut file = decls.clone();
+        file.items.push(Item::Rule(rule.clone()));
+        let checked = check(&file, &|_: &str| Err("no files".to_string()));
+        let messages: Vec<_> = checked.diagnostics.iter().map(|d| &d.message).collect();
+        assert!(messages.is_empty(), "{}\n{messages:#?}", print_rule(rule));
+        small(rule);
+        checked.rules.into_iter().next().expect("one rule")
+    };
+    let mut r = rng(41);
+    let mut pushes = 0;
+    for _ in 0..600 {
+        let state = random_state(&vocab, &mut r);
+        let mut rule = random_rule(&vocab, "R", 0.5, &mut r);
+        clean(&rule);
+        let covered = cover(&vocab, &state.sample(), "C", 0.5, &mut r);
+        let c = clean(&covered);
+        assert!(
+            c.condition.matches(&state.sensors, &state.rows(&vocab)),
+            "{}",
+            print_rule(&covered)
+        );
+        pushes += usize::from(c.action == push);
+        for _ in 0..4 {
+            let guide = random_state(&vocab, &mut r);
+            rule = mutate(&vocab, &rule, Some(&guide.sample()), "M", &mut r).0;
+            clean(&rule);
+        }
+    }
+    assert!(pushes > 0, "no cover pushed a box");
+}
