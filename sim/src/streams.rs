@@ -13,6 +13,8 @@ pub enum Purpose {
     Decide = 0,
     /// The noise model.
     Noise = 1,
+    /// The experience pool's sampling (robot 0).
+    Experience = 2,
 }
 
 fn splitmix(mut z: u64) -> u64 {
