@@ -16,7 +16,7 @@ pub(crate) const MAX_TESTS: usize = 3;
 pub(crate) const MAX_GROUPS: usize = 2;
 
 /// A condition, an action and its parameters.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub(crate) struct Draft {
     pub condition: Condition,
     pub action: usize,

@@ -32,7 +32,7 @@ pub use random::random_rule;
 /// One recorded robot-step, as the experience pool stores it.
 #[derive(Clone, Copy, Debug)]
 pub struct StateSample<'a> {
-    /// Own sensor values, by sensor id.
+    /// Own sensor values, by sensor id: one per sensor of the vocabulary.
     pub sensors: &'a [f64],
     /// Rows of `vocab.tracks.len()` values, nearest first.
     pub tracks: &'a [f64],

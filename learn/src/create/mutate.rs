@@ -55,8 +55,7 @@ pub fn mutate_with<R: Rng + ?Sized>(
     let Ok(checked) = check_rule(parent, vocab) else {
         return (random_rule(vocab, name, strength, rng), Operator::Random);
     };
-    let mut base = Draft::from_checked(checked);
-    clear_spans(&mut base);
+    let base = Draft::from_checked(checked);
     let keep = guide.filter(|g| base.matches(vocab, g));
     let ctx = Ctx {
         vocab,
@@ -96,17 +95,6 @@ fn pick_weighted<R: Rng + ?Sized>(weighted: &[(Operator, f64)], rng: &mut R) -> 
         r -= w;
     }
     weighted.len() - 1
-}
-
-/// Sets every span of a draft's tests and groups to `0..0`, so that drafts
-/// compare by meaning.
-fn clear_spans(draft: &mut Draft) {
-    let c = &mut draft.condition;
-    c.own.tests.iter_mut().for_each(|t| t.span = 0..0);
-    for g in &mut c.groups {
-        g.span = 0..0;
-        g.conj.tests.iter_mut().for_each(|t| t.span = 0..0);
-    }
 }
 
 /// What every operator reads.

@@ -61,7 +61,15 @@ impl Grid {
     }
 
     fn new(domain: Domain, divisions: f64) -> Grid {
-        let (mut mantissa, mut exponent) = nice_step((domain.last - domain.first) / divisions);
+        let width = (domain.last - domain.first) / divisions;
+        if !width.is_normal() {
+            // A domain too narrow or too wide for a decimal grid: its ends.
+            return Grid {
+                domain,
+                points: vec![domain.first, domain.last],
+            };
+        }
+        let (mut mantissa, mut exponent) = nice_step(width);
         if domain.integral && exponent < 0 {
             (mantissa, exponent) = (1.0, 0);
         }
@@ -592,6 +600,14 @@ mod tests {
             (0.03, 0.1, 2.9, 2.97)
         );
         assert!(Grid::for_test(&FeatureType::Int { lo: 3.0, hi: 3.0 }).is_none());
+        for (lo, hi) in [(0.0, 5e-324), (-f64::MAX, f64::MAX)] {
+            assert_eq!(
+                Grid::for_test(&FeatureType::Real { lo, hi }).unwrap().len(),
+                2
+            );
+        }
+        let huge = Grid::for_test(&FeatureType::Int { lo: 0.0, hi: 1e15 }).unwrap();
+        assert_eq!((huge.len(), huge.at(1)), (21, 5e13));
     }
 
     #[test]
@@ -707,9 +723,10 @@ mod tests {
                     );
                     assert!(!whole(&ty).is_subset(&w), "{w:?} always holds");
                     if let Some(v) = v {
-                        // Guided widening admits the guide, unless that takes the whole domain.
+                        // Guided widening admits a guide the test missed.
                         assert!(
-                            w.contains(v) || set.contains(v) || !matches!(w, ValueSet::Members(_))
+                            w.contains(v) || set.contains(v),
+                            "{set:?} widened to {w:?} misses {v}"
                         );
                     }
                 }
