@@ -47,7 +47,7 @@ impl Draft {
     }
 
     /// Whether the draft means another rule than `other`: another action or
-    /// parameters, or a condition that provably admits other states.
+    /// parameters, or a condition not provably equivalent to its own.
     pub fn differs(&self, other: &Draft) -> bool {
         let (a, b) = (&self.condition, &other.condition);
         self.action != other.action
