@@ -121,7 +121,8 @@ impl Program {
                     .map(move |(k, g)| (k * 64 * rule_words + r, g.tests.iter().collect()))
             })
             .collect();
-        let track = columns(&owners, &signature.track_attrs, layers * rule_words);
+        let width = crate::program::group_words(layers, rule_words);
+        let track = columns(&owners, &signature.track_attrs, width);
 
         let table = Table {
             vocab_hash,

@@ -118,7 +118,7 @@ impl Column {
     }
 
     /// The index of the cell holding value `v`.
-    #[inline]
+    #[inline(always)]
     pub fn locate(&self, v: f64) -> usize {
         match &self.kind {
             Kind::Values(n) => {
@@ -132,17 +132,8 @@ impl Column {
                 if v.is_nan() {
                     return 2 * points.len() + 1;
                 }
-                let b = self.buckets.bucket(v);
-                let (lo, hi) = (
-                    self.buckets.starts[b] as usize,
-                    self.buckets.starts[b + 1] as usize,
-                );
-                let i = lo + points[lo..hi].partition_point(|&p| p < v);
-                if points.get(i) == Some(&v) {
-                    2 * i + 1
-                } else {
-                    2 * i
-                }
+                let i = self.buckets.below(v);
+                2 * i + usize::from(self.buckets.padded[i] == v)
             }
         }
     }
@@ -154,53 +145,100 @@ impl Column {
     }
 }
 
-/// Finds a number's place among sorted end points in constant expected time:
-/// the finite span of the points is cut into equal buckets, and `starts[b]`
-/// counts the points whose bucket is below `b`. The bucket function is
-/// monotone, so every point before `starts[b]` is below any value in bucket
-/// `b` and every point from `starts[b + 1]` on is above it; only the points
-/// in the value's own bucket (usually none or one) are compared. Exact for
-/// any points, however clustered: a crowded bucket is binary searched.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// Finds a number's place among sorted end points in constant time, without
+/// a data-dependent branch: the finite span of the points is cut into equal
+/// buckets, and `starts[b]` counts the points whose bucket is below `b`.
+/// The bucket function is monotone, so every point before `starts[b]` is
+/// below any value in bucket `b` and every point of a later bucket above it;
+/// the value is compared with the `WINDOW` points from `starts[b]` on (the
+/// point list is padded with NaN, which compares false). The buckets are
+/// made fine enough that none holds more than `WINDOW` points; when points
+/// cluster too tightly for that, a binary search in the bucket takes over.
+#[derive(Clone, Debug, Default)]
 pub(crate) struct Buckets {
     base: f64,
     scale: f64,
     last: usize,
     starts: Vec<u32>,
+    /// The points, then `WINDOW` NaNs.
+    padded: Vec<f64>,
+    /// Whether every bucket holds at most `WINDOW` points.
+    narrow: bool,
 }
+
+/// Buckets are derived from the points, which the columns compare.
+impl PartialEq for Buckets {
+    fn eq(&self, _: &Buckets) -> bool {
+        true
+    }
+}
+
+const WINDOW: usize = 4;
+/// The most buckets a column gets.
+const MAX_BUCKETS: usize = 1 << 14;
 
 impl Buckets {
     fn new(points: &[f64]) -> Buckets {
-        let n = (2 * points.len()).max(1);
         let mut finite = points.iter().copied().filter(|p| p.is_finite());
-        let (base, scale) = match (finite.next(), finite.next_back()) {
-            // A zero or overflowing span gives an infinite or zero scale:
-            // the bucket function stays monotone, only coarser.
-            (Some(lo), Some(hi)) => (lo, n as f64 / (hi - lo)),
+        let span = match (finite.next(), finite.next_back()) {
+            (Some(lo), hi) => (lo, hi.unwrap_or(lo)),
             _ => (0.0, 0.0),
         };
+        let mut padded = points.to_vec();
+        padded.extend([f64::NAN; WINDOW]);
+        let mut n = (2 * points.len()).next_power_of_two();
+        loop {
+            let b = Buckets::with(span, n, points, padded.clone());
+            if b.narrow || n >= MAX_BUCKETS {
+                return b;
+            }
+            n *= 2;
+        }
+    }
+
+    fn with((lo, hi): (f64, f64), n: usize, points: &[f64], padded: Vec<f64>) -> Buckets {
+        // A zero or overflowing span gives an infinite or zero scale: the
+        // bucket function stays monotone, only coarser.
+        let scale = if hi > lo { n as f64 / (hi - lo) } else { 0.0 };
         let mut b = Buckets {
-            base,
+            base: lo,
             scale,
             last: n - 1,
             starts: vec![0; n + 1],
+            padded,
+            narrow: true,
         };
         for &p in points {
             let i = b.bucket(p) + 1;
             b.starts[i] += 1;
         }
         for i in 1..=n {
+            b.narrow &= b.starts[i] as usize <= WINDOW;
             b.starts[i] += b.starts[i - 1];
         }
         b
     }
 
     /// The bucket of a non-NaN value: monotone non-decreasing in `v`.
-    #[inline]
+    #[inline(always)]
     fn bucket(&self, v: f64) -> usize {
         // `as` saturates (negative to 0, +inf to usize::MAX) and sends the
         // NaN of `0 * inf` to 0, which keeps the function monotone.
         (((v - self.base) * self.scale) as usize).min(self.last)
+    }
+
+    /// The number of points below the non-NaN value `v`.
+    #[inline(always)]
+    fn below(&self, v: f64) -> usize {
+        let b = self.bucket(v);
+        let start = self.starts[b] as usize;
+        if self.narrow {
+            let w = &self.padded[start..start + WINDOW];
+            start + w.iter().map(|&p| usize::from(p < v)).sum::<usize>()
+        } else {
+            let end = self.starts[b + 1] as usize;
+            start + self.padded[start..end].partition_point(|&p| p < v)
+        }
     }
 }
 

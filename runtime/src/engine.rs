@@ -4,9 +4,8 @@
 //! 1. **Match.** The active set A(s) starts as every rule and is ANDed with
 //!    the cell of each own-sensor column. For the track groups of the rules
 //!    still active, each track ANDs the cells of its attribute values into a
-//!    set of the groups it satisfies, and the sets of all tracks are ORed; a
-//!    track stops early once its set is empty, and the scan stops once every
-//!    group that matters is satisfied. A rule then holds when each of its
+//!    set of the groups it satisfies, and the sets of all tracks are ORed;
+//!    the scan stops once every group that matters is satisfied. A rule then holds when each of its
 //!    `EXIST` groups is satisfied and none of its `NOT EXIST` groups is.
 //! 2. **Fire.** The active rule of highest strength fires. When several
 //!    share the highest strength, one of them is drawn uniformly with the
@@ -31,10 +30,8 @@ pub struct Scratch {
     active: Vec<u64>,
     /// Groups satisfied by some track, per layer.
     satisfied: Vec<u64>,
-    /// Groups that matter and are not satisfied yet.
+    /// Groups that matter (those of rules still active).
     pending: Vec<u64>,
-    /// The groups the current track satisfies.
-    track: Vec<u64>,
 }
 
 /// What fired.
@@ -52,12 +49,11 @@ pub struct Decision {
 impl Scratch {
     /// Working memory sized for `program`.
     pub fn new(program: &Program) -> Scratch {
-        let groups = program.layers * program.rule_words;
+        let groups = program.group_words;
         Scratch {
             active: vec![0; program.rule_words],
             satisfied: vec![0; groups],
             pending: vec![0; groups],
-            track: vec![0; groups],
         }
     }
 
@@ -77,8 +73,7 @@ impl Scratch {
     }
 
     fn fits(&self, program: &Program) -> bool {
-        self.active.len() == program.rule_words
-            && self.satisfied.len() == program.layers * program.rule_words
+        self.active.len() == program.rule_words && self.satisfied.len() == program.group_words
     }
 }
 
@@ -115,38 +110,46 @@ pub fn match_rules<'s>(
     }
 
     let w = program.rule_words;
-    for (k, pending) in scratch.pending.chunks_exact_mut(w).enumerate() {
-        for ((p, a), h) in pending
-            .iter_mut()
-            .zip(active.iter())
-            .zip(&program.has_group[k * w..])
-        {
-            *p = a & h;
-        }
+    for (j, (p, h)) in scratch
+        .pending
+        .iter_mut()
+        .zip(&program.has_group)
+        .enumerate()
+    {
+        *p = active[j % w] & h;
     }
-    scratch.satisfied.fill(0);
-    for t in 0..percept.n_tracks() {
-        if bitset::is_empty(&scratch.pending) {
-            break;
-        }
-        let row = percept.track(t);
-        let here = &mut scratch.track;
-        here.copy_from_slice(&scratch.pending);
-        for &i in &program.track_order {
-            let c = &table.track[i];
-            bitset::and_assign(here, c.bits_for(row[c.feature as usize]));
-            if bitset::is_empty(here) {
-                break;
+    match program.group_words {
+        1 => scan::<1>(
+            program,
+            percept,
+            &mut scratch.pending,
+            &mut scratch.satisfied,
+            0,
+        ),
+        2 => scan::<2>(
+            program,
+            percept,
+            &mut scratch.pending,
+            &mut scratch.satisfied,
+            0,
+        ),
+        4 => scan::<4>(
+            program,
+            percept,
+            &mut scratch.pending,
+            &mut scratch.satisfied,
+            0,
+        ),
+        g => {
+            for at in (0..g).step_by(8) {
+                scan::<8>(
+                    program,
+                    percept,
+                    &mut scratch.pending,
+                    &mut scratch.satisfied,
+                    at,
+                );
             }
-        }
-        for ((s, p), h) in scratch
-            .satisfied
-            .iter_mut()
-            .zip(scratch.pending.iter_mut())
-            .zip(here.iter())
-        {
-            *s |= h;
-            *p &= !h;
         }
     }
 
@@ -165,6 +168,43 @@ pub fn match_rules<'s>(
     active
 }
 
+/// Finds the groups in words `at..at + W` of the group sets that some track
+/// satisfies, among those `pending`, into `satisfied`; stops early once all
+/// are. The sets live in registers: `W` is the width of the track columns'
+/// cells (or a chunk of it).
+#[inline(always)]
+fn scan<const W: usize>(
+    program: &Program,
+    percept: &Percept,
+    pending: &mut [u64],
+    satisfied: &mut [u64],
+    at: usize,
+) {
+    let width = program.group_words;
+    let mut todo: [u64; W] = pending[at..at + W].try_into().expect("W words");
+    let mut found = [0u64; W];
+    for t in 0..percept.n_tracks() {
+        if todo == [0; W] {
+            break;
+        }
+        let row = percept.track(t);
+        let mut here = todo;
+        for &i in &program.track_order {
+            let c = &program.table.track[i];
+            let cell = c.locate(row[c.feature as usize]);
+            let bits = &c.cells[cell * width + at..][..W];
+            for (h, b) in here.iter_mut().zip(bits) {
+                *h &= b;
+            }
+        }
+        for ((f, t), h) in found.iter_mut().zip(todo.iter_mut()).zip(here) {
+            *f |= h;
+            *t &= !h;
+        }
+    }
+    satisfied[at..at + W].copy_from_slice(&found);
+}
+
 /// The rule to fire among `active`: the highest strength, ties drawn with
 /// `rng` (only when there is a tie). `None` when `active` is empty.
 pub fn fire<R: Rng + ?Sized>(strengths: &[f64], active: &[u64], rng: &mut R) -> Option<usize> {
@@ -172,21 +212,29 @@ pub fn fire<R: Rng + ?Sized>(strengths: &[f64], active: &[u64], rng: &mut R) -> 
         let s = strengths[r];
         if s.is_nan() { f64::NEG_INFINITY } else { s }
     };
-    let (mut best, mut ties) = (f64::NEG_INFINITY, 0usize);
-    for r in bitset::ones(active) {
-        let s = key(r);
-        if s > best {
-            (best, ties) = (s, 1);
-        } else if s == best {
-            ties += 1;
-        }
-    }
+    // Branch-free passes: the highest strength, then how many have it.
+    let mut best = f64::NEG_INFINITY;
+    for_each_one(active, |r| best = if key(r) > best { key(r) } else { best });
+    let mut ties = 0;
+    for_each_one(active, |r| ties += usize::from(key(r) == best));
     let pick = match ties {
         0 => return None,
         1 => 0,
         n => rng.random_range(0..n),
     };
     bitset::ones(active).filter(|&r| key(r) == best).nth(pick)
+}
+
+/// Calls `f` on each bit set, ascending.
+#[inline]
+fn for_each_one(set: &[u64], mut f: impl FnMut(usize)) {
+    for (i, &word) in set.iter().enumerate() {
+        let mut w = word;
+        while w != 0 {
+            f(i * 64 + w.trailing_zeros() as usize);
+            w &= w - 1;
+        }
+    }
 }
 
 /// The first track of `percept` that satisfies rule `rule`'s witness group;

@@ -125,7 +125,10 @@ impl TryFrom<Table> for Program {
             .unwrap_or(0);
         for (columns, width) in [
             (&table.own, rule_words),
-            (&table.track, layers * rule_words),
+            (
+                &table.track,
+                crate::program::group_words(layers, rule_words),
+            ),
         ] {
             for c in columns {
                 let n = c.kind.n_cells().checked_mul(width);

@@ -64,7 +64,8 @@ pub(crate) struct RuleEntry {
     pub params: Vec<f64>,
     /// One entry per track group of the rule, in source order: whether it is
     /// a `NOT EXIST`. Group `k` of rule `r` is bit `k * 64 * rule_words + r`
-    /// of the track columns' bit sets ("layer" `k`).
+    /// of the track columns' bit sets ("layer" `k`), which are
+    /// [`group_words`] wide.
     pub groups: Vec<bool>,
     /// The group whose first satisfying track is the witness.
     pub witness: Option<u32>,
@@ -84,6 +85,17 @@ pub(crate) struct Table {
     pub track: Vec<Column>,
 }
 
+/// The width in words of the track columns' bit sets: `layers *
+/// rule_words` rounded up to 1, 2, 4 or a multiple of 8, so that the engine
+/// scans tracks with fixed-size sets held in registers. Padding bits are 0.
+pub(crate) fn group_words(layers: usize, rule_words: usize) -> usize {
+    match layers * rule_words {
+        g @ 0..=2 => g,
+        3..=4 => 4,
+        g => g.next_multiple_of(8),
+    }
+}
+
 /// A validated, compiled rulebase, ready for [`crate::decide`].
 ///
 /// Made by [`Program::build`] or [`Program::from_bytes`] (or serde), which
@@ -96,6 +108,8 @@ pub struct Program {
     pub(crate) rule_words: usize,
     /// The most track groups any rule has.
     pub(crate) layers: usize,
+    /// Words per set of groups: [`group_words`] of the above.
+    pub(crate) group_words: usize,
     /// The bits of the rules that exist.
     pub(crate) valid: Vec<u64>,
     /// Per layer (`rule_words` words each): the rules that have a group there.
@@ -193,8 +207,9 @@ impl Program {
             .map(|r| r.groups.len())
             .max()
             .unwrap_or(0);
-        let mut has_group = vec![0; layers * rule_words];
-        let mut negated = vec![0; layers * rule_words];
+        let words = group_words(layers, rule_words);
+        let mut has_group = vec![0; words];
+        let mut negated = vec![0; words];
         for (r, rule) in table.rules.iter().enumerate() {
             for (k, &neg) in rule.groups.iter().enumerate() {
                 bitset::insert(&mut has_group, k * 64 * rule_words + r);
@@ -207,7 +222,7 @@ impl Program {
             c.index(rule_words);
         }
         for c in &mut table.track {
-            c.index(layers * rule_words);
+            c.index(words);
         }
         let mut track_order: Vec<usize> = (0..table.track.len()).collect();
         track_order.sort_by_key(|&i| matches!(table.track[i].kind, crate::column::Kind::Points(_)));
@@ -216,6 +231,7 @@ impl Program {
             table,
             rule_words,
             layers,
+            group_words: words,
             has_group,
             negated,
             track_order,
