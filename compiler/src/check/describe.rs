@@ -26,6 +26,11 @@ pub fn ty(f: &Feature) -> String {
     }
 }
 
+/// A feature as declared, for labels: "declared `Range : real [0, 4] m`".
+pub fn declared(f: &Feature) -> String {
+    format!("declared `{} : {}`", f.name, ty(f))
+}
+
 /// The range of a number feature in words: `between 0 and 4 m`.
 pub fn range(f: &Feature) -> String {
     let (lo, hi) = f.ty.range().unwrap_or((f64::NAN, f64::NAN));

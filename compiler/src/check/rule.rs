@@ -280,6 +280,9 @@ impl Checker<'_> {
         };
         let decl = &v.actions[id];
         let mut given: Vec<Option<(f64, ast::Span)>> = vec![None; decl.params.len()];
+        // Parameters an unknown argument is probably a misspelling of: not
+        // reported missing as well.
+        let mut misspelt = Vec::new();
         for arg in &call.args {
             let Some(i) = decl.params.iter().position(|p| p.name == arg.name.name) else {
                 let names: Vec<&str> = decl.params.iter().map(|p| p.name.as_str()).collect();
@@ -288,14 +291,24 @@ impl Checker<'_> {
                     format!("`{name}` has no parameter `{}`", arg.name.name),
                 )
                 .primary(arg.name.span.clone(), "unknown parameter");
-                let what = format!("parameters of `{name}`");
-                self.error(match suggest::help(&arg.name.name, &names, &what) {
-                    Some(h) => d.help(h),
-                    None if names.is_empty() => {
-                        d.help(format!("`{name}` takes no parameters: delete this one"))
+                let help = match suggest::closest(&arg.name.name, names.iter().copied()) {
+                    Some(c) => {
+                        misspelt.push(c);
+                        format!("did you mean `{c}`?")
                     }
-                    None => d,
-                });
+                    None if names.is_empty() => {
+                        format!("`{name}` takes no parameters: delete this one")
+                    }
+                    None => format!(
+                        "the parameters of `{name}` are {}",
+                        names
+                            .iter()
+                            .map(|n| format!("`{n}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                };
+                self.error(d.help(help));
                 continue;
             };
             if let Some((_, first)) = &given[i] {
@@ -319,6 +332,7 @@ impl Checker<'_> {
         for (p, g) in decl.params.iter().zip(&given) {
             match g {
                 Some((value, _)) => params.push(*value),
+                None if misspelt.contains(&p.name.as_str()) => {}
                 None => self.error(
                     Diagnostic::new(
                         Code::MissingParam,
@@ -545,6 +559,11 @@ mod tests {
         assert_eq!(
             turn("Speed = 0, Speed = 0, Turn_rate = 30"),
             [Code::RepeatedParam]
+        );
+        assert_eq!(
+            turn("Speed = 0, Trun_rate = 30"),
+            [Code::UnknownParam],
+            "not missing as well"
         );
         assert_eq!(turn("Speed = 0.8, Turn_rate = 30"), [Code::OutOfRange]);
         assert_eq!(

@@ -23,7 +23,7 @@ pub fn literal(n: &Number, f: &Feature, what: &str) -> Option<Diagnostic> {
                 Code::OutOfRange,
                 format!("`{}` is outside the range of {what}", describe::num(v)),
             )
-            .primary(n.span.clone(), format!("{what} is {}", describe::ty(f)))
+            .primary(n.span.clone(), describe::declared(f))
             .help(format!("use a value {}", describe::range(f))),
         );
     }
@@ -105,10 +105,7 @@ fn bad_value(p: &Predicate, f: &Feature) -> Vec<Diagnostic> {
                 kind(&p.value)
             ),
         )
-        .primary(
-            p.value.span(),
-            format!("`{}` is {}", f.name, describe::ty(f)),
-        )
+        .primary(p.value.span(), describe::declared(f))
         .help(format!("write {}", usage(f))),
     ]
 }
@@ -126,10 +123,7 @@ fn named_set(p: &Predicate, f: &Feature) -> Result<ValueSet, Vec<Diagnostic>> {
                     type_kind(f)
                 ),
             )
-            .primary(
-                p.op_span.clone(),
-                format!("`{}` is {}", f.name, describe::ty(f)),
-            )
+            .primary(p.op_span.clone(), describe::declared(f))
             .help(format!("write {}", usage(f))),
         ]);
     }
@@ -142,10 +136,7 @@ fn named_set(p: &Predicate, f: &Feature) -> Result<ValueSet, Vec<Diagnostic>> {
                     Code::UnknownValue,
                     format!("`{}` is not a value of `{}`", id.name, f.name),
                 )
-                .primary(
-                    id.span.clone(),
-                    format!("`{}` is {}", f.name, describe::ty(f)),
-                );
+                .primary(id.span.clone(), describe::declared(f));
                 Err(match suggest::help(&id.name, &names, "values") {
                     Some(h) => d.help(h),
                     None => d,
@@ -492,7 +483,7 @@ mod tests {
         assert_eq!(codes("X > 0.5", &int()), [Code::NotInteger]);
         assert_eq!(codes("X = [3, 1]", &real()), [Code::EmptyInterval]);
         let d = &value_set(&predicate("X < 5"), &real()).unwrap_err()[0];
-        assert_eq!(d.labels[0].message, "`X` is real [0, 4] m");
+        assert_eq!(d.labels[0].message, "declared `X : real [0, 4] m`");
         assert_eq!(d.help.as_deref(), Some("use a value between 0 and 4 m"));
     }
 

@@ -1,0 +1,118 @@
+//! Snapshots of the checker's diagnostics: every `tests/check/*.srm` file is
+//! checked (its `USE "path"` read relative to it) and its source and ariadne
+//! report, without colour, are snapshotted side by side. Files named `ok_*`
+//! must check clean; every other file must have a diagnostic.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use srm_compiler::check::{Checked, check_source};
+use srm_compiler::codes::Code;
+use srm_compiler::render;
+
+/// Checks the fixture at `path`, reading its vocabulary files beside it.
+fn check_fixture(path: &Path, src: &str) -> Checked {
+    let dir = path.parent().expect("a fixture has a directory");
+    let resolve = |p: &str| std::fs::read_to_string(dir.join(p)).map_err(|e| e.to_string());
+    check_source(src, &resolve).1
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name()
+        .expect("a file")
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// Carriage returns made visible, so a CRLF snapshot shows them.
+fn visible(text: &str) -> String {
+    text.replace('\r', "\\r")
+}
+
+#[test]
+fn every_fixture_renders_as_snapshotted() {
+    insta::glob!("check/*.srm", |path| {
+        let src = std::fs::read_to_string(path).expect("a UTF-8 fixture");
+        let name = file_name(path);
+        let checked = check_fixture(path, &src);
+        if name.starts_with("ok_") {
+            assert_eq!(checked.diagnostics, [], "{name} must check clean");
+        } else {
+            assert!(
+                !checked.diagnostics.is_empty(),
+                "{name} must have diagnostics"
+            );
+        }
+        let report = render::to_text(&checked.diagnostics, &name, &src, false);
+        insta::assert_snapshot!(format!(
+            "{}\n---- {} ----\n{}",
+            visible(&src),
+            name,
+            visible(&report)
+        ));
+    });
+}
+
+/// The codes a checked text can produce: the parser's and the checker's
+/// (`E1xx` to `W4xx`). `E004` comes from reading files (see the e2e tests),
+/// other `E0xx` from the formatter, `E5xx` from lowering.
+fn from_check_source(c: Code) -> bool {
+    matches!(c, Code::Syntax | Code::TooDeep | Code::BadNumber)
+        || c.as_str()[1..].starts_with(['1', '2', '3', '4'])
+}
+
+#[test]
+fn every_code_has_a_fixture() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/check");
+    let mut seen = BTreeSet::new();
+    for entry in std::fs::read_dir(&dir).expect("the fixture folder") {
+        let path = entry.expect("a directory entry").path();
+        if path.extension().is_some_and(|e| e == "srm") {
+            let src = std::fs::read_to_string(&path).expect("a UTF-8 fixture");
+            seen.extend(
+                check_fixture(&path, &src)
+                    .diagnostics
+                    .iter()
+                    .map(|d| d.code.as_str()),
+            );
+        }
+    }
+    let missing: Vec<&str> = Code::ALL
+        .iter()
+        .filter(|c| from_check_source(**c) && !seen.contains(c.as_str()))
+        .map(|c| c.as_str())
+        .collect();
+    assert!(missing.is_empty(), "codes without a fixture: {missing:?}");
+}
+
+#[test]
+fn a_crlf_file_is_labelled_like_its_lf_twin() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/check/crlf.srm");
+    let crlf = std::fs::read_to_string(&path).expect("the CRLF fixture");
+    assert!(
+        crlf.contains("\r\n"),
+        "crlf.srm must keep its CRLF line endings (check .gitattributes)"
+    );
+    let lf = crlf.replace("\r\n", "\n");
+    let (a, b) = (check_fixture(&path, &crlf), check_fixture(&path, &lf));
+    assert_eq!(a.diagnostics.len(), 3);
+    assert_eq!(a.diagnostics.len(), b.diagnostics.len());
+    for (da, db) in a.diagnostics.iter().zip(&b.diagnostics) {
+        assert_eq!(da.code, db.code);
+        for (la, lb) in da.labels.iter().zip(&db.labels) {
+            assert_eq!(
+                &crlf[la.span.clone()],
+                &lf[lb.span.clone()],
+                "the same text is labelled"
+            );
+            assert_eq!(
+                render::line_col(&crlf, la.span.start),
+                render::line_col(&lf, lb.span.start)
+            );
+        }
+    }
+    let text = |c: &Checked, src: &str| {
+        render::to_text(&c.diagnostics, "crlf.srm", src, false).replace('\r', "")
+    };
+    assert_eq!(text(&a, &crlf), text(&b, &lf));
+}
