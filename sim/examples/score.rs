@@ -13,7 +13,10 @@ fn main() {
         .expect("usage: score RULES.srm [SETUP] [SEEDS] [DT]");
     let setup = args.get(1).map_or("1", String::as_str);
     let seeds: u64 = args.get(2).map_or(1, |s| s.parse().unwrap());
-    let mut config = SimConfig::default();
+    let mut config = SimConfig {
+        trace: std::env::var_os("SCORE_SVG").is_some(),
+        ..SimConfig::default()
+    };
     if let Some(dt) = args.get(3) {
         config.dt = dt.parse().unwrap();
     }
@@ -30,6 +33,10 @@ fn main() {
             let mut c = RuleController::new(&program, &strengths, s.robots.len()).unwrap();
             world.reset(seed, 0);
             let o = world.run_episode(&mut c);
+            if let Ok(dir) = std::env::var("SCORE_SVG") {
+                let file = format!("{dir}/{}.svg", s.name.replace(' ', "_"));
+                std::fs::write(file, srm_sim::svg::render(&world)).unwrap();
+            }
             println!(
                 "{}: seed {seed}: cleared {} detected {} of {} in {} steps: {:.3}",
                 s.name, o.cleared, o.detected, o.total, o.steps, o.reward

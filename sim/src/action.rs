@@ -10,6 +10,8 @@
 //!   (or the nearest track when there is no witness) at `Turn_rate` (to the
 //!   right if the track is ahead or to the left, to the left if it is to the
 //!   right) while moving at `Speed`; with no track at all, moves straight.
+//!   A robot that avoided in the previous step keeps turning the same way,
+//!   so that facing a corner it does not dither between two walls.
 //! - `ApproachTarget(Speed)`, `ApproachOpening(Speed)`: steer towards the
 //!   witness track (else the nearest track of that identity): the turn rate
 //!   that would cancel the bearing in one step, limited to 30 deg/s, and a
@@ -132,9 +134,10 @@ fn steer(bearing: f64, v: f64, dt: f64) -> Motion {
 }
 
 impl Command {
-    /// The motion this command asks for, given the percept it was decided on
-    /// and the step length `dt` in seconds.
-    pub fn resolve(&self, percept: &Percept, dt: f64) -> Motion {
+    /// The motion this command asks for, given the percept it was decided on,
+    /// the step length `dt` in seconds, and the sign of the robot's avoiding
+    /// turn in the previous step (0 if it did not avoid).
+    pub fn resolve(&self, percept: &Percept, dt: f64, avoiding: f64) -> Motion {
         use ActionKind::*;
         let bearing = |t: &[f64]| t[ATTR_BEARING].to_radians();
         let is = |id: f64| move |t: &[f64]| t[ATTR_IDENTITY] == id;
@@ -149,6 +152,7 @@ impl Command {
                 turn_rate,
             } => {
                 let turn = match track_or_nearest(percept, self.witness, |_| true) {
+                    _ if avoiding != 0.0 => avoiding.signum() * rate(turn_rate),
                     Some(t) if bearing(t) >= 0.0 => -rate(turn_rate),
                     Some(_) => rate(turn_rate),
                     None => 0.0,
@@ -241,7 +245,7 @@ mod tests {
             },
             None,
         )
-        .resolve(&p, 0.1);
+        .resolve(&p, 0.1, 0.0);
         assert_eq!(
             m,
             Motion {
@@ -257,7 +261,7 @@ mod tests {
             },
             None,
         )
-        .resolve(&p, 0.1);
+        .resolve(&p, 0.1, 0.0);
         assert_eq!(
             m,
             Motion {
@@ -266,11 +270,11 @@ mod tests {
                 consume: false
             }
         );
-        let m = cmd(ActionKind::MoveStraight { speed: f64::NAN }, None).resolve(&p, 0.1);
+        let m = cmd(ActionKind::MoveStraight { speed: f64::NAN }, None).resolve(&p, 0.1, 0.0);
         assert_eq!(m, Motion::default());
         assert!(
             cmd(ActionKind::ConsumeTarget, None)
-                .resolve(&p, 0.1)
+                .resolve(&p, 0.1, 0.0)
                 .consume
         );
     }
@@ -283,14 +287,18 @@ mod tests {
             turn_rate: 30.0,
         };
         assert!(
-            cmd(avoid, None).resolve(&p, 0.1).turn < 0.0,
+            cmd(avoid, None).resolve(&p, 0.1, 0.0).turn < 0.0,
             "nearest is on the left: turn right"
         );
         assert!(
-            cmd(avoid, Some(1)).resolve(&p, 0.1).turn > 0.0,
+            cmd(avoid, Some(1)).resolve(&p, 0.1, 0.0).turn > 0.0,
             "witness on the right: turn left"
         );
-        assert_eq!(cmd(avoid, None).resolve(&percept(&[]), 0.1).turn, 0.0);
+        assert_eq!(cmd(avoid, None).resolve(&percept(&[]), 0.1, 0.0).turn, 0.0);
+        assert!(
+            cmd(avoid, None).resolve(&p, 0.1, 1.0).turn > 0.0,
+            "keeps turning left"
+        );
     }
 
     #[test]
@@ -300,21 +308,21 @@ mod tests {
             [1.0, 1.0, 0.0, ID_TARGET],
             [2.0, -20.0, 0.0, ID_OPENING],
         ]);
-        let m = cmd(ActionKind::ApproachTarget { speed: 0.6 }, None).resolve(&p, 0.1);
+        let m = cmd(ActionKind::ApproachTarget { speed: 0.6 }, None).resolve(&p, 0.1, 0.0);
         assert!(
             (m.turn - 10f64.to_radians()).abs() < 1e-12,
             "1 degree in 0.1 s"
         );
         assert!((m.speed - 0.6 * 1f64.to_radians().cos()).abs() < 1e-12);
-        let m = cmd(ActionKind::ApproachOpening { speed: 0.6 }, Some(2)).resolve(&p, 0.1);
+        let m = cmd(ActionKind::ApproachOpening { speed: 0.6 }, Some(2)).resolve(&p, 0.1, 0.0);
         assert!(
             (m.turn + 30f64.to_radians()).abs() < 1e-12,
             "limited to 30 deg/s"
         );
-        let m = cmd(ActionKind::ApproachTarget { speed: 0.6 }, Some(0)).resolve(&p, 0.1);
+        let m = cmd(ActionKind::ApproachTarget { speed: 0.6 }, Some(0)).resolve(&p, 0.1, 0.0);
         assert!((m.speed - 0.3).abs() < 1e-12, "cos 60 = 0.5");
         let none =
-            cmd(ActionKind::ApproachOpening { speed: 0.6 }, None).resolve(&percept(&[]), 0.1);
+            cmd(ActionKind::ApproachOpening { speed: 0.6 }, None).resolve(&percept(&[]), 0.1, 0.0);
         assert_eq!(none, Motion::default());
     }
 }

@@ -16,6 +16,7 @@ pub mod scenario;
 pub mod sensing;
 pub mod spatial;
 pub mod streams;
+pub mod svg;
 pub mod world;
 
 pub use action::{ACTIONS, ActionKind, Command};

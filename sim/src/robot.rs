@@ -23,6 +23,19 @@ pub struct Robot {
     pub pose: Pose,
     /// The last attempted advance was blocked.
     pub stalled: bool,
+    /// The sign of the last step's `AvoidObstacle` turn, 0 if the last step
+    /// was another action.
+    pub avoiding: f64,
+}
+
+impl Robot {
+    pub fn new(pose: Pose) -> Self {
+        Robot {
+            pose,
+            stalled: false,
+            avoiding: 0.0,
+        }
+    }
 }
 
 /// What a robot does in one step, resolved from its command and percept.

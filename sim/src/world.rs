@@ -11,6 +11,7 @@
 use rand_chacha::ChaCha8Rng;
 use srm_runtime::Percept;
 
+use crate::action::ActionKind;
 use crate::control::Controller;
 use crate::evaluator::{Evaluator, Outcome};
 use crate::geometry::{Point, Pose, wrap};
@@ -34,9 +35,12 @@ pub struct SimConfig {
     pub trace: bool,
 }
 
-/// The default step: Stage's 10 Hz would give robots limited to 0.7 m/s
-/// and 30 deg/s only 100 s for the whole search; 0.25 s gives 250 s.
-pub const DEFAULT_DT: f64 = 0.25;
+/// The default step, Stage's 10 Hz. With the vocabulary's limits (0.7 m/s,
+/// 30 deg/s) and 1000 steps, setup 1 is neither trivial nor impossible:
+/// `stdlib/apriori.srm` scores 0.51 ± 0.23 over its scenarios, a random
+/// rulebase far less, and clearing every target within 500 steps (reward 1)
+/// is possible.
+pub const DEFAULT_DT: f64 = 0.1;
 
 impl Default for SimConfig {
     fn default() -> Self {
@@ -105,10 +109,7 @@ impl World {
             robots: scenario
                 .robots
                 .iter()
-                .map(|&pose| Robot {
-                    pose,
-                    stalled: false,
-                })
+                .map(|&pose| Robot::new(pose))
                 .collect(),
             decide_rngs: (0..n).map(|i| stream(0, 0, i, Purpose::Decide)).collect(),
             noise_rngs: (0..n).map(|i| stream(0, 0, i, Purpose::Noise)).collect(),
@@ -137,10 +138,7 @@ impl World {
             .zip(&self.scenario.robots)
             .enumerate()
         {
-            *r = Robot {
-                pose: *start,
-                stalled: false,
-            };
+            *r = Robot::new(*start);
             self.decide_rngs[i] = stream(seed, episode, i, Purpose::Decide);
             self.noise_rngs[i] = stream(seed, episode, i, Purpose::Noise);
         }
@@ -194,7 +192,17 @@ impl World {
             }
             self.grippers[i] = sensed.gripper;
             let command = controller.decide(i, self.t, &self.percept, &mut self.decide_rngs[i]);
-            self.motions[i] = command.map_or(Motion::default(), |c| c.resolve(&self.percept, dt));
+            let robot = &mut self.robots[i];
+            self.motions[i] = command.map_or(Motion::default(), |c| {
+                c.resolve(&self.percept, dt, robot.avoiding)
+            });
+            let avoided =
+                command.is_some_and(|c| matches!(c.action, ActionKind::AvoidObstacle { .. }));
+            robot.avoiding = if avoided {
+                self.motions[i].turn.signum()
+            } else {
+                0.0
+            };
         }
         for i in 0..self.robots.len() {
             let mut m = self.motions[i];

@@ -32,7 +32,7 @@ fn hall(robots: &[Pose], targets: &[Point]) -> Scenario {
         layout: Arc::new(parse_layout("hall.toml", HALL).unwrap()),
         robots: robots.to_vec(),
         targets: targets.to_vec(),
-        max_steps: 100,
+        max_steps: 400,
     }
 }
 
@@ -99,16 +99,16 @@ fn random_actions_never_pass_through_walls_or_robots() {
 
 #[test]
 fn a_blocked_advance_is_reverted_and_sets_stall() {
-    // Facing the west wall (face at x = 0.5) from 0.1 m away.
+    // Facing the west wall (face at x = 0.5) from 0.05 m away.
     let s = hall(
-        &[Pose::new(0.9, 2.5, std::f64::consts::PI)],
+        &[Pose::new(0.85, 2.5, std::f64::consts::PI)],
         &[Point::new(8.0, 2.5)],
     );
     let mut world = World::new(&s, &SimConfig::default());
     let mut drive = Constant(Some(ActionKind::MoveStraight { speed: 0.7 }));
     world.step(&mut drive);
     assert!(world.robots()[0].stalled);
-    assert_eq!(world.robots()[0].pose.position, Point::new(0.9, 2.5));
+    assert_eq!(world.robots()[0].pose.position, Point::new(0.85, 2.5));
     assert_eq!(world.percept_of(0).sensors[0], 1.0, "Stall is sensed");
     // Standing still clears it.
     world.step(&mut Constant(None));
@@ -275,12 +275,12 @@ fn consuming_a_target_in_the_gripper_clears_it_and_ends_the_episode() {
     assert_eq!(world.percept_of(0).sensors[1], 0.0);
     let out = world.run_episode(&mut Fetch);
     assert_eq!((out.cleared, out.detected, out.total), (1, 1, 1));
-    assert!(out.steps < 100 && out.steps == world.t());
+    assert!(out.steps < 200 && out.steps == world.t());
     assert_eq!(out.reward, 1.0, "cleared within half of t_max");
     // Consuming with an empty gripper does nothing.
     let mut world = World::new(&s, &SimConfig::default());
     let out = world.run_episode(&mut Constant(Some(ActionKind::ConsumeTarget)));
-    assert_eq!((out.cleared, out.detected, out.steps), (0, 0, 100));
+    assert_eq!((out.cleared, out.detected, out.steps), (0, 0, 400));
     assert_eq!(out.reward, 0.0);
 }
 

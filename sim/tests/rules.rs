@@ -1,0 +1,93 @@
+//! Robots driven by compiled rulebases: `stdlib/apriori.srm` checks clean,
+//! runs, records experience, and beats a random rulebase on setup 1.
+
+use srm_compiler::check::check_source;
+use srm_compiler::lower::lower;
+use srm_runtime::Program;
+use srm_sim::{RuleController, SimConfig, World, builtin_setup};
+
+/// Compiles a rule file of the repository; `clean`: not even a warning.
+fn compile(path: &str, clean: bool) -> Program {
+    let text =
+        std::fs::read_to_string(format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let (_, checked) = check_source(&text, &|p| Err(format!("no file {p}")));
+    assert!(!checked.has_errors(), "{path}: {:?}", checked.diagnostics);
+    assert!(
+        !clean || checked.diagnostics.is_empty(),
+        "{path} must check clean: {:?}",
+        checked.diagnostics
+    );
+    lower(&checked.rules, &checked.vocab)
+}
+
+fn mean_reward(program: &Program) -> f64 {
+    let setup = builtin_setup("1").unwrap();
+    let strengths = program.strengths().to_vec();
+    let mut sum = 0.0;
+    for s in &setup.scenarios {
+        let mut world = World::new(s, &SimConfig::default());
+        let mut c = RuleController::new(program, &strengths, s.robots.len()).unwrap();
+        sum += world.run_episode(&mut c).reward;
+    }
+    sum / setup.scenarios.len() as f64
+}
+
+#[test]
+fn the_a_priori_rules_beat_a_random_rulebase_on_setup_1() {
+    let apriori = compile("stdlib/apriori.srm", true);
+    let random = compile("examples/random_rulebase.srm", false);
+    let (a, r) = (mean_reward(&apriori), mean_reward(&random));
+    assert!(a > r + 0.2, "a priori {a:.3} vs random {r:.3}");
+}
+
+#[test]
+fn every_decision_is_recorded_in_the_experience_pool() {
+    let program = compile("stdlib/apriori.srm", true);
+    let strengths = program.strengths().to_vec();
+    let s = &builtin_setup("6").unwrap().scenarios[0];
+    let c = RuleController::new(&program, &strengths, s.robots.len()).unwrap();
+    let pool = c.new_pool(256);
+    let mut c = c.with_pool(pool);
+    let mut world = World::new(s, &SimConfig::default());
+    world.reset(3, 0);
+    for _ in 0..200 {
+        world.step(&mut c);
+    }
+    let pool = c.take_pool().unwrap();
+    assert_eq!(pool.steps, 200 * s.robots.len() as u64);
+    // `Wander` has no condition: some rule always matches and fires.
+    assert_eq!(pool.unmatched_steps, 0);
+    assert_eq!(pool.fired.iter().sum::<u64>(), pool.steps);
+    let wander = program.rule_index("Wander").unwrap();
+    assert_eq!(pool.active_steps[wander], pool.steps);
+    assert!(
+        pool.active_steps
+            .iter()
+            .zip(&pool.fired)
+            .all(|(a, f)| a >= f)
+    );
+    assert_eq!(pool.matched().count(), 256);
+    for r in pool.matched() {
+        let fired = r.fired.unwrap();
+        assert!(
+            r.active[fired / 64] & (1 << (fired % 64)) != 0,
+            "the fired rule is active"
+        );
+        assert_eq!(
+            r.sensors[2] as usize * 4,
+            r.tracks.len(),
+            "No_of_tracks matches the tracks kept"
+        );
+    }
+}
+
+#[test]
+fn programs_for_another_vocabulary_are_refused() {
+    let text = "SENSOR Battery : real [0, 1]\nTRACK Range : real [0, 4]\nACTION Stop\nRULE R (strength = 0.5) THEN Action = Stop\n";
+    let (_, checked) = check_source(text, &|p| Err(format!("no file {p}")));
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    let program = lower(&checked.rules, &checked.vocab);
+    let strengths = program.strengths().to_vec();
+    let e = RuleController::new(&program, &strengths, 1).err().unwrap();
+    assert!(e.starts_with("the simulator fills the sensors"), "{e}");
+}
