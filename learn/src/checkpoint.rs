@@ -25,6 +25,9 @@ pub struct Checkpoint {
     pub generation: usize,
     /// The population entering the next generation.
     pub population: Vec<Rulebase>,
+    /// How many rulebases at the front of `population` are elites, carried
+    /// over unchanged and only re-scored in the next generation.
+    pub elites: usize,
     /// The best rulebase seen so far and the generation it was scored in.
     pub best: Option<(Rulebase, usize)>,
     /// One record per completed generation.
@@ -124,6 +127,7 @@ mod tests {
             config_fingerprint: 42,
             generation: 3,
             population: vec![Rulebase::default(), Rulebase { rules: Vec::new(), fitness: Some(0.25) }],
+            elites: 1,
             best: None,
             log: Vec::new(),
             done: false,

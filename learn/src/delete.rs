@@ -18,10 +18,13 @@ pub struct DeletePolicy {
     pub max_rules: usize,
 }
 
-/// Deletes rules by `policy`; returns how many were deleted. Never empties a
+/// Deletes rules by `policy`; `fired` holds how often each rule fired in the
+/// evaluation that drove this round (rules past its end are new and count as
+/// firing). Over the cap, rules that did not fire go first, weakest first;
+/// then the weakest. Returns how many were deleted. Never empties a
 /// rulebase: the strongest rule survives the strength threshold, and a
 /// subsumed rule goes only while its subsumer stays.
-pub fn delete_rules(rb: &mut Rulebase, policy: DeletePolicy) -> usize {
+pub fn delete_rules(rb: &mut Rulebase, fired: &[u64], policy: DeletePolicy) -> usize {
     let before = rb.rules.len();
     let strongest = rb
         .rules
@@ -57,15 +60,20 @@ pub fn delete_rules(rb: &mut Rulebase, policy: DeletePolicy) -> usize {
         }
     }
 
+    let mut fired: Vec<bool> = (0..rb.rules.len())
+        .map(|i| fired.get(i).is_none_or(|&f| f > 0))
+        .collect();
+    retain_marked(&mut fired, &keep);
     retain_marked(&mut rb.rules, &keep);
 
     if rb.rules.len() > policy.max_rules {
-        // Stable: among equal strengths the older (earlier) rule stays.
+        // Firing rules first, then by strength; among equals the older
+        // (earlier) rule stays.
         let mut order: Vec<usize> = (0..rb.rules.len()).collect();
         order.sort_by(|&x, &y| {
-            rb.rules[y]
-                .strength
-                .total_cmp(&rb.rules[x].strength)
+            fired[y]
+                .cmp(&fired[x])
+                .then(rb.rules[y].strength.total_cmp(&rb.rules[x].strength))
                 .then(x.cmp(&y))
         });
         let mut keep = vec![false; rb.rules.len()];

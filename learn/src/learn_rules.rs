@@ -86,14 +86,22 @@ pub struct Learner<'a> {
 }
 
 impl Learner<'_> {
-    /// Episodes simulated per rulebase per generation.
-    pub fn episodes_per_rulebase(&self) -> usize {
+    /// Episodes simulated per rulebase per generation (elites: only the
+    /// fitness episodes).
+    fn episodes_per_rulebase(&self) -> usize {
         1 + self.config.rl.max_episodes + self.config.scenarios.len()
+    }
+
+    /// Episodes simulated in generation `g` (1-based).
+    pub fn episodes_in_generation(&self, g: usize) -> usize {
+        let c = &self.config.ga;
+        let elites = if g == 1 { 0 } else { c.elitism };
+        elites * self.config.scenarios.len() + (c.population - elites) * self.episodes_per_rulebase()
     }
 
     /// Episodes simulated by a whole run that goes to the last generation.
     pub fn total_episodes(&self) -> usize {
-        self.episodes_per_rulebase() * self.config.ga.population * self.config.ga.generations
+        (1..=self.config.ga.generations).map(|g| self.episodes_in_generation(g)).sum()
     }
 
     /// The state before generation 1: each rulebase holds the a priori rules
@@ -120,6 +128,7 @@ impl Learner<'_> {
             config_fingerprint: c.fingerprint(),
             generation: 0,
             population,
+            elites: 0,
             best: None,
             log: Vec::new(),
             done: false,
@@ -151,7 +160,13 @@ impl Learner<'_> {
             .population
             .par_iter()
             .enumerate()
-            .map(|(i, rb)| self.improve(rb.clone(), g, i, progress))
+            .map(|(i, rb)| {
+                if i < state.elites {
+                    self.rescore(rb.clone(), g, progress)
+                } else {
+                    self.improve(rb.clone(), g, i, progress)
+                }
+            })
             .collect();
 
         let mut counts = Counts::default();
@@ -178,6 +193,7 @@ impl Learner<'_> {
             let mut rng = rng(c.seed, Purpose::Select, &[g as u64]);
             population = select(&population, c.ga.elitism, &mut rng);
             exchanged = crossover(&mut population, c.ga.elitism, c.ga.crossover_rules);
+            state.elites = c.ga.elitism;
         }
         state.population = population;
         state.generation = g;
@@ -233,12 +249,27 @@ impl Learner<'_> {
             distribute_reward(&mut rb, &e.active, e.reward, c.rl.learning_rate);
         }
 
-        // Line 11: fitness from episodes shared by the whole generation.
+        let (rb, fitness_episodes) = self.rescore(rb, g, progress);
+        counts.episodes += fitness_episodes.episodes;
+        (rb, counts)
+    }
+
+    /// Line 11: the fitness, the mean reward over every configured scenario
+    /// from episode keys shared by the whole generation, with each rule's
+    /// record over those episodes. Elites get only this.
+    fn rescore(
+        &self,
+        mut rb: Rulebase,
+        g: usize,
+        progress: &(dyn Fn(Progress) + Sync),
+    ) -> (Rulebase, Counts) {
+        let c = self.config;
         let mut total = 0.0;
         let mut stats = vec![RuleStats::default(); rb.rules.len()];
-        for (s, _) in c.scenarios.iter().enumerate() {
+        for s in 0..c.scenarios.len() {
             let key = derive(c.seed, Purpose::Fitness, &[g as u64, s as u64]);
-            let e = run(&rb, Episode { scenario: s, key });
+            let e = self.evaluate(&rb, Episode { scenario: s, key });
+            progress(Progress::Episode);
             total += e.reward;
             for (st, (a, f)) in stats.iter_mut().zip(e.active.iter().zip(&e.fired)) {
                 st.active += a;
@@ -248,7 +279,8 @@ impl Learner<'_> {
         for (rule, st) in rb.rules.iter_mut().zip(stats) {
             rule.stats = st;
         }
-        rb.fitness = Some(total / n_scen as f64);
+        rb.fitness = Some(total / c.scenarios.len() as f64);
+        let counts = Counts { episodes: c.scenarios.len(), ..Counts::default() };
         (rb, counts)
     }
 
@@ -278,13 +310,20 @@ impl Learner<'_> {
         } else {
             (c.ga.create_per_generation as f64 * c.ga.cover_fraction).round() as usize
         };
+        // A covering rule fills a gap: it starts no stronger than the
+        // weakest rule, so it does not override rules that already decide.
+        let cover_strength = rb
+            .rules
+            .iter()
+            .map(|r| r.strength)
+            .fold(c.rl.default_strength, f64::min);
         let mut created = 0;
         for k in 0..c.ga.create_per_generation {
             let made = if k < n_cover {
                 let state = &e.states[unmatched[rng.random_range(0..unmatched.len())]];
                 let name = format!("Cover_{g}_{i}_{k}");
                 let rule =
-                    create::cover(&self.vocab, &state.sample(), &name, c.rl.default_strength, rng);
+                    create::cover(&self.vocab, &state.sample(), &name, cover_strength, rng);
                 (rule, Lineage { operator: Operator::Cover, parent: None, born: g })
             } else {
                 let Some(parent) = pick_parent(rb, e, rng) else { continue };
@@ -321,7 +360,7 @@ impl Learner<'_> {
             subsumed_within: c.ga.subsumed_within,
             max_rules: c.ga.max_rules,
         };
-        let deleted = delete_rules(rb, policy);
+        let deleted = delete_rules(rb, &e.fired, policy);
         rb.fitness = None;
         (created, deleted)
     }

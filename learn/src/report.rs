@@ -81,8 +81,7 @@ fn draw_curve<DB: DrawingBackend>(
         .iter()
         .map(|r| r.best)
         .fold(baseline, f64::max)
-        .max(0.5)
-        .min(1.0);
+        .clamp(0.5, 1.0);
     let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 20))
         .margin(12)

@@ -3,6 +3,12 @@
 
 use crate::rulebase::Rulebase;
 
+/// Strengths are kept to six decimals, so that the printed rulebase is
+/// both readable and exactly the one that was evaluated.
+pub fn quantize(s: f64) -> f64 {
+    (s * 1e6).round() / 1e6
+}
+
 /// Moves the strength of every rule that was active in the episode (per
 /// `active_steps`, by rule index) towards the team reward `reward`.
 ///
@@ -12,8 +18,8 @@ use crate::rulebase::Rulebase;
 pub fn distribute_reward(rb: &mut Rulebase, active_steps: &[u64], reward: f64, eta: f64) {
     for (rule, &active) in rb.rules.iter_mut().zip(active_steps) {
         if active > 0 {
-            rule.strength += eta * (reward - rule.strength);
-            rule.strength = rule.strength.clamp(0.0, 1.0);
+            let s = rule.strength + eta * (reward - rule.strength);
+            rule.strength = quantize(s.clamp(0.0, 1.0));
         }
     }
 }

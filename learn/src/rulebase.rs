@@ -163,8 +163,10 @@ fn describe(r: &LearnedRule) -> String {
         ),
         None => format!("{} in generation {}", r.lineage.operator.name(), r.lineage.born),
     };
+    let times = |n: u64| if n == 1 { "1 time".to_string() } else { format!("{n} times") };
     format!(
-        "fired {} times, active in {} robot-steps; made by {origin}",
-        r.stats.fired, r.stats.active
+        "fired {}, active in {} robot-steps; made by {origin}",
+        times(r.stats.fired),
+        r.stats.active
     )
 }

@@ -40,10 +40,10 @@ fn weak_rules_are_deleted_but_never_the_last_one() {
         "RULE A (strength = 0.5) THEN Action = ConsumeTarget
          RULE B (strength = 0.01) IF Stall = true THEN Action = TurnLeft (Speed = 0, Turn_rate = 30)",
     );
-    assert_eq!(delete_rules(&mut rb, POLICY), 1);
+    assert_eq!(delete_rules(&mut rb, &[], POLICY), 1);
     assert_eq!(names(&rb), ["A"]);
     let mut lone = rulebase("RULE W (strength = 0.01) THEN Action = ConsumeTarget");
-    assert_eq!(delete_rules(&mut lone, POLICY), 0);
+    assert_eq!(delete_rules(&mut lone, &[], POLICY), 0);
 }
 
 #[test]
@@ -55,11 +55,11 @@ fn a_subsumed_rule_of_similar_strength_and_same_action_is_deleted() {
                RULE Other (strength = 0.5) IF Stall = false AND EXIST (Range < 1 AND Identity = Robot)
                  THEN Action = TurnRight (Speed = 0, Turn_rate = 30)";
     let mut rb = rulebase(src);
-    assert_eq!(delete_rules(&mut rb, POLICY), 1);
+    assert_eq!(delete_rules(&mut rb, &[], POLICY), 1);
     assert_eq!(names(&rb), ["Wide", "Other"], "a different action is not redundant");
 
     let mut far = rulebase(&src.replace("0.52", "0.9"));
-    assert_eq!(delete_rules(&mut far, POLICY), 0, "a much stronger specific rule stays");
+    assert_eq!(delete_rules(&mut far, &[], POLICY), 0, "a much stronger specific rule stays");
 }
 
 #[test]
@@ -69,9 +69,22 @@ fn the_cap_keeps_the_strongest_rules() {
          RULE B (strength = 0.9) IF Stall = false THEN Action = ConsumeTarget
          RULE C (strength = 0.6) IF Target_in_gripper = true THEN Action = ConsumeTarget",
     );
-    let deleted = delete_rules(&mut rb, DeletePolicy { max_rules: 2, ..POLICY });
+    let deleted = delete_rules(&mut rb, &[], DeletePolicy { max_rules: 2, ..POLICY });
     assert_eq!(deleted, 1);
     assert_eq!(names(&rb), ["B", "C"]);
+}
+
+#[test]
+fn over_the_cap_rules_that_never_fired_go_first() {
+    let src = "RULE A (strength = 0.9) IF Stall = true THEN Action = ConsumeTarget
+               RULE B (strength = 0.2) IF Stall = false THEN Action = ConsumeTarget
+               RULE C (strength = 0.6) IF Target_in_gripper = true THEN Action = ConsumeTarget
+               RULE New (strength = 0.1) IF Target_in_gripper = false THEN Action = ConsumeTarget";
+    let mut rb = rulebase(src);
+    // A never fired; New has no record yet and counts as firing.
+    let deleted = delete_rules(&mut rb, &[0, 5, 7], DeletePolicy { max_rules: 3, ..POLICY });
+    assert_eq!(deleted, 1);
+    assert_eq!(names(&rb), ["B", "C", "New"]);
 }
 
 #[test]

@@ -6,7 +6,6 @@ use std::path::Path;
 /// Writes `bytes` to `path` atomically: into a temporary file in the same
 /// directory, flushed to disk, then renamed over `path`. A crash or an
 /// interruption leaves either the old file or the new one, never a mix.
-#[allow(dead_code)] // TEMPORARY until `srmc fmt` and `srmc evolve` land; remove then.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path
         .parent()

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 mod cmd;
 mod fsutil;
+mod load;
 
 /// Simulation-based Rules Mining: check, format, compile, run and evolve robot
 /// control rules.
@@ -19,9 +20,25 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
-enum Command {}
+enum Command {
+    /// Compile a rule file to bytecode (`.srmb`), after checking it.
+    Build(cmd::build::Args),
+    Check(cmd::check::Args),
+    /// Print a compiled program (`.srmb`) as a table, after validating it.
+    Disasm(cmd::disasm::Args),
+    /// Evolve a rulebase with the GA + RL of the paper and print the best one.
+    Evolve(cmd::evolve::Args),
+    /// Explain what the rules decide in one state, and why.
+    Explain(cmd::explain::Args),
+}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {}
+    match cli.command {
+        Command::Build(args) => cmd::build::run(args),
+        Command::Check(args) => cmd::check::run(args),
+        Command::Disasm(args) => cmd::disasm::run(args),
+        Command::Evolve(args) => cmd::evolve::run(args),
+        Command::Explain(args) => cmd::explain::run(args),
+    }
 }

@@ -139,9 +139,9 @@ fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> ProgressB
     if quiet {
         return ProgressBar::hidden();
     }
-    let per_generation = learner.episodes_per_rulebase() * learner.config.ga.population;
+    let done: usize = (1..=state.generation).map(|g| learner.episodes_in_generation(g)).sum();
     let bar = ProgressBar::new(learner.total_episodes() as u64);
-    bar.set_position((state.generation * per_generation) as u64);
+    bar.set_position(done as u64);
     bar.set_style(
         ProgressStyle::with_template(
             "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} episodes  {msg}  ETA {eta}",

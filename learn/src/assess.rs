@@ -1,0 +1,73 @@
+//! Scoring a fixed rulebase: rewards over every scenario of a setup and
+//! several seeds, as the paper's "average team payoff over all trials", with
+//! mean and standard deviation.
+
+use rayon::prelude::*;
+use srm_runtime::Program;
+
+use crate::evaluate::{Episode, Evaluate};
+
+/// The mean and sample standard deviation of some rewards.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summary {
+    pub mean: f64,
+    /// The sample standard deviation (n − 1 in the denominator); 0 for n < 2.
+    pub std: f64,
+    pub n: usize,
+}
+
+impl Summary {
+    /// Summarizes `xs`.
+    pub fn of(xs: &[f64]) -> Summary {
+        let n = xs.len();
+        if n == 0 {
+            return Summary { mean: 0.0, std: 0.0, n };
+        }
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = if n < 2 {
+            0.0
+        } else {
+            xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+        };
+        Summary { mean, std: var.sqrt(), n }
+    }
+}
+
+impl std::fmt::Display for Summary {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "{:.3} ± {:.3} (n = {})", self.mean, self.std, self.n)
+    }
+}
+
+/// The reward of each (scenario, seed) pair, scenario-major, simulated in
+/// parallel. The result does not depend on the number of threads.
+pub fn rewards(
+    evaluator: &(dyn Evaluate + Sync),
+    n_scenarios: usize,
+    program: &Program,
+    strengths: &[f64],
+    seeds: &[u64],
+) -> Vec<f64> {
+    let episodes: Vec<Episode> = (0..n_scenarios)
+        .flat_map(|scenario| seeds.iter().map(move |&key| Episode { scenario, key }))
+        .collect();
+    episodes
+        .par_iter()
+        .map(|&e| evaluator.evaluate(program, strengths, e).reward)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn summaries_use_the_sample_deviation() {
+        let s = Summary::of(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(s.mean, 2.5);
+        assert!((s.std - (5.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        assert_eq!(Summary::of(&[0.7]).std, 0.0);
+        assert_eq!(Summary::of(&[]).n, 0);
+        assert_eq!(format!("{}", Summary::of(&[0.25, 0.75])), "0.500 ± 0.354 (n = 2)");
+    }
+}

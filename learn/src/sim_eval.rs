@@ -1,0 +1,110 @@
+//! Evaluate on the simulator: one episode of a scenario with every robot
+//! running its own copy of the rule engine, experience pooled over all
+//! robots and steps (LearnRules lines 20–27).
+
+use srm_compiler::vocab::Vocabulary;
+use srm_runtime::Program;
+use srm_sim::experience::Record;
+use srm_sim::rules::RuleController;
+use srm_sim::{NoiseConfig, Scenario, SimConfig, World};
+
+use crate::config::Config;
+use crate::evaluate::{Episode, Evaluate, Evaluation, State};
+
+/// States sampled per episode, of each kind (some rule matched / none did).
+const SAMPLED_STATES: usize = 256;
+
+/// The built-in setups and their scenario counts, for validating configs.
+pub fn setup_catalogue() -> Vec<(String, usize)> {
+    srm_sim::scenario::builtin_setup_ids()
+        .filter_map(|id| {
+            let setup = srm_sim::builtin_setup(id).ok()?;
+            Some((id.to_string(), setup.scenarios.len()))
+        })
+        .collect()
+}
+
+/// Runs episodes of the configured setup's scenarios.
+pub struct SimEvaluator {
+    scenarios: Vec<Scenario>,
+    sim: SimConfig,
+    seed: u64,
+}
+
+impl SimEvaluator {
+    /// The evaluator for a learning configuration: its setup's selected
+    /// scenarios, noise on or off.
+    pub fn new(config: &Config, vocab: &Vocabulary) -> Result<Self, String> {
+        Self::for_setup(&config.setup, Some(&config.scenarios), config.noise, config.seed, vocab)
+    }
+
+    /// The evaluator for built-in setup `setup`: the scenarios listed (all
+    /// when `None`), noise on or off, random streams keyed by `seed` and each
+    /// episode's key. Fails if the setup cannot be loaded or if `vocab` is
+    /// not what the simulator fills in.
+    pub fn for_setup(
+        setup: &str,
+        scenarios: Option<&[usize]>,
+        noise: bool,
+        seed: u64,
+        vocab: &Vocabulary,
+    ) -> Result<Self, String> {
+        let loaded = srm_sim::builtin_setup(setup).map_err(|e| e.to_string())?;
+        let scenarios = match scenarios {
+            None => loaded.scenarios,
+            Some(list) => list
+                .iter()
+                .map(|&k| {
+                    loaded
+                        .scenarios
+                        .get(k)
+                        .cloned()
+                        .ok_or_else(|| format!("setup {setup} has no scenario {k}"))
+                })
+                .collect::<Result<_, _>>()?,
+        };
+        let empty = srm_compiler::lower::lower(&[], vocab);
+        srm_sim::rules::check_signature(empty.signature())?;
+        let sim = SimConfig {
+            noise: noise.then(NoiseConfig::default),
+            ..SimConfig::default()
+        };
+        Ok(SimEvaluator { scenarios, sim, seed })
+    }
+
+    /// The number of scenarios.
+    pub fn n_scenarios(&self) -> usize {
+        self.scenarios.len()
+    }
+}
+
+impl Evaluate for SimEvaluator {
+    fn evaluate(&self, program: &Program, strengths: &[f64], episode: Episode) -> Evaluation {
+        let scenario = &self.scenarios[episode.scenario];
+        let mut world = World::new(scenario, &self.sim);
+        world.reset(self.seed, episode.key);
+        let controller = RuleController::new(program, strengths, scenario.robots.len())
+            .expect("the vocabulary was checked against the simulator when the evaluator was made");
+        let mut pool = controller.new_pool(SAMPLED_STATES);
+        pool.clear(self.seed, episode.key);
+        let mut controller = controller.with_pool(pool);
+        let outcome = world.run_episode(&mut controller);
+        let pool = controller.take_pool().expect("the pool was attached");
+        let states = pool.matched().chain(pool.unmatched()).map(owned).collect();
+        Evaluation {
+            reward: outcome.reward,
+            active: pool.active_steps.clone(),
+            fired: pool.fired.clone(),
+            states,
+        }
+    }
+}
+
+fn owned(r: Record) -> State {
+    State {
+        sensors: r.sensors.iter().map(|&v| f64::from(v)).collect(),
+        tracks: r.tracks.iter().map(|&v| f64::from(v)).collect(),
+        active: r.active.to_vec(),
+        fired: r.fired,
+    }
+}
