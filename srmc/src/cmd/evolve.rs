@@ -159,10 +159,11 @@ fn write_outputs(out: &Path, state: &Checkpoint, config: &Config, name: &str) ->
     let header = vec![
         format!("Evolved by srmc evolve from {name}: setup {}, seed {}.", config.setup, config.seed),
         format!(
-            "Best of {} generations: generation {generation}, fitness {:.4} (mean reward of equation (2) over {} scenarios).",
+            "Best of {} generations: generation {generation}, fitness {:.4} (mean reward of equation (2) over {} scenario{}).",
             state.generation,
             best.fitness.unwrap_or(0.0),
-            config.scenarios.len()
+            config.scenarios.len(),
+            if config.scenarios.len() == 1 { "" } else { "s" }
         ),
         "Rules by strength; counts are from that fitness evaluation.".to_string(),
     ];

@@ -1,0 +1,138 @@
+//! `srmc evolve`: outputs, determinism across thread counts, checkpoints and
+//! `--resume` after a kill, and refusals of bad configs and checkpoints.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use crate::util::{srmc, stderr, stdout, temp_dir};
+
+/// A learning run small enough for a debug build.
+const TINY: &str = "seed = 5\nscenarios = [0]\n[ga]\npopulation = 2\ngenerations = 3\n\
+                    create_per_generation = 2\n[rl]\nmax_episodes = 1\n";
+
+fn write_config(dir: &Path, text: &str) -> String {
+    let path = dir.join("config.toml");
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+fn evolve(config: &str, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["evolve", config, "--out", out.to_str().unwrap(), "-q"];
+    args.extend_from_slice(extra);
+    srmc(&args, None)
+}
+
+/// log.csv without its last column, the wall time.
+fn log_without_times(out: &Path) -> String {
+    let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
+    log.lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn a_run_writes_a_checked_rulebase_a_log_and_a_plot() {
+    let dir = temp_dir("evolve-outputs");
+    let config = write_config(&dir, TINY);
+    let out = dir.join("out");
+    let o = evolve(&config, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let best = std::fs::read_to_string(out.join("best.srm")).unwrap();
+    assert_eq!(stdout(&o), best, "the best rulebase is printed");
+    assert!(best.starts_with("// Evolved by srmc evolve"), "{best}");
+    assert!(best.contains("RULE "), "{best}");
+    let check = srmc(&["check", out.join("best.srm").to_str().unwrap()], None);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
+    assert_eq!(log.lines().count(), 1 + 3, "{log}");
+    let svg = std::fs::read_to_string(out.join("curve.svg")).unwrap();
+    assert!(svg.starts_with("<svg"));
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let dir = temp_dir("evolve-threads");
+    let config = write_config(&dir, TINY);
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    assert!(evolve(&config, &one, &["--threads", "1"]).status.success());
+    assert!(evolve(&config, &two, &["--threads", "2"]).status.success());
+    let read = |d: &Path| std::fs::read(d.join("best.srm")).unwrap();
+    assert_eq!(read(&one), read(&two));
+    assert_eq!(log_without_times(&one), log_without_times(&two));
+}
+
+#[test]
+fn a_killed_run_resumes_to_the_uninterrupted_result() {
+    let dir = temp_dir("evolve-resume");
+    let long = TINY.replace("generations = 3", "generations = 40");
+    let config = write_config(&dir, &long);
+    let whole = dir.join("whole");
+    assert!(evolve(&config, &whole, &[]).status.success());
+
+    let cut = dir.join("cut");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_srmc"))
+        .args(["evolve", &config, "--out", cut.to_str().unwrap(), "-q"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    while !cut.join("checkpoint.srmck").exists() {
+        assert!(started.elapsed() < Duration::from_secs(60), "no checkpoint appeared");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!cut.join("best.srm").exists(), "the run was killed before it finished");
+
+    let again = evolve(&config, &cut, &[]);
+    assert_eq!(again.status.code(), Some(1), "a checkpoint is not silently overwritten");
+    assert!(stderr(&again).contains("--resume"), "{}", stderr(&again));
+
+    let resumed = evolve(&config, &cut, &["--resume"]);
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    let read = |d: &Path| std::fs::read(d.join("best.srm")).unwrap();
+    assert_eq!(read(&cut), read(&whole));
+    assert_eq!(log_without_times(&cut), log_without_times(&whole));
+}
+
+#[test]
+fn foreign_and_corrupted_checkpoints_are_refused() {
+    let dir = temp_dir("evolve-refuse");
+    let config = write_config(&dir, TINY);
+    let out = dir.join("out");
+    assert!(evolve(&config, &out, &[]).status.success());
+
+    let other = write_config(&dir, &TINY.replace("seed = 5", "seed = 6"));
+    let o = evolve(&other, &out, &["--resume"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("another configuration"), "{}", stderr(&o));
+
+    let config = write_config(&dir, TINY);
+    let ckpt = out.join("checkpoint.srmck");
+    let mut bytes = std::fs::read(&ckpt).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 0xff;
+    std::fs::write(&ckpt, &bytes).unwrap();
+    let o = evolve(&config, &out, &["--resume"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("corrupted"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_bad_config_names_the_key_and_line_before_any_work() {
+    let dir = temp_dir("evolve-bad-config");
+    let config = write_config(&dir, "seed = 1\n[ga]\npopulation = 0\n");
+    let out = dir.join("out");
+    let o = evolve(&config, &out, &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("config.toml:3:14") && err.contains("ga.population"), "{err}");
+    assert!(!out.exists(), "nothing was written");
+
+    let config = write_config(&dir, "setup = \"9\"\n");
+    let err = stderr(&evolve(&config, &out, &[]));
+    assert!(err.contains("no setup `9`"), "{err}");
+}
