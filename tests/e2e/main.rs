@@ -1,4 +1,5 @@
 //! End-to-end tests of `srmc`: each module drives the built binary on files
 //! and checks its output and exit code.
 
+mod check;
 mod util;

@@ -1,0 +1,197 @@
+//! `srmc check FILE...`: parse and type-check rule and vocabulary files, and
+//! report every problem; `srmc check --explain CODE` says what a code means.
+
+use std::io::{IsTerminal, Write};
+use std::process::ExitCode;
+
+use clap::ValueEnum;
+use srm_compiler::codes::Code;
+use srm_compiler::diag::Diagnostic;
+use srm_compiler::render;
+
+use crate::load::{self, LoadError, Source};
+
+/// Check rule and vocabulary files: syntax, names, types, ranges, and
+/// warnings about rules that can never fire.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The files to check; `-` reads standard input.
+    #[arg(required_unless_present = "explain", conflicts_with = "explain")]
+    files: Vec<String>,
+
+    /// How to report: `text` for people (on standard error), `json` for
+    /// editors and CI (one object per line on standard output).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+
+    /// `--deny warnings`: fail (exit 1) on warnings too.
+    #[arg(long, value_enum, value_name = "WHAT")]
+    deny: Option<Deny>,
+
+    /// Colour in text reports: `auto` colours when standard error is a
+    /// terminal and `NO_COLOR` is not set.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+
+    /// Print what a diagnostic code (such as E301) means and how to fix it.
+    #[arg(long, value_name = "CODE")]
+    explain: Option<String>,
+}
+
+/// How diagnostics are reported.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Text,
+    Json,
+}
+
+/// What `--deny` can make fatal.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Deny {
+    Warnings,
+}
+
+/// When text reports are coloured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Color {
+    Auto,
+    Always,
+    Never,
+}
+
+impl Color {
+    /// Whether to colour output written to standard error.
+    pub fn enabled(self) -> bool {
+        match self {
+            Color::Always => true,
+            Color::Never => false,
+            Color::Auto => {
+                std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+            }
+        }
+    }
+}
+
+/// Errors and warnings counted over several files.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Tally {
+    pub errors: usize,
+    pub warnings: usize,
+    pub files: usize,
+}
+
+impl Tally {
+    fn add(&mut self, diags: &[Diagnostic]) {
+        let errors = diags.iter().filter(|d| d.is_error()).count();
+        self.errors += errors;
+        self.warnings += diags.len() - errors;
+        self.files += 1;
+    }
+}
+
+impl std::fmt::Display for Tally {
+    /// `2 errors, 1 warning in 3 files`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = |k: usize, what: &str| format!("{k} {what}{}", if k == 1 { "" } else { "s" });
+        write!(
+            f,
+            "{}, {} in {}",
+            n(self.errors, "error"),
+            n(self.warnings, "warning"),
+            n(self.files, "file")
+        )
+    }
+}
+
+/// Writes the diagnostics of `source`: ariadne text on standard error, or
+/// JSON lines on standard output. Write errors (a closed pipe) are ignored.
+pub fn report(diags: &[Diagnostic], source: &Source, format: Format, color: bool) {
+    match format {
+        Format::Text => {
+            let text = render::to_text(diags, &source.name, &source.text, color);
+            let _ = std::io::stderr().lock().write_all(text.as_bytes());
+        }
+        Format::Json => {
+            let json = render::to_json_lines(diags, &source.name, &source.text);
+            let _ = std::io::stdout().lock().write_all(json.as_bytes());
+        }
+    }
+}
+
+pub fn run(args: Args) -> ExitCode {
+    if let Some(code) = &args.explain {
+        return explain(code);
+    }
+    let color = args.format == Format::Text && args.color.enabled();
+    let mut tally = Tally::default();
+    let mut unreadable = false;
+    for arg in &args.files {
+        match load::read(arg) {
+            Ok(source) => {
+                let (_, checked) = source.check();
+                report(&checked.diagnostics, &source, args.format, color);
+                tally.add(&checked.diagnostics);
+            }
+            Err(LoadError::NotUtf8 { source, diagnostic }) => {
+                let diags = [diagnostic];
+                report(&diags, &source, args.format, color);
+                tally.add(&diags);
+            }
+            Err(e @ LoadError::Io { .. }) => {
+                eprintln!("error: {e}");
+                unreadable = true;
+            }
+        }
+    }
+    if args.format == Format::Text {
+        eprintln!("{tally}");
+    }
+    if unreadable {
+        ExitCode::from(2)
+    } else if tally.errors > 0 || (args.deny == Some(Deny::Warnings) && tally.warnings > 0) {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// `--explain CODE`: the code, its summary and its explanation on standard
+/// output; exit 2 for an unknown code.
+fn explain(code: &str) -> ExitCode {
+    match code.parse::<Code>() {
+        Ok(c) => {
+            let text = format!("{}: {}\n\n{}\n", c.as_str(), c.summary(), c.explanation());
+            let _ = std::io::stdout().lock().write_all(text.as_bytes());
+            ExitCode::SUCCESS
+        }
+        Err(()) => {
+            let known: Vec<&str> = Code::ALL.iter().map(|c| c.as_str()).collect();
+            eprintln!(
+                "error: unknown diagnostic code `{code}`; the codes are {}",
+                known.join(", ")
+            );
+            ExitCode::from(2)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_summary_counts_with_plurals() {
+        let t = Tally {
+            errors: 2,
+            warnings: 1,
+            files: 3,
+        };
+        assert_eq!(t.to_string(), "2 errors, 1 warning in 3 files");
+        let t = Tally {
+            errors: 0,
+            warnings: 0,
+            files: 1,
+        };
+        assert_eq!(t.to_string(), "0 errors, 0 warnings in 1 file");
+    }
+}
