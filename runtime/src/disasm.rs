@@ -72,11 +72,12 @@ impl Program {
         }
 
         let groups: usize = t.rules.iter().map(|r| r.groups.len()).sum();
+        let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
         let mut out = format!(
-            "; srm program, format {FORMAT_VERSION}, vocabulary {:016x}: {} rules, {} track groups\n",
+            "; srm program, format {FORMAT_VERSION}, vocabulary {:016x}: {}, {}\n",
             t.vocab_hash,
-            t.rules.len(),
-            groups
+            plural(t.rules.len(), "rule"),
+            plural(groups, "track group")
         );
         let widths: Vec<usize> = (0..rows[0].len())
             .map(|i| {

@@ -1,5 +1,8 @@
 //! End-to-end tests of `srmc`: each module drives the built binary on files
 //! and checks its output and exit code.
 
+mod build;
 mod check;
+mod disasm;
+mod explain;
 mod util;

@@ -1,0 +1,92 @@
+//! `srmc build RULES.srm -o RULES.srmb`: check a rule file, then compile it
+//! to the decision-table bytecode the rule engine runs. A file with errors
+//! is not compiled.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use srm_compiler::check::Checked;
+use srm_compiler::lower::lower;
+
+use crate::cmd::check::{Color, Format, report};
+use crate::fsutil::write_atomic;
+use crate::load::{self, LoadError, Source};
+
+/// Compile a rule file to bytecode (`.srmb`), after checking it.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The rule file; `-` reads standard input.
+    file: String,
+
+    /// Where to write the program; by default the rule file's path with the
+    /// extension `.srmb`.
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<PathBuf>,
+
+    /// Colour in diagnostics: `auto` colours when standard error is a
+    /// terminal and `NO_COLOR` is not set.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+}
+
+/// Reads and checks the rule file `arg`, reporting its diagnostics on
+/// standard error. The exit code to stop with if it cannot be read (2) or
+/// has errors (1).
+pub fn checked_rules(arg: &str, color: Color) -> Result<(Source, Checked), ExitCode> {
+    let color = color.enabled();
+    match load::read(arg) {
+        Ok(source) => {
+            let (_, checked) = source.check();
+            report(&checked.diagnostics, &source, Format::Text, color);
+            if checked.has_errors() {
+                let n = checked.diagnostics.iter().filter(|d| d.is_error()).count();
+                eprintln!(
+                    "error: `{}` has {n} error{}",
+                    source.name,
+                    if n == 1 { "" } else { "s" }
+                );
+                return Err(ExitCode::from(1));
+            }
+            Ok((source, checked))
+        }
+        Err(LoadError::NotUtf8 { source, diagnostic }) => {
+            report(&[diagnostic], &source, Format::Text, color);
+            Err(ExitCode::from(1))
+        }
+        Err(e @ LoadError::Io { .. }) => {
+            eprintln!("error: {e}");
+            Err(ExitCode::from(2))
+        }
+    }
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let output = match (&args.output, args.file.as_str()) {
+        (Some(o), _) => o.clone(),
+        (None, "-") => {
+            eprintln!("error: give `-o FILE` to build from standard input");
+            return ExitCode::from(2);
+        }
+        (None, file) => Path::new(file).with_extension("srmb"),
+    };
+    let (source, checked) = match checked_rules(&args.file, args.color) {
+        Ok(c) => c,
+        Err(code) => return code,
+    };
+    let program = lower(&checked.rules, &checked.vocab);
+    let bytes = program.to_bytes();
+    if let Err(e) = write_atomic(&output, &bytes) {
+        eprintln!("error: cannot write `{}`: {e}", output.display());
+        return ExitCode::from(2);
+    }
+    eprintln!(
+        "built `{}` from `{}`: {} rule{}, {} bytes, vocabulary {}",
+        output.display(),
+        source.name,
+        program.n_rules(),
+        if program.n_rules() == 1 { "" } else { "s" },
+        bytes.len(),
+        checked.vocab.platform
+    );
+    ExitCode::SUCCESS
+}

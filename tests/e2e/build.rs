@@ -1,0 +1,89 @@
+//! `srmc build`: a checked file becomes a loadable program; a file with
+//! errors is refused and nothing is written.
+
+use crate::util::{srmc, stderr, temp_dir};
+
+fn code(o: &std::process::Output) -> i32 {
+    o.status.code().expect("srmc exits normally")
+}
+
+#[test]
+fn a_clean_file_builds_a_program_that_loads() {
+    let dir = temp_dir("build_clean");
+    let out = dir.join("paper.srmb");
+    let o = srmc(
+        &[
+            "build",
+            "examples/paper_rule.srm",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stderr(&o).contains("1 rule,"), "{}", stderr(&o));
+    let bytes = std::fs::read(&out).unwrap();
+    let vocab = srm_compiler::check::standard_vocabulary();
+    let p = srm_runtime::Program::from_bytes(&bytes, Some(vocab.hash())).unwrap();
+    assert_eq!(
+        (p.n_rules(), p.rule_name(0), p.strengths()),
+        (1, "AvdFrontRobot", &[0.85][..])
+    );
+}
+
+#[test]
+fn the_output_defaults_to_the_rule_file_with_srmb() {
+    let dir = temp_dir("build_default");
+    let rules = dir.join("rules.srm");
+    std::fs::copy(crate::util::root().join("examples/paper_rule.srm"), &rules).unwrap();
+    let o = srmc(&["build", rules.to_str().unwrap()], None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(dir.join("rules.srmb").exists());
+}
+
+#[test]
+fn errors_refuse_the_build_and_write_nothing() {
+    let dir = temp_dir("build_errors");
+    let (rules, out) = (dir.join("bad.srm"), dir.join("bad.srmb"));
+    std::fs::write(
+        &rules,
+        "RULE A (strength = 0.5) IF Stal = false THEN Action = ConsumeTarget\n",
+    )
+    .unwrap();
+    let o = srmc(
+        &[
+            "build",
+            "--color",
+            "never",
+            rules.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 1);
+    assert!(
+        stderr(&o).contains("[E201]") && stderr(&o).contains("has 1 error"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn unreadable_input_and_stdin_without_output_are_usage_errors() {
+    let o = srmc(&["build", "no/such/file.srm"], None);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("cannot read"), "{}", stderr(&o));
+    let o = srmc(&["build", "-"], None);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("-o FILE"), "{}", stderr(&o));
+    let dir = temp_dir("build_stdin");
+    let out = dir.join("a.srmb");
+    let o = srmc(
+        &["build", "-", "-o", out.to_str().unwrap()],
+        Some("RULE A (strength = 1) THEN Action = ConsumeTarget"),
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(out.exists());
+}

@@ -1,0 +1,153 @@
+//! `srmc explain`: the active set, the fired rule and why, the witness, and
+//! the first failing test of every other rule; states in TOML or JSON,
+//! checked against the vocabulary.
+
+use crate::util::{root, srmc, stderr, stdout, temp_dir};
+
+fn code(o: &std::process::Output) -> i32 {
+    o.status.code().expect("srmc exits normally")
+}
+
+const TEAM: &str = "tests/e2e/programs/team.srm";
+
+/// Each state of `states/` against `programs/team.srm`.
+#[test]
+fn states_are_explained_rule_by_rule() {
+    insta::glob!("states/*.toml", |path| {
+        let state = path.strip_prefix(root()).unwrap().to_str().unwrap();
+        let o = srmc(&["explain", TEAM, "--state", state], None);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        insta::assert_snapshot!(stdout(&o));
+    });
+}
+
+#[test]
+fn json_states_mean_the_same_as_toml() {
+    let dir = temp_dir("explain_json");
+    let state = dir.join("team.json");
+    let toml: toml::Table = toml::from_str(
+        &std::fs::read_to_string(root().join("tests/e2e/states/team.toml")).unwrap(),
+    )
+    .unwrap();
+    std::fs::write(&state, serde_json::to_string(&toml).unwrap()).unwrap();
+    let from_json = srmc(&["explain", TEAM, "--state", state.to_str().unwrap()], None);
+    let from_toml = srmc(
+        &["explain", TEAM, "--state", "tests/e2e/states/team.toml"],
+        None,
+    );
+    assert_eq!(code(&from_json), 0, "{}", stderr(&from_json));
+    let body = |o: &std::process::Output| stdout(o).split_once("\n\n").unwrap().1.to_string();
+    assert_eq!(body(&from_json), body(&from_toml));
+}
+
+#[test]
+fn ties_are_drawn_with_the_seed() {
+    let dir = temp_dir("explain_ties");
+    let (rules, state) = (dir.join("tie.srm"), dir.join("s.toml"));
+    std::fs::write(
+        &rules,
+        "RULE Left (strength = 0.5) THEN Action = TurnLeft (Speed = 0, Turn_rate = 10)\n\
+         RULE Right (strength = 0.5) THEN Action = TurnRight (Speed = 0, Turn_rate = 10)\n",
+    )
+    .unwrap();
+    std::fs::write(
+        &state,
+        "Stall = false\nTarget_in_gripper = false\nNo_of_tracks = 0\n",
+    )
+    .unwrap();
+    let mut fired = std::collections::BTreeSet::new();
+    for seed in 0..16 {
+        let o = srmc(
+            &[
+                "explain",
+                rules.to_str().unwrap(),
+                "--state",
+                state.to_str().unwrap(),
+                "--seed",
+                &seed.to_string(),
+            ],
+            None,
+        );
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        let out = stdout(&o);
+        assert!(
+            out.contains(&format!(
+                "drawn (seed {seed}) among the 2 rules of highest strength 0.5: Left, Right"
+            )),
+            "{out}"
+        );
+        let line = out.lines().find(|l| l.starts_with("fires: ")).unwrap();
+        fired.insert(
+            line["fires: ".len()..]
+                .split(' ')
+                .next()
+                .unwrap()
+                .to_string(),
+        );
+    }
+    assert_eq!(fired.len(), 2, "both rules fire for some seed: {fired:?}");
+}
+
+#[test]
+fn bad_states_list_every_error() {
+    let dir = temp_dir("explain_bad_state");
+    let state = dir.join("bad.toml");
+    std::fs::write(
+        &state,
+        "Stal = false\nTarget_in_gripper = 1\nNo_of_tracks = 2.5\n\
+         tracks = [{ Range = 9, Bearing = 0, Orientation = 0, Identity = \"Robt\" }, { Range = 1 }]\n",
+    )
+    .unwrap();
+    let o = srmc(&["explain", TEAM, "--state", state.to_str().unwrap()], None);
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    for expected in [
+        "the robot has no `Stal` (it has Stall, Target_in_gripper, No_of_tracks)",
+        "the robot: `Stall` (bool) is missing",
+        "`Target_in_gripper` of the robot is bool, so 1 is not a value of it",
+        "`No_of_tracks` of the robot is int [0, 32], so 2.5 is not a value of it",
+        "`Range` of track 0 is real [0, 4] m, so 9 is not a value of it",
+        "`Identity` of track 0 is enum {Robot, Target, Obstacle, Opening}, so \"Robt\" is not a value of it",
+        "track 1: `Bearing` (real [-90, 90] deg) is missing",
+    ] {
+        assert!(err.contains(expected), "missing {expected:?} in\n{err}");
+    }
+    assert_eq!(stdout(&o), "");
+}
+
+#[test]
+fn unreadable_or_unknown_state_files_are_usage_errors_and_bad_rules_refused() {
+    let o = srmc(&["explain", TEAM, "--state", "no/such.toml"], None);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("cannot read"), "{}", stderr(&o));
+    let o = srmc(
+        &["explain", TEAM, "--state", "tests/e2e/programs/team.srm"],
+        None,
+    );
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("a state file is `.toml` or `.json`"),
+        "{}",
+        stderr(&o)
+    );
+    let dir = temp_dir("explain_bad_rules");
+    let rules = dir.join("bad.srm");
+    std::fs::write(
+        &rules,
+        "RULE A (strength = 0.5) IF Stal = false THEN Action = ConsumeTarget\n",
+    )
+    .unwrap();
+    let o = srmc(
+        &[
+            "explain",
+            "--color",
+            "never",
+            rules.to_str().unwrap(),
+            "--state",
+            "tests/e2e/states/team.toml",
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("[E201]"), "{}", stderr(&o));
+}
