@@ -1,6 +1,8 @@
 //! The delete half of CreateAndDeleteRules (LearnRules line 6): keeps a
-//! rulebase small by removing weak rules, rules subsumed by a rule of about
-//! the same strength, and, beyond the cap, the weakest rules.
+//! rulebase small by removing weak rules; subsumed rules, which either can
+//! never fire (a stronger rule holds wherever they do: the checker's W404)
+//! or have the same action as a subsumer of about the same strength; and,
+//! beyond the cap, the rules that did not fire, then the weakest.
 
 use srm_compiler::cond::subsumes;
 
@@ -47,13 +49,17 @@ pub fn delete_rules(rb: &mut Rulebase, fired: &[u64], policy: DeletePolicy) -> u
         }
         let rb_b = &rb.rules[b];
         let redundant = rb.rules.iter().enumerate().any(|(a, ra)| {
-            a != b
-                && keep[a]
-                && ra.checked.action == rb_b.checked.action
-                && ra.checked.params == rb_b.checked.params
-                && (ra.strength - rb_b.strength).abs() <= policy.subsumed_within
-                && subsumes(&ra.checked.condition, &rb_b.checked.condition)
-                && (!subsumes(&rb_b.checked.condition, &ra.checked.condition) || a < b)
+            if a == b || !keep[a] || !subsumes(&ra.checked.condition, &rb_b.checked.condition) {
+                return false;
+            }
+            // Shadowed: a stronger rule holds wherever b does, so b never fires.
+            let shadowed = ra.strength > rb_b.strength;
+            let same_action = ra.checked.action == rb_b.checked.action
+                && ra.checked.params == rb_b.checked.params;
+            let similar = (ra.strength - rb_b.strength).abs() <= policy.subsumed_within;
+            let tie_goes_to_later =
+                !subsumes(&rb_b.checked.condition, &ra.checked.condition) || a < b;
+            shadowed || (same_action && similar && tie_goes_to_later)
         });
         if redundant {
             keep[b] = false;

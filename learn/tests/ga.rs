@@ -59,7 +59,22 @@ fn a_subsumed_rule_of_similar_strength_and_same_action_is_deleted() {
     assert_eq!(names(&rb), ["Wide", "Other"], "a different action is not redundant");
 
     let mut far = rulebase(&src.replace("0.52", "0.9"));
-    assert_eq!(delete_rules(&mut far, &[], POLICY), 0, "a much stronger specific rule stays");
+    assert_eq!(delete_rules(&mut far, &[], POLICY), 1, "a much stronger specific rule stays");
+    assert_eq!(names(&far), ["Wide", "Narrow"], "and shadows `Other`, which goes");
+}
+
+#[test]
+fn a_shadowed_rule_is_deleted_whatever_its_action() {
+    let mut rb = rulebase(
+        "RULE Strong (strength = 0.9) IF EXIST (Range < 2 AND Identity = Robot)
+           THEN Action = TurnLeft (Speed = 0, Turn_rate = 30)
+         RULE Hidden (strength = 0.4) IF Stall = false AND EXIST (Range < 1 AND Identity = Robot)
+           THEN Action = MoveStraight (Speed = 0.5)
+         RULE Seen (strength = 0.95) IF Stall = false AND EXIST (Range < 1 AND Identity = Robot)
+           THEN Action = MoveStraight (Speed = 0.5)",
+    );
+    assert_eq!(delete_rules(&mut rb, &[], POLICY), 1);
+    assert_eq!(names(&rb), ["Strong", "Seen"]);
 }
 
 #[test]

@@ -26,6 +26,8 @@ enum Command {
     Check(cmd::check::Args),
     /// Print a compiled program (`.srmb`) as a table, after validating it.
     Disasm(cmd::disasm::Args),
+    /// Score a rulebase on a Table 1 setup: mean ± std of equation (2).
+    Assess(cmd::assess::Args),
     /// Evolve a rulebase with the GA + RL of the paper and print the best one.
     Evolve(cmd::evolve::Args),
     /// Explain what the rules decide in one state, and why.
@@ -38,6 +40,7 @@ fn main() -> ExitCode {
         Command::Build(args) => cmd::build::run(args),
         Command::Check(args) => cmd::check::run(args),
         Command::Disasm(args) => cmd::disasm::run(args),
+        Command::Assess(args) => cmd::assess::run(args),
         Command::Evolve(args) => cmd::evolve::run(args),
         Command::Explain(args) => cmd::explain::run(args),
     }

@@ -3,6 +3,7 @@
 //! Exit codes, for every command: 0 success, 1 the input has errors (or, with
 //! `--check`, is not formatted), 2 usage or I/O errors.
 
+pub mod assess;
 pub mod build;
 pub mod check;
 pub mod disasm;

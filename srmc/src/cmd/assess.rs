@@ -1,0 +1,68 @@
+//! `srmc assess RULES.srm --setup ID`: the paper's performance metric for a
+//! fixed rulebase: the reward of equation (2) over every scenario of a setup
+//! and several seeds, as mean ± standard deviation.
+
+use std::process::ExitCode;
+
+use srm_learn::assess::{Summary, rewards};
+use srm_learn::sim_eval::SimEvaluator;
+
+use crate::cmd::build::checked_rules;
+use crate::cmd::check::Color;
+
+/// Score a rulebase on a Table 1 setup: mean ± std of equation (2).
+#[derive(clap::Args)]
+pub struct Args {
+    /// The rule file; `-` reads standard input.
+    file: String,
+    /// The Table 1 setup: 1, 2, 3 (or 3-15 .. 3-35), 4a, 4b, 4c, 5a, 5b, 5c, 6.
+    #[arg(long, default_value = "1")]
+    setup: String,
+    /// Episodes per scenario, each with its own random streams (seeds 1..=N).
+    #[arg(long, default_value_t = 5)]
+    seeds: u64,
+    /// Run with the simulator's noise model (the stand-in for hardware).
+    #[arg(long)]
+    noise: bool,
+    /// Colour in diagnostics.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+}
+
+/// The seed all assessments key their episodes under, apart from the
+/// learner's streams.
+pub const ASSESS_SEED: u64 = 0xA55E55;
+
+pub fn run(args: Args) -> ExitCode {
+    let (_, checked) = match checked_rules(&args.file, args.color) {
+        Ok(c) => c,
+        Err(code) => return code,
+    };
+    let eval = match SimEvaluator::for_setup(&args.setup, None, args.noise, ASSESS_SEED, &checked.vocab) {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if args.seeds == 0 {
+        eprintln!("error: --seeds must be at least 1");
+        return ExitCode::from(2);
+    }
+    let program = srm_compiler::lower::lower(&checked.rules, &checked.vocab);
+    let strengths: Vec<f64> = checked.rules.iter().map(|r| r.strength).collect();
+    let seeds: Vec<u64> = (1..=args.seeds).collect();
+    let all = rewards(&eval, eval.n_scenarios(), &program, &strengths, &seeds);
+    for (k, chunk) in all.chunks(seeds.len()).enumerate() {
+        println!("scenario {k}: {}", Summary::of(chunk));
+    }
+    println!(
+        "setup {}{}: reward {} over {} scenarios x {} seeds",
+        args.setup,
+        if args.noise { " with noise" } else { "" },
+        Summary::of(&all),
+        eval.n_scenarios(),
+        seeds.len()
+    );
+    ExitCode::SUCCESS
+}
