@@ -2,6 +2,8 @@
 //! stronger rule always overrides (shadowed). Both rest on the one
 //! [`subsumes`] that the learner also uses to delete rules.
 
+use std::collections::HashMap;
+
 use crate::codes::Code;
 use crate::cond::{CheckedRule, subsumes};
 use crate::diag::Diagnostic;
@@ -16,6 +18,48 @@ fn same(a: &CheckedRule, b: &CheckedRule) -> bool {
         && a.params == b.params
         && subsumes(&a.condition, &b.condition)
         && subsumes(&b.condition, &a.condition)
+}
+
+/// Facts about a condition that are necessary for `subsumes(a, b)`, cheap to
+/// compare, so that most pairs of rules are never handed to it.
+struct Shape {
+    /// The own sensors tested, folded into 64 bits.
+    own: u64,
+    exist: bool,
+    not_exist: bool,
+    never: bool,
+}
+
+impl Shape {
+    fn of(r: &CheckedRule) -> Shape {
+        let c = &r.condition;
+        Shape {
+            own: c
+                .own
+                .tests
+                .iter()
+                .fold(0, |m, t| m | 1u64 << (t.feature % 64)),
+            exist: c.groups.iter().any(|g| !g.negated),
+            not_exist: c.groups.iter().any(|g| g.negated),
+            never: c.never_holds(),
+        }
+    }
+
+    /// `false` when `subsumes(a, b)` cannot hold: `a` tests a sensor `b`
+    /// leaves free, or has a kind of group `b` lacks.
+    fn may_subsume(&self, b: &Shape) -> bool {
+        self.own & !b.own == 0 && (!self.exist || b.exist) && (!self.not_exist || b.not_exist)
+    }
+}
+
+/// The action and parameters of a rule, as a hashable key (`-0` is `0`).
+fn call_key(r: &CheckedRule) -> (usize, Vec<u64>) {
+    let bits = r
+        .params
+        .iter()
+        .map(|v| if *v == 0.0 { 0 } else { v.to_bits() })
+        .collect();
+    (r.action, bits)
 }
 
 /// `TurnLeft (Speed = 0, Turn_rate = 30)`.
@@ -37,15 +81,27 @@ fn call(r: &CheckedRule, vocab: &Vocabulary) -> String {
 
 /// Warnings about `rules` as a whole, in rule order: W403 for a rule that
 /// repeats an earlier one, W404 for a rule that never fires because a rule
-/// of strictly higher strength holds whenever it holds. A rule whose
-/// condition never holds is left to W402.
+/// of strictly higher strength holds whenever it holds (the strongest such
+/// rule is named). A rule whose condition never holds is left to W402.
+///
+/// The shadow search is quadratic in the number of rules in the worst case;
+/// a cheap pre-test of each pair keeps it fast on rulebases of thousands.
 pub fn lint(rules: &[CheckedRule], vocab: &Vocabulary) -> Vec<Diagnostic> {
+    let shapes: Vec<Shape> = rules.iter().map(Shape::of).collect();
+    // Rules by strength, strongest first (ties in source order): the first
+    // shadowing rule found is the strongest, the one to outrank.
+    let mut by_strength: Vec<usize> = (0..rules.len()).collect();
+    by_strength.sort_by(|&i, &j| rules[j].strength.total_cmp(&rules[i].strength));
+    let mut calls: HashMap<(usize, Vec<u64>), Vec<usize>> = HashMap::new();
     let mut out = Vec::new();
     for (j, b) in rules.iter().enumerate() {
-        if b.condition.never_holds() {
+        if shapes[j].never {
             continue;
         }
-        if let Some(a) = rules[..j].iter().find(|a| same(a, b)) {
+        let earlier = calls.entry(call_key(b)).or_default();
+        let duplicate = earlier.iter().map(|&i| &rules[i]).find(|a| same(a, b));
+        earlier.push(j);
+        if let Some(a) = duplicate {
             out.push(
                 Diagnostic::new(
                     Code::DuplicateRuleBody,
@@ -60,11 +116,15 @@ pub fn lint(rules: &[CheckedRule], vocab: &Vocabulary) -> Vec<Diagnostic> {
             );
             continue;
         }
-        let shadow = rules.iter().find(|a| {
-            a.strength > b.strength
-                && !a.condition.never_holds()
-                && subsumes(&a.condition, &b.condition)
-        });
+        let shadow = by_strength
+            .iter()
+            .take_while(|&&i| rules[i].strength > b.strength)
+            .find(|&&i| {
+                !shapes[i].never
+                    && shapes[i].may_subsume(&shapes[j])
+                    && subsumes(&rules[i].condition, &b.condition)
+            })
+            .map(|&i| &rules[i]);
         if let Some(a) = shadow {
             let (sa, sb) = (describe::num(a.strength), describe::num(b.strength));
             out.push(
@@ -133,6 +193,17 @@ mod tests {
         assert_eq!(w.len(), 1, "{w:?}");
         assert_eq!(w[0].0, Code::Shadowed);
         assert!(w[0].1.starts_with("rule `Narrow`"), "{}", w[0].1);
+    }
+
+    #[test]
+    fn the_strongest_shadowing_rule_is_named() {
+        let src = "RULE W1 (strength = 0.8) IF EXIST (Range < 2) THEN Action = ConsumeTarget\n\
+                   RULE W2 (strength = 0.95) IF EXIST (Range < 3) THEN Action = ConsumeTarget\n\
+                   RULE N (strength = 0.5) IF EXIST (Range < 1) THEN Action = MoveStraight (Speed = 0.1)\n";
+        let w = warnings(src);
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert_eq!(w[0].1, "rule `W1` can never fire: `W2` always wins over it");
+        assert_eq!(w[1].1, "rule `N` can never fire: `W2` always wins over it");
     }
 
     #[test]
