@@ -10,6 +10,8 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
+use crate::create::{Operator, OperatorRates};
+
 /// The paper's setup 1 configuration, `examples/evolve/setup1.toml`.
 pub const DEFAULT_TOML: &str = include_str!("../../examples/evolve/setup1.toml");
 
@@ -24,6 +26,8 @@ pub struct Config {
     pub scenarios: Vec<usize>,
     pub ga: GaConfig,
     pub rl: RlConfig,
+    /// Relative rates of the mutation operators (`[operators]`).
+    pub operators: OperatorRates,
     /// Whether the simulator's noise model is on while learning.
     pub noise: bool,
 }
@@ -115,6 +119,7 @@ struct RawConfig {
     ga: RawGa,
     #[serde(default)]
     rl: RawRl,
+    operators: Option<Spanned<OperatorRates>>,
 }
 
 #[derive(Deserialize, Default)]
@@ -166,6 +171,7 @@ impl Default for Config {
                 learning_rate: 0.2,
                 default_strength: 0.5,
             },
+            operators: OperatorRates::default(),
             noise: false,
         }
     }
@@ -282,6 +288,31 @@ impl Config {
             }
         })?;
         take(&mut r.default_strength, &rr.default_strength, "rl.default_strength", unit_interval)?;
+
+        if let Some(ops) = &raw.operators {
+            let rates = ops.get_ref();
+            let mut total = 0.0;
+            for op in Operator::MUTATIONS {
+                let v = rates.rate(op);
+                let raw_v = rates.written(op);
+                if !(raw_v.is_finite() && raw_v >= 0.0) {
+                    return Err(ConfigError {
+                        key: format!("operators.{}", op.name()),
+                        span: Some(ops.span()),
+                        message: format!("must be a non-negative number (got {raw_v})"),
+                    });
+                }
+                total += v;
+            }
+            if total <= 0.0 {
+                return Err(ConfigError {
+                    key: "operators".to_string(),
+                    span: Some(ops.span()),
+                    message: "at least one mutation operator needs a positive rate".to_string(),
+                });
+            }
+            c.operators = rates.clone();
+        }
         Ok(c)
     }
 
@@ -339,6 +370,18 @@ mod tests {
         assert_eq!(key, "rl.learning_rate");
         let (key, _) = error("[ga]\npopulation = 4\nelitism = 4\n");
         assert_eq!(key, "ga.elitism");
+    }
+
+    #[test]
+    fn operator_rates_are_read_and_checked() {
+        let c = Config::parse("[operators]\nchange_action = 3\n", SETUPS).unwrap();
+        assert_eq!(c.operators.change_action, 3.0);
+        assert_eq!(c.operators.widen_interval, 1.0);
+        let (key, text) = error("[operators]\nadd_exist = -1\n");
+        assert_eq!(key, "operators.add_exist");
+        assert!(text.starts_with("c.toml:"), "{text}");
+        let (_, text) = error("[operators]\nflip = 1\n");
+        assert!(text.contains("flip"), "{text}");
     }
 
     #[test]

@@ -335,7 +335,14 @@ impl Learner<'_> {
                 let name = format!("Mutant_{g}_{i}_{k}");
                 let parent_rule = &rb.rules[parent];
                 let (rule, operator) =
-                    create::mutate(&self.vocab, &parent_rule.rule, guide.as_ref(), &name, rng);
+                    create::mutate_with(
+                    &self.vocab,
+                    &parent_rule.rule,
+                    guide.as_ref(),
+                    &name,
+                    &c.operators,
+                    rng,
+                );
                 let lineage = Lineage {
                     operator,
                     parent: Some(parent_rule.name().to_string()),

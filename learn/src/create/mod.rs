@@ -168,10 +168,10 @@ impl Default for OperatorRates {
 }
 
 impl OperatorRates {
-    /// The rate of `op`: 0 for the operators that are not mutations, and for
-    /// a negative or non-finite rate.
-    pub fn rate(&self, op: Operator) -> f64 {
-        let r = match op {
+    /// The rate of `op` as written: 0 for the operators that are not
+    /// mutations.
+    pub fn written(&self, op: Operator) -> f64 {
+        match op {
             Operator::Apriori | Operator::Random | Operator::Cover => 0.0,
             Operator::WidenInterval => self.widen_interval,
             Operator::NarrowInterval => self.narrow_interval,
@@ -181,7 +181,13 @@ impl OperatorRates {
             Operator::DropExist => self.drop_exist,
             Operator::ChangeAction => self.change_action,
             Operator::MutateParams => self.mutate_params,
-        };
+        }
+    }
+
+    /// The rate of `op`: 0 for the operators that are not mutations, and for
+    /// a negative or non-finite rate.
+    pub fn rate(&self, op: Operator) -> f64 {
+        let r = self.written(op);
         if r.is_finite() && r > 0.0 { r } else { 0.0 }
     }
 }
