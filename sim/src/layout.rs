@@ -281,10 +281,7 @@ impl Layout {
 
     /// The cell containing `p`.
     pub fn cell_of(&self, p: Point) -> (isize, isize) {
-        (
-            (p.x / self.cell).floor() as isize,
-            (p.y / self.cell).floor() as isize,
-        )
+        (floor_index(p.x / self.cell), floor_index(p.y / self.cell))
     }
 
     /// The centre of cell `(i, j)`.
@@ -322,49 +319,54 @@ impl Layout {
     pub fn cast(&self, origin: Point, dir: Vec2, max: f64) -> Option<(f64, Vec2)> {
         let inv = self.cell.recip();
         let (ox, oy) = (origin.x * inv, origin.y * inv);
-        let (mut i, mut j) = (ox.floor() as isize, oy.floor() as isize);
+        let (i, j) = (floor_index(ox), floor_index(oy));
         if self.solid_at(i, j) {
             return Some((0.0, -dir));
         }
-        let step_i: isize = if dir.x > 0.0 { 1 } else { -1 };
-        let step_j: isize = if dir.y > 0.0 { 1 } else { -1 };
+        // The start cell is floor, and floor never touches the plan's edge
+        // (the loader checks that it is enclosed), so walking from floor to
+        // a neighbouring cell stays inside the plan until it meets a wall:
+        // only the flat cell index needs walking.
+        let cols = self.cols as isize;
+        let mut at = j * cols + i;
+        let (step_i, step_j) = (
+            if dir.x > 0.0 { 1 } else { -1 },
+            if dir.y > 0.0 { 1 } else { -1 },
+        );
         // Distance (in cells) along the ray between vertical / horizontal
-        // grid lines, and to the first of each.
-        let dx = if dir.x != 0.0 {
-            (1.0 / dir.x).abs()
-        } else {
-            f64::INFINITY
+        // grid lines (dx, dy), and to the next of each (tx, ty).
+        let (dx, dy) = (dir.x.recip().abs(), dir.y.recip().abs());
+        let next = |o: f64, c: isize, d: f64, step: f64| {
+            if d > 0.0 {
+                (c as f64 + 1.0 - o) * step
+            } else if d < 0.0 {
+                (o - c as f64) * step
+            } else {
+                f64::INFINITY
+            }
         };
-        let dy = if dir.y != 0.0 {
-            (1.0 / dir.y).abs()
-        } else {
-            f64::INFINITY
-        };
-        let first = |o: f64, c: isize, d: f64, step: f64| match d {
-            0.0 => f64::INFINITY,
-            _ if d > 0.0 => (c as f64 + 1.0 - o) * step,
-            _ => (o - c as f64) * step,
-        };
-        let mut tx = first(ox, i, dir.x, dx);
-        let mut ty = first(oy, j, dir.y, dy);
+        let mut tx = next(ox, i, dir.x, dx);
+        let mut ty = next(oy, j, dir.y, dy);
         let limit = max * inv;
         loop {
-            let (t, normal) = if tx < ty {
-                i += step_i;
-                let t = tx;
+            if tx < ty {
+                if tx > limit {
+                    return None;
+                }
+                at += step_i;
+                if self.solid[at as usize] != 0 {
+                    return Some((tx * self.cell, Vec2::new(-step_i as f64, 0.0)));
+                }
                 tx += dx;
-                (t, Vec2::new(-step_i as f64, 0.0))
             } else {
-                j += step_j;
-                let t = ty;
+                if ty > limit {
+                    return None;
+                }
+                at += step_j * cols;
+                if self.solid[at as usize] != 0 {
+                    return Some((ty * self.cell, Vec2::new(0.0, -step_j as f64)));
+                }
                 ty += dy;
-                (t, Vec2::new(0.0, -step_j as f64))
-            };
-            if t > limit {
-                return None;
-            }
-            if self.solid_at(i, j) {
-                return Some((t * self.cell, normal));
             }
         }
     }
@@ -383,14 +385,8 @@ impl Layout {
     /// outside).
     pub fn disc_hits_wall(&self, c: Point, r: f64) -> bool {
         let inv = self.cell.recip();
-        let (i0, i1) = (
-            ((c.x - r) * inv).floor() as isize,
-            ((c.x + r) * inv).floor() as isize,
-        );
-        let (j0, j1) = (
-            ((c.y - r) * inv).floor() as isize,
-            ((c.y + r) * inv).floor() as isize,
-        );
+        let (i0, i1) = (floor_index((c.x - r) * inv), floor_index((c.x + r) * inv));
+        let (j0, j1) = (floor_index((c.y - r) * inv), floor_index((c.y + r) * inv));
         for j in j0..=j1 {
             for i in i0..=i1 {
                 if !self.solid_at(i, j) {
@@ -416,6 +412,14 @@ impl Layout {
             .flat_map(move |j| (0..self.cols).map(move |i| (i, j)))
             .filter(move |&(i, j)| pred(self.cells[j * self.cols + i]))
     }
+}
+
+/// `x.floor() as isize`, without a call into libm on targets lacking a
+/// rounding instruction (the ray walk's hot path).
+#[inline]
+fn floor_index(x: f64) -> isize {
+    let t = x as isize;
+    if (t as f64) > x { t - 1 } else { t }
 }
 
 /// Groups the `D` cells into straight doorways between two walls, numbers

@@ -91,6 +91,22 @@ impl Default for SensorConfig {
     }
 }
 
+/// The direction of an axis-aligned unit vector (a wall face's normal, a
+/// doorway's axis) relative to `heading`, deg: no `atan2` needed.
+fn face_angle(normal: Vec2, heading: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let world = if normal.x > 0.5 {
+        0.0
+    } else if normal.x < -0.5 {
+        PI
+    } else if normal.y > 0.0 {
+        FRAC_PI_2
+    } else {
+        -FRAC_PI_2
+    };
+    wrap(world - heading).to_degrees()
+}
+
 /// The sensors, ready to sense: the config and the laser's ray directions.
 #[derive(Clone, Debug)]
 pub struct Sensors {
@@ -155,14 +171,22 @@ impl Sensors {
             tracks.push(t);
             true
         };
-        let relative_deg = |dir: Vec2| wrap(dir.y.atan2(dir.x) - pose.heading).to_degrees();
+        let forward = Vec2::new(hc, hs);
+        // In range and in the field of view (|bearing| <= 90 deg), tested
+        // before any trigonometry.
+        let in_view = |p: Point, range: f64| {
+            let d = p - pos;
+            d.norm_squared() <= range * range && d.dot(&forward) >= 0.0
+        };
 
         // Laser: the nearest wall hit per sector.
         for sector in self.rays.chunks(c.rays_per_sector) {
             let mut best: Option<(f64, f64, Vec2)> = None;
             for &(rc, rs, deg) in sector {
                 let dir = Vec2::new(hc * rc - hs * rs, hs * rc + hc * rs);
-                if let Some((d, normal)) = world.layout.cast(pos, dir, c.laser_range)
+                // Only a nearer hit than the sector's best so far matters.
+                let reach = best.map_or(c.laser_range, |(bd, _, _)| bd);
+                if let Some((d, normal)) = world.layout.cast(pos, dir, reach)
                     && best.is_none_or(|(bd, _, _)| d < bd)
                 {
                     best = Some((d, deg, normal));
@@ -170,7 +194,7 @@ impl Sensors {
             }
             if let Some((d, deg, normal)) = best {
                 push(
-                    [d, deg, relative_deg(normal), ID_OBSTACLE],
+                    [d, deg, face_angle(normal, pose.heading), ID_OBSTACLE],
                     c.laser_range,
                     tracks,
                 );
@@ -179,18 +203,20 @@ impl Sensors {
         // Laser: doorways.
         world.opening_index.for_each_near(pos, c.laser_range, |k| {
             let o = &world.layout.openings[k];
-            let (r, b) = pose.range_bearing(o.center);
-            if r <= c.laser_range
-                && b.abs() <= std::f64::consts::FRAC_PI_2
-                && world.layout.line_of_sight(pos, o.center)
-            {
+            if in_view(o.center, c.laser_range) && world.layout.line_of_sight(pos, o.center) {
+                let (r, b) = pose.range_bearing(o.center);
                 let through = if o.axis.dot(&(o.center - pos)) >= 0.0 {
                     o.axis
                 } else {
                     -o.axis
                 };
                 push(
-                    [r, b.to_degrees(), relative_deg(through), ID_OPENING],
+                    [
+                        r,
+                        b.to_degrees(),
+                        face_angle(through, pose.heading),
+                        ID_OPENING,
+                    ],
                     c.laser_range,
                     tracks,
                 );
@@ -202,11 +228,10 @@ impl Sensors {
                 return;
             }
             let other = &world.robots[k].pose;
-            let (r, b) = pose.range_bearing(other.position);
-            if r <= c.fiducial_range
-                && b.abs() <= std::f64::consts::FRAC_PI_2
+            if in_view(other.position, c.fiducial_range)
                 && world.layout.line_of_sight(pos, other.position)
             {
+                let (r, b) = pose.range_bearing(other.position);
                 let orientation = wrap(other.heading - pose.heading).to_degrees();
                 push(
                     [r, b.to_degrees(), orientation, ID_ROBOT],
@@ -226,14 +251,14 @@ impl Sensors {
                     return;
                 }
                 let p = world.targets[k];
+                if !in_view(p, c.fiducial_range.max(reach)) {
+                    return;
+                }
                 let (r, b) = pose.range_bearing(p);
                 if r <= reach && b.abs() <= grip_angle && gripper.is_none_or(|(gr, _)| r < gr) {
                     gripper = Some((r, k));
                 }
-                if r <= c.fiducial_range
-                    && b.abs() <= std::f64::consts::FRAC_PI_2
-                    && world.layout.line_of_sight(pos, p)
-                {
+                if r <= c.fiducial_range && world.layout.line_of_sight(pos, p) {
                     let kept = push(
                         [r, b.to_degrees(), 0.0, ID_TARGET],
                         c.fiducial_range,

@@ -12,7 +12,8 @@ const NONE: u32 = u32::MAX;
 /// Buckets of side `size` over a `width` x `height` area.
 #[derive(Clone, Debug)]
 pub struct Buckets {
-    size: f64,
+    /// One over the bucket side.
+    inv: f64,
     cols: usize,
     rows: usize,
     head: Vec<u32>,
@@ -25,7 +26,7 @@ impl Buckets {
         let cols = (width / size).ceil().max(1.0) as usize;
         let rows = (height / size).ceil().max(1.0) as usize;
         Buckets {
-            size,
+            inv: size.recip(),
             cols,
             rows,
             head: vec![NONE; cols * rows],
@@ -34,8 +35,10 @@ impl Buckets {
     }
 
     fn bucket(&self, p: Point) -> (usize, usize) {
-        let i = ((p.x / self.size).floor().max(0.0) as usize).min(self.cols - 1);
-        let j = ((p.y / self.size).floor().max(0.0) as usize).min(self.rows - 1);
+        // `as usize` saturates negatives (and NaN) to 0 and truncates the
+        // rest, which for non-negative values is the floor.
+        let i = ((p.x * self.inv) as usize).min(self.cols - 1);
+        let j = ((p.y * self.inv) as usize).min(self.rows - 1);
         (i, j)
     }
 
