@@ -147,6 +147,7 @@ pub fn lint(rules: &[CheckedRule], vocab: &Vocabulary) -> Vec<Diagnostic> {
             );
         }
     }
+    super::tidy(&mut out);
     out
 }
 

@@ -93,7 +93,12 @@ pub fn check_rule(rule: &ast::Rule, vocab: &Vocabulary) -> Result<CheckedRule, V
         },
     ) {
         (Some(r), _) => Ok(r),
-        (None, diags) => Err(diags.into_iter().filter(Diagnostic::is_error).collect()),
+        (None, diags) => {
+            let mut errors: Vec<Diagnostic> =
+                diags.into_iter().filter(Diagnostic::is_error).collect();
+            tidy(&mut errors);
+            Err(errors)
+        }
     }
 }
 
@@ -103,7 +108,7 @@ pub fn check_source(src: &str, resolve: Resolver) -> (ast::File, Checked) {
     let (file, mut diags) = crate::parse(src);
     let mut checked = check(&file, resolve);
     diags.append(&mut checked.diagnostics);
-    diag::sort(&mut diags);
+    tidy(&mut diags);
     checked.diagnostics = diags;
     (file, checked)
 }
@@ -148,7 +153,7 @@ pub fn check(file: &ast::File, resolve: Resolver) -> Checked {
             let (v, _, _) = vocab::extend(None, file);
             let vocab = Arc::new(v);
             diags.extend(duplicate_rule_names(file).into_iter().map(|(_, d)| d));
-            diag::sort(&mut diags);
+            tidy(&mut diags);
             return Checked {
                 vocab,
                 rules: Vec::new(),
@@ -174,12 +179,22 @@ pub fn check(file: &ast::File, resolve: Resolver) -> Checked {
     }
     diags.extend(duplicates.into_iter().map(|(_, d)| d));
     diags.extend(lint(&rules, &vocab));
-    diag::sort(&mut diags);
+    tidy(&mut diags);
     Checked {
         vocab,
         rules,
         diagnostics: diags,
     }
+}
+
+/// Sorts diagnostics by position, and each one's labels by position too, so
+/// that a report reads top to bottom (ariadne starts a new section, with a
+/// misleading location, for a label above the one before it).
+pub(crate) fn tidy(diags: &mut [Diagnostic]) {
+    for d in diags.iter_mut() {
+        d.labels.sort_by_key(|l| l.span.start);
+    }
+    diag::sort(diags);
 }
 
 /// E207 for each rule whose name an earlier rule has, with the item index.
@@ -410,7 +425,12 @@ mod tests {
         };
         assert_eq!(d.code, Code::DuplicateRule);
         assert_eq!(d.labels.len(), 2);
-        assert_eq!(d.labels[1].span, 5..6);
+        let first = d
+            .labels
+            .iter()
+            .find(|l| !l.primary)
+            .expect("a secondary label");
+        assert_eq!(first.span, 5..6);
         assert_eq!(c.rules.len(), 1);
     }
 

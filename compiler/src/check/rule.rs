@@ -182,8 +182,11 @@ impl Checker<'_> {
             if let Some(g) = clash {
                 self.diags.push(
                     Diagnostic::new(Code::NeverHolds, "this condition can never hold")
-                        .primary(h.span.clone(), "no track may meet this condition")
-                        .secondary(g.span.clone(), "but a track meeting this one always does")
+                        .primary(
+                            h.span.clone(),
+                            "no track may meet this, yet any track meeting the EXIST does",
+                        )
+                        .secondary(g.span.clone(), "some track must meet this")
                         .help("the rule never fires: narrow the NOT EXIST, or delete the rule"),
                 );
             }

@@ -318,11 +318,8 @@ pub fn conflict(code: Code, message: &str, c: &Conflict, f: &Feature, help: &str
     let d = Diagnostic::new(code, message);
     match &c.with {
         Some(first) => d
-            .primary(
-                c.span.clone(),
-                format!("no value of `{}` passes both this test", f.name),
-            )
-            .secondary(first.clone(), "and this one"),
+            .primary(c.span.clone(), "and this one admit no common value")
+            .secondary(first.clone(), format!("this test of `{}`", f.name)),
         None => d.primary(
             c.span.clone(),
             format!(
