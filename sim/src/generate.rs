@@ -428,7 +428,7 @@ pub fn scenario(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (r, t) = generate(&layout, robots, targets, &[], &mut rng)?;
     Ok(Scenario {
-        name: format!("{} (seed {seed})", layout.name),
+        name: format!("{} (generated)", layout.name),
         layout,
         robots: r,
         targets: t,

@@ -20,7 +20,8 @@ pub fn render(world: &World) -> String {
     let scenario = world.scenario();
     let layout = &scenario.layout;
     let (w, h) = layout.size();
-    let (pw, ph) = (w * SCALE, h * SCALE + HEADER);
+    // Wide enough for the caption even for a small plan.
+    let (pw, ph) = ((w * SCALE).max(640.0), h * SCALE + HEADER);
     let px = |p: Point| (p.x * SCALE, HEADER + (h - p.y) * SCALE);
     let mut s = String::new();
     let _ = writeln!(
@@ -31,7 +32,7 @@ pub fn render(world: &World) -> String {
     let out = world.outcome();
     let _ = writeln!(
         s,
-        r#"<text x="8" y="20" font-size="15">{} — {} robots, step {}: {} of {} targets cleared, {} detected, reward {:.3}</text>"#,
+        r#"<text x="8" y="18" font-size="14">{} — {} robots, step {}: {} of {} targets cleared, {} detected, reward {:.3}</text>"#,
         escape(&scenario.name),
         scenario.robots.len(),
         out.steps,

@@ -32,6 +32,8 @@ enum Command {
     Evolve(cmd::evolve::Args),
     /// Explain what the rules decide in one state, and why.
     Explain(cmd::explain::Args),
+    /// Run one simulated episode with a rulebase and report the reward.
+    Sim(cmd::sim::Args),
 }
 
 fn main() -> ExitCode {
@@ -43,5 +45,6 @@ fn main() -> ExitCode {
         Command::Assess(args) => cmd::assess::run(args),
         Command::Evolve(args) => cmd::evolve::run(args),
         Command::Explain(args) => cmd::explain::run(args),
+        Command::Sim(args) => cmd::sim::run(args),
     }
 }

@@ -5,4 +5,5 @@ mod build;
 mod check;
 mod disasm;
 mod explain;
+mod sim;
 mod util;

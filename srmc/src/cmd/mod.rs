@@ -9,3 +9,4 @@ pub mod check;
 pub mod disasm;
 pub mod evolve;
 pub mod explain;
+pub mod sim;

@@ -1,0 +1,165 @@
+//! `srmc sim RULES.srm --setup N --scenario K --seed S`: run one episode of
+//! a Table 1 scenario (or of a scenario generated on any layout file) with a
+//! rulebase, print what the team achieved, and optionally draw it as SVG.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use srm_compiler::lower::lower;
+use srm_sim::{NoiseConfig, RuleController, Scenario, SimConfig, SimError, World};
+
+use crate::cmd::build::checked_rules;
+use crate::cmd::check::Color;
+use crate::fsutil::write_atomic;
+
+/// Run one simulated episode with a rulebase and report the reward.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The rule file; `-` reads standard input.
+    file: String,
+    /// The Table 1 setup: 1, 2, 3-15 .. 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6.
+    #[arg(long, default_value = "1", conflicts_with = "layout")]
+    setup: String,
+    /// The scenario of the setup, from 1.
+    #[arg(long, default_value_t = 1, conflicts_with = "layout")]
+    scenario: usize,
+    /// The seed of the episode's random streams (and, with `--layout`, of
+    /// the generated scenario).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// A layout file to run on instead of a setup: robots start in its `S`
+    /// cells and targets are placed at random, from the seed.
+    #[arg(long, value_name = "FILE")]
+    layout: Option<PathBuf>,
+    /// With `--layout`: how many robots.
+    #[arg(long, default_value_t = 10, requires = "layout")]
+    robots: usize,
+    /// With `--layout`: how many targets.
+    #[arg(long, default_value_t = 10, requires = "layout")]
+    targets: usize,
+    /// With `--layout`: the most steps (t_max).
+    #[arg(long, default_value_t = 1000, requires = "layout")]
+    steps: usize,
+    /// Turn on the noise model (the stand-in for real hardware).
+    #[arg(long)]
+    noise: bool,
+    /// Draw the floor plan, start poses, trajectories and targets to FILE.
+    #[arg(long, value_name = "FILE")]
+    svg: Option<PathBuf>,
+    /// Colour in diagnostics.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+}
+
+/// A located problem in a layout or setup file is bad input (1); a missing
+/// file or an unknown setup is a usage or I/O error (2).
+fn sim_error(e: &SimError) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(if e.location.is_some() { 1 } else { 2 })
+}
+
+fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
+    if let Some(path) = &args.layout {
+        let layout = srm_sim::load_layout(path).map_err(|e| sim_error(&e))?;
+        if args.robots == 0 || args.targets == 0 || args.steps == 0 {
+            eprintln!("error: --robots, --targets and --steps must be at least 1");
+            return Err(ExitCode::from(2));
+        }
+        return srm_sim::generate::scenario(
+            Arc::new(layout),
+            args.robots,
+            args.targets,
+            args.steps,
+            args.seed,
+        )
+        .map_err(|e| {
+            eprintln!("error: {}: {e}", path.display());
+            ExitCode::from(1)
+        });
+    }
+    let setup = srm_sim::builtin_setup(&args.setup).map_err(|e| sim_error(&e))?;
+    let n = setup.scenarios.len();
+    match args
+        .scenario
+        .checked_sub(1)
+        .and_then(|k| setup.scenarios.get(k))
+    {
+        Some(s) => Ok(s.clone()),
+        None => {
+            eprintln!(
+                "error: setup {} has scenarios 1 to {n}, not {}",
+                setup.id, args.scenario
+            );
+            Err(ExitCode::from(2))
+        }
+    }
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let (source, checked) = match checked_rules(&args.file, args.color) {
+        Ok(c) => c,
+        Err(code) => return code,
+    };
+    let scenario = match scenario(&args) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let program = lower(&checked.rules, &checked.vocab);
+    let strengths = program.strengths().to_vec();
+    let mut controller = match RuleController::new(&program, &strengths, scenario.robots.len()) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!(
+                "error: `{}` cannot drive the simulated robots: {e}",
+                source.name
+            );
+            return ExitCode::from(1);
+        }
+    };
+    let config = SimConfig {
+        noise: args.noise.then(NoiseConfig::default),
+        trace: args.svg.is_some(),
+        ..SimConfig::default()
+    };
+    let mut world = World::new(&scenario, &config);
+    world.reset(args.seed, 0);
+    let out = world.run_episode(&mut controller);
+    println!(
+        "{}, seed {}{}: {} robots, {} targets",
+        scenario.name,
+        args.seed,
+        if args.noise { ", noise on" } else { "" },
+        scenario.robots.len(),
+        out.total
+    );
+    println!("cleared:  {} of {}", out.cleared, out.total);
+    println!(
+        "detected: {} of {} (cleared ones included)",
+        out.detected, out.total
+    );
+    println!(
+        "time:     {} of {} steps ({:.1} s simulated)",
+        out.steps,
+        out.t_max,
+        out.steps as f64 * config.dt
+    );
+    println!(
+        "reward:   {:.3} (baseline {:.2}: {})",
+        out.reward,
+        srm_sim::BASELINE,
+        if out.reward > srm_sim::BASELINE {
+            "above"
+        } else {
+            "not above"
+        }
+    );
+    if let Some(path) = &args.svg {
+        if let Err(e) = write_atomic(path, srm_sim::svg::render(&world).as_bytes()) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return ExitCode::from(2);
+        }
+        eprintln!("drew `{}`", path.display());
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,159 @@
+//! `srmc sim`: one episode, its numbers consistent with equation (2),
+//! repeatable, drawn as SVG; bad layouts, setups and rules refused.
+
+use crate::util::{srmc, stderr, stdout, temp_dir};
+
+fn code(o: &std::process::Output) -> i32 {
+    o.status.code().expect("srmc exits normally")
+}
+
+/// The first number after `label` in the report.
+fn number(report: &str, label: &str) -> f64 {
+    let line = report
+        .lines()
+        .find(|l| l.starts_with(label))
+        .unwrap_or_else(|| panic!("no {label} in {report}"));
+    line[label.len()..]
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+#[test]
+fn an_episode_reports_cleared_detected_time_and_the_reward_of_equation_2() {
+    let args = [
+        "sim",
+        "stdlib/apriori.srm",
+        "--setup",
+        "1",
+        "--scenario",
+        "5",
+        "--seed",
+        "2",
+    ];
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let report = stdout(&o);
+    assert!(
+        report.starts_with("setup 1 scenario 5, seed 2: 10 robots, 10 targets\n"),
+        "{report}"
+    );
+    let cleared = number(&report, "cleared:") as usize;
+    let detected = number(&report, "detected:") as usize;
+    let steps = number(&report, "time:") as usize;
+    let reward = number(&report, "reward:");
+    assert!(cleared <= detected && detected <= 10 && steps <= 1000);
+    let expected = srm_sim::reward(cleared, detected - cleared, 10, steps, 1000);
+    assert!((reward - expected).abs() < 5e-4, "{reward} vs {expected}");
+    // The same seed gives the same episode.
+    assert_eq!(stdout(&srmc(&args, None)), report);
+}
+
+#[test]
+fn the_svg_draws_every_robot_and_target() {
+    let dir = temp_dir("sim_svg");
+    let svg = dir.join("episode.svg");
+    let o = srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--setup",
+            "6",
+            "--scenario",
+            "2",
+            "--noise",
+            "--svg",
+            svg.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stdout(&o).starts_with("setup 6 scenario 2, seed 0, noise on: 5 robots, 4 targets"));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg"));
+    assert_eq!(text.matches("<polyline").count(), 5);
+    assert_eq!(text.matches("<circle").count(), 2 * 5 + 4);
+}
+
+#[test]
+fn a_generated_scenario_runs_on_any_layout_file() {
+    let o = srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--layout",
+            "examples/layouts/6rooms.toml",
+            "--robots",
+            "4",
+            "--targets",
+            "3",
+            "--steps",
+            "50",
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let report = stdout(&o);
+    assert!(
+        report.starts_with("6 rooms (generated), seed 0: 4 robots, 3 targets"),
+        "{report}"
+    );
+    assert!(report.contains("of 50 steps"), "{report}");
+}
+
+#[test]
+fn bad_layouts_setups_and_rules_are_refused() {
+    let dir = temp_dir("sim_bad");
+    let layout = dir.join("bad.toml");
+    std::fs::write(
+        &layout,
+        "name = \"bad\"\ncell = 0.5\nplan = '''\n#####\n#S.?#\n#####\n'''\n",
+    )
+    .unwrap();
+    let o = srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--layout",
+            layout.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 1);
+    assert!(
+        stderr(&o).contains("bad.toml:5:4: unknown plan character '?'"),
+        "{}",
+        stderr(&o)
+    );
+    let o = srmc(&["sim", "stdlib/apriori.srm", "--setup", "9"], None);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("no such built-in setup; choose one of 1, 2, 3-15"),
+        "{}",
+        stderr(&o)
+    );
+    let o = srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--setup",
+            "6",
+            "--scenario",
+            "6",
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("setup 6 has scenarios 1 to 5, not 6"),
+        "{}",
+        stderr(&o)
+    );
+    let o = srmc(
+        &["sim", "-"],
+        Some("RULE R (strength = 0.5) THEN Action = Fly\n"),
+    );
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+}
