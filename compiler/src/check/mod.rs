@@ -28,6 +28,7 @@ use crate::ast::{self, Item, UseDecl, UseTarget};
 use crate::codes::Code;
 use crate::cond::CheckedRule;
 use crate::diag::{self, Diagnostic};
+use crate::lex::{self, Tok};
 use crate::render::line_col;
 use crate::vocab::{STANDARD_NAME, STANDARD_SOURCE, Vocabulary};
 
@@ -103,19 +104,68 @@ pub fn check_rule(rule: &ast::Rule, vocab: &Vocabulary) -> Result<CheckedRule, V
 }
 
 /// Parses and checks `src`: syntax errors and all other diagnostics
-/// together, sorted by position.
+/// together, sorted by position. Rules that use a name whose declaration did
+/// not parse get no error of their own for it, and a `USE` that did not
+/// parse leaves the rules unchecked.
 pub fn check_source(src: &str, resolve: Resolver) -> (ast::File, Checked) {
     let (file, mut diags) = crate::parse(src);
-    let mut checked = check(&file, resolve);
+    let unparsed = if diags.is_empty() {
+        Unparsed::default()
+    } else {
+        unparsed(src, &file)
+    };
+    let mut checked = check_with(&file, resolve, unparsed);
     diags.append(&mut checked.diagnostics);
     tidy(&mut diags);
     checked.diagnostics = diags;
     (file, checked)
 }
 
+/// What the items that did not parse would have declared, read from the
+/// token stream.
+#[derive(Default)]
+struct Unparsed {
+    /// A `USE` did not parse.
+    uses: bool,
+    /// The names of `SENSOR`, `TRACK` and `ACTION` items that did not parse.
+    names: Broken,
+}
+
+fn unparsed(src: &str, file: &ast::File) -> Unparsed {
+    let tokens: Vec<lex::Token> = lex::tokens(src)
+        .into_iter()
+        .filter(|t| !t.tok.is_trivia())
+        .collect();
+    let parsed = |at: usize| file.items.iter().any(|i| i.span().start == at);
+    let mut out = Unparsed::default();
+    for (i, t) in tokens.iter().enumerate() {
+        let set = match t.tok {
+            Tok::Use if !parsed(t.span.start) => {
+                out.uses = true;
+                continue;
+            }
+            Tok::Sensor => &mut out.names.sensors,
+            Tok::Track => &mut out.names.tracks,
+            Tok::Action => &mut out.names.actions,
+            _ => continue,
+        };
+        if let Some(name) = tokens
+            .get(i + 1)
+            .filter(|n| n.tok == Tok::Ident && !parsed(t.span.start))
+        {
+            set.insert(src[name.span.clone()].to_string());
+        }
+    }
+    out
+}
+
 /// Checks a whole file: its vocabulary (used and declared), every rule, and
 /// the warnings across rules. All diagnostics, sorted by position.
 pub fn check(file: &ast::File, resolve: Resolver) -> Checked {
+    check_with(file, resolve, Unparsed::default())
+}
+
+fn check_with(file: &ast::File, resolve: Resolver, unparsed: Unparsed) -> Checked {
     let mut diags = Vec::new();
     let uses: Vec<&UseDecl> = file
         .items
@@ -130,18 +180,21 @@ pub fn check(file: &ast::File, resolve: Resolver) -> Checked {
                 .help("a file uses one vocabulary: to add to it, declare SENSOR, TRACK or ACTION items after the USE"),
         );
     }
-    let declares = file.items.iter().any(|i| {
-        matches!(
-            i,
-            Item::Platform(_) | Item::Sensor(_) | Item::Track(_) | Item::Action(_)
-        )
-    });
+    let declares = !unparsed.names.is_empty()
+        || file.items.iter().any(|i| {
+            matches!(
+                i,
+                Item::Platform(_) | Item::Sensor(_) | Item::Track(_) | Item::Action(_)
+            )
+        });
     let base = match uses.first() {
+        // The USE is reported as a syntax error: judging rules without it would cascade.
+        None if unparsed.uses => Err(None),
         None if declares => Ok(None),
         None => Ok(Some(standard_vocabulary())),
-        Some(u) => load_use(u, resolve).map(Some),
+        Some(u) => load_use(u, resolve).map(Some).map_err(Some),
     };
-    let (vocab, broken) = match base {
+    let (vocab, mut broken) = match base {
         Ok(Some(base)) if !declares => (base, Broken::default()),
         Ok(base) => {
             let (v, broken, more) = vocab::extend(base.as_deref(), file);
@@ -149,7 +202,7 @@ pub fn check(file: &ast::File, resolve: Resolver) -> Checked {
             (Arc::new(v), broken)
         }
         Err(d) => {
-            diags.push(d);
+            diags.extend(d);
             let (v, _, _) = vocab::extend(None, file);
             let vocab = Arc::new(v);
             diags.extend(duplicate_rule_names(file).into_iter().map(|(_, d)| d));
@@ -161,6 +214,7 @@ pub fn check(file: &ast::File, resolve: Resolver) -> Checked {
             };
         }
     };
+    broken.extend(unparsed.names);
 
     let duplicates = duplicate_rule_names(file);
     let scope = Scope {
@@ -414,6 +468,22 @@ mod tests {
             c.rules.is_empty(),
             "rules using broken names are not checked rules"
         );
+    }
+
+    #[test]
+    fn items_that_do_not_parse_cause_no_errors_in_the_rules() {
+        let rule = "RULE R (strength = 0.5) IF Battery < 3 THEN Action = Dock (Speed = 1)";
+        let broken = format!(
+            "USE Pioneer3AT\nSENSOR Battery : real [0, 100] %%\nACTION Dock (Speed : real [0 1])\n{rule}"
+        );
+        assert_eq!(codes(&broken), [Code::Syntax, Code::Syntax]);
+        let fixed = format!(
+            "USE Pioneer3AT\nSENSOR Battery : real [0, 100] %\nACTION Dock (Speed : real [0, 1])\n{rule}"
+        );
+        assert_eq!(codes(&fixed), []);
+        let src =
+            "USE \"arm.srm\" junk\nRULE R (strength = 0.5) IF Holding = true THEN Action = Grab";
+        assert_eq!(codes(src), [Code::Syntax]);
     }
 
     #[test]

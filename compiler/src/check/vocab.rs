@@ -24,6 +24,19 @@ pub struct Broken {
     pub actions: HashSet<String>,
 }
 
+impl Broken {
+    pub fn is_empty(&self) -> bool {
+        self.sensors.is_empty() && self.tracks.is_empty() && self.actions.is_empty()
+    }
+
+    /// Adds the names of `other`.
+    pub fn extend(&mut self, other: Broken) {
+        self.sensors.extend(other.sensors);
+        self.tracks.extend(other.tracks);
+        self.actions.extend(other.actions);
+    }
+}
+
 /// The vocabulary that `file`'s `PLATFORM`, `SENSOR`, `TRACK` and `ACTION`
 /// items declare (its `USE` and rules are ignored), and the diagnostics of
 /// those declarations.
