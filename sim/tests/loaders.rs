@@ -1,0 +1,66 @@
+//! The layout and setup loaders never panic, whatever the text: they return
+//! a layout or a located error.
+
+use proptest::prelude::*;
+use srm_sim::{parse_layout, parse_setup};
+
+const PIECES: &[&str] = &[
+    "name = \"x\"\n",
+    "cell = 0.5\n",
+    "cell = -1\n",
+    "cell = 1e308\n",
+    "plan = '''\n",
+    "'''\n",
+    "\"\"\"\n",
+    "#####\n",
+    "#S..#\n",
+    "#.D.#\n",
+    "#DD.#\n",
+    "# S #\n",
+    "#S\n",
+    "D\n",
+    "\r\n",
+    "x",
+    "°",
+    "\n",
+    "id = \"1\"\n",
+    "layout = \"l.toml\"\n",
+    "max_steps = 10\n",
+    "max_steps = -3\n",
+    "[[scenario]]\n",
+    "robots = [[1.0, 1.2, 0]]\n",
+    "robots = [[1e9, -1, 0]]\n",
+    "targets = [[1.6, 1.2]]\n",
+    "targets = [[\"a\", 1]]\n",
+    "robots = [[nan, 1, 0]]\n",
+    "targets = [[inf, 1]]\n",
+];
+
+const LAYOUT: &str =
+    "name = \"box\"\ncell = 0.5\nplan = '''\n######\n#S...#\n#....#\n######\n'''\n";
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn layouts_load_or_fail_with_a_location(pieces in prop::collection::vec(prop::sample::select(PIECES), 0..24)) {
+        let text: String = pieces.concat();
+        if let Err(e) = parse_layout("f.toml", &text) {
+            prop_assert!(e.location.is_some(), "{e}");
+        }
+    }
+
+    #[test]
+    fn setups_load_or_fail_with_a_location(pieces in prop::collection::vec(prop::sample::select(PIECES), 0..24)) {
+        let text: String = pieces.concat();
+        if let Err(e) = parse_setup("s.toml", &text, &|_| parse_layout("l.toml", LAYOUT)) {
+            prop_assert!(e.location.is_some(), "{e}");
+        }
+    }
+
+    #[test]
+    fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
+        let _ = parse_layout("f.toml", &text);
+        let _ = parse_setup("s.toml", &text, &|_| parse_layout("l.toml", LAYOUT));
+    }
+}
