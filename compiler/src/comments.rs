@@ -30,10 +30,12 @@ pub(crate) fn place(src: &str, tokens: &[Token], lines: &[Line]) -> Vec<(usize, 
     let owner = |at: usize| anchors.partition_point(|&a| a <= at).saturating_sub(1);
     let end = before(lines.len());
 
-    // The start of the next token that is not trivia, for every index.
+    // The start of the next token that is neither trivia nor `(`, for every
+    // index: the printer may open a group at the start of a line where the
+    // source had none, or drop one, so a `(` does not say where a line starts.
     let mut next_code = vec![None; tokens.len() + 1];
     for i in (0..tokens.len()).rev() {
-        next_code[i] = if tokens[i].tok.is_trivia() {
+        next_code[i] = if tokens[i].tok.is_trivia() || tokens[i].tok == Tok::LParen {
             next_code[i + 1]
         } else {
             Some(tokens[i].span.start)
@@ -99,7 +101,7 @@ pub(crate) fn place(src: &str, tokens: &[Token], lines: &[Line]) -> Vec<(usize, 
 }
 
 /// The source offset where each printed line starts: its first tree node, or
-/// the keyword before it that the tree does not hold (`IF`, `THEN`).
+/// the keyword at or before it (see [`Line::keyword`]).
 fn anchors(tokens: &[Token], lines: &[Line]) -> Vec<usize> {
     lines
         .iter()
@@ -107,7 +109,7 @@ fn anchors(tokens: &[Token], lines: &[Line]) -> Vec<usize> {
             let Some(keyword) = line.keyword else {
                 return line.at;
             };
-            let upto = tokens.partition_point(|t| t.span.start < line.at);
+            let upto = tokens.partition_point(|t| t.span.start <= line.at);
             tokens[..upto]
                 .iter()
                 .rev()
@@ -119,9 +121,14 @@ fn anchors(tokens: &[Token], lines: &[Line]) -> Vec<usize> {
 
 /// The text of every comment in `src`, in order, without trailing white space.
 pub fn texts(src: &str) -> Vec<&str> {
-    crate::lex::tokens(src)
-        .into_iter()
+    texts_of(src, &crate::lex::tokens(src))
+}
+
+/// [`texts`] from the tokens of `src`.
+pub(crate) fn texts_of<'s>(src: &'s str, tokens: &[Token]) -> Vec<&'s str> {
+    tokens
+        .iter()
         .filter(|t| t.tok == Tok::Comment)
-        .map(|t| src[t.span].trim_end())
+        .map(|t| src[t.span.clone()].trim_end())
         .collect()
 }

@@ -56,13 +56,18 @@ pub fn format_source(src: &str) -> Result<String, FormatError> {
     let lines = print::layout(&file);
     let extras = comments::place(src, &tokens, &lines);
     let out = print::render(&file, &lines, &extras);
-    verify(src, file, &out)?;
+    verify(src, &tokens, file, &out)?;
     Ok(out)
 }
 
 /// Checks that `out` parses to the same tree as `src` (spans aside) and holds
 /// the same comments in the same order.
-fn verify(src: &str, mut file: crate::ast::File, out: &str) -> Result<(), FormatError> {
+fn verify(
+    src: &str,
+    tokens: &[lex::Token],
+    mut file: crate::ast::File,
+    out: &str,
+) -> Result<(), FormatError> {
     let unsafe_at = |span, message: &str, label: &str| {
         FormatError::Unsafe(vec![
             Diagnostic::new(Code::FormatUnsafe, message)
@@ -95,7 +100,7 @@ fn verify(src: &str, mut file: crate::ast::File, out: &str) -> Result<(), Format
             "this item",
         ));
     }
-    let before = comments::texts(src);
+    let before = comments::texts_of(src, tokens);
     let after = comments::texts(out);
     if before != after {
         let differs = before
@@ -103,11 +108,11 @@ fn verify(src: &str, mut file: crate::ast::File, out: &str) -> Result<(), Format
             .zip(&after)
             .take_while(|(a, b)| a == b)
             .count();
-        let span = lex::tokens(src)
-            .into_iter()
+        let span = tokens
+            .iter()
             .filter(|t| t.tok == lex::Tok::Comment)
             .nth(differs)
-            .map_or(src.len()..src.len(), |t| t.span);
+            .map_or(src.len()..src.len(), |t| t.span.clone());
         return Err(unsafe_at(
             span,
             "formatting would lose or move a comment",

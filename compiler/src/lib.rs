@@ -4,6 +4,8 @@
 //! Nothing here does I/O: callers hand in text and get back trees,
 //! diagnostics and strings.
 
+#[cfg(feature = "arbitrary")]
+pub mod arbitrary;
 pub mod ast;
 pub mod check;
 pub mod codes;
@@ -20,5 +22,5 @@ pub use diag::{Diagnostic, Severity};
 pub use fmt::{FormatError, format_source};
 pub use parse::parse;
 pub mod cond;
-pub mod vocab;
 pub mod render;
+pub mod vocab;

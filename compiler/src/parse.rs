@@ -68,7 +68,8 @@ fn parse_item(src: &str, start: usize, end: usize, tokens: &[lex::Token]) -> Res
 /// Rejects nesting deeper than [`MAX_DEPTH`] before pest recurses into it.
 fn check_depth(tokens: &[lex::Token], start: usize, end: usize) -> Result<(), Diagnostic> {
     let mut depth = 0usize;
-    for t in tokens.iter().filter(|t| t.span.start >= start && t.span.start < end) {
+    let from = tokens.partition_point(|t| t.span.start < start);
+    for t in tokens[from..].iter().take_while(|t| t.span.start < end) {
         match t.tok {
             Tok::LParen | Tok::LBracket | Tok::LBrace => {
                 depth += 1;
@@ -95,9 +96,8 @@ fn syntax_error(e: pest::error::Error<Rule>, src: &str, base: usize, tokens: &[l
         ErrorVariant::ParsingError { positives, .. } => describe_expected(positives),
         ErrorVariant::CustomError { message } => message.clone(),
     };
-    let found = tokens
-        .iter()
-        .find(|t| t.span.start >= at && !t.tok.is_trivia());
+    let from = tokens.partition_point(|t| t.span.start < at);
+    let found = tokens[from..].iter().find(|t| !t.tok.is_trivia());
     let (span, found_text) = match found {
         Some(t) if t.span.start == at => (t.span.clone(), format!("found `{}`", &src[t.span.clone()])),
         _ if at >= src.len() => (src.len()..src.len(), "found the end of the file".to_string()),

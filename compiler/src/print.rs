@@ -72,7 +72,7 @@ pub fn print_file_annotated(file: &File, leading: &dyn Fn(usize) -> Vec<String>)
     for (l, line) in lines.iter().enumerate() {
         if starts_item(&lines, l) {
             for text in leading(line.item) {
-                for part in text.lines() {
+                for part in text.split('\n') {
                     let part = part.trim_end();
                     let comment = if part.is_empty() {
                         "//".to_string()
@@ -108,8 +108,9 @@ pub(crate) struct Line {
     pub text: String,
     /// The source offset of the first tree node printed on the line.
     pub at: usize,
-    /// `Some(k)`: the line starts with keyword `k` (`IF`, `THEN`), which is
-    /// not in the tree; in the source it is the last `k` token before `at`.
+    /// `Some(k)`: the line starts with keyword `k` (`RULE`, `IF`, `THEN`,
+    /// ...), which the tree does not hold or whose span may not cover; in the
+    /// source it is the last `k` token at or before `at`.
     pub keyword: Option<Tok>,
     /// The index of the item the line belongs to.
     pub item: usize,
@@ -307,19 +308,24 @@ impl Layout {
     }
 
     fn item(&mut self, item: &Item) {
-        let at = item.span().start;
-        let text = match item {
-            Item::Platform(name) => format!("PLATFORM {}", name.name),
+        let (text, keyword) = match item {
+            Item::Platform(name) => (format!("PLATFORM {}", name.name), Tok::Platform),
             Item::Use(u) => match &u.target {
-                UseTarget::Builtin(name) => format!("USE {}", name.name),
-                UseTarget::Path { path, .. } => format!("USE \"{path}\""),
+                UseTarget::Builtin(name) => (format!("USE {}", name.name), Tok::Use),
+                UseTarget::Path { path, .. } => (format!("USE \"{path}\""), Tok::Use),
             },
-            Item::Sensor(d) => format!("SENSOR {}", feature(&d.name, &d.ty, &d.unit)),
-            Item::Track(d) => format!("TRACK {}", feature(&d.name, &d.ty, &d.unit)),
-            Item::Action(a) => action_decl(a),
+            Item::Sensor(d) => (
+                format!("SENSOR {}", feature(&d.name, &d.ty, &d.unit)),
+                Tok::Sensor,
+            ),
+            Item::Track(d) => (
+                format!("TRACK {}", feature(&d.name, &d.ty, &d.unit)),
+                Tok::Track,
+            ),
+            Item::Action(a) => (action_decl(a), Tok::Action),
             Item::Rule(r) => return self.rule(r),
         };
-        self.push(text, at, None);
+        self.push(text, item.span().start, Some(keyword));
     }
 
     fn rule(&mut self, r: &Rule) {
@@ -328,7 +334,7 @@ impl Layout {
             r.name.name,
             format_number(r.strength.value)
         );
-        self.push(head, r.span.start, None);
+        self.push(head, r.span.start, Some(Tok::Rule));
         self.condition(&r.condition);
         let then = format!(
             "{:KEYWORD_COLUMN$}Action = {}{}",
