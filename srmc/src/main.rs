@@ -32,6 +32,7 @@ enum Command {
     Evolve(cmd::evolve::Args),
     /// Explain what the rules decide in one state, and why.
     Explain(cmd::explain::Args),
+    Fmt(cmd::fmt::Args),
     /// Run one simulated episode with a rulebase and report the reward.
     Sim(cmd::sim::Args),
 }
@@ -45,6 +46,7 @@ fn main() -> ExitCode {
         Command::Assess(args) => cmd::assess::run(args),
         Command::Evolve(args) => cmd::evolve::run(args),
         Command::Explain(args) => cmd::explain::run(args),
+        Command::Fmt(args) => cmd::fmt::run(args),
         Command::Sim(args) => cmd::sim::run(args),
     }
 }

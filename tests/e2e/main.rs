@@ -5,5 +5,6 @@ mod build;
 mod check;
 mod disasm;
 mod explain;
+mod fmt;
 mod sim;
 mod util;

@@ -9,4 +9,5 @@ pub mod check;
 pub mod disasm;
 pub mod evolve;
 pub mod explain;
+pub mod fmt;
 pub mod sim;
