@@ -21,7 +21,7 @@ pub fn render(world: &World) -> String {
     let layout = &scenario.layout;
     let (w, h) = layout.size();
     // Wide enough for the caption even for a small plan.
-    let (pw, ph) = ((w * SCALE).max(640.0), h * SCALE + HEADER);
+    let (pw, ph) = ((w * SCALE).max(700.0), h * SCALE + HEADER);
     let px = |p: Point| (p.x * SCALE, HEADER + (h - p.y) * SCALE);
     let mut s = String::new();
     let _ = writeln!(
