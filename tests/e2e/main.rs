@@ -6,5 +6,6 @@ mod check;
 mod disasm;
 mod explain;
 mod fmt;
+mod evolve;
 mod sim;
 mod util;
