@@ -140,7 +140,13 @@ mod tests {
         let toks: Vec<Tok> = tokens("a // b\r\nc").into_iter().map(|t| t.tok).collect();
         assert_eq!(
             toks,
-            vec![Tok::Ident, Tok::Space, Tok::Comment, Tok::Newline, Tok::Ident]
+            vec![
+                Tok::Ident,
+                Tok::Space,
+                Tok::Comment,
+                Tok::Newline,
+                Tok::Ident
+            ]
         );
     }
 

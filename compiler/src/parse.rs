@@ -39,10 +39,10 @@ pub fn parse(src: &str) -> (File, Vec<Diagnostic>) {
         .iter()
         .find(|t| !t.tok.is_trivia() && t.span.start < first)
     {
-        diags.push(
-            Diagnostic::new(Code::Syntax, "expected an item")
-                .primary(junk.span.clone(), "expected RULE, USE, PLATFORM, SENSOR, TRACK or ACTION here"),
-        );
+        diags.push(Diagnostic::new(Code::Syntax, "expected an item").primary(
+            junk.span.clone(),
+            "expected RULE, USE, PLATFORM, SENSOR, TRACK or ACTION here",
+        ));
     }
 
     for (i, &start) in starts.iter().enumerate() {
@@ -56,12 +56,21 @@ pub fn parse(src: &str) -> (File, Vec<Diagnostic>) {
 }
 
 /// Parses the item in `src[start..end]`.
-fn parse_item(src: &str, start: usize, end: usize, tokens: &[lex::Token]) -> Result<Item, Diagnostic> {
+fn parse_item(
+    src: &str,
+    start: usize,
+    end: usize,
+    tokens: &[lex::Token],
+) -> Result<Item, Diagnostic> {
     check_depth(tokens, start, end)?;
     let text = &src[start..end];
-    let mut pairs = SrmParser::parse(Rule::item_entry, text).map_err(|e| syntax_error(e, src, start, tokens))?;
+    let mut pairs = SrmParser::parse(Rule::item_entry, text)
+        .map_err(|e| syntax_error(e, src, start, tokens))?;
     let entry = pairs.next().expect("item_entry matched");
-    let item = entry.into_inner().next().expect("item_entry holds one item");
+    let item = entry
+        .into_inner()
+        .next()
+        .expect("item_entry holds one item");
     Builder { base: start }.item(item)
 }
 
@@ -74,8 +83,10 @@ fn check_depth(tokens: &[lex::Token], start: usize, end: usize) -> Result<(), Di
             Tok::LParen | Tok::LBracket | Tok::LBrace => {
                 depth += 1;
                 if depth > MAX_DEPTH {
-                    return Err(Diagnostic::new(Code::TooDeep, "nesting too deep")
-                        .primary(t.span.clone(), format!("more than {MAX_DEPTH} levels deep here")));
+                    return Err(Diagnostic::new(Code::TooDeep, "nesting too deep").primary(
+                        t.span.clone(),
+                        format!("more than {MAX_DEPTH} levels deep here"),
+                    ));
                 }
             }
             Tok::RParen | Tok::RBracket | Tok::RBrace => depth = depth.saturating_sub(1),
@@ -86,7 +97,12 @@ fn check_depth(tokens: &[lex::Token], start: usize, end: usize) -> Result<(), Di
 }
 
 /// Turns a pest error into a located diagnostic.
-fn syntax_error(e: pest::error::Error<Rule>, src: &str, base: usize, tokens: &[lex::Token]) -> Diagnostic {
+fn syntax_error(
+    e: pest::error::Error<Rule>,
+    src: &str,
+    base: usize,
+    tokens: &[lex::Token],
+) -> Diagnostic {
     let at = base
         + match e.location {
             InputLocation::Pos(p) => p,
@@ -99,12 +115,16 @@ fn syntax_error(e: pest::error::Error<Rule>, src: &str, base: usize, tokens: &[l
     let from = tokens.partition_point(|t| t.span.start < at);
     let found = tokens[from..].iter().find(|t| !t.tok.is_trivia());
     let (span, found_text) = match found {
-        Some(t) if t.span.start == at => (t.span.clone(), format!("found `{}`", &src[t.span.clone()])),
-        _ if at >= src.len() => (src.len()..src.len(), "found the end of the file".to_string()),
+        Some(t) if t.span.start == at => {
+            (t.span.clone(), format!("found `{}`", &src[t.span.clone()]))
+        }
+        _ if at >= src.len() => (
+            src.len()..src.len(),
+            "found the end of the file".to_string(),
+        ),
         _ => (at..at + next_char_len(src, at), "here".to_string()),
     };
-    Diagnostic::new(Code::Syntax, format!("expected {expected}"))
-        .primary(span, found_text)
+    Diagnostic::new(Code::Syntax, format!("expected {expected}")).primary(span, found_text)
 }
 
 fn next_char_len(src: &str, at: usize) -> usize {
@@ -147,8 +167,14 @@ fn rule_name(kind: Rule) -> &'static str {
         Rule::kw_exist => "`EXIST`",
         Rule::kw_strength => "`strength`",
         Rule::kw_action_lhs => "`Action`",
-        Rule::kw_bool | Rule::kw_int | Rule::kw_real | Rule::kw_enum | Rule::bool_type
-        | Rule::int_type | Rule::real_type | Rule::enum_type => "a type (`bool`, `int [lo, hi]`, `real [lo, hi]`, `enum {...}`)",
+        Rule::kw_bool
+        | Rule::kw_int
+        | Rule::kw_real
+        | Rule::kw_enum
+        | Rule::bool_type
+        | Rule::int_type
+        | Rule::real_type
+        | Rule::enum_type => "a type (`bool`, `int [lo, hi]`, `real [lo, hi]`, `enum {...}`)",
         Rule::predicate | Rule::exist | Rule::group | Rule::condition | Rule::not => "a condition",
         Rule::args | Rule::arg => "action arguments",
         Rule::param_decls | Rule::param_decl => "parameter declarations",
@@ -169,12 +195,18 @@ impl Builder {
     }
 
     fn ident(&self, p: Pair<Rule>) -> Ident {
-        Ident { name: p.as_str().to_string(), span: self.span(&p) }
+        Ident {
+            name: p.as_str().to_string(),
+            span: self.span(&p),
+        }
     }
 
     fn number(&self, p: Pair<Rule>) -> Result<Number, Diagnostic> {
         let span = self.span(&p);
-        let value: f64 = p.as_str().parse().expect("the grammar admits only valid floats");
+        let value: f64 = p
+            .as_str()
+            .parse()
+            .expect("the grammar admits only valid floats");
         if !value.is_finite() {
             return Err(Diagnostic::new(Code::BadNumber, "number out of range")
                 .primary(span, "this is not a finite number"));
@@ -193,7 +225,10 @@ impl Builder {
                 let target = match t.as_rule() {
                     Rule::string => {
                         let s = t.as_str();
-                        UseTarget::Path { path: s[1..s.len() - 1].to_string(), span: self.span(&t) }
+                        UseTarget::Path {
+                            path: s[1..s.len() - 1].to_string(),
+                            span: self.span(&t),
+                        }
                     }
                     _ => UseTarget::Builtin(self.ident(t)),
                 };
@@ -203,8 +238,17 @@ impl Builder {
                 let name = self.ident(inner.next().expect("feature name"));
                 let ty = self.type_expr(inner.next().expect("feature type"))?;
                 let unit = inner.next().map(|u| self.ident(u));
-                let decl = FeatureDecl { name, ty, unit, span };
-                if kind == Rule::sensor_decl { Item::Sensor(decl) } else { Item::Track(decl) }
+                let decl = FeatureDecl {
+                    name,
+                    ty,
+                    unit,
+                    span,
+                };
+                if kind == Rule::sensor_decl {
+                    Item::Sensor(decl)
+                } else {
+                    Item::Track(decl)
+                }
             }
             Rule::action_decl => {
                 let name = self.ident(inner.next().expect("action name"));
@@ -218,13 +262,21 @@ impl Builder {
                             }
                         }
                         Rule::needs => {
-                            let cond = q.into_inner().find(|c| c.as_rule() == Rule::condition).expect("needs body");
+                            let cond = q
+                                .into_inner()
+                                .find(|c| c.as_rule() == Rule::condition)
+                                .expect("needs body");
                             needs = Some(self.condition(cond)?);
                         }
                         r => unreachable!("unexpected {r:?} in an action declaration"),
                     }
                 }
-                Item::Action(ActionDecl { name, params, needs, span })
+                Item::Action(ActionDecl {
+                    name,
+                    params,
+                    needs,
+                    span,
+                })
             }
             Rule::rule => Item::Rule(self.rule(inner, span)?),
             r => unreachable!("unexpected item {r:?}"),
@@ -237,7 +289,12 @@ impl Builder {
         let name = self.ident(inner.next().expect("param name"));
         let ty = self.type_expr(inner.next().expect("param type"))?;
         let unit = inner.next().map(|u| self.ident(u));
-        Ok(ParamDecl { name, ty, unit, span })
+        Ok(ParamDecl {
+            name,
+            ty,
+            unit,
+            span,
+        })
     }
 
     fn type_expr(&self, p: Pair<Rule>) -> Result<TypeExpr, Diagnostic> {
@@ -254,7 +311,10 @@ impl Builder {
                     TypeExpr::Real { lo, hi, span }
                 }
             }
-            Rule::enum_type => TypeExpr::Enum { variants: inner.map(|v| self.ident(v)).collect(), span },
+            Rule::enum_type => TypeExpr::Enum {
+                variants: inner.map(|v| self.ident(v)).collect(),
+                span,
+            },
             r => unreachable!("unexpected type {r:?}"),
         })
     }
@@ -266,7 +326,11 @@ impl Builder {
         Ok((lo, hi))
     }
 
-    fn rule<'i>(&self, mut inner: impl Iterator<Item = Pair<'i, Rule>>, span: Span) -> Result<crate::ast::Rule, Diagnostic> {
+    fn rule<'i>(
+        &self,
+        mut inner: impl Iterator<Item = Pair<'i, Rule>>,
+        span: Span,
+    ) -> Result<crate::ast::Rule, Diagnostic> {
         let name = self.ident(inner.next().expect("rule name"));
         let strength = self.number(inner.next().expect("strength"))?;
         let mut condition = Vec::new();
@@ -278,7 +342,13 @@ impl Builder {
                 r => unreachable!("unexpected {r:?} in a rule"),
             }
         }
-        Ok(crate::ast::Rule { name, strength, condition, action: action.expect("the grammar requires THEN"), span })
+        Ok(crate::ast::Rule {
+            name,
+            strength,
+            condition,
+            action: action.expect("the grammar requires THEN"),
+            span,
+        })
     }
 
     /// `THEN Action = Name (args)`; the call's span runs from `Name` to the end.
@@ -296,7 +366,11 @@ impl Builder {
                 args.push(Arg { name, value, span });
             }
         }
-        Ok(ActionCall { span: name.span.start..end, name, args })
+        Ok(ActionCall {
+            span: name.span.start..end,
+            name,
+            args,
+        })
     }
 
     fn condition(&self, p: Pair<Rule>) -> Result<Vec<Conjunct>, Diagnostic> {
@@ -325,7 +399,11 @@ impl Builder {
                             _ => {}
                         }
                     }
-                    out.push(Conjunct::Exist(Exist { negated, body, span }));
+                    out.push(Conjunct::Exist(Exist {
+                        negated,
+                        body,
+                        span,
+                    }));
                 }
                 Rule::predicate => out.push(Conjunct::Pred(self.predicate(q)?)),
                 r => unreachable!("unexpected {r:?} in a condition"),
@@ -355,15 +433,28 @@ impl Builder {
             Rule::interval => {
                 let vspan = self.span(&v);
                 let (lo, hi) = self.interval(v)?;
-                Value::Interval { lo, hi, span: vspan }
+                Value::Interval {
+                    lo,
+                    hi,
+                    span: vspan,
+                }
             }
             Rule::set => {
                 let vspan = self.span(&v);
-                Value::Set { items: v.into_inner().map(|i| self.ident(i)).collect(), span: vspan }
+                Value::Set {
+                    items: v.into_inner().map(|i| self.ident(i)).collect(),
+                    span: vspan,
+                }
             }
             r => unreachable!("unexpected value {r:?}"),
         };
-        Ok(Predicate { feature, op, op_span, value, span })
+        Ok(Predicate {
+            feature,
+            op,
+            op_span,
+            value,
+            span,
+        })
     }
 }
 
@@ -402,16 +493,23 @@ mod tests {
     fn the_papers_rule_parses_as_written() {
         let (file, diags) = parse(PAPER);
         assert!(diags.is_empty(), "{diags:?}");
-        let [Item::Rule(rule)] = file.items.as_slice() else { panic!("one rule expected") };
+        let [Item::Rule(rule)] = file.items.as_slice() else {
+            panic!("one rule expected")
+        };
         assert_eq!(rule.name.name, "AvdFrontRobot");
         assert_eq!(rule.strength.value, 0.85);
         assert_eq!(rule.condition.len(), 3, "the sensor group is flattened");
-        let Conjunct::Exist(e) = &rule.condition[2] else { panic!("EXIST expected") };
+        let Conjunct::Exist(e) = &rule.condition[2] else {
+            panic!("EXIST expected")
+        };
         assert!(!e.negated);
         assert_eq!(e.body.len(), 3);
         assert_eq!(rule.action.name.name, "TurnLeft");
         assert_eq!(rule.action.args.len(), 2);
-        assert_eq!(&PAPER[rule.action.span.clone()], "TurnLeft (Speed = 0, Turn_rate = 30)");
+        assert_eq!(
+            &PAPER[rule.action.span.clone()],
+            "TurnLeft (Speed = 0, Turn_rate = 30)"
+        );
         assert_eq!(&PAPER[rule.span.clone()], PAPER.trim_end());
     }
 
@@ -450,10 +548,16 @@ mod tests {
         let src = "RULE Free (strength = 0.2)\nIF NOT EXIST (Range < 1 AND Identity = {Robot, Obstacle})\nTHEN Action = MoveStraight (Speed = 0.5)";
         let (file, diags) = parse(src);
         assert!(diags.is_empty(), "{diags:?}");
-        let Item::Rule(r) = &file.items[0] else { panic!() };
-        let Conjunct::Exist(e) = &r.condition[0] else { panic!() };
+        let Item::Rule(r) = &file.items[0] else {
+            panic!()
+        };
+        let Conjunct::Exist(e) = &r.condition[0] else {
+            panic!()
+        };
         assert!(e.negated);
-        let Conjunct::Pred(p) = &e.body[1] else { panic!() };
+        let Conjunct::Pred(p) = &e.body[1] else {
+            panic!()
+        };
         assert!(matches!(&p.value, Value::Set { items, .. } if items.len() == 2));
     }
 

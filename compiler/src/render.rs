@@ -13,7 +13,11 @@ pub fn to_text(diags: &[Diagnostic], name: &str, src: &str, color: bool) -> Stri
     let config = Config::new()
         .with_index_type(IndexType::Byte)
         .with_color(color)
-        .with_char_set(if color { CharSet::Unicode } else { CharSet::Ascii });
+        .with_char_set(if color {
+            CharSet::Unicode
+        } else {
+            CharSet::Ascii
+        });
     let source = Source::from(src);
     let mut out = Vec::new();
     for d in diags {
@@ -21,7 +25,13 @@ pub fn to_text(diags: &[Diagnostic], name: &str, src: &str, color: bool) -> Stri
             Severity::Error => ReportKind::Error,
             Severity::Warning => ReportKind::Warning,
         };
-        let at = clamp(d.labels.iter().find(|l| l.primary).map_or(0..0, |l| l.span.clone()), src);
+        let at = clamp(
+            d.labels
+                .iter()
+                .find(|l| l.primary)
+                .map_or(0..0, |l| l.span.clone()),
+            src,
+        );
         let mut report = Report::build(kind, (name, at))
             .with_config(config)
             .with_code(d.code.as_str())
@@ -148,7 +158,10 @@ mod tests {
     #[test]
     fn line_and_column_count_crlf_and_characters() {
         let src = "a°\r\nbc";
-        assert_eq!(line_col(src, src.find('c').unwrap()), LineCol { line: 2, column: 2 });
+        assert_eq!(
+            line_col(src, src.find('c').unwrap()),
+            LineCol { line: 2, column: 2 }
+        );
         assert_eq!(line_col(src, 3), LineCol { line: 1, column: 3 });
     }
 }

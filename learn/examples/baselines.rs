@@ -10,13 +10,18 @@ use srm_learn::sim_eval::SimEvaluator;
 fn main() {
     let mut args = std::env::args().skip(1);
     let setup = args.next().unwrap_or_else(|| "1".to_string());
-    let n_seeds: u64 = args.next().map_or(5, |s| s.parse().expect("SEEDS is a number"));
+    let n_seeds: u64 = args
+        .next()
+        .map_or(5, |s| s.parse().expect("SEEDS is a number"));
     let seeds: Vec<u64> = (1..=n_seeds).collect();
     let vocab = standard_vocabulary();
     let eval = SimEvaluator::for_setup(&setup, None, false, 0xA55E55, &vocab).expect("setup");
 
     let apriori = srm_learn::apriori_rules().expect("apriori checks");
-    let checked: Vec<_> = apriori.iter().map(|r| check_rule(r, &vocab).unwrap()).collect();
+    let checked: Vec<_> = apriori
+        .iter()
+        .map(|r| check_rule(r, &vocab).unwrap())
+        .collect();
     let program = srm_compiler::lower::lower(&checked, &vocab);
     let strengths: Vec<f64> = checked.iter().map(|r| r.strength).collect();
     let r = rewards(&eval, eval.n_scenarios(), &program, &strengths, &seeds);
@@ -33,7 +38,16 @@ fn main() {
             .collect();
         let program = srm_compiler::lower::lower(&rules, &vocab);
         let strengths: Vec<f64> = rules.iter().map(|r| r.strength).collect();
-        all.extend(rewards(&eval, eval.n_scenarios(), &program, &strengths, &seeds));
+        all.extend(rewards(
+            &eval,
+            eval.n_scenarios(),
+            &program,
+            &strengths,
+            &seeds,
+        ));
     }
-    println!("20 random rulebases of 8 rules on setup {setup}: {}", Summary::of(&all));
+    println!(
+        "20 random rulebases of 8 rules on setup {setup}: {}",
+        Summary::of(&all)
+    );
 }

@@ -21,7 +21,11 @@ impl Summary {
     pub fn of(xs: &[f64]) -> Summary {
         let n = xs.len();
         if n == 0 {
-            return Summary { mean: 0.0, std: 0.0, n };
+            return Summary {
+                mean: 0.0,
+                std: 0.0,
+                n,
+            };
         }
         let mean = xs.iter().sum::<f64>() / n as f64;
         let var = if n < 2 {
@@ -29,7 +33,11 @@ impl Summary {
         } else {
             xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64
         };
-        Summary { mean, std: var.sqrt(), n }
+        Summary {
+            mean,
+            std: var.sqrt(),
+            n,
+        }
     }
 }
 
@@ -68,6 +76,9 @@ mod tests {
         assert!((s.std - (5.0f64 / 3.0).sqrt()).abs() < 1e-12);
         assert_eq!(Summary::of(&[0.7]).std, 0.0);
         assert_eq!(Summary::of(&[]).n, 0);
-        assert_eq!(format!("{}", Summary::of(&[0.25, 0.75])), "0.500 ± 0.354 (n = 2)");
+        assert_eq!(
+            format!("{}", Summary::of(&[0.25, 0.75])),
+            "0.500 ± 0.354 (n = 2)"
+        );
     }
 }

@@ -88,7 +88,10 @@ impl Checkpoint {
             return Err(CheckpointError::NotACheckpoint);
         }
         if bytes.len() < HEADER {
-            return Err(CheckpointError::Truncated { expected: HEADER, got: bytes.len() });
+            return Err(CheckpointError::Truncated {
+                expected: HEADER,
+                got: bytes.len(),
+            });
         }
         let field = |i: usize| {
             let at = MAGIC.len() + 8 * i;
@@ -103,7 +106,10 @@ impl Checkpoint {
             .and_then(|l| l.checked_add(HEADER))
             .unwrap_or(usize::MAX);
         if bytes.len() != expected_len {
-            return Err(CheckpointError::Truncated { expected: expected_len, got: bytes.len() });
+            return Err(CheckpointError::Truncated {
+                expected: expected_len,
+                got: bytes.len(),
+            });
         }
         let payload = &bytes[HEADER..];
         if srm_runtime::hash(payload) != sum {
@@ -112,7 +118,10 @@ impl Checkpoint {
         let cp: Checkpoint = postcard::from_bytes(payload)
             .map_err(|e| CheckpointError::Undecodable(e.to_string()))?;
         if cp.config_fingerprint != expected {
-            return Err(CheckpointError::Foreign { expected, found: cp.config_fingerprint });
+            return Err(CheckpointError::Foreign {
+                expected,
+                found: cp.config_fingerprint,
+            });
         }
         Ok(cp)
     }
@@ -126,7 +135,13 @@ mod tests {
         Checkpoint {
             config_fingerprint: 42,
             generation: 3,
-            population: vec![Rulebase::default(), Rulebase { rules: Vec::new(), fitness: Some(0.25) }],
+            population: vec![
+                Rulebase::default(),
+                Rulebase {
+                    rules: Vec::new(),
+                    fitness: Some(0.25),
+                },
+            ],
             elites: 1,
             best: None,
             log: Vec::new(),
@@ -143,16 +158,26 @@ mod tests {
     #[test]
     fn foreign_truncated_and_corrupted_checkpoints_are_refused() {
         let bytes = sample().to_bytes();
-        assert!(matches!(Checkpoint::from_bytes(&bytes, 43), Err(CheckpointError::Foreign { .. })));
+        assert!(matches!(
+            Checkpoint::from_bytes(&bytes, 43),
+            Err(CheckpointError::Foreign { .. })
+        ));
         assert!(matches!(
             Checkpoint::from_bytes(&bytes[..bytes.len() - 1], 42),
             Err(CheckpointError::Truncated { .. })
         ));
-        assert_eq!(Checkpoint::from_bytes(b"hello", 42), Err(CheckpointError::NotACheckpoint));
+        assert_eq!(
+            Checkpoint::from_bytes(b"hello", 42),
+            Err(CheckpointError::NotACheckpoint)
+        );
         for i in HEADER..bytes.len() {
             let mut bad = bytes.clone();
             bad[i] ^= 0x10;
-            assert_eq!(Checkpoint::from_bytes(&bad, 42), Err(CheckpointError::Corrupted), "byte {i}");
+            assert_eq!(
+                Checkpoint::from_bytes(&bad, 42),
+                Err(CheckpointError::Corrupted),
+                "byte {i}"
+            );
         }
     }
 

@@ -90,7 +90,10 @@ impl ConfigError {
         let at = self.span.as_ref()?.start.min(src.len());
         let before = &src[..at];
         let line = before.matches('\n').count() + 1;
-        let col = before[before.rfind('\n').map_or(0, |i| i + 1)..].chars().count() + 1;
+        let col = before[before.rfind('\n').map_or(0, |i| i + 1)..]
+            .chars()
+            .count()
+            + 1;
         Some((line, col))
     }
 
@@ -243,51 +246,118 @@ impl Config {
             .find(|(id, _)| *id == c.setup)
             .map_or(0, |(_, n)| *n);
         c.scenarios = (0..n_scenarios).collect();
-        take(&mut c.scenarios, &raw.scenarios, "scenarios", |v: &Vec<usize>| {
-            if v.is_empty() {
-                return Err("must list at least one scenario".to_string());
-            }
-            match v.iter().find(|&&k| k >= n_scenarios) {
-                Some(k) => Err(format!(
-                    "setup {} has scenarios 0 to {} (got {k})",
-                    c.setup,
-                    n_scenarios.saturating_sub(1)
-                )),
-                None => Ok(()),
-            }
-        })?;
+        take(
+            &mut c.scenarios,
+            &raw.scenarios,
+            "scenarios",
+            |v: &Vec<usize>| {
+                if v.is_empty() {
+                    return Err("must list at least one scenario".to_string());
+                }
+                match v.iter().find(|&&k| k >= n_scenarios) {
+                    Some(k) => Err(format!(
+                        "setup {} has scenarios 0 to {} (got {k})",
+                        c.setup,
+                        n_scenarios.saturating_sub(1)
+                    )),
+                    None => Ok(()),
+                }
+            },
+        )?;
         c.noise = raw.noise.unwrap_or(c.noise);
 
         let (g, rg) = (&mut c.ga, &raw.ga);
-        take(&mut g.population, &rg.population, "ga.population", at_least(2))?;
-        take(&mut g.generations, &rg.generations, "ga.generations", at_least(1))?;
-        take(&mut g.initial_random_rules, &rg.initial_random_rules, "ga.initial_random_rules", any)?;
-        take(&mut g.create_per_generation, &rg.create_per_generation, "ga.create_per_generation", any)?;
-        take(&mut g.cover_fraction, &rg.cover_fraction, "ga.cover_fraction", unit_interval)?;
+        take(
+            &mut g.population,
+            &rg.population,
+            "ga.population",
+            at_least(2),
+        )?;
+        take(
+            &mut g.generations,
+            &rg.generations,
+            "ga.generations",
+            at_least(1),
+        )?;
+        take(
+            &mut g.initial_random_rules,
+            &rg.initial_random_rules,
+            "ga.initial_random_rules",
+            any,
+        )?;
+        take(
+            &mut g.create_per_generation,
+            &rg.create_per_generation,
+            "ga.create_per_generation",
+            any,
+        )?;
+        take(
+            &mut g.cover_fraction,
+            &rg.cover_fraction,
+            "ga.cover_fraction",
+            unit_interval,
+        )?;
         take(&mut g.max_rules, &rg.max_rules, "ga.max_rules", at_least(1))?;
-        take(&mut g.delete_below, &rg.delete_below, "ga.delete_below", unit_interval)?;
-        take(&mut g.subsumed_within, &rg.subsumed_within, "ga.subsumed_within", unit_interval)?;
-        take(&mut g.crossover_rules, &rg.crossover_rules, "ga.crossover_rules", any)?;
+        take(
+            &mut g.delete_below,
+            &rg.delete_below,
+            "ga.delete_below",
+            unit_interval,
+        )?;
+        take(
+            &mut g.subsumed_within,
+            &rg.subsumed_within,
+            "ga.subsumed_within",
+            unit_interval,
+        )?;
+        take(
+            &mut g.crossover_rules,
+            &rg.crossover_rules,
+            "ga.crossover_rules",
+            any,
+        )?;
         let population = g.population;
         take(&mut g.elitism, &rg.elitism, "ga.elitism", |v: &usize| {
             if *v < population {
                 Ok(())
             } else {
-                Err(format!("must be less than ga.population ({population}), got {v}"))
+                Err(format!(
+                    "must be less than ga.population ({population}), got {v}"
+                ))
             }
         })?;
-        take(&mut g.stop_at_fitness, &rg.stop_at_fitness, "ga.stop_at_fitness", unit_interval)?;
+        take(
+            &mut g.stop_at_fitness,
+            &rg.stop_at_fitness,
+            "ga.stop_at_fitness",
+            unit_interval,
+        )?;
 
         let (r, rr) = (&mut c.rl, &raw.rl);
-        take(&mut r.max_episodes, &rr.max_episodes, "rl.max_episodes", any)?;
-        take(&mut r.learning_rate, &rr.learning_rate, "rl.learning_rate", |v: &f64| {
-            if *v > 0.0 && *v <= 1.0 {
-                Ok(())
-            } else {
-                Err(format!("must be in (0, 1] (got {v})"))
-            }
-        })?;
-        take(&mut r.default_strength, &rr.default_strength, "rl.default_strength", unit_interval)?;
+        take(
+            &mut r.max_episodes,
+            &rr.max_episodes,
+            "rl.max_episodes",
+            any,
+        )?;
+        take(
+            &mut r.learning_rate,
+            &rr.learning_rate,
+            "rl.learning_rate",
+            |v: &f64| {
+                if *v > 0.0 && *v <= 1.0 {
+                    Ok(())
+                } else {
+                    Err(format!("must be in (0, 1] (got {v})"))
+                }
+            },
+        )?;
+        take(
+            &mut r.default_strength,
+            &rr.default_strength,
+            "rl.default_strength",
+            unit_interval,
+        )?;
 
         if let Some(ops) = &raw.operators {
             let rates = ops.get_ref();

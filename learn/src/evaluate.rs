@@ -43,7 +43,9 @@ impl State {
 
     /// Whether rule `r` was active.
     pub fn is_active(&self, r: usize) -> bool {
-        self.active.get(r / 64).is_some_and(|w| w >> (r % 64) & 1 == 1)
+        self.active
+            .get(r / 64)
+            .is_some_and(|w| w >> (r % 64) & 1 == 1)
     }
 }
 

@@ -73,7 +73,11 @@ pub enum Progress {
     /// One more episode simulated.
     Episode,
     /// A generation finished.
-    Generation { generation: usize, best: f64, mean: f64 },
+    Generation {
+        generation: usize,
+        best: f64,
+        mean: f64,
+    },
 }
 
 /// Everything a run needs besides its state.
@@ -96,12 +100,15 @@ impl Learner<'_> {
     pub fn episodes_in_generation(&self, g: usize) -> usize {
         let c = &self.config.ga;
         let elites = if g == 1 { 0 } else { c.elitism };
-        elites * self.config.scenarios.len() + (c.population - elites) * self.episodes_per_rulebase()
+        elites * self.config.scenarios.len()
+            + (c.population - elites) * self.episodes_per_rulebase()
     }
 
     /// Episodes simulated by a whole run that goes to the last generation.
     pub fn total_episodes(&self) -> usize {
-        (1..=self.config.ga.generations).map(|g| self.episodes_in_generation(g)).sum()
+        (1..=self.config.ga.generations)
+            .map(|g| self.episodes_in_generation(g))
+            .sum()
     }
 
     /// The state before generation 1: each rulebase holds the a priori rules
@@ -112,17 +119,28 @@ impl Learner<'_> {
         for i in 0..c.ga.population {
             let mut rules = Vec::new();
             for rule in self.apriori {
-                let lineage = Lineage { operator: Operator::Apriori, parent: None, born: 0 };
+                let lineage = Lineage {
+                    operator: Operator::Apriori,
+                    parent: None,
+                    born: 0,
+                };
                 rules.push(LearnedRule::new(rule.clone(), &self.vocab, lineage)?);
             }
             let mut rng = rng(c.seed, Purpose::Initial, &[i as u64]);
             for k in 0..c.ga.initial_random_rules {
                 let name = format!("Random_0_{i}_{k}");
                 let rule = create::random_rule(&self.vocab, &name, c.rl.default_strength, &mut rng);
-                let lineage = Lineage { operator: Operator::Random, parent: None, born: 0 };
+                let lineage = Lineage {
+                    operator: Operator::Random,
+                    parent: None,
+                    born: 0,
+                };
                 rules.push(LearnedRule::new(rule, &self.vocab, lineage)?);
             }
-            population.push(Rulebase { rules, fitness: None });
+            population.push(Rulebase {
+                rules,
+                fitness: None,
+            });
         }
         Ok(Checkpoint {
             config_fingerprint: c.fingerprint(),
@@ -175,10 +193,17 @@ impl Learner<'_> {
             counts.add(n);
             population.push(rb);
         }
-        let fitness: Vec<f64> = population.iter().map(|r| r.fitness.unwrap_or(0.0)).collect();
+        let fitness: Vec<f64> = population
+            .iter()
+            .map(|r| r.fitness.unwrap_or(0.0))
+            .collect();
         for rb in &population {
             let f = rb.fitness.unwrap_or(0.0);
-            if state.best.as_ref().is_none_or(|(b, _)| f > b.fitness.unwrap_or(0.0)) {
+            if state
+                .best
+                .as_ref()
+                .is_none_or(|(b, _)| f > b.fitness.unwrap_or(0.0))
+            {
                 state.best = Some((rb.clone(), g));
             }
         }
@@ -211,7 +236,11 @@ impl Learner<'_> {
             episodes: counts.episodes,
             seconds: started.elapsed().as_secs_f64(),
         });
-        progress(Progress::Generation { generation: g, best, mean });
+        progress(Progress::Generation {
+            generation: g,
+            best,
+            mean,
+        });
     }
 
     /// Lines 5–11 for rulebase `i` of generation `g`.
@@ -280,7 +309,10 @@ impl Learner<'_> {
             rule.stats = st;
         }
         rb.fitness = Some(total / c.scenarios.len() as f64);
-        let counts = Counts { episodes: c.scenarios.len(), ..Counts::default() };
+        let counts = Counts {
+            episodes: c.scenarios.len(),
+            ..Counts::default()
+        };
         (rb, counts)
     }
 
@@ -322,11 +354,19 @@ impl Learner<'_> {
             let made = if k < n_cover {
                 let state = &e.states[unmatched[rng.random_range(0..unmatched.len())]];
                 let name = format!("Cover_{g}_{i}_{k}");
-                let rule =
-                    create::cover(&self.vocab, &state.sample(), &name, cover_strength, rng);
-                (rule, Lineage { operator: Operator::Cover, parent: None, born: g })
+                let rule = create::cover(&self.vocab, &state.sample(), &name, cover_strength, rng);
+                (
+                    rule,
+                    Lineage {
+                        operator: Operator::Cover,
+                        parent: None,
+                        born: g,
+                    },
+                )
             } else {
-                let Some(parent) = pick_parent(rb, e, rng) else { continue };
+                let Some(parent) = pick_parent(rb, e, rng) else {
+                    continue;
+                };
                 let guides: Vec<usize> = (0..e.states.len())
                     .filter(|&s| e.states[s].is_active(parent))
                     .collect();
@@ -334,8 +374,7 @@ impl Learner<'_> {
                     .then(|| e.states[guides[rng.random_range(0..guides.len())]].sample());
                 let name = format!("Mutant_{g}_{i}_{k}");
                 let parent_rule = &rb.rules[parent];
-                let (rule, operator) =
-                    create::mutate_with(
+                let (rule, operator) = create::mutate_with(
                     &self.vocab,
                     &parent_rule.rule,
                     guide.as_ref(),
@@ -379,8 +418,15 @@ fn pick_parent(rb: &Rulebase, e: &Evaluation, rng: &mut ChaCha8Rng) -> Option<us
     let fired: Vec<usize> = (0..rb.rules.len())
         .filter(|&r| e.fired.get(r).is_some_and(|&f| f > 0))
         .collect();
-    let pool: Vec<usize> = if fired.is_empty() { (0..rb.rules.len()).collect() } else { fired };
-    let weights: Vec<f64> = pool.iter().map(|&r| rb.rules[r].strength.max(0.0)).collect();
+    let pool: Vec<usize> = if fired.is_empty() {
+        (0..rb.rules.len()).collect()
+    } else {
+        fired
+    };
+    let weights: Vec<f64> = pool
+        .iter()
+        .map(|&r| rb.rules[r].strength.max(0.0))
+        .collect();
     roulette(&weights, rng).map(|k| pool[k])
 }
 

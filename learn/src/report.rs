@@ -30,8 +30,7 @@ pub struct GenerationRecord {
 }
 
 /// The CSV header line of [`to_csv`].
-pub const CSV_HEADER: &str =
-    "generation,best,mean,worst,min_rules,mean_rules,max_rules,created,deleted,exchanged,episodes,seconds";
+pub const CSV_HEADER: &str = "generation,best,mean,worst,min_rules,mean_rules,max_rules,created,deleted,exchanged,episodes,seconds";
 
 /// The records as CSV, with a header line.
 pub fn to_csv(log: &[GenerationRecord]) -> String {
@@ -94,19 +93,39 @@ fn draw_curve<DB: DrawingBackend>(
         .y_desc("fitness (equation 2)")
         .draw()?;
     let series = [
-        ("best", BLUE, log.iter().map(|r| (r.generation, r.best)).collect::<Vec<_>>()),
-        ("mean", GREEN, log.iter().map(|r| (r.generation, r.mean)).collect()),
-        ("worst", BLACK, log.iter().map(|r| (r.generation, r.worst)).collect()),
+        (
+            "best",
+            BLUE,
+            log.iter()
+                .map(|r| (r.generation, r.best))
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "mean",
+            GREEN,
+            log.iter().map(|r| (r.generation, r.mean)).collect(),
+        ),
+        (
+            "worst",
+            BLACK,
+            log.iter().map(|r| (r.generation, r.worst)).collect(),
+        ),
     ];
     for (name, color, points) in series {
         chart
-            .draw_series(LineSeries::new(points.iter().copied(), color.stroke_width(2)))?
+            .draw_series(LineSeries::new(
+                points.iter().copied(),
+                color.stroke_width(2),
+            ))?
             .label(name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
         chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
     }
     chart
-        .draw_series(LineSeries::new([(0, baseline), (last, baseline)], RED.stroke_width(1)))?
+        .draw_series(LineSeries::new(
+            [(0, baseline), (last, baseline)],
+            RED.stroke_width(1),
+        ))?
         .label(format!("baseline {baseline}"))
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
     chart
@@ -144,7 +163,10 @@ mod tests {
         let csv = to_csv(&[record(1, 0.2), record(2, 0.4)]);
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(lines[0], CSV_HEADER);
-        assert_eq!(lines[2], "2,0.400000,0.200000,0.000000,3,4.50,6,8,2,4,120,1.250");
+        assert_eq!(
+            lines[2],
+            "2,0.400000,0.200000,0.000000,3,4.50,6,8,2,4,120,1.250"
+        );
         assert_eq!(lines.len(), 3);
     }
 

@@ -83,7 +83,10 @@ impl LearnedRule {
 fn same_condition(a: &Condition, b: &Condition) -> bool {
     let same_conj = |x: &Conj, y: &Conj| {
         x.tests.len() == y.tests.len()
-            && x.tests.iter().zip(&y.tests).all(|(s, t)| s.feature == t.feature && s.set == t.set)
+            && x.tests
+                .iter()
+                .zip(&y.tests)
+                .all(|(s, t)| s.feature == t.feature && s.set == t.set)
     };
     same_conj(&a.own, &b.own)
         && a.groups.len() == b.groups.len()
@@ -161,9 +164,19 @@ fn describe(r: &LearnedRule) -> String {
             p,
             r.lineage.born
         ),
-        None => format!("{} in generation {}", r.lineage.operator.name(), r.lineage.born),
+        None => format!(
+            "{} in generation {}",
+            r.lineage.operator.name(),
+            r.lineage.born
+        ),
     };
-    let times = |n: u64| if n == 1 { "1 time".to_string() } else { format!("{n} times") };
+    let times = |n: u64| {
+        if n == 1 {
+            "1 time".to_string()
+        } else {
+            format!("{n} times")
+        }
+    };
     format!(
         "fired {}, active in {} robot-steps; made by {origin}",
         times(r.stats.fired),

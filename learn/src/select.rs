@@ -10,7 +10,10 @@ use crate::rulebase::Rulebase;
 /// position), then roulette-wheel draws in proportion to fitness (uniform
 /// when every fitness is 0). Rulebases without a fitness count as 0.
 pub fn select<R: Rng + ?Sized>(pop: &[Rulebase], elitism: usize, rng: &mut R) -> Vec<Rulebase> {
-    let fitness: Vec<f64> = pop.iter().map(|r| r.fitness.unwrap_or(0.0).max(0.0)).collect();
+    let fitness: Vec<f64> = pop
+        .iter()
+        .map(|r| r.fitness.unwrap_or(0.0).max(0.0))
+        .collect();
     let mut order: Vec<usize> = (0..pop.len()).collect();
     order.sort_by(|&a, &b| fitness[b].total_cmp(&fitness[a]).then(a.cmp(&b)));
     let mut next: Vec<Rulebase> = order[..elitism.min(pop.len())]
@@ -53,7 +56,9 @@ pub fn crossover(pop: &mut [Rulebase], skip: usize, n: usize) -> usize {
     let skip = skip.min(pop.len());
     let rest = &mut pop[skip..];
     for pair in rest.chunks_exact_mut(2) {
-        let [a, b] = pair else { unreachable!("chunks of two") };
+        let [a, b] = pair else {
+            unreachable!("chunks of two")
+        };
         let to_b = unique_strongest(a, b, n);
         let to_a = unique_strongest(b, a, n);
         exchanged += to_a.len() + to_b.len();
@@ -66,11 +71,7 @@ pub fn crossover(pop: &mut [Rulebase], skip: usize, n: usize) -> usize {
 }
 
 /// Copies of `from`'s `n` strongest rules that `to` lacks.
-fn unique_strongest(
-    from: &Rulebase,
-    to: &Rulebase,
-    n: usize,
-) -> Vec<crate::rulebase::LearnedRule> {
+fn unique_strongest(from: &Rulebase, to: &Rulebase, n: usize) -> Vec<crate::rulebase::LearnedRule> {
     let mut candidates: Vec<_> = from
         .rules
         .iter()

@@ -35,7 +35,13 @@ impl SimEvaluator {
     /// The evaluator for a learning configuration: its setup's selected
     /// scenarios, noise on or off.
     pub fn new(config: &Config, vocab: &Vocabulary) -> Result<Self, String> {
-        Self::for_setup(&config.setup, Some(&config.scenarios), config.noise, config.seed, vocab)
+        Self::for_setup(
+            &config.setup,
+            Some(&config.scenarios),
+            config.noise,
+            config.seed,
+            vocab,
+        )
     }
 
     /// The evaluator for built-in setup `setup`: the scenarios listed (all
@@ -69,7 +75,11 @@ impl SimEvaluator {
             noise: noise.then(NoiseConfig::default),
             ..SimConfig::default()
         };
-        Ok(SimEvaluator { scenarios, sim, seed })
+        Ok(SimEvaluator {
+            scenarios,
+            sim,
+            seed,
+        })
     }
 
     /// The number of scenarios.

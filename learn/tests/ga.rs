@@ -20,19 +20,32 @@ fn rulebase(src: &str) -> Rulebase {
         .items
         .into_iter()
         .map(|item| {
-            let Item::Rule(rule) = item else { panic!("rules only") };
-            let lineage = Lineage { operator: Operator::Apriori, parent: None, born: 0 };
+            let Item::Rule(rule) = item else {
+                panic!("rules only")
+            };
+            let lineage = Lineage {
+                operator: Operator::Apriori,
+                parent: None,
+                born: 0,
+            };
             LearnedRule::new(rule, &vocab, lineage).expect("the test rules check")
         })
         .collect();
-    Rulebase { rules, fitness: None }
+    Rulebase {
+        rules,
+        fitness: None,
+    }
 }
 
 fn names(rb: &Rulebase) -> Vec<&str> {
     rb.rules.iter().map(|r| r.name()).collect()
 }
 
-const POLICY: DeletePolicy = DeletePolicy { below: 0.05, subsumed_within: 0.05, max_rules: 10 };
+const POLICY: DeletePolicy = DeletePolicy {
+    below: 0.05,
+    subsumed_within: 0.05,
+    max_rules: 10,
+};
 
 #[test]
 fn weak_rules_are_deleted_but_never_the_last_one() {
@@ -56,11 +69,23 @@ fn a_subsumed_rule_of_similar_strength_and_same_action_is_deleted() {
                  THEN Action = TurnRight (Speed = 0, Turn_rate = 30)";
     let mut rb = rulebase(src);
     assert_eq!(delete_rules(&mut rb, &[], POLICY), 1);
-    assert_eq!(names(&rb), ["Wide", "Other"], "a different action is not redundant");
+    assert_eq!(
+        names(&rb),
+        ["Wide", "Other"],
+        "a different action is not redundant"
+    );
 
     let mut far = rulebase(&src.replace("0.52", "0.9"));
-    assert_eq!(delete_rules(&mut far, &[], POLICY), 1, "a much stronger specific rule stays");
-    assert_eq!(names(&far), ["Wide", "Narrow"], "and shadows `Other`, which goes");
+    assert_eq!(
+        delete_rules(&mut far, &[], POLICY),
+        1,
+        "a much stronger specific rule stays"
+    );
+    assert_eq!(
+        names(&far),
+        ["Wide", "Narrow"],
+        "and shadows `Other`, which goes"
+    );
 }
 
 #[test]
@@ -84,7 +109,14 @@ fn the_cap_keeps_the_strongest_rules() {
          RULE B (strength = 0.9) IF Stall = false THEN Action = ConsumeTarget
          RULE C (strength = 0.6) IF Target_in_gripper = true THEN Action = ConsumeTarget",
     );
-    let deleted = delete_rules(&mut rb, &[], DeletePolicy { max_rules: 2, ..POLICY });
+    let deleted = delete_rules(
+        &mut rb,
+        &[],
+        DeletePolicy {
+            max_rules: 2,
+            ..POLICY
+        },
+    );
     assert_eq!(deleted, 1);
     assert_eq!(names(&rb), ["B", "C"]);
 }
@@ -97,7 +129,14 @@ fn over_the_cap_rules_that_never_fired_go_first() {
                RULE New (strength = 0.1) IF Target_in_gripper = false THEN Action = ConsumeTarget";
     let mut rb = rulebase(src);
     // A never fired; New has no record yet and counts as firing.
-    let deleted = delete_rules(&mut rb, &[0, 5, 7], DeletePolicy { max_rules: 3, ..POLICY });
+    let deleted = delete_rules(
+        &mut rb,
+        &[0, 5, 7],
+        DeletePolicy {
+            max_rules: 3,
+            ..POLICY
+        },
+    );
     assert_eq!(deleted, 1);
     assert_eq!(names(&rb), ["B", "C", "New"]);
 }
@@ -117,7 +156,9 @@ fn equation_one_moves_only_active_rules_towards_the_reward() {
 fn selection_keeps_the_elite_and_favours_the_fit() {
     let mut pop: Vec<Rulebase> = (0..4)
         .map(|i| {
-            let mut rb = rulebase(&format!("RULE R{i} (strength = 0.5) THEN Action = ConsumeTarget"));
+            let mut rb = rulebase(&format!(
+                "RULE R{i} (strength = 0.5) THEN Action = ConsumeTarget"
+            ));
             rb.fitness = Some([0.1, 0.0, 0.8, 0.1][i]);
             rb
         })
@@ -133,7 +174,10 @@ fn selection_keeps_the_elite_and_favours_the_fit() {
             picks[rb.rules[0].name()[1..].parse::<usize>().unwrap()] += 1;
         }
     }
-    assert_eq!(picks[1], 0, "fitness 0 is never drawn when others are positive");
+    assert_eq!(
+        picks[1], 0,
+        "fitness 0 is never drawn when others are positive"
+    );
     assert!(picks[2] > 3 * picks[0], "{picks:?}");
 }
 

@@ -80,15 +80,25 @@ fn a_killed_run_resumes_to_the_uninterrupted_result() {
         .unwrap();
     let started = Instant::now();
     while !cut.join("checkpoint.srmck").exists() {
-        assert!(started.elapsed() < Duration::from_secs(60), "no checkpoint appeared");
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "no checkpoint appeared"
+        );
         std::thread::sleep(Duration::from_millis(5));
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    assert!(!cut.join("best.srm").exists(), "the run was killed before it finished");
+    assert!(
+        !cut.join("best.srm").exists(),
+        "the run was killed before it finished"
+    );
 
     let again = evolve(&config, &cut, &[]);
-    assert_eq!(again.status.code(), Some(1), "a checkpoint is not silently overwritten");
+    assert_eq!(
+        again.status.code(),
+        Some(1),
+        "a checkpoint is not silently overwritten"
+    );
     assert!(stderr(&again).contains("--resume"), "{}", stderr(&again));
 
     let resumed = evolve(&config, &cut, &["--resume"]);
@@ -108,7 +118,11 @@ fn foreign_and_corrupted_checkpoints_are_refused() {
     let other = write_config(&dir, &TINY.replace("seed = 5", "seed = 6"));
     let o = evolve(&other, &out, &["--resume"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("another configuration"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("another configuration"),
+        "{}",
+        stderr(&o)
+    );
 
     let config = write_config(&dir, TINY);
     let ckpt = out.join("checkpoint.srmck");
@@ -129,7 +143,10 @@ fn a_bad_config_names_the_key_and_line_before_any_work() {
     let o = evolve(&config, &out, &[]);
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
-    assert!(err.contains("config.toml:3:14") && err.contains("ga.population"), "{err}");
+    assert!(
+        err.contains("config.toml:3:14") && err.contains("ga.population"),
+        "{err}"
+    );
     assert!(!out.exists(), "nothing was written");
 
     let config = write_config(&dir, "setup = \"9\"\n");

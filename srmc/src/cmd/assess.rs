@@ -38,13 +38,14 @@ pub fn run(args: Args) -> ExitCode {
         Ok(c) => c,
         Err(code) => return code,
     };
-    let eval = match SimEvaluator::for_setup(&args.setup, None, args.noise, ASSESS_SEED, &checked.vocab) {
-        Ok(e) => e,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    let eval =
+        match SimEvaluator::for_setup(&args.setup, None, args.noise, ASSESS_SEED, &checked.vocab) {
+            Ok(e) => e,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
     if args.seeds == 0 {
         eprintln!("error: --seeds must be at least 1");
         return ExitCode::from(2);

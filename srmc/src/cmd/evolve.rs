@@ -66,7 +66,10 @@ fn evolve(args: &Args) -> Result<(), Failure> {
             std::fs::read_to_string(p)
                 .map_err(|e| Failure::Io(format!("cannot read {}: {e}", p.display())))?,
         ),
-        None => ("<default setup 1 config>".to_string(), DEFAULT_TOML.to_string()),
+        None => (
+            "<default setup 1 config>".to_string(),
+            DEFAULT_TOML.to_string(),
+        ),
     };
     let setups = srm_learn::sim_eval::setup_catalogue();
     let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
@@ -80,8 +83,14 @@ fn evolve(args: &Args) -> Result<(), Failure> {
 
     let vocab = srm_compiler::check::standard_vocabulary();
     let apriori = srm_learn::apriori_rules().map_err(Failure::Input)?;
-    let evaluator = srm_learn::sim_eval::SimEvaluator::new(&config, &vocab).map_err(Failure::Input)?;
-    let learner = Learner { config: &config, vocab: vocab.clone(), apriori: &apriori, evaluator: &evaluator };
+    let evaluator =
+        srm_learn::sim_eval::SimEvaluator::new(&config, &vocab).map_err(Failure::Input)?;
+    let learner = Learner {
+        config: &config,
+        vocab: vocab.clone(),
+        apriori: &apriori,
+        evaluator: &evaluator,
+    };
 
     std::fs::create_dir_all(&args.out)
         .map_err(|e| Failure::Io(format!("cannot create {}: {e}", args.out.display())))?;
@@ -91,12 +100,19 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     let bar = progress_bar(&learner, &state, args.quiet);
     let on_progress = |p: Progress| match p {
         Progress::Episode => bar.inc(1),
-        Progress::Generation { generation, best, mean } => {
+        Progress::Generation {
+            generation,
+            best,
+            mean,
+        } => {
             let line = format!(
                 "generation {generation}/{}: best {best:.4}, mean {mean:.4}",
                 config.ga.generations
             );
-            bar.set_message(format!("gen {generation}/{} best {best:.3}", config.ga.generations));
+            bar.set_message(format!(
+                "gen {generation}/{} best {best:.3}",
+                config.ga.generations
+            ));
             if !args.quiet {
                 bar.println(line);
             }
@@ -120,8 +136,12 @@ fn start_state(
     args: &Args,
 ) -> Result<Checkpoint, Failure> {
     if args.resume {
-        let bytes = std::fs::read(path)
-            .map_err(|e| Failure::Io(format!("cannot resume: cannot read {}: {e}", path.display())))?;
+        let bytes = std::fs::read(path).map_err(|e| {
+            Failure::Io(format!(
+                "cannot resume: cannot read {}: {e}",
+                path.display()
+            ))
+        })?;
         return Checkpoint::from_bytes(&bytes, config.fingerprint())
             .map_err(|e| Failure::Input(format!("cannot resume from {}: {e}", path.display())));
     }
@@ -132,14 +152,18 @@ fn start_state(
             path.display()
         )));
     }
-    learner.initial().map_err(|e| Failure::Input(format!("the a priori rules do not check: {e}")))
+    learner
+        .initial()
+        .map_err(|e| Failure::Input(format!("the a priori rules do not check: {e}")))
 }
 
 fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> ProgressBar {
     if quiet {
         return ProgressBar::hidden();
     }
-    let done: usize = (1..=state.generation).map(|g| learner.episodes_in_generation(g)).sum();
+    let done: usize = (1..=state.generation)
+        .map(|g| learner.episodes_in_generation(g))
+        .sum();
     let bar = ProgressBar::new(learner.total_episodes() as u64);
     bar.set_position(done as u64);
     bar.set_style(
@@ -152,12 +176,20 @@ fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> ProgressB
 }
 
 /// Writes best.srm, log.csv and curve.svg, and prints the best rulebase.
-fn write_outputs(out: &Path, state: &Checkpoint, config: &Config, name: &str) -> Result<(), Failure> {
+fn write_outputs(
+    out: &Path,
+    state: &Checkpoint,
+    config: &Config,
+    name: &str,
+) -> Result<(), Failure> {
     let Some((best, generation)) = &state.best else {
         return Err(Failure::Input("no generation was completed".to_string()));
     };
     let header = vec![
-        format!("Evolved by srmc evolve from {name}: setup {}, seed {}.", config.setup, config.seed),
+        format!(
+            "Evolved by srmc evolve from {name}: setup {}, seed {}.",
+            config.setup, config.seed
+        ),
         format!(
             "Best of {} generations: generation {generation}, fitness {:.4} (mean reward of equation (2) over {} scenario{}).",
             state.generation,
