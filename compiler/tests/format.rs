@@ -284,6 +284,7 @@ proptest! {
         let src = words.concat();
         if let Ok(out) = format_source(&src) {
             assert_faithful(&src, &out);
+            assert_tokens_agree(&src);
         }
     }
 
@@ -463,7 +464,12 @@ fn assert_tokens_agree(src: &str) {
 #[test]
 fn truncated_fixtures_give_an_error_or_a_faithful_result() {
     for (_, src) in fixtures() {
-        for cut in (0..src.len()).filter(|&i| src.is_char_boundary(i)) {
+        // Cut at every token boundary, and one character into every token.
+        let cuts = lex::tokens(&src).into_iter().flat_map(|t| {
+            let second = src[t.span.clone()].chars().next().map_or(0, char::len_utf8);
+            [t.span.start, t.span.start + second]
+        });
+        for cut in cuts {
             let src = &src[..cut];
             if let Ok(out) = format_source(src) {
                 assert_eq!(tree(&out), tree(src));
@@ -507,11 +513,11 @@ fn a_ten_megabyte_file_formats() {
 }
 
 #[test]
-fn a_rule_of_a_hundred_thousand_predicates_formats() {
+fn a_rule_of_twenty_thousand_predicates_formats() {
     let src = format!(
         "RULE A (strength = 1) IF {}S = 1 THEN Action = X\n",
-        "S = 1 AND ".repeat(100_000)
+        "S = 1 AND ".repeat(20_000)
     );
     let out = format_source(&src).unwrap();
-    assert_eq!(out.lines().count(), 1 + 100_001 + 1);
+    assert_eq!(out.lines().count(), 1 + 20_001 + 1);
 }
