@@ -12,6 +12,7 @@ pub mod config;
 pub mod create;
 pub mod delete;
 pub mod evaluate;
+pub mod experiment;
 pub mod learn_rules;
 pub mod report;
 pub mod rl;

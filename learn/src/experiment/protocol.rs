@@ -1,0 +1,708 @@
+//! The protocol configuration (`examples/experiments/paper.toml`), its jobs,
+//! their results as serde data, and the split of the jobs into shards.
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+use srm_compiler::vocab::Vocabulary;
+use srm_runtime::Program;
+use toml::Spanned;
+
+use crate::assess::rewards;
+use crate::config::ConfigError;
+use crate::rulebase::Rulebase;
+use crate::sim_eval::SimEvaluator;
+
+/// The default protocol, `examples/experiments/paper.toml`.
+pub const PAPER_TOML: &str = include_str!("../../../examples/experiments/paper.toml");
+
+/// The version of the job-file format; part of every job key.
+const FORMAT: &str = "srm-experiment-job/1";
+
+/// The setups of the paper's Table 1, in its order.
+pub const TABLE1_SETUPS: &[&str] = &[
+    "1", "2", "3-15", "3-20", "3-25", "3-30", "3-35", "4a", "4b", "4c", "5a", "5b", "5c", "6",
+];
+
+/// A validated protocol.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Protocol {
+    /// The learning configuration's path as written (relative to the protocol
+    /// file); `None` for the built-in setup 1 configuration.
+    pub learning: Option<String>,
+    /// The master seed of the test episodes' random streams.
+    pub seed: u64,
+    /// Episodes per scenario: seeds `1..=seeds`.
+    pub seeds: u64,
+    /// What is tested, in report order.
+    pub tests: Vec<Test>,
+    /// Whether the a priori rules are tested beside the learned ones.
+    pub apriori: bool,
+    /// The significance level of the statements in the report.
+    pub alpha: f64,
+}
+
+/// One test condition: a built-in setup, with the noise model on or off.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Test {
+    pub setup: String,
+    pub noise: bool,
+}
+
+impl Test {
+    /// `2`, `6-noise`: the test's part of file names and CSV rows.
+    pub fn id(&self) -> String {
+        if self.noise {
+            format!("{}-noise", self.setup)
+        } else {
+            self.setup.clone()
+        }
+    }
+}
+
+/// Which rulebase a job tests.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Rules {
+    /// The best rulebase of all generations of the learning run.
+    Learned,
+    /// The hand-written rules of `stdlib/apriori.srm`.
+    Apriori,
+}
+
+impl Rules {
+    /// `learned` or `apriori`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Rules::Learned => "learned",
+            Rules::Apriori => "apriori",
+        }
+    }
+
+    /// `learned` or `a priori`, for people.
+    pub fn label(self) -> &'static str {
+        match self {
+            Rules::Learned => "learned",
+            Rules::Apriori => "a priori",
+        }
+    }
+}
+
+/// One unit of work: a rulebase on a test.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Job {
+    pub rules: Rules,
+    pub test: Test,
+}
+
+impl Job {
+    /// `learned-2`, `apriori-6-noise`.
+    pub fn id(&self) -> String {
+        format!("{}-{}", self.rules.name(), self.test.id())
+    }
+
+    /// The name of the job's result file.
+    pub fn file_name(&self) -> String {
+        format!("{}.json", self.id())
+    }
+
+    /// The key a valid result of this job carries: it changes with anything
+    /// that changes the rewards (the rules, the setup, noise, the seeds).
+    pub fn key(&self, protocol: &Protocol, rules_hash: u64) -> u64 {
+        let parts = (
+            FORMAT,
+            self.rules.name(),
+            &self.test.setup,
+            self.test.noise,
+            protocol.seed,
+            protocol.seeds,
+            rules_hash,
+        );
+        srm_runtime::hash(&postcard::to_allocvec(&parts).expect("a tuple serializes"))
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawProtocol {
+    learning: Option<Spanned<String>>,
+    seed: Option<u64>,
+    seeds: Option<Spanned<u64>>,
+    setups: Option<Spanned<Vec<String>>>,
+    noisy: Option<Spanned<Vec<String>>>,
+    apriori: Option<bool>,
+    alpha: Option<Spanned<f64>>,
+}
+
+impl Protocol {
+    /// Parses and validates a protocol. `known_setups` lists the setup ids
+    /// that exist (as [`crate::sim_eval::setup_catalogue`] gives them); `3`
+    /// stands for its five robot counts.
+    pub fn parse(src: &str, known_setups: &[(&str, usize)]) -> Result<Protocol, ConfigError> {
+        let raw: RawProtocol = toml::from_str(src).map_err(|e| ConfigError {
+            key: String::new(),
+            span: e.span(),
+            message: e.message().trim().to_string(),
+        })?;
+        let error = |key: &str, span: std::ops::Range<usize>, message: String| ConfigError {
+            key: key.to_string(),
+            span: Some(span),
+            message,
+        };
+        let seeds = raw.seeds.as_ref().map_or(Ok(10), |s| match *s.get_ref() {
+            0 => Err(error("seeds", s.span(), "must be at least 1".to_string())),
+            n => Ok(n),
+        })?;
+        let alpha = raw.alpha.as_ref().map_or(Ok(0.05), |a| {
+            let v = *a.get_ref();
+            if v > 0.0 && v < 1.0 {
+                Ok(v)
+            } else {
+                Err(error(
+                    "alpha",
+                    a.span(),
+                    format!("must be between 0 and 1 (got {v})"),
+                ))
+            }
+        })?;
+        let expand = |key: &str, list: &Spanned<Vec<String>>| -> Result<Vec<String>, ConfigError> {
+            let mut out = Vec::new();
+            for id in list.get_ref() {
+                if !known_setups.iter().any(|(k, _)| k == id) {
+                    let ids: Vec<&str> = known_setups.iter().map(|(k, _)| *k).collect();
+                    let message = format!("no setup `{id}`; the setups are {}", ids.join(", "));
+                    return Err(error(key, list.span(), message));
+                }
+                let ids: Vec<String> = if id == "3" {
+                    TABLE1_SETUPS
+                        .iter()
+                        .filter(|s| s.starts_with("3-"))
+                        .map(|s| s.to_string())
+                        .collect()
+                } else {
+                    vec![id.clone()]
+                };
+                for id in ids {
+                    if out.contains(&id) {
+                        return Err(error(
+                            key,
+                            list.span(),
+                            format!("setup `{id}` is listed twice"),
+                        ));
+                    }
+                    out.push(id);
+                }
+            }
+            Ok(out)
+        };
+        let setups = match &raw.setups {
+            Some(list) => expand("setups", list)?,
+            None => TABLE1_SETUPS.iter().map(|s| s.to_string()).collect(),
+        };
+        if setups.is_empty() {
+            let span = raw.setups.as_ref().map_or(0..0, |s| s.span());
+            return Err(error(
+                "setups",
+                span,
+                "must list at least one setup".to_string(),
+            ));
+        }
+        let noisy = match &raw.noisy {
+            Some(list) => expand("noisy", list)?,
+            None => vec!["6".to_string()],
+        };
+        let mut tests: Vec<Test> = setups
+            .iter()
+            .map(|s| Test {
+                setup: s.clone(),
+                noise: false,
+            })
+            .collect();
+        for setup in noisy {
+            // A noisy test follows the noiseless test of the same setup.
+            let at = tests
+                .iter()
+                .position(|t| t.setup == setup)
+                .map_or(tests.len(), |i| i + 1);
+            tests.insert(at, Test { setup, noise: true });
+        }
+        Ok(Protocol {
+            learning: raw.learning.map(|l| l.into_inner()),
+            seed: raw.seed.unwrap_or(DEFAULT_SEED),
+            seeds,
+            tests,
+            apriori: raw.apriori.unwrap_or(true),
+            alpha,
+        })
+    }
+
+    /// The seeds of every scenario's episodes.
+    pub fn seed_list(&self) -> Vec<u64> {
+        (1..=self.seeds).collect()
+    }
+
+    /// The rulebases tested.
+    pub fn rules(&self) -> Vec<Rules> {
+        let mut r = vec![Rules::Learned];
+        if self.apriori {
+            r.push(Rules::Apriori);
+        }
+        r
+    }
+
+    /// Every job, test by test.
+    pub fn jobs(&self) -> Vec<Job> {
+        self.tests
+            .iter()
+            .flat_map(|t| {
+                self.rules().into_iter().map(|rules| Job {
+                    rules,
+                    test: t.clone(),
+                })
+            })
+            .collect()
+    }
+}
+
+/// The master seed of test episodes when the protocol names none: the one
+/// `srmc assess` uses, so that `srmc assess learned.srm --setup ID --seeds N`
+/// reproduces a row of the report.
+pub const DEFAULT_SEED: u64 = 0xA55E55;
+
+/// What the report needs to know about a setup (Table 1's columns).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SetupInfo {
+    pub id: String,
+    pub purpose: String,
+    /// The layout's name, such as `8 rooms, narrow doors`.
+    pub layout: String,
+    /// The building's footprint, m².
+    pub area: f64,
+    /// Robots and targets of the first scenario (Table 1 has one value per
+    /// setup; the built-in scenarios of a setup all share them).
+    pub robots: usize,
+    pub targets: usize,
+    pub max_steps: usize,
+    pub scenarios: usize,
+}
+
+impl SetupInfo {
+    /// The information of built-in setup `id`.
+    pub fn of(id: &str) -> Result<SetupInfo, String> {
+        let setup = srm_sim::builtin_setup(id).map_err(|e| e.to_string())?;
+        let first = setup
+            .scenarios
+            .first()
+            .ok_or_else(|| format!("setup {id} has no scenarios"))?;
+        Ok(SetupInfo {
+            id: setup.id.clone(),
+            purpose: setup.purpose.clone(),
+            layout: first.layout.name.clone(),
+            area: first.layout.area(),
+            robots: first.robots.len(),
+            targets: first.targets.len(),
+            max_steps: first.max_steps,
+            scenarios: setup.scenarios.len(),
+        })
+    }
+
+    /// The number of rooms, from the layout's name (`8 rooms` → 8).
+    pub fn rooms(&self) -> Option<usize> {
+        self.layout.split_whitespace().next()?.parse().ok()
+    }
+
+    /// The paper's x-axis label `[rooms, robots]`, with the layout's
+    /// qualifier if it has one: `[8, 10] narrow doors`.
+    pub fn label(&self) -> String {
+        let rooms = self
+            .rooms()
+            .map_or_else(|| self.layout.clone(), |r| r.to_string());
+        match self.layout.split_once(", ") {
+            Some((_, qualifier)) => format!("[{rooms}, {}] {qualifier}", self.robots),
+            None => format!("[{rooms}, {}]", self.robots),
+        }
+    }
+
+    /// Robot-steps of one episode of every scenario at most: the cost of a
+    /// seed of this setup.
+    pub fn cost(&self) -> u64 {
+        (self.robots * self.max_steps * self.scenarios) as u64
+    }
+}
+
+/// A rulebase compiled for testing.
+pub struct TestedRules {
+    pub rules: Rules,
+    /// The rules as `.srm` text: what is tested, exactly.
+    pub source: String,
+    pub program: Program,
+    pub strengths: Vec<f64>,
+    /// A hash of `source`, part of the job keys.
+    pub hash: u64,
+    pub vocab: std::sync::Arc<Vocabulary>,
+}
+
+impl TestedRules {
+    /// Checks and compiles `source`, which must not `USE` files.
+    pub fn compile(rules: Rules, source: String) -> Result<TestedRules, String> {
+        let (_, checked) = srm_compiler::check::check_source(&source, &|p| {
+            Err(format!("the {} rules cannot USE {p}", rules.label()))
+        });
+        if let Some(d) = checked.diagnostics.iter().find(|d| d.is_error()) {
+            return Err(format!(
+                "the {} rules: {}: {}",
+                rules.label(),
+                d.code.as_str(),
+                d.message
+            ));
+        }
+        let program = srm_compiler::lower::lower(&checked.rules, &checked.vocab);
+        Ok(TestedRules {
+            rules,
+            hash: srm_runtime::hash(source.as_bytes()),
+            strengths: checked.rules.iter().map(|r| r.strength).collect(),
+            program,
+            source,
+            vocab: checked.vocab,
+        })
+    }
+
+    /// The learned rulebase as printed (without a header), compiled back:
+    /// the file a user gets behaves exactly as what was tested.
+    pub fn learned(best: &Rulebase) -> Result<TestedRules, String> {
+        TestedRules::compile(Rules::Learned, best.to_srm(&[]))
+    }
+
+    /// The a priori rules of `stdlib/apriori.srm`.
+    pub fn apriori() -> Result<TestedRules, String> {
+        TestedRules::compile(Rules::Apriori, crate::APRIORI_SOURCE.to_string())
+    }
+}
+
+/// The rewards of one job: one row per scenario, one value per seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JobResult {
+    pub format: String,
+    /// [`Job::key`] of the job under the protocol it ran in.
+    pub key: u64,
+    pub rules: Rules,
+    pub test: Test,
+    pub seed: u64,
+    pub seeds: Vec<u64>,
+    /// Rewards of equation (2), `rewards[scenario][seed]`.
+    pub rewards: Vec<Vec<f64>>,
+    /// Wall time of the job: kept for timings, never part of the report.
+    pub seconds: f64,
+}
+
+/// Why a job file was refused.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JobError {
+    /// Not JSON of the job-file format.
+    Undecodable(String),
+    /// The result of another job, or of this job under another protocol.
+    Foreign,
+    /// Rows or columns missing.
+    Malformed(String),
+}
+
+impl std::fmt::Display for JobError {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            JobError::Undecodable(e) => write!(f, "not a job result: {e}"),
+            JobError::Foreign => write!(
+                f,
+                "computed under another configuration (rules, seeds or setup differ)"
+            ),
+            JobError::Malformed(e) => write!(f, "malformed job result: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for JobError {}
+
+impl JobResult {
+    /// Runs `job` with `rules` under `protocol`, in parallel over scenarios
+    /// and seeds; the rewards do not depend on the thread count.
+    pub fn run(job: &Job, protocol: &Protocol, rules: &TestedRules) -> Result<JobResult, String> {
+        let started = Instant::now();
+        let eval = SimEvaluator::for_setup(
+            &job.test.setup,
+            None,
+            job.test.noise,
+            protocol.seed,
+            &rules.vocab,
+        )?;
+        let seeds = protocol.seed_list();
+        let all = rewards(
+            &eval,
+            eval.n_scenarios(),
+            &rules.program,
+            &rules.strengths,
+            &seeds,
+        );
+        Ok(JobResult {
+            format: FORMAT.to_string(),
+            key: job.key(protocol, rules.hash),
+            rules: job.rules,
+            test: job.test.clone(),
+            seed: protocol.seed,
+            seeds: seeds.clone(),
+            rewards: all.chunks(seeds.len()).map(<[f64]>::to_vec).collect(),
+            seconds: started.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// The result as a small JSON document (one line).
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string(self).expect("a job result serializes");
+        s.push('\n');
+        s
+    }
+
+    /// Reads the result of `job`, which must carry `key` and have one row of
+    /// `seeds` rewards for each of `scenarios` scenarios.
+    pub fn from_json(
+        text: &[u8],
+        job: &Job,
+        key: u64,
+        scenarios: usize,
+        seeds: usize,
+    ) -> Result<JobResult, JobError> {
+        let r: JobResult =
+            serde_json::from_slice(text).map_err(|e| JobError::Undecodable(e.to_string()))?;
+        if r.format != FORMAT {
+            return Err(JobError::Undecodable(format!(
+                "format `{}`, expected `{FORMAT}`",
+                r.format
+            )));
+        }
+        if r.key != key || r.rules != job.rules || r.test != job.test {
+            return Err(JobError::Foreign);
+        }
+        if r.rewards.len() != scenarios {
+            return Err(JobError::Malformed(format!(
+                "{} scenarios, expected {scenarios}",
+                r.rewards.len()
+            )));
+        }
+        if let Some(row) = r.rewards.iter().find(|row| row.len() != seeds) {
+            return Err(JobError::Malformed(format!(
+                "{} seeds, expected {seeds}",
+                row.len()
+            )));
+        }
+        if r.rewards.iter().flatten().any(|x| !x.is_finite()) {
+            return Err(JobError::Malformed("a reward is not a number".to_string()));
+        }
+        Ok(r)
+    }
+}
+
+/// Shard `index` of `count` (1-based, as in `--shard 2/4`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    /// Parses `i/n` with `1 <= i <= n`.
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let bad = || format!("`{s}` is not a shard: write i/n with 1 <= i <= n, such as 2/4");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: usize = i.trim().parse().map_err(|_| bad())?;
+        let count: usize = n.trim().parse().map_err(|_| bad())?;
+        if index == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl Shard {
+    /// The positions (into `costs`) of the jobs of this shard. Jobs go,
+    /// dearest first, to the least-loaded shard (ties to the lower shard):
+    /// every shard computes the same split, and loads stay close.
+    pub fn select(&self, costs: &[u64]) -> Vec<usize> {
+        let mut order: Vec<usize> = (0..costs.len()).collect();
+        order.sort_by(|&a, &b| costs[b].cmp(&costs[a]).then(a.cmp(&b)));
+        let mut load = vec![0u64; self.count];
+        let mut mine = Vec::new();
+        for j in order {
+            let s = (0..self.count)
+                .min_by_key(|&s| (load[s], s))
+                .expect("at least one shard");
+            load[s] += costs[j];
+            if s + 1 == self.index {
+                mine.push(j);
+            }
+        }
+        mine.sort_unstable();
+        mine
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn known() -> Vec<(String, usize)> {
+        crate::sim_eval::setup_catalogue()
+    }
+
+    fn parse(src: &str) -> Result<Protocol, ConfigError> {
+        let k = known();
+        let k: Vec<(&str, usize)> = k.iter().map(|(i, n)| (i.as_str(), *n)).collect();
+        Protocol::parse(src, &k)
+    }
+
+    #[test]
+    fn the_paper_protocol_tests_every_setup_and_setup_6_twice() {
+        let p = parse(PAPER_TOML).unwrap();
+        assert_eq!(p, parse("").unwrap(), "paper.toml states the defaults");
+        let ids: Vec<String> = p.tests.iter().map(Test::id).collect();
+        assert_eq!(ids.len(), TABLE1_SETUPS.len() + 1);
+        assert_eq!(&ids[ids.len() - 2..], ["6", "6-noise"]);
+        assert_eq!(p.jobs().len(), 2 * ids.len());
+        assert_eq!(p.seed, DEFAULT_SEED);
+    }
+
+    #[test]
+    fn setup_3_expands_to_its_robot_counts() {
+        let p = parse("setups = [\"3\"]\nnoisy = []").unwrap();
+        let ids: Vec<String> = p.tests.iter().map(Test::id).collect();
+        assert_eq!(ids, ["3-15", "3-20", "3-25", "3-30", "3-35"]);
+    }
+
+    #[test]
+    fn bad_protocols_name_the_key() {
+        for (src, key) in [
+            ("seeds = 0", "seeds"),
+            ("alpha = 1.5", "alpha"),
+            ("setups = [\"7\"]", "setups"),
+            ("setups = []", "setups"),
+            ("setups = [\"1\", \"1\"]", "setups"),
+            ("noisy = [\"9\"]", "noisy"),
+        ] {
+            assert_eq!(parse(src).unwrap_err().key, key, "{src}");
+        }
+        assert_eq!(parse("sedes = 3").unwrap_err().key, "");
+        assert!(parse("seeds = \"ten\"").is_err());
+    }
+
+    #[test]
+    fn keys_change_with_what_changes_rewards() {
+        let p = parse("").unwrap();
+        let job = &p.jobs()[0];
+        let k = job.key(&p, 7);
+        assert_ne!(k, job.key(&p, 8));
+        assert_ne!(
+            k,
+            job.key(
+                &Protocol {
+                    seeds: 3,
+                    ..p.clone()
+                },
+                7
+            )
+        );
+        assert_ne!(
+            k,
+            job.key(
+                &Protocol {
+                    seed: 1,
+                    ..p.clone()
+                },
+                7
+            )
+        );
+        assert_ne!(k, p.jobs()[1].key(&p, 7));
+        assert_eq!(
+            k,
+            job.key(
+                &Protocol {
+                    alpha: 0.01,
+                    ..p.clone()
+                },
+                7
+            )
+        );
+    }
+
+    #[test]
+    fn job_results_round_trip_exactly_and_refuse_others() {
+        let p = parse("").unwrap();
+        let job = p.jobs()[0].clone();
+        let r = JobResult {
+            format: FORMAT.to_string(),
+            key: job.key(&p, 1),
+            rules: job.rules,
+            test: job.test.clone(),
+            seed: p.seed,
+            seeds: vec![1, 2],
+            rewards: vec![vec![0.1 + 0.2, 1.0 / 3.0], vec![0.35, 2f64.sqrt() / 3.0]],
+            seconds: 0.5,
+        };
+        let text = r.to_json();
+        assert_eq!(
+            JobResult::from_json(text.as_bytes(), &job, r.key, 2, 2),
+            Ok(r.clone())
+        );
+        let other = p.jobs()[1].clone();
+        assert_eq!(
+            JobResult::from_json(text.as_bytes(), &other, r.key, 2, 2),
+            Err(JobError::Foreign)
+        );
+        assert_eq!(
+            JobResult::from_json(text.as_bytes(), &job, 9, 2, 2),
+            Err(JobError::Foreign)
+        );
+        assert!(matches!(
+            JobResult::from_json(text.as_bytes(), &job, r.key, 3, 2),
+            Err(JobError::Malformed(_))
+        ));
+        for n in 0..text.len() - 1 {
+            assert!(JobResult::from_json(&text.as_bytes()[..n], &job, r.key, 2, 2).is_err());
+        }
+    }
+
+    #[test]
+    fn shards_partition_the_jobs_and_balance_them() {
+        let costs = [50, 10, 10, 40, 30, 30, 5, 5];
+        for n in 1..=5 {
+            let mut all: Vec<usize> = Vec::new();
+            let mut loads = Vec::new();
+            for i in 1..=n {
+                let mine = Shard { index: i, count: n }.select(&costs);
+                loads.push(mine.iter().map(|&j| costs[j]).sum::<u64>());
+                all.extend(mine);
+            }
+            all.sort_unstable();
+            assert_eq!(all, (0..costs.len()).collect::<Vec<_>>(), "{n} shards");
+            let (max, min) = (loads.iter().max().unwrap(), loads.iter().min().unwrap());
+            assert!(max - min <= 50, "{n} shards: {loads:?}");
+        }
+        assert_eq!("2/4".parse(), Ok(Shard { index: 2, count: 4 }));
+        for bad in ["0/4", "5/4", "4", "a/b", "1/0", ""] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn setup_labels_follow_the_paper() {
+        assert_eq!(SetupInfo::of("1").unwrap().label(), "[8, 10]");
+        assert_eq!(SetupInfo::of("4b").unwrap().label(), "[8, 10] narrow doors");
+        assert_eq!(SetupInfo::of("5c").unwrap().label(), "[30, 35]");
+        assert_eq!(SetupInfo::of("3-25").unwrap().robots, 25);
+    }
+
+    #[test]
+    fn the_a_priori_rules_compile_for_testing() {
+        let a = TestedRules::apriori().unwrap();
+        assert_eq!(a.strengths.len(), a.program.n_rules());
+        assert!(TestedRules::compile(Rules::Apriori, "RULE".to_string()).is_err());
+    }
+}
