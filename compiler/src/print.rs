@@ -182,13 +182,13 @@ pub(crate) fn render(file: &File, lines: &[Line], extras: &[(usize, Extra)]) -> 
             });
         }
         if let Some(line) = lines.get(l) {
-            let comment =
-                extras
-                    .next_if(|(slot, _)| *slot == after(l))
-                    .map(|(_, extra)| match extra {
-                        Extra::Comment(c) => c.clone(),
-                        Extra::Blank => unreachable!("blank lines go before lines, not after"),
-                    });
+            // Only comments go at the end of a line; blank lines never do.
+            let comment = extras
+                .next_if(|(slot, _)| *slot == after(l))
+                .and_then(|(_, extra)| match extra {
+                    Extra::Comment(c) => Some(c.clone()),
+                    Extra::Blank => None,
+                });
             rows.push(Row::Text {
                 text: line.text.clone(),
                 comment,
