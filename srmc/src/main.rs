@@ -30,6 +30,8 @@ enum Command {
     Assess(cmd::assess::Args),
     /// Evolve a rulebase with the GA + RL of the paper and print the best one.
     Evolve(cmd::evolve::Args),
+    /// Run the paper's experiments: learn, test on every Table 1 setup, report.
+    Experiment(cmd::experiment::Args),
     /// Explain what the rules decide in one state, and why.
     Explain(cmd::explain::Args),
     Fmt(cmd::fmt::Args),
@@ -45,6 +47,7 @@ fn main() -> ExitCode {
         Command::Disasm(args) => cmd::disasm::run(args),
         Command::Assess(args) => cmd::assess::run(args),
         Command::Evolve(args) => cmd::evolve::run(args),
+        Command::Experiment(args) => cmd::experiment::run(args),
         Command::Explain(args) => cmd::explain::run(args),
         Command::Fmt(args) => cmd::fmt::run(args),
         Command::Sim(args) => cmd::sim::run(args),

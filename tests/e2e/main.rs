@@ -7,5 +7,6 @@ mod disasm;
 mod explain;
 mod fmt;
 mod evolve;
+mod experiment;
 mod sim;
 mod util;

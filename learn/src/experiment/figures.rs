@@ -128,6 +128,7 @@ fn draw<DB: DrawingBackend>(
             .map(|c| r.row(c.setup, c.noise).and_then(|row| row.cell(rules)))
             .collect()
     };
+    // Headroom above the data for the legend.
     let top = rules
         .iter()
         .flat_map(|&ru| cells(ru))
@@ -137,7 +138,7 @@ fn draw<DB: DrawingBackend>(
             s.mean + s.std
         })
         .fold(1.0, f64::max)
-        * 1.05;
+        + 0.3;
     let n = cats.len();
     let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 18))
@@ -157,6 +158,7 @@ fn draw<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .disable_x_mesh()
+        .light_line_style(WHITE)
         // At most n + 1 labels: plotters' tick step is then 1, one per category.
         .x_labels(n + 1)
         .x_desc(x_desc)

@@ -152,6 +152,19 @@ impl Report {
         })
     }
 
+    /// The purpose of a row's test: the setup's, and for a setup tested with
+    /// and without noise, which of the two the row is.
+    pub fn purpose(&self, row: &Row) -> String {
+        let base = row.info.purpose.replace(" (noise model on)", "");
+        if row.test.noise {
+            format!("{base}: noise model (hardware stand-in)")
+        } else if self.row(&row.test.setup, true).is_some() {
+            format!("{base}: noiseless simulation")
+        } else {
+            base
+        }
+    }
+
     /// The row of test `setup` (noise on or off), if tested.
     pub fn row(&self, setup: &str, noise: bool) -> Option<&Row> {
         self.rows
@@ -168,10 +181,15 @@ impl Report {
         let _ = writeln!(md, "# Results of `srmc experiment`\n");
         let _ = writeln!(
             md,
-            "Learning: {}; the best rulebase of all {} generations is generation {} \
+            "Learning: {}. The best rulebase of the {} generation{} run is generation {} \
              (fitness {:.4}, the mean reward over the learning scenarios), {} rules \
              (`learned.srm`).\n",
-            l.config, l.generations, l.generation, l.fitness, l.rules
+            l.config,
+            l.generations,
+            if l.generations == 1 { "" } else { "s" },
+            l.generation,
+            l.fitness,
+            l.rules
         );
         let _ = writeln!(
             md,
@@ -207,7 +225,7 @@ impl Report {
                 md,
                 "| {} | {} | {} ({:.0} m²) | {} | {} | {} | {} |",
                 row.name(),
-                row.info.purpose,
+                self.purpose(row),
                 i.layout,
                 i.area,
                 i.robots,
@@ -226,7 +244,7 @@ impl Report {
         }
         let _ = writeln!(
             md,
-            "\nMean ± standard deviation over scenarios × seeds ({} seeds), as in the paper's \
+            "\nMean ± standard deviation over scenarios × seeds ({} per scenario), as in the paper's \
              figures. The last column is the mean over scenarios of the paired difference \
              (same scenarios, same seeds) with the p value of a two-sided paired t test on \
              scenario means.\n",
@@ -353,7 +371,7 @@ impl Report {
                 "{},{},{},{},{:.1},{},{},{},{},{}",
                 row.test.setup,
                 row.test.noise,
-                csv_text(&i.purpose),
+                csv_text(&self.purpose(row)),
                 csv_text(&i.layout),
                 i.area,
                 i.robots,

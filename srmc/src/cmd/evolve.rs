@@ -157,7 +157,8 @@ fn start_state(
         .map_err(|e| Failure::Input(format!("the a priori rules do not check: {e}")))
 }
 
-fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> ProgressBar {
+/// The progress bar of a learning run, over its episodes, starting where `state` is.
+pub(crate) fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> ProgressBar {
     if quiet {
         return ProgressBar::hidden();
     }

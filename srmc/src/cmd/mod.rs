@@ -8,6 +8,7 @@ pub mod build;
 pub mod check;
 pub mod disasm;
 pub mod evolve;
+pub mod experiment;
 pub mod explain;
 pub mod fmt;
 pub mod sim;

@@ -1,0 +1,526 @@
+//! `srmc experiment [CONFIG]`: the paper's experiments in one command. Learn
+//! on setup 1 (resumable, as `srmc evolve`), keep the best rulebase of all
+//! generations, test it and the a priori rules on the setups of Table 1 with
+//! several seeds, and write Table 1 with the results, the statistics and
+//! Figures 6–10.
+//!
+//! The output folder holds the whole state: `learning/checkpoint.srmck`, one
+//! small file per finished test job in `jobs/`, then the report. A run
+//! resumes from it (`--resume`), shards of the jobs run apart (`--shard
+//! i/n`) and merge (`--merge`, or the last shard to finish) into the same
+//! bytes as an unsharded run: the report is made from the job files alone.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use srm_learn::checkpoint::Checkpoint;
+use srm_learn::config::{Config, ConfigError, DEFAULT_TOML};
+use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, TestedRules};
+use srm_learn::experiment::table::LearnedSummary;
+use srm_learn::experiment::{Job, JobResult, Protocol, Report, Rules, Shard, figures};
+use srm_learn::learn_rules::{Learner, Progress};
+
+use crate::fsutil::write_atomic;
+
+/// Run the paper's experiments: learn, test on every setup, report.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The protocol (TOML); examples/experiments/paper.toml when omitted.
+    config: Option<PathBuf>,
+    /// The folder of the experiment's state and report.
+    #[arg(long, default_value = "srm-experiment")]
+    out: PathBuf,
+    /// Continue the experiment in the output folder: finished learning and
+    /// finished jobs are kept, the rest is run.
+    #[arg(long)]
+    resume: bool,
+    /// Start afresh: the output folder's earlier state and report are removed.
+    #[arg(long, conflicts_with = "resume")]
+    fresh: bool,
+    /// Run only shard I of N of the test jobs (1 <= I <= N), learning first
+    /// if it is not done; the last shard to finish writes the report. Implies
+    /// --resume.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
+    /// Only learn (or finish learning), for a cluster's first step.
+    #[arg(long, conflicts_with_all = ["shard", "merge"])]
+    learn_only: bool,
+    /// Only merge the shards' job results into the report (every job must be done).
+    #[arg(long, conflicts_with = "shard")]
+    merge: bool,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bars.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+const CHECKPOINT: &str = "learning/checkpoint.srmck";
+const JOBS: &str = "jobs";
+
+pub fn run(args: Args) -> ExitCode {
+    let started = Instant::now();
+    match experiment(&args) {
+        Ok(()) => {
+            if !args.quiet {
+                eprintln!("wall time {:.1} s", started.elapsed().as_secs_f64());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(Failure::Input(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Io(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+enum Failure {
+    /// A configuration, a checkpoint or a job file is wrong, or work is missing.
+    Input(String),
+    /// Reading or writing failed.
+    Io(String),
+}
+
+fn io(what: &str, path: &Path, e: std::io::Error) -> Failure {
+    Failure::Io(format!("cannot {what} {}: {e}", path.display()))
+}
+
+fn config_error(e: ConfigError, name: &str, src: &str) -> Failure {
+    Failure::Input(e.display(name, src))
+}
+
+/// The protocol and the learning configuration, read and validated.
+struct Setup {
+    protocol: Protocol,
+    learning: Config,
+    /// How the report names the learning configuration.
+    learning_name: String,
+}
+
+fn read_setup(args: &Args) -> Result<Setup, Failure> {
+    let (name, src) = match &args.config {
+        Some(p) => (
+            p.display().to_string(),
+            std::fs::read_to_string(p).map_err(|e| io("read", p, e))?,
+        ),
+        None => ("<default protocol>".to_string(), PAPER_TOML.to_string()),
+    };
+    let setups = srm_learn::sim_eval::setup_catalogue();
+    let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
+    let protocol = Protocol::parse(&src, &known).map_err(|e| config_error(e, &name, &src))?;
+    let (learning_name, file, learning_src) = match &protocol.learning {
+        None => (
+            "the built-in setup 1 configuration (examples/evolve/setup1.toml)".to_string(),
+            "<default setup 1 config>".to_string(),
+            DEFAULT_TOML.to_string(),
+        ),
+        Some(rel) => {
+            let base = args
+                .config
+                .as_deref()
+                .and_then(Path::parent)
+                .unwrap_or(Path::new(""));
+            let path = base.join(rel);
+            let text = std::fs::read_to_string(&path).map_err(|e| io("read", &path, e))?;
+            (format!("`{rel}`"), path.display().to_string(), text)
+        }
+    };
+    let learning =
+        Config::parse(&learning_src, &known).map_err(|e| config_error(e, &file, &learning_src))?;
+    let learning_name = format!(
+        "{learning_name}: setup {}, seed {}, population {}, {} generations",
+        learning.setup, learning.seed, learning.ga.population, learning.ga.generations
+    );
+    Ok(Setup {
+        protocol,
+        learning,
+        learning_name,
+    })
+}
+
+fn experiment(args: &Args) -> Result<(), Failure> {
+    let setup = read_setup(args)?;
+    if let Some(n) = args.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build_global()
+            .map_err(|e| Failure::Io(format!("cannot start {n} threads: {e}")))?;
+    }
+    let out = &args.out;
+    prepare_folder(out, args)?;
+
+    let state = if args.merge {
+        finished_learning(out, &setup.learning)?
+    } else {
+        learn(out, &setup, args)?
+    };
+    let Some((best, generation)) = &state.best else {
+        return Err(Failure::Input(
+            "learning completed no generation".to_string(),
+        ));
+    };
+    write_learning_outputs(out, &state, &setup)?;
+    if args.learn_only {
+        return Ok(());
+    }
+
+    let tested = Tested {
+        learned: TestedRules::learned(best).map_err(Failure::Input)?,
+        apriori: TestedRules::apriori().map_err(Failure::Input)?,
+    };
+    let protocol = &setup.protocol;
+    let jobs = protocol.jobs();
+    let infos: Vec<SetupInfo> = jobs
+        .iter()
+        .map(|j| SetupInfo::of(&j.test.setup))
+        .collect::<Result<_, _>>()
+        .map_err(Failure::Input)?;
+
+    let mine: Vec<usize> = match (args.merge, args.shard) {
+        (true, _) => Vec::new(),
+        (false, Some(shard)) => {
+            let costs: Vec<u64> = infos.iter().map(|i| i.cost() * protocol.seeds).collect();
+            shard.select(&costs)
+        }
+        (false, None) => (0..jobs.len()).collect(),
+    };
+    let mut pending = Vec::new();
+    for &j in &mine {
+        let job = &jobs[j];
+        if read_job(out, job, protocol, tested.get(job.rules), &infos[j])?.is_none() {
+            pending.push(j);
+        }
+    }
+    run_jobs(out, &jobs, &pending, &infos, protocol, &tested, args.quiet)?;
+
+    let mut results = Vec::new();
+    let mut missing = Vec::new();
+    for (j, job) in jobs.iter().enumerate() {
+        match read_job(out, job, protocol, tested.get(job.rules), &infos[j])? {
+            Some(r) => results.push(r),
+            None => missing.push(job.id()),
+        }
+    }
+    if !missing.is_empty() {
+        if args.merge {
+            return Err(Failure::Input(format!(
+                "cannot merge: {} job{} not done ({}); run the missing shards first",
+                missing.len(),
+                plural(missing.len()),
+                missing.join(", ")
+            )));
+        }
+        let shard = args.shard.expect("an unsharded run does every job");
+        eprintln!(
+            "shard {}/{}: done; {} job{} of other shards still to run, then the last shard \
+             (or --merge) writes the report",
+            shard.index,
+            shard.count,
+            missing.len(),
+            plural(missing.len())
+        );
+        return Ok(());
+    }
+    let summary = LearnedSummary {
+        config: setup.learning_name.clone(),
+        generation: *generation,
+        generations: state.generation,
+        fitness: best.fitness.unwrap_or(0.0),
+        rules: best.rules.len(),
+    };
+    let report = Report::new(protocol, summary, &results).map_err(Failure::Input)?;
+    write_report(out, &report, &results, &state)
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
+
+/// The files of an experiment that `--fresh` removes: its state and report.
+fn state_paths(out: &Path) -> Vec<PathBuf> {
+    let mut paths = vec![
+        out.join("learning"),
+        out.join(JOBS),
+        out.join("learned.srm"),
+    ];
+    for f in ["results.md", "results.csv", "scenarios.csv", "timings.csv"] {
+        paths.push(out.join(f));
+    }
+    if let Ok(entries) = std::fs::read_dir(out) {
+        let mut figs: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with("fig") && n.ends_with(".svg"))
+            })
+            .collect();
+        figs.sort();
+        paths.extend(figs);
+    }
+    paths
+}
+
+/// Creates the output folder; refuses to run over an earlier experiment
+/// unless told to continue it (`--resume`, a shard, `--merge`) or remove it
+/// (`--fresh`).
+fn prepare_folder(out: &Path, args: &Args) -> Result<(), Failure> {
+    let earlier = out.join(CHECKPOINT).exists() || out.join(JOBS).exists();
+    if args.fresh {
+        for p in state_paths(out) {
+            let removed = if p.is_dir() {
+                std::fs::remove_dir_all(&p)
+            } else {
+                std::fs::remove_file(&p)
+            };
+            match removed {
+                Ok(()) => {}
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => return Err(io("remove", &p, e)),
+            }
+        }
+    } else if earlier && !(args.resume || args.shard.is_some() || args.merge || args.learn_only) {
+        return Err(Failure::Input(format!(
+            "{} holds an earlier experiment: pass --resume to continue it, or --fresh to start over",
+            out.display()
+        )));
+    }
+    for dir in [out.join("learning"), out.join(JOBS)] {
+        std::fs::create_dir_all(&dir).map_err(|e| io("create", &dir, e))?;
+    }
+    Ok(())
+}
+
+/// The learning checkpoint in `out`, if any, checked against `config`.
+fn read_checkpoint(out: &Path, config: &Config) -> Result<Option<Checkpoint>, Failure> {
+    let path = out.join(CHECKPOINT);
+    let bytes = match std::fs::read(&path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(io("read", &path, e)),
+    };
+    Checkpoint::from_bytes(&bytes, config.fingerprint())
+        .map(Some)
+        .map_err(|e| Failure::Input(format!("cannot continue from {}: {e}", path.display())))
+}
+
+/// For `--merge`: the finished learning run.
+fn finished_learning(out: &Path, config: &Config) -> Result<Checkpoint, Failure> {
+    match read_checkpoint(out, config)? {
+        Some(cp) if cp.done => Ok(cp),
+        _ => Err(Failure::Input(format!(
+            "cannot merge: learning has not finished in {}; run `srmc experiment` (or one shard) first",
+            out.display()
+        ))),
+    }
+}
+
+/// Learns, or finishes learning, with a checkpoint after each generation.
+fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> {
+    let config = &setup.learning;
+    let vocab = srm_compiler::check::standard_vocabulary();
+    let apriori = srm_learn::apriori_rules().map_err(Failure::Input)?;
+    let evaluator =
+        srm_learn::sim_eval::SimEvaluator::new(config, &vocab).map_err(Failure::Input)?;
+    let learner = Learner {
+        config,
+        vocab: vocab.clone(),
+        apriori: &apriori,
+        evaluator: &evaluator,
+    };
+    let state = match read_checkpoint(out, config)? {
+        Some(cp) => cp,
+        None => learner
+            .initial()
+            .map_err(|e| Failure::Input(format!("the a priori rules do not check: {e}")))?,
+    };
+    if state.done {
+        return Ok(state);
+    }
+    let bar = crate::cmd::evolve::progress_bar(&learner, &state, args.quiet);
+    bar.set_message("learning");
+    let on_progress = |p: Progress| match p {
+        Progress::Episode => bar.inc(1),
+        Progress::Generation {
+            generation, best, ..
+        } => bar.set_message(format!(
+            "learning: generation {generation}/{} best {best:.3}",
+            config.ga.generations
+        )),
+    };
+    let path = out.join(CHECKPOINT);
+    let mut save =
+        |cp: &Checkpoint| write_atomic(&path, &cp.to_bytes()).map_err(|e| io("write", &path, e));
+    let state = learner.run(state, &on_progress, &mut save)?;
+    bar.finish_and_clear();
+    Ok(state)
+}
+
+/// `learned.srm`, and the learning log and curve in `learning/`.
+fn write_learning_outputs(out: &Path, state: &Checkpoint, setup: &Setup) -> Result<(), Failure> {
+    let Some((best, generation)) = &state.best else {
+        return Ok(());
+    };
+    let config = &setup.learning;
+    let header = vec![
+        format!("Learned by srmc experiment from {}.", setup.learning_name),
+        format!(
+            "Best of {} generations: generation {generation}, fitness {:.4} (mean reward of equation (2) over {} scenario{}).",
+            state.generation,
+            best.fitness.unwrap_or(0.0),
+            config.scenarios.len(),
+            plural(config.scenarios.len())
+        ),
+        "Rules by strength; counts are from that fitness evaluation.".to_string(),
+    ];
+    let title = format!(
+        "srmc experiment: learning on setup {}, seed {}",
+        config.setup, config.seed
+    );
+    let files = [
+        ("learned.srm", best.to_srm(&header)),
+        ("learning/log.csv", srm_learn::report::to_csv(&state.log)),
+        (
+            "learning/curve.svg",
+            srm_learn::report::learning_curve_svg(&state.log, srm_sim::BASELINE, &title),
+        ),
+    ];
+    for (file, text) in files {
+        let path = out.join(file);
+        write_atomic(&path, text.as_bytes()).map_err(|e| io("write", &path, e))?;
+    }
+    Ok(())
+}
+
+/// The result of `job` in `out`: `None` if it is not done yet, an error if
+/// the file is not a result of this job under this protocol.
+fn read_job(
+    out: &Path,
+    job: &Job,
+    protocol: &Protocol,
+    rules: &TestedRules,
+    info: &SetupInfo,
+) -> Result<Option<JobResult>, Failure> {
+    let path = out.join(JOBS).join(job.file_name());
+    let bytes = match std::fs::read(&path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(io("read", &path, e)),
+    };
+    let key = job.key(protocol, rules.hash);
+    JobResult::from_json(&bytes, job, key, info.scenarios, protocol.seeds as usize)
+        .map(Some)
+        .map_err(|e| {
+            Failure::Input(format!(
+                "{}: {e}; remove it, or pass --fresh to start the experiment over",
+                path.display()
+            ))
+        })
+}
+
+/// The rulebases under test.
+struct Tested {
+    learned: TestedRules,
+    apriori: TestedRules,
+}
+
+impl Tested {
+    fn get(&self, rules: Rules) -> &TestedRules {
+        match rules {
+            Rules::Learned => &self.learned,
+            Rules::Apriori => &self.apriori,
+        }
+    }
+}
+
+/// Runs the `pending` jobs one after the other (each in parallel over its
+/// scenarios and seeds), writing each result as soon as it is done.
+fn run_jobs(
+    out: &Path,
+    jobs: &[Job],
+    pending: &[usize],
+    infos: &[SetupInfo],
+    protocol: &Protocol,
+    tested: &Tested,
+    quiet: bool,
+) -> Result<(), Failure> {
+    let episodes = |j: usize| infos[j].scenarios as u64 * protocol.seeds;
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        let bar = ProgressBar::new(pending.iter().map(|&j| episodes(j)).sum());
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} test episodes  {msg}  ETA {eta}",
+            )
+            .expect("a valid template"),
+        );
+        bar
+    };
+    for (done, &j) in pending.iter().enumerate() {
+        let job = &jobs[j];
+        bar.set_message(format!("job {}/{}: {}", done + 1, pending.len(), job.id()));
+        let result =
+            JobResult::run(job, protocol, tested.get(job.rules)).map_err(Failure::Input)?;
+        let path = out.join(JOBS).join(job.file_name());
+        write_atomic(&path, result.to_json().as_bytes()).map_err(|e| io("write", &path, e))?;
+        bar.inc(episodes(j));
+    }
+    bar.finish_and_clear();
+    Ok(())
+}
+
+/// The report files, and `timings.csv` (wall times: the only output that
+/// differs between runs of one protocol). Prints one line per test.
+fn write_report(
+    out: &Path,
+    report: &Report,
+    results: &[JobResult],
+    state: &Checkpoint,
+) -> Result<(), Failure> {
+    let mut timings = String::from("part,seconds\n");
+    let learning: f64 = state.log.iter().map(|g| g.seconds).sum();
+    timings.push_str(&format!("learning,{learning:.3}\n"));
+    for r in results {
+        let job = Job {
+            rules: r.rules,
+            test: r.test.clone(),
+        };
+        timings.push_str(&format!("{},{:.3}\n", job.id(), r.seconds));
+    }
+    let mut files = vec![
+        ("results.md".to_string(), report.markdown()),
+        ("results.csv".to_string(), report.csv()),
+        ("scenarios.csv".to_string(), report.scenarios_csv()),
+        ("timings.csv".to_string(), timings),
+    ];
+    files.extend(
+        figures::figures(report)
+            .into_iter()
+            .map(|f| (f.file.to_string(), f.svg)),
+    );
+    for (file, text) in &files {
+        let path = out.join(file);
+        write_atomic(&path, text.as_bytes()).map_err(|e| io("write", &path, e))?;
+    }
+    for row in &report.rows {
+        let cells: Vec<String> = row
+            .cells
+            .iter()
+            .map(|(rules, c)| {
+                let s = c.summary();
+                format!("{} {:.3} ± {:.3}", rules.label(), s.mean, s.std)
+            })
+            .collect();
+        println!("setup {}: {}", row.name(), cells.join(", "));
+    }
+    println!("report: {}", out.join("results.md").display());
+    Ok(())
+}

@@ -1,0 +1,260 @@
+//! `srmc experiment`: its outputs, shards merging into the same bytes as an
+//! unsharded run (whatever the thread count), resuming, refusals, and rows
+//! that `srmc assess` reproduces.
+
+use std::path::{Path, PathBuf};
+
+use crate::util::{srmc, stderr, stdout, temp_dir};
+
+/// Learning small enough for a debug build: one generation of two rulebases.
+const LEARNING: &str = "seed = 5\nscenarios = [0]\n[ga]\npopulation = 2\ngenerations = 1\n\
+                        create_per_generation = 1\n[rl]\nmax_episodes = 0\n";
+
+/// A protocol over two setups, one seed, setup 6 also with noise.
+const PROTOCOL: &str = "learning = \"learning.toml\"\nseeds = 1\nsetups = [\"1\", \"6\"]\n";
+
+/// The report files every finished run writes.
+const REPORT: &[&str] = &[
+    "results.md",
+    "results.csv",
+    "scenarios.csv",
+    "learned.srm",
+    "fig6_target_positions.svg",
+    "fig7_robot_numbers.svg",
+    "fig8_layouts.svg",
+    "fig9_layouts_and_robots.svg",
+    "fig10_transfer.svg",
+];
+
+/// A folder with the tiny protocol; returns it and the protocol's path.
+fn setup(name: &str) -> (PathBuf, String) {
+    let dir = temp_dir(name);
+    std::fs::write(dir.join("learning.toml"), LEARNING).unwrap();
+    let protocol = dir.join("protocol.toml");
+    std::fs::write(&protocol, PROTOCOL).unwrap();
+    (dir, protocol.to_str().unwrap().to_string())
+}
+
+fn experiment(protocol: &str, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["experiment", protocol, "--out", out.to_str().unwrap(), "-q"];
+    args.extend_from_slice(extra);
+    srmc(&args, None)
+}
+
+fn ok(o: &std::process::Output) {
+    assert!(
+        o.status.success(),
+        "exit {:?}\n{}",
+        o.status.code(),
+        stderr(o)
+    );
+}
+
+fn read(dir: &Path, file: &str) -> Vec<u8> {
+    std::fs::read(dir.join(file)).unwrap_or_else(|e| panic!("{}: {e}", dir.join(file).display()))
+}
+
+fn assert_same_report(a: &Path, b: &Path) {
+    for file in REPORT {
+        assert!(
+            read(a, file) == read(b, file),
+            "{file} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+#[test]
+fn a_run_writes_the_table_the_statistics_the_figures_and_checked_rules() {
+    let (dir, protocol) = setup("experiment-outputs");
+    let out = dir.join("out");
+    let o = experiment(&protocol, &out, &[]);
+    ok(&o);
+    for file in REPORT {
+        assert!(out.join(file).is_file(), "{file} missing");
+    }
+    let md = String::from_utf8(read(&out, "results.md")).unwrap();
+    for part in [
+        "## Table 1 with the results",
+        "| 6 (noise model) |",
+        "## The claims of section 6",
+        "not tested",
+    ] {
+        assert!(md.contains(part), "{part} missing from results.md:\n{md}");
+    }
+    let csv = String::from_utf8(read(&out, "results.csv")).unwrap();
+    let rows: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(rows, ["1", "6", "6"], "{csv}");
+    for svg in REPORT.iter().filter(|f| f.ends_with(".svg")) {
+        let text = String::from_utf8(read(&out, svg)).unwrap();
+        assert!(
+            text.starts_with("<svg") && text.contains("baseline 0.35"),
+            "{svg}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_dir(out.join("jobs")).unwrap().count(),
+        6,
+        "two rulebases × three tests"
+    );
+    let check = srmc(&["check", out.join("learned.srm").to_str().unwrap()], None);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    assert!(
+        stdout(&o).contains("setup 6 (noise model): learned "),
+        "{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn shards_merge_into_the_bytes_of_an_unsharded_run_whatever_the_threads() {
+    let (dir, protocol) = setup("experiment-shards");
+    let whole = dir.join("whole");
+    ok(&experiment(&protocol, &whole, &["--threads", "1"]));
+
+    // A cluster's order: learn, then the shards, the last of which merges.
+    let sharded = dir.join("sharded");
+    ok(&experiment(&protocol, &sharded, &["--learn-only"]));
+    assert!(sharded.join("learned.srm").is_file());
+    assert!(!sharded.join("results.md").exists());
+    let first = experiment(&protocol, &sharded, &["--shard", "1/3", "--threads", "2"]);
+    ok(&first);
+    assert!(
+        stderr(&first).contains("still to run"),
+        "{}",
+        stderr(&first)
+    );
+    assert!(
+        !sharded.join("results.md").exists(),
+        "not every shard is done"
+    );
+    let early = experiment(&protocol, &sharded, &["--merge"]);
+    assert_eq!(
+        early.status.code(),
+        Some(1),
+        "merging before every shard is done fails"
+    );
+    assert!(stderr(&early).contains("not done"), "{}", stderr(&early));
+    ok(&experiment(
+        &protocol,
+        &sharded,
+        &["--shard", "3/3", "--threads", "2"],
+    ));
+    ok(&experiment(
+        &protocol,
+        &sharded,
+        &["--shard", "2/3", "--threads", "2"],
+    ));
+    assert_same_report(&whole, &sharded);
+
+    // An explicit merge rewrites the same bytes.
+    std::fs::remove_file(sharded.join("results.md")).unwrap();
+    ok(&experiment(&protocol, &sharded, &["--merge"]));
+    assert_same_report(&whole, &sharded);
+}
+
+#[test]
+fn an_interrupted_run_resumes_and_foreign_state_is_refused() {
+    let (dir, protocol) = setup("experiment-resume");
+    let out = dir.join("out");
+    ok(&experiment(&protocol, &out, &[]));
+    let before = read(&out, "results.md");
+
+    // As if killed after a few jobs: one job result and the report missing.
+    std::fs::remove_file(out.join("jobs/apriori-6.json")).unwrap();
+    std::fs::remove_file(out.join("results.md")).unwrap();
+    let refused = experiment(&protocol, &out, &[]);
+    assert_eq!(refused.status.code(), Some(1));
+    assert!(
+        stderr(&refused).contains("--resume"),
+        "{}",
+        stderr(&refused)
+    );
+    ok(&experiment(&protocol, &out, &["--resume"]));
+    assert_eq!(read(&out, "results.md"), before);
+
+    // A job file from another protocol (two seeds) is refused, not reused.
+    let other = PROTOCOL.replace("seeds = 1", "seeds = 2");
+    let other_path = dir.join("other.toml");
+    std::fs::write(&other_path, other).unwrap();
+    let foreign = experiment(other_path.to_str().unwrap(), &out, &["--resume"]);
+    assert_eq!(foreign.status.code(), Some(1));
+    assert!(
+        stderr(&foreign).contains("another configuration"),
+        "{}",
+        stderr(&foreign)
+    );
+
+    // Another learning configuration: its checkpoint is refused too.
+    std::fs::write(
+        dir.join("learning.toml"),
+        LEARNING.replace("seed = 5", "seed = 6"),
+    )
+    .unwrap();
+    let relearn = experiment(&protocol, &out, &["--resume"]);
+    assert_eq!(relearn.status.code(), Some(1));
+    assert!(
+        stderr(&relearn).contains("another configuration"),
+        "{}",
+        stderr(&relearn)
+    );
+    ok(&experiment(&protocol, &out, &["--fresh"]));
+}
+
+#[test]
+fn srmc_assess_reproduces_a_row() {
+    let (dir, protocol) = setup("experiment-assess");
+    let out = dir.join("out");
+    ok(&experiment(&protocol, &out, &[]));
+    let csv = String::from_utf8(read(&out, "results.csv")).unwrap();
+    let row: Vec<&str> = csv
+        .lines()
+        .find(|l| l.starts_with("6,true,"))
+        .unwrap()
+        .split(',')
+        .collect();
+    let learned_mean: f64 = row[10].parse().unwrap();
+    let rules = out.join("learned.srm");
+    let o = srmc(
+        &[
+            "assess",
+            rules.to_str().unwrap(),
+            "--setup",
+            "6",
+            "--seeds",
+            "1",
+            "--noise",
+        ],
+        None,
+    );
+    ok(&o);
+    let expected = format!("reward {learned_mean:.3} ± ");
+    assert!(
+        stdout(&o).contains(&expected),
+        "{expected} not in\n{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn a_bad_protocol_names_the_key_and_the_line() {
+    let (dir, _) = setup("experiment-bad");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "seeds = 2\nsetups = [\"1\", \"9\"]\n").unwrap();
+    let o = experiment(bad.to_str().unwrap(), &dir.join("out"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("bad.toml:2:") && err.contains("`setups`") && err.contains("no setup `9`"),
+        "{err}"
+    );
+    assert!(
+        !dir.join("out").exists(),
+        "nothing is written before the protocol checks"
+    );
+}
