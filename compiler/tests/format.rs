@@ -353,14 +353,20 @@ const SOUP: &[&str] = &[
     "\t",
 ];
 
-/// `text` with a comment `// cK` inserted at chosen white space: at the end
-/// of the line (`trailing`) or on a line of its own.
+/// `text` with a comment `// cK` inserted at chosen token boundaries: at
+/// the end of the line (`trailing`) or on a line of its own. Units (`m/s`)
+/// are single tokens to pest, so no comment goes next to a `/`.
 fn with_comments(text: &str, inserts: &[(proptest::sample::Index, bool)]) -> String {
-    let gaps: Vec<usize> = lex::tokens(text)
-        .iter()
-        .filter(|t| matches!(t.tok, Tok::Space | Tok::Newline))
-        .map(|t| t.span.start)
-        .chain([text.len()])
+    let toks = lex::tokens(text);
+    let gaps: Vec<usize> = (0..=toks.len())
+        .filter(|&i| {
+            let slash = |j: Option<usize>| {
+                j.and_then(|j| toks.get(j))
+                    .is_some_and(|t| t.tok == Tok::Slash)
+            };
+            !slash(i.checked_sub(1)) && !slash(Some(i))
+        })
+        .map(|i| toks.get(i).map_or(text.len(), |t| t.span.start))
         .collect();
     let mut at: Vec<(usize, bool, usize)> = inserts
         .iter()
