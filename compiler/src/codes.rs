@@ -261,7 +261,11 @@ mod tests {
                 Severity::Error => 'E',
                 Severity::Warning => 'W',
             };
-            assert!(c.as_str().starts_with(prefix), "{} has the wrong prefix", c.as_str());
+            assert!(
+                c.as_str().starts_with(prefix),
+                "{} has the wrong prefix",
+                c.as_str()
+            );
             assert!(!c.explanation().is_empty());
         }
     }

@@ -31,13 +31,26 @@ impl Interval {
 
     /// `[lo, hi]`.
     pub fn closed(lo: f64, hi: f64) -> Self {
-        Interval { lo, lo_closed: true, hi, hi_closed: true }
+        Interval {
+            lo,
+            lo_closed: true,
+            hi,
+            hi_closed: true,
+        }
     }
 
     /// Whether `v` lies in the interval.
     pub fn contains(&self, v: f64) -> bool {
-        let above = if self.lo_closed { v >= self.lo } else { v > self.lo };
-        let below = if self.hi_closed { v <= self.hi } else { v < self.hi };
+        let above = if self.lo_closed {
+            v >= self.lo
+        } else {
+            v > self.lo
+        };
+        let below = if self.hi_closed {
+            v <= self.hi
+        } else {
+            v < self.hi
+        };
         above && below
     }
 
@@ -58,15 +71,28 @@ impl Interval {
         } else {
             (other.hi, other.hi_closed)
         };
-        Interval { lo, lo_closed, hi, hi_closed }
+        Interval {
+            lo,
+            lo_closed,
+            hi,
+            hi_closed,
+        }
     }
 
     /// The integers of the interval, as a closed interval with integer bounds:
     /// `(0, 3.5]` gives `[1, 3]`. An interval without integers gives an
     /// empty one.
     pub fn integers(&self) -> Interval {
-        let lo = if self.lo_closed { self.lo.ceil() } else { self.lo.floor() + 1.0 };
-        let hi = if self.hi_closed { self.hi.floor() } else { self.hi.ceil() - 1.0 };
+        let lo = if self.lo_closed {
+            self.lo.ceil()
+        } else {
+            self.lo.floor() + 1.0
+        };
+        let hi = if self.hi_closed {
+            self.hi.floor()
+        } else {
+            self.hi.ceil() - 1.0
+        };
         Interval::closed(lo, hi)
     }
 
@@ -76,8 +102,10 @@ impl Interval {
         if self.is_empty() {
             return true;
         }
-        let lo_ok = self.lo > other.lo || (self.lo == other.lo && (other.lo_closed || !self.lo_closed));
-        let hi_ok = self.hi < other.hi || (self.hi == other.hi && (other.hi_closed || !self.hi_closed));
+        let lo_ok =
+            self.lo > other.lo || (self.lo == other.lo && (other.lo_closed || !self.lo_closed));
+        let hi_ok =
+            self.hi < other.hi || (self.hi == other.hi && (other.hi_closed || !self.hi_closed));
         lo_ok && hi_ok
     }
 }
@@ -97,7 +125,9 @@ impl ValueSet {
     pub fn contains(&self, v: f64) -> bool {
         match self {
             ValueSet::Range(i) => i.contains(v),
-            ValueSet::Members(m) => (0.0..64.0).contains(&v) && v.fract() == 0.0 && m & (1u64 << v as u32) != 0,
+            ValueSet::Members(m) => {
+                (0.0..64.0).contains(&v) && v.fract() == 0.0 && m & (1u64 << v as u32) != 0
+            }
         }
     }
 
@@ -148,7 +178,10 @@ pub struct Conj {
 impl Conj {
     /// Adds a test, intersecting it with an existing test of the same feature.
     pub fn add(&mut self, test: Test) {
-        match self.tests.binary_search_by_key(&test.feature, |t| t.feature) {
+        match self
+            .tests
+            .binary_search_by_key(&test.feature, |t| t.feature)
+        {
             Ok(i) => self.tests[i].set = self.tests[i].set.intersect(&test.set),
             Err(i) => self.tests.insert(i, test),
         }
@@ -179,10 +212,10 @@ impl Conj {
     /// dropped by the checker before asking.
     pub fn implies(&self, other: &Conj) -> bool {
         self.is_unsatisfiable()
-            || other
-                .tests
-                .iter()
-                .all(|o| self.test(o.feature).is_some_and(|s| s.set.is_subset(&o.set)))
+            || other.tests.iter().all(|o| {
+                self.test(o.feature)
+                    .is_some_and(|s| s.set.is_subset(&o.set))
+            })
     }
 }
 
@@ -222,7 +255,10 @@ impl Condition {
             || self.groups.iter().any(|g| {
                 !g.negated
                     && (g.conj.is_unsatisfiable()
-                        || self.groups.iter().any(|h| h.negated && g.conj.implies(&h.conj)))
+                        || self
+                            .groups
+                            .iter()
+                            .any(|h| h.negated && g.conj.implies(&h.conj)))
             })
     }
 }
@@ -272,29 +308,65 @@ mod tests {
     use super::*;
 
     fn range(lo: f64, lo_closed: bool, hi: f64, hi_closed: bool) -> ValueSet {
-        ValueSet::Range(Interval { lo, lo_closed, hi, hi_closed })
+        ValueSet::Range(Interval {
+            lo,
+            lo_closed,
+            hi,
+            hi_closed,
+        })
     }
 
     fn conj(tests: &[(usize, ValueSet)]) -> Conj {
         let mut c = Conj::default();
         for (f, s) in tests {
-            c.add(Test { feature: *f, set: *s, span: 0..0 });
+            c.add(Test {
+                feature: *f,
+                set: *s,
+                span: 0..0,
+            });
         }
         c
     }
 
     #[test]
     fn range_below_one_and_above_two_is_empty() {
-        let c = conj(&[(0, range(f64::NEG_INFINITY, false, 1.0, false)), (0, range(2.0, false, f64::INFINITY, false))]);
+        let c = conj(&[
+            (0, range(f64::NEG_INFINITY, false, 1.0, false)),
+            (0, range(2.0, false, f64::INFINITY, false)),
+        ]);
         assert!(c.is_unsatisfiable());
     }
 
     #[test]
     fn open_and_closed_ends_meet_correctly() {
-        assert!(Interval { lo: 1.0, lo_closed: true, hi: 1.0, hi_closed: true }.contains(1.0));
-        assert!(Interval { lo: 1.0, lo_closed: false, hi: 1.0, hi_closed: true }.is_empty());
-        let lt = Interval { lo: f64::NEG_INFINITY, lo_closed: false, hi: 2.0, hi_closed: false };
-        let le = Interval { hi_closed: true, ..lt };
+        assert!(
+            Interval {
+                lo: 1.0,
+                lo_closed: true,
+                hi: 1.0,
+                hi_closed: true
+            }
+            .contains(1.0)
+        );
+        assert!(
+            Interval {
+                lo: 1.0,
+                lo_closed: false,
+                hi: 1.0,
+                hi_closed: true
+            }
+            .is_empty()
+        );
+        let lt = Interval {
+            lo: f64::NEG_INFINITY,
+            lo_closed: false,
+            hi: 2.0,
+            hi_closed: false,
+        };
+        let le = Interval {
+            hi_closed: true,
+            ..lt
+        };
         assert!(lt.is_subset(&le));
         assert!(!le.is_subset(&lt));
     }
@@ -303,13 +375,23 @@ mod tests {
     fn a_wider_rule_subsumes_a_narrower_one() {
         let wide = Condition {
             own: conj(&[(0, ValueSet::Members(0b01))]),
-            groups: vec![Group { negated: false, conj: conj(&[(0, range(f64::NEG_INFINITY, false, 2.5, false))]), span: 0..0 }],
-        };
-        let narrow = Condition {
-            own: conj(&[(0, ValueSet::Members(0b01)), (2, range(0.0, false, 32.0, true))]),
             groups: vec![Group {
                 negated: false,
-                conj: conj(&[(0, range(f64::NEG_INFINITY, false, 1.0, false)), (3, ValueSet::Members(0b1))]),
+                conj: conj(&[(0, range(f64::NEG_INFINITY, false, 2.5, false))]),
+                span: 0..0,
+            }],
+        };
+        let narrow = Condition {
+            own: conj(&[
+                (0, ValueSet::Members(0b01)),
+                (2, range(0.0, false, 32.0, true)),
+            ]),
+            groups: vec![Group {
+                negated: false,
+                conj: conj(&[
+                    (0, range(f64::NEG_INFINITY, false, 1.0, false)),
+                    (3, ValueSet::Members(0b1)),
+                ]),
                 span: 0..0,
             }],
         };
@@ -321,7 +403,11 @@ mod tests {
     fn not_exist_subsumption_runs_the_other_way() {
         let no_near = |r: f64| Condition {
             own: Conj::default(),
-            groups: vec![Group { negated: true, conj: conj(&[(0, range(f64::NEG_INFINITY, false, r, false))]), span: 0..0 }],
+            groups: vec![Group {
+                negated: true,
+                conj: conj(&[(0, range(f64::NEG_INFINITY, false, r, false))]),
+                span: 0..0,
+            }],
         };
         // "nothing within 2 m" implies "nothing within 1 m".
         assert!(subsumes(&no_near(1.0), &no_near(2.0)));

@@ -25,6 +25,7 @@ struct SrmParser;
 
 /// Parses a whole file.
 pub fn parse(src: &str) -> (File, Vec<Diagnostic>) {
+    pest::set_error_detail(true);
     let tokens = lex::tokens(src);
     let mut file = File::default();
     let mut diags = Vec::new();
@@ -96,24 +97,45 @@ fn check_depth(tokens: &[lex::Token], start: usize, end: usize) -> Result<(), Di
     Ok(())
 }
 
-/// Turns a pest error into a located diagnostic.
+/// Turns a pest error into a located diagnostic. With pest's error detail
+/// on, the position is the furthest the parser got and the expectation lists
+/// what could stand there, literal punctuation included.
 fn syntax_error(
     e: pest::error::Error<Rule>,
     src: &str,
     base: usize,
     tokens: &[lex::Token],
 ) -> Diagnostic {
-    let at = base
-        + match e.location {
-            InputLocation::Pos(p) => p,
-            InputLocation::Span((s, _)) => s,
-        };
-    let expected = match &e.variant {
-        ErrorVariant::ParsingError { positives, .. } => describe_expected(positives),
-        ErrorVariant::CustomError { message } => message.clone(),
+    // The furthest attempt is used when it stands at the start of a token
+    // (or at the end): attempts inside a keyword's look-ahead end mid-token.
+    let at_token = |pos: usize| {
+        pos >= src.len()
+            || tokens
+                .iter()
+                .any(|t| t.span.start == pos && !t.tok.is_trivia())
     };
-    let from = tokens.partition_point(|t| t.span.start < at);
-    let found = tokens[from..].iter().find(|t| !t.tok.is_trivia());
+    let (at, expected) = match furthest_attempt(&e).filter(|(pos, _)| at_token(base + pos)) {
+        Some((pos, expected)) => (base + pos, expected),
+        None => {
+            let pos = match e.location {
+                InputLocation::Pos(p) => p,
+                InputLocation::Span((s, _)) => s,
+            };
+            let expected = match &e.variant {
+                ErrorVariant::ParsingError { positives, .. } => describe_expected(
+                    positives
+                        .iter()
+                        .map(|r| rule_name(*r).to_string())
+                        .collect(),
+                ),
+                ErrorVariant::CustomError { message } => message.clone(),
+            };
+            (base + pos, expected)
+        }
+    };
+    let found = tokens
+        .iter()
+        .find(|t| t.span.start >= at && !t.tok.is_trivia());
     let (span, found_text) = match found {
         Some(t) if t.span.start == at => {
             (t.span.clone(), format!("found `{}`", &src[t.span.clone()]))
@@ -127,20 +149,67 @@ fn syntax_error(
     Diagnostic::new(Code::Syntax, format!("expected {expected}")).primary(span, found_text)
 }
 
+/// The furthest position pest tried and what it expected there.
+fn furthest_attempt(e: &pest::error::Error<Rule>) -> Option<(usize, String)> {
+    let attempts = e.parse_attempts()?;
+    // Literal tokens (punctuation, keywords written inline); character
+    // ranges come from inside named rules, and `//` is the comment rule.
+    let mut names: Vec<String> = attempts
+        .expected_tokens()
+        .iter()
+        .map(|t| t.to_string())
+        .filter(|text| {
+            let is_range = text.chars().count() == 4 && text.get(1..3) == Some("..");
+            !text.trim().is_empty() && !is_range && text != "BUILTIN_RULE" && text != "//"
+        })
+        .map(|text| match text.as_str() {
+            // The first characters of names, numbers and paths.
+            "_" => "a name".to_string(),
+            "-" => "a number".to_string(),
+            "\"" => "a quoted path".to_string(),
+            _ => format!("`{text}`"),
+        })
+        .collect();
+    let has_tokens = !names.is_empty();
+    for stack in attempts.call_stacks() {
+        let Some(&kind) = stack.deepest.get_rule() else {
+            continue;
+        };
+        // With literal tokens at hand, name only the rules that are tokens
+        // themselves, not the constructs around them.
+        if has_tokens && !is_token_rule(kind) {
+            continue;
+        }
+        let name = rule_name(kind);
+        if name != "something else" {
+            names.push(name.to_string());
+        }
+    }
+    (!names.is_empty()).then(|| (attempts.max_position, describe_expected(names)))
+}
+
 fn next_char_len(src: &str, at: usize) -> usize {
     src[at..].chars().next().map_or(0, char::len_utf8)
 }
 
-/// "a name, `=` or `AND`" from the rules pest wanted.
-fn describe_expected(rules: &[Rule]) -> String {
-    let mut names: Vec<&str> = rules.iter().map(|r| rule_name(*r)).collect();
+/// "a name, `=` or `AND`" from the things pest wanted.
+fn describe_expected(mut names: Vec<String>) -> String {
     names.sort_unstable();
     names.dedup();
     match names.as_slice() {
         [] => "something else".to_string(),
-        [one] => one.to_string(),
+        [one] => one.clone(),
         [init @ .., last] => format!("{} or {}", init.join(", "), last),
     }
+}
+
+/// Rules that match a single token.
+fn is_token_rule(kind: Rule) -> bool {
+    is_keyword(kind)
+        || matches!(
+            kind,
+            Rule::ident | Rule::number | Rule::string | Rule::op | Rule::unit | Rule::EOI
+        )
 }
 
 /// How a grammar rule reads in an error message.

@@ -36,7 +36,11 @@ pub fn to_text(diags: &[Diagnostic], name: &str, src: &str, color: bool) -> Stri
             .with_config(config)
             .with_code(d.code.as_str())
             .with_message(&d.message);
-        for (i, l) in d.labels.iter().enumerate() {
+        // ariadne starts a new section whenever a label stands above the
+        // previous one, so labels go in source order.
+        let mut labels: Vec<_> = d.labels.iter().collect();
+        labels.sort_by_key(|l| (l.span.start, l.span.end));
+        for (i, l) in labels.into_iter().enumerate() {
             let label = Label::new((name, clamp(l.span.clone(), src)))
                 .with_message(&l.message)
                 .with_order(i as i32);
@@ -75,13 +79,30 @@ pub struct LineCol {
 /// The line and column of byte offset `at` in `src`. A `\r\n` ends a line
 /// like a `\n`.
 pub fn line_col(src: &str, at: usize) -> LineCol {
-    let at = clamp(at..at, src).start;
-    let before = &src[..at];
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    LineCol {
-        line,
-        column: before[line_start..].chars().count() + 1,
+    LineIndex::new(src).line_col(src, at)
+}
+
+/// The start of every line of a text, for looking up many positions.
+struct LineIndex {
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    fn new(src: &str) -> Self {
+        let starts = std::iter::once(0)
+            .chain(src.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        LineIndex { starts }
+    }
+
+    fn line_col(&self, src: &str, at: usize) -> LineCol {
+        let at = clamp(at..at, src).start;
+        let line = self.starts.partition_point(|&s| s <= at);
+        let start = self.starts[line - 1];
+        LineCol {
+            line,
+            column: src[start..at].chars().count() + 1,
+        }
     }
 }
 
@@ -109,6 +130,7 @@ struct JsonDiagnostic<'a> {
 /// `code`, `severity`, `message`, `labels` (byte `start`/`end`, `from`/`to`
 /// line and column, `message`, `primary`) and `help`.
 pub fn to_json_lines(diags: &[Diagnostic], name: &str, src: &str) -> String {
+    let index = LineIndex::new(src);
     let mut out = String::new();
     for d in diags {
         let json = JsonDiagnostic {
@@ -122,8 +144,8 @@ pub fn to_json_lines(diags: &[Diagnostic], name: &str, src: &str) -> String {
                 .map(|l| JsonLabel {
                     start: l.span.start,
                     end: l.span.end,
-                    from: line_col(src, l.span.start),
-                    to: line_col(src, l.span.end),
+                    from: index.line_col(src, l.span.start),
+                    to: index.line_col(src, l.span.end),
                     message: &l.message,
                     primary: l.primary,
                 })

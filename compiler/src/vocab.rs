@@ -43,8 +43,14 @@ pub struct Feature {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum FeatureType {
     Bool,
-    Int { lo: f64, hi: f64 },
-    Real { lo: f64, hi: f64 },
+    Int {
+        lo: f64,
+        hi: f64,
+    },
+    Real {
+        lo: f64,
+        hi: f64,
+    },
     /// The variant names, in declaration order (at most 64).
     Enum(Vec<String>),
 }
