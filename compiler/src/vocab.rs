@@ -159,8 +159,34 @@ impl Vocabulary {
     /// A hash of everything a compiled program depends on: names, types,
     /// ranges and action parameters in order. Bytecode records it, and the
     /// loader refuses a program compiled against another vocabulary.
+    /// Source positions are left out: reformatting a vocabulary file does
+    /// not invalidate the programs compiled against it.
     pub fn hash(&self) -> u64 {
-        let canonical = serde_json::to_vec(self).expect("a vocabulary always serializes");
-        srm_runtime::hash(&canonical)
+        let mut canonical = self.clone();
+        for test in canonical
+            .actions
+            .iter_mut()
+            .filter_map(|a| a.needs.as_mut())
+            .flat_map(|c| c.tests.iter_mut())
+        {
+            test.span = 0..0;
+        }
+        let bytes = serde_json::to_vec(&canonical).expect("a vocabulary always serializes");
+        srm_runtime::hash(&bytes)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::check::vocabulary;
+
+    #[test]
+    fn the_hash_ignores_layout_but_not_meaning() {
+        let a = "PLATFORM P\nTRACK K : enum { X, Y }\nACTION Go NEEDS EXIST (K = X)\n";
+        let b = "PLATFORM P\n\n  TRACK K : enum { X, Y }\n\nACTION Go   NEEDS EXIST ( K = X )\n";
+        let c = "PLATFORM P\nTRACK K : enum { X, Y }\nACTION Go NEEDS EXIST (K = Y)\n";
+        let hash = |src: &str| vocabulary(&crate::parse(src).0).0.hash();
+        assert_eq!(hash(a), hash(b));
+        assert_ne!(hash(a), hash(c));
     }
 }
