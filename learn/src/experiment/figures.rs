@@ -104,10 +104,13 @@ fn color(rules: Rules) -> RGBColor {
     }
 }
 
+/// Pixels right of the plot kept for the legend.
+const LEGEND_WIDTH: u32 = 190;
+
 fn chart(r: &Report, title: &str, x_desc: &str, cats: &[Category]) -> String {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (760, 440)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (900, 440)).into_drawing_area();
         draw(&root, r, title, x_desc, cats).expect("drawing to a string cannot fail");
         root.present().expect("drawing to a string cannot fail");
     }
@@ -122,13 +125,14 @@ fn draw<DB: DrawingBackend>(
     cats: &[Category],
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 18))?;
+    let (plot, legend) = root.split_horizontally(root.dim_in_pixel().0 - LEGEND_WIDTH);
     let rules = r.protocol.rules();
     let cells = |rules: Rules| -> Vec<Option<&Cell>> {
         cats.iter()
             .map(|c| r.row(c.setup, c.noise).and_then(|row| row.cell(rules)))
             .collect()
     };
-    // Headroom above the data for the legend.
     let top = rules
         .iter()
         .flat_map(|&ru| cells(ru))
@@ -138,10 +142,9 @@ fn draw<DB: DrawingBackend>(
             s.mean + s.std
         })
         .fold(1.0, f64::max)
-        + 0.3;
+        * 1.05;
     let n = cats.len();
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 18))
+    let mut chart = ChartBuilder::on(&plot)
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(48)
@@ -166,6 +169,10 @@ fn draw<DB: DrawingBackend>(
         .x_label_formatter(&label)
         .draw()?;
 
+    chart.draw_series(LineSeries::new(
+        [(-0.5, r.baseline), (n as f64 - 0.5, r.baseline)],
+        RED.stroke_width(1),
+    ))?;
     let k = rules.len() as f64;
     for (s, &ru) in rules.iter().enumerate() {
         let offset = (s as f64 - (k - 1.0) / 2.0) * 0.16;
@@ -175,19 +182,16 @@ fn draw<DB: DrawingBackend>(
             .enumerate()
             .filter_map(|(i, c)| c.map(|c| (i as f64 + offset, c.summary(), c.scenario_means())))
             .collect();
-        chart
-            .draw_series(points.iter().map(|(x, s, _)| {
-                ErrorBar::new_vertical(
-                    *x,
-                    (s.mean - s.std).max(0.0),
-                    s.mean,
-                    s.mean + s.std,
-                    col.stroke_width(2),
-                    10,
-                )
-            }))?
-            .label(format!("{} (mean ± std)", ru.label()))
-            .legend(move |(x, y)| Circle::new((x + 8, y), 4, col.filled()));
+        chart.draw_series(points.iter().map(|(x, s, _)| {
+            ErrorBar::new_vertical(
+                *x,
+                (s.mean - s.std).max(0.0),
+                s.mean,
+                s.mean + s.std,
+                col.stroke_width(2),
+                10,
+            )
+        }))?;
         chart.draw_series(
             points
                 .iter()
@@ -199,27 +203,28 @@ fn draw<DB: DrawingBackend>(
                 .map(move |&m| Circle::new((*x + 0.05, m), 2, col.stroke_width(1)))
         }))?;
     }
-    chart
-        .draw_series(std::iter::once(Circle::new(
-            (-10.0, -10.0),
-            2,
-            BLACK.stroke_width(1),
-        )))?
-        .label("scenario means")
-        .legend(|(x, y)| Circle::new((x + 8, y), 2, BLACK.stroke_width(1)));
-    chart
-        .draw_series(LineSeries::new(
-            [(-0.5, r.baseline), (n as f64 - 0.5, r.baseline)],
-            RED.stroke_width(1),
-        ))?
-        .label(format!("baseline {}", r.baseline))
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
+
+    // The legend, in its own area right of the plot.
+    let font = ("sans-serif", 14);
+    let mut y = 30;
+    for &ru in &rules {
+        legend.draw(&Circle::new((12, y), 4, color(ru).filled()))?;
+        legend.draw(&Text::new(
+            format!("{} (mean ± std)", ru.label()),
+            (26, y - 7),
+            font,
+        ))?;
+        y += 22;
+    }
+    legend.draw(&Circle::new((12, y), 2, BLACK.stroke_width(1)))?;
+    legend.draw(&Text::new("scenario means", (26, y - 7), font))?;
+    y += 22;
+    legend.draw(&PathElement::new(vec![(4, y), (20, y)], RED))?;
+    legend.draw(&Text::new(
+        format!("baseline {}", r.baseline),
+        (26, y - 7),
+        font,
+    ))?;
     Ok(())
 }
 
