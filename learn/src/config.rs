@@ -402,8 +402,10 @@ mod tests {
     #[test]
     fn the_default_file_gives_the_documented_defaults() {
         let c = Config::parse(DEFAULT_TOML, SETUPS).unwrap();
-        let mut expected = Config::default();
-        expected.scenarios = (0..6).collect();
+        let expected = Config {
+            scenarios: (0..6).collect(),
+            ..Config::default()
+        };
         assert_eq!(c, expected);
     }
 
