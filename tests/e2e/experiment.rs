@@ -178,6 +178,21 @@ fn an_interrupted_run_resumes_and_foreign_state_is_refused() {
     ok(&experiment(&protocol, &out, &["--resume"]));
     assert_eq!(read(&out, "results.md"), before);
 
+    // An edited reward is refused.
+    let job = out.join("jobs/learned-1.json");
+    let original = std::fs::read(&job).unwrap();
+    let mut v: serde_json::Value = serde_json::from_slice(&original).unwrap();
+    v["rewards"][0][0] = serde_json::json!(0.987);
+    std::fs::write(&job, v.to_string()).unwrap();
+    let edited = experiment(&protocol, &out, &["--resume"]);
+    assert_eq!(edited.status.code(), Some(1));
+    assert!(
+        stderr(&edited).contains("learned-1.json") && stderr(&edited).contains("checksum"),
+        "{}",
+        stderr(&edited)
+    );
+    std::fs::write(&job, original).unwrap();
+
     // A job file from another protocol (two seeds) is refused, not reused.
     let other = PROTOCOL.replace("seeds = 1", "seeds = 2");
     let other_path = dir.join("other.toml");

@@ -17,7 +17,7 @@ use crate::sim_eval::SimEvaluator;
 pub const PAPER_TOML: &str = include_str!("../../../examples/experiments/paper.toml");
 
 /// The version of the job-file format; part of every job key.
-const FORMAT: &str = "srm-experiment-job/1";
+const FORMAT: &str = "srm-experiment-job/2";
 
 /// The setups of the paper's Table 1, in its order.
 pub const TABLE1_SETUPS: &[&str] = &[
@@ -391,6 +391,9 @@ pub struct JobResult {
     pub seeds: Vec<u64>,
     /// Rewards of equation (2), `rewards[scenario][seed]`.
     pub rewards: Vec<Vec<f64>>,
+    /// A checksum of `key` and `rewards` ([`JobResult::checksum`]), so that
+    /// a damaged or edited file is refused.
+    pub checksum: u64,
     /// Wall time of the job: kept for timings, never part of the report.
     pub seconds: f64,
 }
@@ -441,16 +444,25 @@ impl JobResult {
             &rules.strengths,
             &seeds,
         );
+        let key = job.key(protocol, rules.hash);
+        let rewards: Vec<Vec<f64>> = all.chunks(seeds.len()).map(<[f64]>::to_vec).collect();
         Ok(JobResult {
             format: FORMAT.to_string(),
-            key: job.key(protocol, rules.hash),
+            key,
             rules: job.rules,
             test: job.test.clone(),
             seed: protocol.seed,
-            seeds: seeds.clone(),
-            rewards: all.chunks(seeds.len()).map(<[f64]>::to_vec).collect(),
+            seeds,
+            checksum: JobResult::checksum(key, &rewards),
+            rewards,
             seconds: started.elapsed().as_secs_f64(),
         })
+    }
+
+    /// The checksum of a result's key and rewards (their exact bits).
+    pub fn checksum(key: u64, rewards: &[Vec<f64>]) -> u64 {
+        let bits: Vec<u64> = rewards.iter().flatten().map(|x| x.to_bits()).collect();
+        srm_runtime::hash(&postcard::to_allocvec(&(key, bits)).expect("numbers serialize"))
     }
 
     /// The result as a small JSON document (one line).
@@ -494,6 +506,11 @@ impl JobResult {
         }
         if r.rewards.iter().flatten().any(|x| !x.is_finite()) {
             return Err(JobError::Malformed("a reward is not a number".to_string()));
+        }
+        if r.checksum != JobResult::checksum(r.key, &r.rewards) {
+            return Err(JobError::Malformed(
+                "checksum mismatch: the file was damaged or edited".to_string(),
+            ));
         }
         Ok(r)
     }
@@ -644,7 +661,12 @@ mod tests {
             seed: p.seed,
             seeds: vec![1, 2],
             rewards: vec![vec![0.1 + 0.2, 1.0 / 3.0], vec![0.35, 2f64.sqrt() / 3.0]],
+            checksum: 0,
             seconds: 0.5,
+        };
+        let r = JobResult {
+            checksum: JobResult::checksum(r.key, &r.rewards),
+            ..r
         };
         let text = r.to_json();
         assert_eq!(
@@ -666,6 +688,42 @@ mod tests {
         ));
         for n in 0..text.len() - 1 {
             assert!(JobResult::from_json(&text.as_bytes()[..n], &job, r.key, 2, 2).is_err());
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn any_protocol_text_parses_or_is_an_error(src in "[a-z_=\\[\\]\"0-9., \n-]{0,80}") {
+            let _ = parse(&src);
+        }
+
+        #[test]
+        fn any_damaged_job_file_is_an_error_or_the_same_result(
+            at in 0usize..200,
+            byte in proptest::prelude::any::<u8>(),
+        ) {
+            let p = parse("seeds = 2").unwrap();
+            let job = p.jobs()[0].clone();
+            let r = JobResult {
+                format: FORMAT.to_string(),
+                key: job.key(&p, 1),
+                rules: job.rules,
+                test: job.test.clone(),
+                seed: p.seed,
+                seeds: vec![1, 2],
+                rewards: vec![vec![0.25, 0.5]; 6],
+                checksum: JobResult::checksum(job.key(&p, 1), &vec![vec![0.25, 0.5]; 6]),
+                seconds: 1.5,
+            };
+            let mut bytes = r.to_json().into_bytes();
+            let at = at % bytes.len();
+            bytes[at] = byte;
+            if let Ok(read) = JobResult::from_json(&bytes, &job, r.key, 6, 2) {
+                // Only a change that keeps every checked field (such as a
+                // digit of the wall time) can pass.
+                proptest::prop_assert_eq!(&read.rewards, &r.rewards);
+                proptest::prop_assert_eq!(read.key, r.key);
+            }
         }
     }
 

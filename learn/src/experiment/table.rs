@@ -484,7 +484,7 @@ pub(crate) mod tests {
                         0.0
                     };
                 JobResult {
-                    format: "srm-experiment-job/1".to_string(),
+                    format: "srm-experiment-job/2".to_string(),
                     key: 0,
                     rules: job.rules,
                     test: job.test.clone(),
@@ -493,6 +493,7 @@ pub(crate) mod tests {
                     rewards: (0..info.scenarios)
                         .map(|s| vec![b + 0.02 * s as f64, b + 0.02 * s as f64 + 0.01])
                         .collect(),
+                    checksum: 0,
                     seconds: 0.0,
                 }
             })
