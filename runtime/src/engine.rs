@@ -23,6 +23,7 @@ use rand::Rng;
 use crate::Percept;
 use crate::bitset;
 use crate::program::Program;
+use crate::ranking::{Ranking, key};
 
 /// One robot's working memory for one program.
 #[derive(Clone, Debug)]
@@ -32,6 +33,8 @@ pub struct Scratch {
     satisfied: Vec<u64>,
     /// Groups that matter (those of rules still active).
     pending: Vec<u64>,
+    /// The rules by the strengths of the last decision.
+    ranking: Ranking,
 }
 
 /// What fired.
@@ -54,6 +57,7 @@ impl Scratch {
             active: vec![0; program.rule_words],
             satisfied: vec![0; groups],
             pending: vec![0; groups],
+            ranking: Ranking::new(program.n_rules()),
         }
     }
 
@@ -207,11 +211,10 @@ fn scan<const W: usize>(
 
 /// The rule to fire among `active`: the highest strength, ties drawn with
 /// `rng` (only when there is a tie). `None` when `active` is empty.
+/// [`decide`] fires the same rule, drawing the same number, from a ranking
+/// of the strengths kept in its [`Scratch`].
 pub fn fire<R: Rng + ?Sized>(strengths: &[f64], active: &[u64], rng: &mut R) -> Option<usize> {
-    let key = |r: usize| {
-        let s = strengths[r];
-        if s.is_nan() { f64::NEG_INFINITY } else { s }
-    };
+    let key = |r: usize| key(strengths[r]);
     // Branch-free passes: the highest strength, then how many have it.
     let mut best = f64::NEG_INFINITY;
     for_each_one(active, |r| best = if key(r) > best { key(r) } else { best });
@@ -265,8 +268,9 @@ pub fn decide<R: Rng + ?Sized>(
     scratch: &mut Scratch,
 ) -> Option<Decision> {
     assert_eq!(strengths.len(), program.n_rules(), "one strength per rule");
-    let active = match_rules(program, percept, scratch);
-    let rule = fire(strengths, active, rng)?;
+    match_rules(program, percept, scratch);
+    scratch.ranking.refresh(strengths);
+    let rule = scratch.ranking.fire(&scratch.active, rng)?;
     Some(Decision {
         rule,
         action: program.action(rule),

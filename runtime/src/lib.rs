@@ -7,6 +7,7 @@
 //! - [`load`]: reading and validating a program file;
 //! - [`engine`]: matching, firing and the witness ([`decide`]);
 //! - [`disasm`]: a program as a readable table;
+//! - `ranking`: the rules by strength, which [`decide`] fires from;
 //! - [`percept`]: what a robot perceives, laid out for the engine;
 //! - [`bitset`]: the word-slice bit sets the engine computes with.
 
@@ -18,6 +19,7 @@ pub mod engine;
 pub mod load;
 pub mod percept;
 pub mod program;
+mod ranking;
 
 pub use build::{GroupSpec, RuleSpec, Set, TestSpec};
 pub use engine::{Decision, Scratch, decide, fire, match_rules, witness};

@@ -1,0 +1,194 @@
+//! The rules grouped by strength, strongest first: what [`crate::decide`]
+//! fires from, so that firing costs a few word ANDs instead of a pass over
+//! every active rule.
+//!
+//! A ranking is made for one strength vector and kept in the robot's
+//! [`crate::Scratch`]; each decision compares the strengths it is given with
+//! the ones the ranking was made from, bit for bit, and ranks again only when
+//! they differ (the learner changes strengths between episodes, not between
+//! steps). Ranking allocates nothing: every buffer has room for all rules.
+
+use rand::Rng;
+
+/// The strength a rule is ranked by: a NaN counts as -∞.
+#[inline]
+pub(crate) fn key(strength: f64) -> f64 {
+    if strength.is_nan() {
+        f64::NEG_INFINITY
+    } else {
+        strength
+    }
+}
+
+/// Rules of equal strength as bit sets, strongest level first.
+#[derive(Clone, Debug)]
+pub(crate) struct Ranking {
+    /// Words per set of rules.
+    words: usize,
+    /// The strengths ranked (none before the first decision).
+    strengths: Vec<f64>,
+    /// Level after level, `words` words each.
+    levels: Vec<u64>,
+    /// The rules by decreasing strength, while ranking.
+    order: Vec<u32>,
+}
+
+impl Ranking {
+    /// An empty ranking with room for `rules` rules.
+    pub fn new(rules: usize) -> Ranking {
+        let words = crate::bitset::words_for(rules);
+        Ranking {
+            words,
+            strengths: Vec::with_capacity(rules),
+            levels: Vec::with_capacity(rules * words),
+            order: Vec::with_capacity(rules),
+        }
+    }
+
+    /// Makes the ranking fit `strengths` (one per rule), ranking again only
+    /// if they differ from the last ones.
+    pub fn refresh(&mut self, strengths: &[f64]) {
+        let same = self.strengths.len() == strengths.len()
+            && self
+                .strengths
+                .iter()
+                .zip(strengths)
+                .fold(0, |diff, (a, b)| diff | (a.to_bits() ^ b.to_bits()))
+                == 0;
+        if !same {
+            self.rank(strengths);
+        }
+    }
+
+    fn rank(&mut self, strengths: &[f64]) {
+        self.strengths.clear();
+        self.strengths.extend_from_slice(strengths);
+        self.order.clear();
+        self.order.extend(0..strengths.len() as u32);
+        // Keys are never NaN, so `total_cmp` orders them as `<` does, except
+        // that it separates -0 from +0, which the level walk below joins.
+        self.order.sort_unstable_by(|&a, &b| {
+            key(strengths[b as usize]).total_cmp(&key(strengths[a as usize]))
+        });
+        self.levels.clear();
+        let mut last = None;
+        for &r in &self.order {
+            let k = key(strengths[r as usize]);
+            if last != Some(k) {
+                self.levels.resize(self.levels.len() + self.words, 0);
+                last = Some(k);
+            }
+            let at = self.levels.len() - self.words;
+            crate::bitset::insert(&mut self.levels[at..], r as usize);
+        }
+    }
+
+    /// The rule to fire among `active`: one of the strongest, drawn with
+    /// `rng` when several share that strength (one `random_range` call, only
+    /// then); ties are numbered in rule order. `None` when `active` is empty.
+    pub fn fire<R: Rng + ?Sized>(&self, active: &[u64], rng: &mut R) -> Option<usize> {
+        for level in self.levels.chunks_exact(self.words.max(1)) {
+            let ties: u32 = level
+                .iter()
+                .zip(active)
+                .map(|(l, a)| (l & a).count_ones())
+                .sum();
+            if ties == 0 {
+                continue;
+            }
+            let mut pick = if ties == 1 {
+                0
+            } else {
+                rng.random_range(0..ties as usize) as u32
+            };
+            for (i, (l, a)) in level.iter().zip(active).enumerate() {
+                let mut w = l & a;
+                if pick >= w.count_ones() {
+                    pick -= w.count_ones();
+                    continue;
+                }
+                for _ in 0..pick {
+                    w &= w - 1;
+                }
+                return Some(i * 64 + w.trailing_zeros() as usize);
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// Strengths with many ties, both zeros, infinities and NaNs.
+    fn strength() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            (0..8u8).prop_map(|i| f64::from(i) / 8.0),
+            Just(0.0),
+            Just(-0.0),
+            Just(f64::NAN),
+            Just(f64::NEG_INFINITY),
+            Just(f64::INFINITY),
+            any::<f64>(),
+        ]
+    }
+
+    /// A strength vector, and active sets of its rules.
+    fn case() -> impl Strategy<Value = (Vec<f64>, Vec<Vec<u64>>)> {
+        prop::collection::vec(strength(), 0..150).prop_flat_map(|strengths| {
+            let n = strengths.len();
+            // Dense, sparse or empty words.
+            let word = prop_oneof![
+                any::<u64>(),
+                (any::<u64>(), any::<u64>(), any::<u64>()).prop_map(|(a, b, c)| a & b & c),
+                Just(0),
+            ];
+            let set = prop::collection::vec(word, crate::bitset::words_for(n)).prop_map(
+                move |mut set| {
+                    if n % 64 != 0 {
+                        set[n / 64] &= (1 << (n % 64)) - 1;
+                    }
+                    set
+                },
+            );
+            (Just(strengths), prop::collection::vec(set, 1..4))
+        })
+    }
+
+    proptest! {
+        /// The same rule as the plain pass over the active set, and the RNG
+        /// left in the same state, for strengths ranked again or kept.
+        #[test]
+        fn fires_as_the_plain_pass_does(
+            cases in prop::collection::vec(case(), 1..5),
+            seed in any::<u64>(),
+        ) {
+            let mut ranking = Ranking::new(150);
+            for (strengths, actives) in &cases {
+                for active in actives {
+                    ranking.refresh(strengths);
+                    let mut r1 = ChaCha8Rng::seed_from_u64(seed);
+                    let mut r2 = r1.clone();
+                    prop_assert_eq!(
+                        ranking.fire(active, &mut r1),
+                        crate::engine::fire(strengths, active, &mut r2)
+                    );
+                    prop_assert_eq!(r1, r2);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn levels_join_equal_strengths_strongest_first() {
+        let mut ranking = Ranking::new(5);
+        ranking.refresh(&[0.5, -0.0, f64::NAN, 0.0, 0.5]);
+        assert_eq!(ranking.levels, vec![0b10001, 0b01010, 0b00100]);
+        ranking.refresh(&[0.5, -0.0, f64::NAN, 0.0, 0.75]);
+        assert_eq!(ranking.levels, vec![0b10000, 0b00001, 0b01010, 0b00100]);
+    }
+}
