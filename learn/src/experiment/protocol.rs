@@ -337,7 +337,8 @@ pub struct TestedRules {
     pub source: String,
     pub program: Program,
     pub strengths: Vec<f64>,
-    /// A hash of `source`, part of the job keys.
+    /// A hash of what runs (the compiled program and the strengths), part
+    /// of the job keys: reformatting the source does not change it.
     pub hash: u64,
     pub vocab: std::sync::Arc<Vocabulary>,
 }
@@ -357,10 +358,13 @@ impl TestedRules {
             ));
         }
         let program = srm_compiler::lower::lower(&checked.rules, &checked.vocab);
+        let strengths: Vec<f64> = checked.rules.iter().map(|r| r.strength).collect();
+        let mut bytes = program.to_bytes();
+        bytes.extend(strengths.iter().flat_map(|s| s.to_bits().to_le_bytes()));
         Ok(TestedRules {
             rules,
-            hash: srm_runtime::hash(source.as_bytes()),
-            strengths: checked.rules.iter().map(|r| r.strength).collect(),
+            hash: srm_runtime::hash(&bytes),
+            strengths,
             program,
             source,
             vocab: checked.vocab,
@@ -761,6 +765,14 @@ mod tests {
     fn the_a_priori_rules_compile_for_testing() {
         let a = TestedRules::apriori().unwrap();
         assert_eq!(a.strengths.len(), a.program.n_rules());
+        let spaced = crate::APRIORI_SOURCE.replace("\nRULE", "\n\nRULE");
+        let b = TestedRules::compile(Rules::Apriori, spaced).unwrap();
+        assert_eq!(a.hash, b.hash, "layout does not change what runs");
+        let weaker = crate::APRIORI_SOURCE.replacen("strength = 0.95", "strength = 0.94", 1);
+        assert_ne!(
+            a.hash,
+            TestedRules::compile(Rules::Apriori, weaker).unwrap().hash
+        );
         assert!(TestedRules::compile(Rules::Apriori, "RULE".to_string()).is_err());
     }
 }
