@@ -32,7 +32,11 @@ pub fn apriori_rules() -> Result<Vec<ast::Rule>, String> {
         Err(format!("stdlib/apriori.srm cannot USE {p}"))
     });
     if let Some(d) = checked.diagnostics.iter().find(|d| d.is_error()) {
-        return Err(format!("stdlib/apriori.srm: {}: {}", d.code.as_str(), d.message));
+        return Err(format!(
+            "stdlib/apriori.srm: {}: {}",
+            d.code.as_str(),
+            d.message
+        ));
     }
     Ok(file
         .items

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 mod cmd;
 mod fsutil;
+mod learning;
 mod load;
 
 /// Simulation-based Rules Mining: check, format, compile, run and evolve robot

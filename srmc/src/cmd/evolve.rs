@@ -6,13 +6,11 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, DEFAULT_TOML};
-use srm_learn::learn_rules::{Learner, Progress};
-use srm_learn::report;
+use srm_learn::learn_rules::Learner;
 
-use crate::fsutil::write_atomic;
+use crate::learning::{self, Failure, io};
 
 /// Evolve a rulebase (the paper's GA + RL) and print the best one.
 #[derive(clap::Args)]
@@ -41,30 +39,15 @@ const CHECKPOINT: &str = "checkpoint.srmck";
 pub fn run(args: Args) -> ExitCode {
     match evolve(&args) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(Failure::Input(msg)) => {
-            eprintln!("error: {msg}");
-            ExitCode::from(1)
-        }
-        Err(Failure::Io(msg)) => {
-            eprintln!("error: {msg}");
-            ExitCode::from(2)
-        }
+        Err(f) => f.exit(),
     }
-}
-
-enum Failure {
-    /// The configuration or a checkpoint is wrong.
-    Input(String),
-    /// Reading or writing failed.
-    Io(String),
 }
 
 fn evolve(args: &Args) -> Result<(), Failure> {
     let (name, src) = match &args.config {
         Some(p) => (
             p.display().to_string(),
-            std::fs::read_to_string(p)
-                .map_err(|e| Failure::Io(format!("cannot read {}: {e}", p.display())))?,
+            std::fs::read_to_string(p).map_err(|e| io("read", p, e))?,
         ),
         None => (
             "<default setup 1 config>".to_string(),
@@ -92,39 +75,22 @@ fn evolve(args: &Args) -> Result<(), Failure> {
         evaluator: &evaluator,
     };
 
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| Failure::Io(format!("cannot create {}: {e}", args.out.display())))?;
+    std::fs::create_dir_all(&args.out).map_err(|e| io("create", &args.out, e))?;
     let ckpt_path = args.out.join(CHECKPOINT);
     let state = start_state(&learner, &config, &ckpt_path, args)?;
+    let state = learning::run(&learner, state, &ckpt_path, args.quiet)?;
 
-    let bar = progress_bar(&learner, &state, args.quiet);
-    let on_progress = |p: Progress| match p {
-        Progress::Episode => bar.inc(1),
-        Progress::Generation {
-            generation,
-            best,
-            mean,
-        } => {
-            let line = format!(
-                "generation {generation}/{}: best {best:.4}, mean {mean:.4}",
-                config.ga.generations
-            );
-            bar.set_message(format!(
-                "gen {generation}/{} best {best:.3}",
-                config.ga.generations
-            ));
-            if !args.quiet {
-                bar.println(line);
-            }
-        }
-    };
-    let mut save = |cp: &Checkpoint| {
-        write_atomic(&ckpt_path, &cp.to_bytes())
-            .map_err(|e| Failure::Io(format!("cannot write {}: {e}", ckpt_path.display())))
-    };
-    let state = learner.run(state, &on_progress, &mut save)?;
-    bar.finish_and_clear();
-    write_outputs(&args.out, &state, &config, &name)
+    let out = learning::outputs(
+        &state,
+        &config,
+        &format!("Evolved by srmc evolve from {name}"),
+        &format!("srmc evolve: setup {}, seed {}", config.setup, config.seed),
+    )?;
+    learning::write(&args.out.join("best.srm"), out.best.as_bytes())?;
+    learning::write(&args.out.join("log.csv"), out.log.as_bytes())?;
+    learning::write(&args.out.join("curve.svg"), out.curve.as_bytes())?;
+    print!("{}", out.best);
+    Ok(())
 }
 
 /// A fresh start, or the checkpoint to resume; refuses to overwrite a
@@ -136,12 +102,7 @@ fn start_state(
     args: &Args,
 ) -> Result<Checkpoint, Failure> {
     if args.resume {
-        let bytes = std::fs::read(path).map_err(|e| {
-            Failure::Io(format!(
-                "cannot resume: cannot read {}: {e}",
-                path.display()
-            ))
-        })?;
+        let bytes = std::fs::read(path).map_err(|e| io("resume: cannot read", path, e))?;
         return Checkpoint::from_bytes(&bytes, config.fingerprint())
             .map_err(|e| Failure::Input(format!("cannot resume from {}: {e}", path.display())));
     }
@@ -155,69 +116,4 @@ fn start_state(
     learner
         .initial()
         .map_err(|e| Failure::Input(format!("the a priori rules do not check: {e}")))
-}
-
-/// The progress bar of a learning run, over its episodes, starting where `state` is.
-pub(crate) fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let done: usize = (1..=state.generation)
-        .map(|g| learner.episodes_in_generation(g))
-        .sum();
-    let bar = ProgressBar::new(learner.total_episodes() as u64);
-    bar.set_position(done as u64);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} episodes  {msg}  ETA {eta}",
-        )
-        .expect("a valid template"),
-    );
-    bar
-}
-
-/// Writes best.srm, log.csv and curve.svg, and prints the best rulebase.
-fn write_outputs(
-    out: &Path,
-    state: &Checkpoint,
-    config: &Config,
-    name: &str,
-) -> Result<(), Failure> {
-    let Some((best, generation)) = &state.best else {
-        return Err(Failure::Input("no generation was completed".to_string()));
-    };
-    let header = vec![
-        format!(
-            "Evolved by srmc evolve from {name}: setup {}, seed {}.",
-            config.setup, config.seed
-        ),
-        format!(
-            "Best of {} generations: generation {generation}, fitness {:.4} (mean reward of equation (2) over {} scenario{}).",
-            state.generation,
-            best.fitness.unwrap_or(0.0),
-            config.scenarios.len(),
-            if config.scenarios.len() == 1 { "" } else { "s" }
-        ),
-        "Rules by strength; counts are from that fitness evaluation.".to_string(),
-    ];
-    let text = best.to_srm(&header);
-    let files = [
-        ("best.srm", text.clone()),
-        ("log.csv", report::to_csv(&state.log)),
-        (
-            "curve.svg",
-            report::learning_curve_svg(
-                &state.log,
-                srm_sim::BASELINE,
-                &format!("srmc evolve: setup {}, seed {}", config.setup, config.seed),
-            ),
-        ),
-    ];
-    for (file, content) in files {
-        let path = out.join(file);
-        write_atomic(&path, content.as_bytes())
-            .map_err(|e| Failure::Io(format!("cannot write {}: {e}", path.display())))?;
-    }
-    print!("{text}");
-    Ok(())
 }

@@ -20,9 +20,9 @@ use srm_learn::config::{Config, ConfigError, DEFAULT_TOML};
 use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, TestedRules};
 use srm_learn::experiment::table::LearnedSummary;
 use srm_learn::experiment::{Job, JobResult, Protocol, Report, Rules, Shard, figures};
-use srm_learn::learn_rules::{Learner, Progress};
+use srm_learn::learn_rules::Learner;
 
-use crate::fsutil::write_atomic;
+use crate::learning::{self, Failure, io};
 
 /// Run the paper's experiments: learn, test on every setup, report.
 #[derive(clap::Args)]
@@ -70,26 +70,8 @@ pub fn run(args: Args) -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Err(Failure::Input(msg)) => {
-            eprintln!("error: {msg}");
-            ExitCode::from(1)
-        }
-        Err(Failure::Io(msg)) => {
-            eprintln!("error: {msg}");
-            ExitCode::from(2)
-        }
+        Err(f) => f.exit(),
     }
-}
-
-enum Failure {
-    /// A configuration, a checkpoint or a job file is wrong, or work is missing.
-    Input(String),
-    /// Reading or writing failed.
-    Io(String),
-}
-
-fn io(what: &str, path: &Path, e: std::io::Error) -> Failure {
-    Failure::Io(format!("cannot {what} {}: {e}", path.display()))
 }
 
 fn config_error(e: ConfigError, name: &str, src: &str) -> Failure {
@@ -344,63 +326,30 @@ fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> 
     if state.done {
         return Ok(state);
     }
-    let bar = crate::cmd::evolve::progress_bar(&learner, &state, args.quiet);
-    bar.set_message("learning");
-    let on_progress = |p: Progress| match p {
-        Progress::Episode => bar.inc(1),
-        Progress::Generation {
-            generation, best, ..
-        } => bar.set_message(format!(
-            "learning: generation {generation}/{} best {best:.3}",
-            config.ga.generations
-        )),
-    };
-    let path = out.join(CHECKPOINT);
-    let mut save =
-        |cp: &Checkpoint| write_atomic(&path, &cp.to_bytes()).map_err(|e| io("write", &path, e));
-    let state = learner.run(state, &on_progress, &mut save)?;
-    bar.finish_and_clear();
-    Ok(state)
+    learning::run(&learner, state, &out.join(CHECKPOINT), args.quiet)
 }
 
 /// `learned.srm`, and the learning log and curve in `learning/`.
 fn write_learning_outputs(out: &Path, state: &Checkpoint, setup: &Setup) -> Result<(), Failure> {
-    let Some((best, generation)) = &state.best else {
+    if state.best.is_none() {
         return Ok(());
-    };
-    let config = &setup.learning;
-    let header = vec![
-        format!("Learned by srmc experiment from {}.", setup.learning_name),
-        format!(
-            "Best of {} generations: generation {generation}, fitness {:.4} (mean reward of equation (2) over {} scenario{}).",
-            state.generation,
-            best.fitness.unwrap_or(0.0),
-            config.scenarios.len(),
-            plural(config.scenarios.len())
-        ),
-        "Rules by strength; counts are from that fitness evaluation.".to_string(),
-    ];
-    let title = format!(
-        "srmc experiment: learning on setup {}, seed {}",
-        config.setup, config.seed
-    );
-    let files = [
-        ("learned.srm", best.to_srm(&header)),
-        ("learning/log.csv", srm_learn::report::to_csv(&state.log)),
-        (
-            "learning/curve.svg",
-            srm_learn::report::learning_curve_svg(&state.log, srm_sim::BASELINE, &title),
-        ),
-    ];
-    for (file, text) in files {
-        let path = out.join(file);
-        write_atomic(&path, text.as_bytes()).map_err(|e| io("write", &path, e))?;
     }
+    let config = &setup.learning;
+    let outputs = learning::outputs(
+        state,
+        config,
+        &format!("Learned by srmc experiment from {}", setup.learning_name),
+        &format!(
+            "srmc experiment: learning on setup {}, seed {}",
+            config.setup, config.seed
+        ),
+    )?;
+    learning::write(&out.join("learned.srm"), outputs.best.as_bytes())?;
+    learning::write(&out.join("learning/log.csv"), outputs.log.as_bytes())?;
+    learning::write(&out.join("learning/curve.svg"), outputs.curve.as_bytes())?;
     Ok(())
 }
 
-/// The result of `job` in `out`: `None` if it is not done yet, an error if
-/// the file is not a result of this job under this protocol.
 fn read_job(
     out: &Path,
     job: &Job,
@@ -470,7 +419,7 @@ fn run_jobs(
         let result =
             JobResult::run(job, protocol, tested.get(job.rules)).map_err(Failure::Input)?;
         let path = out.join(JOBS).join(job.file_name());
-        write_atomic(&path, result.to_json().as_bytes()).map_err(|e| io("write", &path, e))?;
+        learning::write(&path, result.to_json().as_bytes())?;
         bar.inc(episodes(j));
     }
     bar.finish_and_clear();
@@ -508,7 +457,7 @@ fn write_report(
     );
     for (file, text) in &files {
         let path = out.join(file);
-        write_atomic(&path, text.as_bytes()).map_err(|e| io("write", &path, e))?;
+        learning::write(&path, text.as_bytes())?;
     }
     for row in &report.rows {
         let cells: Vec<String> = row

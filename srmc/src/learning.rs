@@ -1,0 +1,136 @@
+//! What `srmc evolve` and `srmc experiment` share: their failures, running
+//! LearnRules with a progress bar and a checkpoint after every generation,
+//! and the files a learning run leaves.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use srm_learn::checkpoint::Checkpoint;
+use srm_learn::config::Config;
+use srm_learn::learn_rules::{Learner, Progress};
+
+use crate::fsutil::write_atomic;
+
+/// Why a command stopped.
+pub enum Failure {
+    /// A configuration, a checkpoint or a job file is wrong, or work is
+    /// missing (exit code 1).
+    Input(String),
+    /// Reading or writing failed (exit code 2).
+    Io(String),
+}
+
+impl Failure {
+    /// Reports the failure on standard error and gives its exit code.
+    pub fn exit(self) -> ExitCode {
+        let (msg, code) = match self {
+            Failure::Input(m) => (m, 1),
+            Failure::Io(m) => (m, 2),
+        };
+        eprintln!("error: {msg}");
+        ExitCode::from(code)
+    }
+}
+
+/// An I/O failure: "cannot WHAT PATH: ERROR".
+pub fn io(what: &str, path: &Path, e: std::io::Error) -> Failure {
+    Failure::Io(format!("cannot {what} {}: {e}", path.display()))
+}
+
+/// Writes `bytes` atomically, as a failure if it cannot.
+pub fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    write_atomic(path, bytes).map_err(|e| io("write", path, e))
+}
+
+/// A progress bar over the episodes of a whole run, positioned after the
+/// generations `state` has done; hidden when `quiet`.
+pub fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let done: usize = (1..=state.generation)
+        .map(|g| learner.episodes_in_generation(g))
+        .sum();
+    let bar = ProgressBar::new(learner.total_episodes() as u64);
+    bar.set_position(done as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} episodes  {msg}  ETA {eta}",
+        )
+        .expect("a valid template"),
+    );
+    bar
+}
+
+/// Runs LearnRules from `state` to the end, showing progress (a line per
+/// generation unless `quiet`) and writing the checkpoint to `checkpoint`
+/// after every generation.
+pub fn run(
+    learner: &Learner,
+    state: Checkpoint,
+    checkpoint: &Path,
+    quiet: bool,
+) -> Result<Checkpoint, Failure> {
+    let generations = learner.config.ga.generations;
+    let bar = progress_bar(learner, &state, quiet);
+    let on_progress = |p: Progress| match p {
+        Progress::Episode => bar.inc(1),
+        Progress::Generation {
+            generation,
+            best,
+            mean,
+        } => {
+            bar.set_message(format!(
+                "generation {generation}/{generations} best {best:.3}"
+            ));
+            if !quiet {
+                bar.println(format!(
+                    "generation {generation}/{generations}: best {best:.4}, mean {mean:.4}"
+                ));
+            }
+        }
+    };
+    let mut save = |cp: &Checkpoint| write(checkpoint, &cp.to_bytes());
+    let state = learner.run(state, &on_progress, &mut save)?;
+    bar.finish_and_clear();
+    Ok(state)
+}
+
+/// The files a finished run leaves, as (what, text): the best rulebase as
+/// formatted `.srm` (headed by `by`, e.g. "Evolved by srmc evolve from
+/// x.toml"), the per-generation CSV log and the learning-curve SVG.
+pub struct Outputs {
+    pub best: String,
+    pub log: String,
+    pub curve: String,
+}
+
+/// The outputs of `state`, or why there are none.
+pub fn outputs(
+    state: &Checkpoint,
+    config: &Config,
+    by: &str,
+    title: &str,
+) -> Result<Outputs, Failure> {
+    let Some((best, generation)) = &state.best else {
+        return Err(Failure::Input("no generation was completed".to_string()));
+    };
+    let n = config.scenarios.len();
+    let header = vec![
+        format!("{by}: setup {}, seed {}.", config.setup, config.seed),
+        format!(
+            "Best of {} generations: generation {generation}, fitness {:.4} \
+             (mean reward of equation (2) over {n} scenario{}).",
+            state.generation,
+            best.fitness.unwrap_or(0.0),
+            if n == 1 { "" } else { "s" }
+        ),
+        "Rules by strength; counts are from that fitness evaluation.".to_string(),
+    ];
+    Ok(Outputs {
+        best: best.to_srm(&header),
+        log: srm_learn::report::to_csv(&state.log),
+        curve: srm_learn::report::learning_curve_svg(&state.log, srm_sim::BASELINE, title),
+    })
+}
