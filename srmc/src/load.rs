@@ -52,7 +52,10 @@ impl std::fmt::Display for LoadError {
 
 /// Reads the source named by a command-line argument: a path, or `-` for
 /// standard input.
-#[allow(clippy::result_large_err, reason = "one per file read, on the way to an error report")]
+#[allow(
+    clippy::result_large_err,
+    reason = "one per file read, on the way to an error report"
+)]
 pub fn read(arg: &str) -> Result<Source, LoadError> {
     let io = |error| LoadError::Io {
         name: arg.to_string(),
@@ -76,7 +79,10 @@ pub fn read(arg: &str) -> Result<Source, LoadError> {
 }
 
 /// Makes a [`Source`] of `bytes`, or `E004` if they are not UTF-8.
-#[allow(clippy::result_large_err, reason = "one per file read, on the way to an error report")]
+#[allow(
+    clippy::result_large_err,
+    reason = "one per file read, on the way to an error report"
+)]
 pub fn decode(name: &str, dir: PathBuf, bytes: Vec<u8>) -> Result<Source, LoadError> {
     match String::from_utf8(bytes) {
         Ok(text) => Ok(Source {

@@ -4,9 +4,9 @@
 mod build;
 mod check;
 mod disasm;
-mod explain;
-mod fmt;
 mod evolve;
 mod experiment;
+mod explain;
+mod fmt;
 mod sim;
 mod util;

@@ -5,7 +5,10 @@ use std::process::{Command, Output, Stdio};
 
 /// The workspace root, where `stdlib/` and `examples/` live.
 pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// Runs `srmc` with `args` in the workspace root, feeding `stdin` if given.
