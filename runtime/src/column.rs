@@ -117,6 +117,16 @@ impl Column {
         &mut self.cells[i * self.width..(i + 1) * self.width]
     }
 
+    /// The bits that some cell lacks: the owners (rules or groups) whose
+    /// test of this feature can fail. `width` words.
+    pub fn tested(&self, width: usize) -> Vec<u64> {
+        let mut all = vec![u64::MAX; width];
+        for cell in self.cells.chunks_exact(width.max(1)) {
+            crate::bitset::and_assign(&mut all, cell);
+        }
+        all.iter().map(|w| !w).collect()
+    }
+
     /// The index of the cell holding value `v`.
     #[inline(always)]
     pub fn locate(&self, v: f64) -> usize {

@@ -244,13 +244,14 @@ fn for_each_one(set: &[u64], mut f: impl FnMut(usize)) {
 /// `None` if the rule has no witness group or no track satisfies it.
 pub fn witness(program: &Program, rule: usize, percept: &Percept) -> Option<usize> {
     let bit = program.witness_group(rule)? * 64 * program.rule_words + rule;
+    let at = program.witness_at[rule] as usize..program.witness_at[rule + 1] as usize;
+    let columns = &program.witness_columns[at];
     (0..percept.n_tracks()).find(|&t| {
         let row = percept.track(t);
-        program
-            .table
-            .track
-            .iter()
-            .all(|c| bitset::contains(c.bits_for(row[c.feature as usize]), bit))
+        columns.iter().all(|&i| {
+            let c = &program.table.track[i as usize];
+            bitset::contains(c.bits_for(row[c.feature as usize]), bit)
+        })
     })
 }
 

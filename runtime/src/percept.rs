@@ -53,7 +53,11 @@ impl Percept {
 
     /// Appends a track; `values` must hold one value per attribute.
     pub fn push_track(&mut self, values: &[f64]) {
-        assert_eq!(values.len(), self.stride, "a track needs one value per attribute");
+        assert_eq!(
+            values.len(),
+            self.stride,
+            "a track needs one value per attribute"
+        );
         self.tracks.extend_from_slice(values);
     }
 

@@ -119,6 +119,10 @@ pub struct Program {
     /// Track columns in the order the engine probes them: bools and enums
     /// (one look-up, usually selective) before numbers.
     pub(crate) track_order: Vec<usize>,
+    /// Per rule, the track columns its witness group tests (in probing
+    /// order): `witness_columns[witness_at[r]..witness_at[r + 1]]`.
+    pub(crate) witness_columns: Vec<u32>,
+    pub(crate) witness_at: Vec<u32>,
 }
 
 impl From<Program> for Table {
@@ -226,6 +230,21 @@ impl Program {
         }
         let mut track_order: Vec<usize> = (0..table.track.len()).collect();
         track_order.sort_by_key(|&i| matches!(table.track[i].kind, crate::column::Kind::Points(_)));
+        let tests: Vec<Vec<u64>> = table.track.iter().map(|c| c.tested(words)).collect();
+        let mut witness_columns = Vec::new();
+        let mut witness_at = vec![0];
+        for (r, rule) in table.rules.iter().enumerate() {
+            if let Some(k) = rule.witness {
+                let bit = k as usize * 64 * rule_words + r;
+                witness_columns.extend(
+                    track_order
+                        .iter()
+                        .filter(|&&c| bitset::contains(&tests[c], bit))
+                        .map(|&c| c as u32),
+                );
+            }
+            witness_at.push(witness_columns.len() as u32);
+        }
         Program {
             valid: bitset::full(table.rules.len()),
             table,
@@ -235,6 +254,8 @@ impl Program {
             has_group,
             negated,
             track_order,
+            witness_columns,
+            witness_at,
         }
     }
 }
