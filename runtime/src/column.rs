@@ -138,13 +138,7 @@ impl Column {
                 let i = v as usize;
                 if i < n && i as f64 == v { i } else { n }
             }
-            Kind::Points(points) => {
-                if v.is_nan() {
-                    return 2 * points.len() + 1;
-                }
-                let i = self.buckets.below(v);
-                2 * i + usize::from(self.buckets.padded[i] == v)
-            }
+            Kind::Points(_) => self.buckets.locate(v),
         }
     }
 
@@ -155,24 +149,32 @@ impl Column {
     }
 }
 
-/// Finds a number's place among sorted end points in constant time, without
-/// a data-dependent branch: the finite span of the points is cut into equal
-/// buckets, and `starts[b]` counts the points whose bucket is below `b`.
-/// The bucket function is monotone, so every point before `starts[b]` is
-/// below any value in bucket `b` and every point of a later bucket above it;
-/// the value is compared with the `WINDOW` points from `starts[b]` on (the
-/// point list is padded with NaN, which compares false). The buckets are
-/// made fine enough that none holds more than `WINDOW` points; when points
-/// cluster too tightly for that, a binary search in the bucket takes over.
+/// Finds a number's cell among sorted end points `p0 < ... < pk-1` in
+/// constant time, without a data-dependent branch. A monotone function cuts
+/// the line into buckets (equal ones over the finite points' span, -∞ alone
+/// in the first, +∞ and NaN in the last), fine enough that no bucket holds
+/// two points and that the last point lies in the last bucket. `starts[b]`
+/// counts the points of the buckets below `b`, so for a value `v` of bucket
+/// `b` and `j = starts[b]`, every point before `pj` is below `v`, every point
+/// after it above, and the cell is `2j + [v >= pj] + [v > pj] + [v is NaN]`
+/// (after the last point the list holds +∞, which no finite value reaches;
+/// NaN lands in the last bucket, on its point, and one cell further: the
+/// NaN cell). When points cluster too tightly for that within
+/// `MAX_BUCKETS`, or there are none, a binary search in the bucket takes
+/// over.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Buckets {
+    /// The lowest finite point, which starts bucket 1.
     base: f64,
     scale: f64,
-    last: usize,
+    /// The last bucket less one, as a float for clamping.
+    top: f64,
+    /// One entry per bucket, and one more.
     starts: Vec<u32>,
-    /// The points, then `WINDOW` NaNs.
+    /// The points, then +∞.
     padded: Vec<f64>,
-    /// Whether every bucket holds at most `WINDOW` points.
+    /// Whether no bucket holds two points (then the last point is in the
+    /// last bucket).
     narrow: bool,
 }
 
@@ -183,22 +185,31 @@ impl PartialEq for Buckets {
     }
 }
 
-const WINDOW: usize = 4;
 /// The most buckets a column gets.
 const MAX_BUCKETS: usize = 1 << 14;
+/// Adding 2^52 to a float in `[0, 2^31]` rounds it to an integer held in the
+/// low bits of the sum: a float-to-integer conversion without the range
+/// fix-ups of `as`. The extra 1 moves the finite points to bucket 1 on.
+const ROUND_PLUS_ONE: f64 = 4_503_599_627_370_497.0;
 
 impl Buckets {
     fn new(points: &[f64]) -> Buckets {
         let mut finite = points.iter().copied().filter(|p| p.is_finite());
-        let span = match (finite.next(), finite.next_back()) {
+        let (lo, hi) = match (finite.next(), finite.next_back()) {
             (Some(lo), hi) => (lo, hi.unwrap_or(lo)),
             _ => (0.0, 0.0),
         };
-        let mut padded = points.to_vec();
-        padded.extend([f64::NAN; WINDOW]);
         let mut n = (2 * points.len()).next_power_of_two();
         loop {
-            let b = Buckets::with(span, n, points, padded.clone());
+            // Halves keep a huge span finite; any positive finite scale
+            // gives a monotone bucket function, only a coarser one.
+            let scale = 0.5 * n as f64 / (0.5 * hi - 0.5 * lo);
+            let scale = if scale.is_finite() && scale > 0.0 {
+                scale
+            } else {
+                1.0
+            };
+            let b = Buckets::with(lo, scale, points);
             if b.narrow || n >= MAX_BUCKETS {
                 return b;
             }
@@ -206,48 +217,64 @@ impl Buckets {
         }
     }
 
-    fn with((lo, hi): (f64, f64), n: usize, points: &[f64], padded: Vec<f64>) -> Buckets {
-        // A zero or overflowing span gives an infinite or zero scale: the
-        // bucket function stays monotone, only coarser.
-        let scale = if hi > lo { n as f64 / (hi - lo) } else { 0.0 };
+    /// Buckets for `(v - base) * scale + 1`, rounded, clamped at the last
+    /// point's bucket (one beyond the finite points' if that is +∞).
+    fn with(base: f64, scale: f64, points: &[f64]) -> Buckets {
         let mut b = Buckets {
-            base: lo,
+            base,
             scale,
-            last: n - 1,
-            starts: vec![0; n + 1],
-            padded,
-            narrow: true,
+            top: (2 * MAX_BUCKETS) as f64,
+            starts: Vec::new(),
+            padded: points.iter().copied().chain([f64::INFINITY]).collect(),
+            narrow: false,
         };
+        let last = match points {
+            [] => 0,
+            [.., p] if *p < f64::INFINITY => b.bucket(*p),
+            [rest @ .., _] => rest.last().map_or(1, |&p| b.bucket(p) + 1),
+        };
+        b.top = last as f64 - 1.0;
+        b.starts = vec![0; last + 2];
         for &p in points {
             let i = b.bucket(p) + 1;
             b.starts[i] += 1;
         }
-        for i in 1..=n {
-            b.narrow &= b.starts[i] as usize <= WINDOW;
+        b.narrow = !points.is_empty();
+        for i in 1..b.starts.len() {
+            b.narrow &= b.starts[i] <= 1;
             b.starts[i] += b.starts[i - 1];
         }
         b
     }
 
-    /// The bucket of a non-NaN value: monotone non-decreasing in `v`.
+    /// The bucket of `v`: monotone non-decreasing on numbers, -∞ in bucket
+    /// 0, the lowest finite point in 1; NaN goes to the last bucket.
     #[inline(always)]
     fn bucket(&self, v: f64) -> usize {
-        // `as` saturates (negative to 0, +inf to usize::MAX) and sends the
-        // NaN of `0 * inf` to 0, which keeps the function monotone.
-        (((v - self.base) * self.scale) as usize).min(self.last)
+        let x = (v - self.base) * self.scale;
+        // Written so that NaN fails the first comparison (taking `top`);
+        // these compile to a plain `minsd` and `maxsd`.
+        let x = if x < self.top { x } else { self.top };
+        let x = if x > -1.0 { x } else { -1.0 };
+        (x + ROUND_PLUS_ONE).to_bits() as u32 as usize
     }
 
-    /// The number of points below the non-NaN value `v`.
+    /// The cell of `v` (see the type's documentation).
     #[inline(always)]
-    fn below(&self, v: f64) -> usize {
+    fn locate(&self, v: f64) -> usize {
         let b = self.bucket(v);
-        let start = self.starts[b] as usize;
         if self.narrow {
-            let w = &self.padded[start..start + WINDOW];
-            start + w.iter().map(|&p| usize::from(p < v)).sum::<usize>()
+            let j = self.starts[b] as usize;
+            let p = self.padded[j];
+            2 * j + usize::from(v >= p) + usize::from(v > p) + 3 * usize::from(v.is_nan())
         } else {
-            let end = self.starts[b + 1] as usize;
-            start + self.padded[start..end].partition_point(|&p| p < v)
+            let k = self.padded.len() - 1;
+            if v.is_nan() {
+                return 2 * k + 1;
+            }
+            let (start, end) = (self.starts[b] as usize, self.starts[b + 1] as usize);
+            let i = start + self.padded[start..end].partition_point(|&p| p < v);
+            2 * i + usize::from(i < k && self.padded[i] == v)
         }
     }
 }
@@ -255,6 +282,7 @@ impl Buckets {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
 
     /// The cell of `v` by a plain linear scan of the points.
     fn slow_locate(points: &[f64], v: f64) -> usize {
@@ -311,6 +339,8 @@ mod tests {
         ];
         check(&[f64::NEG_INFINITY, 2.5, f64::INFINITY], &probes);
         check(&[f64::NEG_INFINITY, f64::INFINITY], &probes);
+        check(&[f64::NEG_INFINITY], &probes);
+        check(&[f64::INFINITY], &probes);
         check(&[-1e308, 1e308], &probes);
         check(&[0.0, 1e-310, 5e-310], &probes);
         check(&[3.0], &probes);
@@ -320,6 +350,51 @@ mod tests {
             .chain([50.0])
             .collect();
         check(&dense, &[1.0 + 3.5e-12, 1.0 + 99e-12, 25.0, 50.0]);
+    }
+
+    /// Sorted distinct points: on a coarse grid, anywhere, clustered, or
+    /// with infinite ends.
+    fn points() -> impl Strategy<Value = Vec<f64>> {
+        let point = prop_oneof![
+            (-16..16i32).prop_map(|i| f64::from(i) / 4.0),
+            -1e3..1e3f64,
+            (0..8u32).prop_map(|i| 1.0 + f64::from(i) * f64::EPSILON),
+            any::<f64>().prop_filter("a number", |p| !p.is_nan()),
+            Just(f64::NEG_INFINITY),
+            Just(f64::INFINITY),
+        ];
+        prop::collection::vec(point, 0..40).prop_map(|mut ps| {
+            ps.sort_by(f64::total_cmp);
+            ps.dedup_by(|a, b| a == b);
+            ps
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn every_value_lands_in_its_cell(points in points(), others in prop::collection::vec(any::<f64>(), 8)) {
+            let mut probes = others;
+            for &p in &points {
+                probes.extend([p, p.next_up(), p.next_down(), p + 0.1, p - 0.1]);
+            }
+            probes.extend([f64::NAN, f64::NEG_INFINITY, f64::INFINITY, f64::MAX, f64::MIN, 0.0, -0.0]);
+            check(&points, &probes);
+        }
+    }
+
+    #[test]
+    fn grid_points_get_the_branch_free_path() {
+        let quarters: Vec<f64> = (0..=1440).map(|i| -180.0 + f64::from(i) / 4.0).collect();
+        let with_ends: Vec<f64> = [f64::NEG_INFINITY]
+            .into_iter()
+            .chain(quarters.iter().step_by(37).copied())
+            .chain([f64::INFINITY])
+            .collect();
+        for points in [&quarters[..], &with_ends, &[2.5], &[f64::NEG_INFINITY, 0.0]] {
+            assert!(Buckets::new(points).narrow, "{points:?}");
+        }
+        assert!(!Buckets::new(&[]).narrow);
+        assert!(!Buckets::new(&[1.0, 1.0 + f64::EPSILON, 1e9]).narrow);
     }
 
     #[test]
