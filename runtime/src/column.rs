@@ -54,6 +54,10 @@ pub(crate) struct Column {
     /// The index that finds a number's cell; derived when validated.
     #[serde(skip)]
     pub buckets: Buckets,
+    /// The number of values of a bool or enum column (0 for numbers);
+    /// derived when validated.
+    #[serde(skip)]
+    pub values: usize,
 }
 
 impl Kind {
@@ -94,6 +98,7 @@ impl Column {
             cells,
             width,
             buckets: Buckets::default(),
+            values: 0,
         };
         c.index(width);
         c
@@ -102,8 +107,9 @@ impl Column {
     /// Builds the derived fields for cells `width` words wide.
     pub fn index(&mut self, width: usize) {
         self.width = width;
-        if let Kind::Points(p) = &self.kind {
-            self.buckets = Buckets::new(p);
+        match &self.kind {
+            Kind::Points(p) => self.buckets = Buckets::new(p),
+            Kind::Values(n) => self.values = *n as usize,
         }
     }
 
@@ -130,16 +136,30 @@ impl Column {
     /// The index of the cell holding value `v`.
     #[inline(always)]
     pub fn locate(&self, v: f64) -> usize {
-        match &self.kind {
-            Kind::Values(n) => {
-                let n = *n as usize;
-                // `as` saturates and maps NaN to 0; the comparison sends
-                // fractions, negatives, NaN and huge values to the last cell.
-                let i = v as usize;
-                if i < n && i as f64 == v { i } else { n }
-            }
-            Kind::Points(_) => self.buckets.locate(v),
+        match self.kind {
+            Kind::Values(_) => self.locate_value(v),
+            Kind::Points(_) => self.locate_number(v),
         }
+    }
+
+    /// [`Column::locate`] in a bool or enum column.
+    #[inline(always)]
+    pub fn locate_value(&self, v: f64) -> usize {
+        // Rounds `v` into the low bits (see `ROUND_PLUS_ONE`); the exact
+        // comparison sends fractions, negatives, NaN and huge values to
+        // the last cell.
+        let i = (v + ROUND).to_bits() as u32;
+        if (i as usize) < self.values && f64::from(i) == v {
+            i as usize
+        } else {
+            self.values
+        }
+    }
+
+    /// [`Column::locate`] in a number column.
+    #[inline(always)]
+    pub fn locate_number(&self, v: f64) -> usize {
+        self.buckets.locate(v)
     }
 
     /// The bit set of the cell holding value `v`.
@@ -189,8 +209,10 @@ impl PartialEq for Buckets {
 const MAX_BUCKETS: usize = 1 << 14;
 /// Adding 2^52 to a float in `[0, 2^31]` rounds it to an integer held in the
 /// low bits of the sum: a float-to-integer conversion without the range
-/// fix-ups of `as`. The extra 1 moves the finite points to bucket 1 on.
-const ROUND_PLUS_ONE: f64 = 4_503_599_627_370_497.0;
+/// fix-ups of `as`.
+const ROUND: f64 = 4_503_599_627_370_496.0;
+/// The same, plus 1, which moves the finite points to bucket 1 on.
+const ROUND_PLUS_ONE: f64 = ROUND + 1.0;
 
 impl Buckets {
     fn new(points: &[f64]) -> Buckets {
@@ -403,7 +425,20 @@ mod tests {
         assert_eq!(c.locate(0.0), 0);
         assert_eq!(c.locate(-0.0), 0);
         assert_eq!(c.locate(3.0), 3);
-        for v in [4.0, 1.5, -1.0, f64::NAN, f64::INFINITY, 1e30] {
+        let far = [
+            2.5,
+            f64::MIN_POSITIVE,
+            4_294_967_297.0,
+            -4_294_967_296.0,
+            4_503_599_627_370_497.0,
+            9_007_199_254_740_994.0,
+            -f64::NAN,
+            f64::NEG_INFINITY,
+        ];
+        for v in [4.0, 1.5, -1.0, f64::NAN, f64::INFINITY, 1e30]
+            .into_iter()
+            .chain(far)
+        {
             assert_eq!(c.locate(v), 4, "{v}");
         }
     }

@@ -128,21 +128,21 @@ pub fn match_rules<'s>(
             percept,
             &mut scratch.pending,
             &mut scratch.satisfied,
-            0,
+            (1, 0),
         ),
         2 => scan::<2>(
             program,
             percept,
             &mut scratch.pending,
             &mut scratch.satisfied,
-            0,
+            (2, 0),
         ),
         4 => scan::<4>(
             program,
             percept,
             &mut scratch.pending,
             &mut scratch.satisfied,
-            0,
+            (4, 0),
         ),
         g => {
             for at in (0..g).step_by(8) {
@@ -151,7 +151,7 @@ pub fn match_rules<'s>(
                     percept,
                     &mut scratch.pending,
                     &mut scratch.satisfied,
-                    at,
+                    (g, at),
                 );
             }
         }
@@ -175,16 +175,21 @@ pub fn match_rules<'s>(
 /// Finds the groups in words `at..at + W` of the group sets that some track
 /// satisfies, among those `pending`, into `satisfied`; stops early once all
 /// are. The sets live in registers: `W` is the width of the track columns'
-/// cells (or a chunk of it).
+/// cells (or a chunk of it), `width` the cells' stride (a constant once
+/// inlined).
 #[inline(always)]
 fn scan<const W: usize>(
     program: &Program,
     percept: &Percept,
     pending: &mut [u64],
     satisfied: &mut [u64],
-    at: usize,
+    (width, at): (usize, usize),
 ) {
-    let width = program.group_words;
+    let columns = &program.table.track;
+    let cell = |c: &crate::column::Column, i: usize| -> [u64; W] {
+        let o = i * width + at;
+        c.cells[o..o + W].try_into().expect("W words")
+    };
     let mut todo: [u64; W] = pending[at..at + W].try_into().expect("W words");
     let mut found = [0u64; W];
     for t in 0..percept.n_tracks() {
@@ -193,10 +198,16 @@ fn scan<const W: usize>(
         }
         let row = percept.track(t);
         let mut here = todo;
-        for &i in &program.track_order {
-            let c = &program.table.track[i];
-            let cell = c.locate(row[c.feature as usize]);
-            let bits = &c.cells[cell * width + at..][..W];
+        for &i in &program.value_columns {
+            let c = &columns[i];
+            let bits = cell(c, c.locate_value(row[c.feature as usize]));
+            for (h, b) in here.iter_mut().zip(bits) {
+                *h &= b;
+            }
+        }
+        for &i in &program.number_columns {
+            let c = &columns[i];
+            let bits = cell(c, c.locate_number(row[c.feature as usize]));
             for (h, b) in here.iter_mut().zip(bits) {
                 *h &= b;
             }

@@ -116,11 +116,12 @@ pub struct Program {
     pub(crate) has_group: Vec<u64>,
     /// Per layer: the rules whose group there is a `NOT EXIST`.
     pub(crate) negated: Vec<u64>,
-    /// Track columns in the order the engine probes them: bools and enums
-    /// (one look-up, usually selective) before numbers.
-    pub(crate) track_order: Vec<usize>,
-    /// Per rule, the track columns its witness group tests (in probing
-    /// order): `witness_columns[witness_at[r]..witness_at[r + 1]]`.
+    /// The bool and enum track columns, which the engine probes first (a
+    /// cheap look-up, often selective), and the number ones.
+    pub(crate) value_columns: Vec<usize>,
+    pub(crate) number_columns: Vec<usize>,
+    /// Per rule, the track columns its witness group tests (bools and enums
+    /// first): `witness_columns[witness_at[r]..witness_at[r + 1]]`.
     pub(crate) witness_columns: Vec<u32>,
     pub(crate) witness_at: Vec<u32>,
 }
@@ -228,8 +229,8 @@ impl Program {
         for c in &mut table.track {
             c.index(words);
         }
-        let mut track_order: Vec<usize> = (0..table.track.len()).collect();
-        track_order.sort_by_key(|&i| matches!(table.track[i].kind, crate::column::Kind::Points(_)));
+        let (value_columns, number_columns): (Vec<usize>, Vec<usize>) = (0..table.track.len())
+            .partition(|&i| matches!(table.track[i].kind, crate::column::Kind::Values(_)));
         let tests: Vec<Vec<u64>> = table.track.iter().map(|c| c.tested(words)).collect();
         let mut witness_columns = Vec::new();
         let mut witness_at = vec![0];
@@ -237,8 +238,9 @@ impl Program {
             if let Some(k) = rule.witness {
                 let bit = k as usize * 64 * rule_words + r;
                 witness_columns.extend(
-                    track_order
+                    value_columns
                         .iter()
+                        .chain(&number_columns)
                         .filter(|&&c| bitset::contains(&tests[c], bit))
                         .map(|&c| c as u32),
                 );
@@ -253,7 +255,8 @@ impl Program {
             group_words: words,
             has_group,
             negated,
-            track_order,
+            value_columns,
+            number_columns,
             witness_columns,
             witness_at,
         }
