@@ -33,9 +33,19 @@ pub struct Scratch {
     satisfied: Vec<u64>,
     /// Groups that matter (those of rules still active).
     pending: Vec<u64>,
+    /// Per track of the first [`KEPT_TRACKS`], the groups it was the first
+    /// to satisfy (group sets of `group_words` words, track after track).
+    first_found: Vec<u64>,
+    /// How many tracks `first_found` holds.
+    kept: usize,
     /// The rules by the strengths of the last decision.
     ranking: Ranking,
 }
+
+/// The tracks whose newly satisfied groups a decision keeps, so that the
+/// witness is read off the scan; the witness among later tracks (percepts
+/// rarely have that many) is looked up.
+const KEPT_TRACKS: usize = 32;
 
 /// What fired.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,6 +67,8 @@ impl Scratch {
             active: vec![0; program.rule_words],
             satisfied: vec![0; groups],
             pending: vec![0; groups],
+            first_found: vec![0; groups * KEPT_TRACKS],
+            kept: 0,
             ranking: Ranking::new(program.n_rules()),
         }
     }
@@ -103,59 +115,40 @@ pub fn match_rules<'s>(
         scratch.fits(program),
         "the scratch was made for another program"
     );
-    let table = &program.table;
     let active = &mut scratch.active;
-    active.copy_from_slice(&program.valid);
-    for c in &table.own {
-        bitset::and_assign(active, c.bits_for(percept.sensors[c.feature as usize]));
-    }
+    own_sensors(program, &percept.sensors, active);
+    scratch.kept = 0;
     if program.layers == 0 || bitset::is_empty(active) {
         return active;
     }
 
     let w = program.rule_words;
-    for (j, (p, h)) in scratch
-        .pending
-        .iter_mut()
-        .zip(&program.has_group)
-        .enumerate()
-    {
-        *p = active[j % w] & h;
+    for k in 0..program.layers {
+        let layer = k * w..(k + 1) * w;
+        let parts = scratch.pending[layer.clone()]
+            .iter_mut()
+            .zip(&program.has_group[layer]);
+        for ((p, h), a) in parts.zip(active.iter()) {
+            *p = a & h;
+        }
     }
+    let mut sets = Sets {
+        pending: &scratch.pending,
+        satisfied: &mut scratch.satisfied,
+        first_found: &mut scratch.first_found,
+        kept: 0,
+    };
     match program.group_words {
-        1 => scan::<1>(
-            program,
-            percept,
-            &mut scratch.pending,
-            &mut scratch.satisfied,
-            (1, 0),
-        ),
-        2 => scan::<2>(
-            program,
-            percept,
-            &mut scratch.pending,
-            &mut scratch.satisfied,
-            (2, 0),
-        ),
-        4 => scan::<4>(
-            program,
-            percept,
-            &mut scratch.pending,
-            &mut scratch.satisfied,
-            (4, 0),
-        ),
+        1 => scan::<1>(program, percept, &mut sets, (1, 0)),
+        2 => scan::<2>(program, percept, &mut sets, (2, 0)),
+        4 => scan::<4>(program, percept, &mut sets, (4, 0)),
         g => {
             for at in (0..g).step_by(8) {
-                scan::<8>(
-                    program,
-                    percept,
-                    &mut scratch.pending,
-                    &mut scratch.satisfied,
-                    (g, at),
-                );
+                scan::<8>(program, percept, &mut sets, (g, at));
             }
         }
     }
+    scratch.kept = sets.kept;
 
     for k in 0..program.layers {
         let layer = k * w..(k + 1) * w;
@@ -172,17 +165,44 @@ pub fn match_rules<'s>(
     active
 }
 
+/// `active` = the rules whose own-sensor tests hold.
+#[inline(always)]
+fn own_sensors(program: &Program, sensors: &[f64], active: &mut [u64]) {
+    let columns = &program.table.own;
+    if let [word] = active {
+        // Up to 64 rules: one word, in a register.
+        let mut a = program.valid[0];
+        for c in columns {
+            a &= c.cells[c.locate(sensors[c.feature as usize])];
+        }
+        *word = a;
+    } else {
+        active.copy_from_slice(&program.valid);
+        for c in columns {
+            bitset::and_assign(active, c.bits_for(sensors[c.feature as usize]));
+        }
+    }
+}
+
+/// The group sets a scan reads and fills.
+struct Sets<'a> {
+    pending: &'a [u64],
+    satisfied: &'a mut [u64],
+    first_found: &'a mut [u64],
+    /// The most tracks a scan recorded in `first_found`.
+    kept: usize,
+}
+
 /// Finds the groups in words `at..at + W` of the group sets that some track
-/// satisfies, among those `pending`, into `satisfied`; stops early once all
-/// are. The sets live in registers: `W` is the width of the track columns'
-/// cells (or a chunk of it), `width` the cells' stride (a constant once
-/// inlined).
+/// satisfies, among those pending, into `satisfied`, and which track first
+/// satisfied each into `first_found`; stops early once all are. The sets
+/// live in registers: `W` is the width of the track columns' cells (or a
+/// chunk of it), `width` the cells' stride (a constant once inlined).
 #[inline(always)]
 fn scan<const W: usize>(
     program: &Program,
     percept: &Percept,
-    pending: &mut [u64],
-    satisfied: &mut [u64],
+    sets: &mut Sets,
     (width, at): (usize, usize),
 ) {
     let columns = &program.table.track;
@@ -190,12 +210,10 @@ fn scan<const W: usize>(
         let o = i * width + at;
         c.cells[o..o + W].try_into().expect("W words")
     };
-    let mut todo: [u64; W] = pending[at..at + W].try_into().expect("W words");
+    let mut todo: [u64; W] = sets.pending[at..at + W].try_into().expect("W words");
     let mut found = [0u64; W];
-    for t in 0..percept.n_tracks() {
-        if todo == [0; W] {
-            break;
-        }
+    let mut t = 0;
+    while t < percept.n_tracks() && todo != [0; W] {
         let row = percept.track(t);
         let mut here = todo;
         for &i in &program.value_columns {
@@ -212,12 +230,18 @@ fn scan<const W: usize>(
                 *h &= b;
             }
         }
+        if t < KEPT_TRACKS {
+            let o = t * width + at;
+            sets.first_found[o..o + W].copy_from_slice(&here);
+        }
         for ((f, t), h) in found.iter_mut().zip(todo.iter_mut()).zip(here) {
             *f |= h;
             *t &= !h;
         }
+        t += 1;
     }
-    satisfied[at..at + W].copy_from_slice(&found);
+    sets.satisfied[at..at + W].copy_from_slice(&found);
+    sets.kept = sets.kept.max(t.min(KEPT_TRACKS));
 }
 
 /// The rule to fire among `active`: the highest strength, ties drawn with
@@ -254,16 +278,38 @@ fn for_each_one(set: &[u64], mut f: impl FnMut(usize)) {
 /// The first track of `percept` that satisfies rule `rule`'s witness group;
 /// `None` if the rule has no witness group or no track satisfies it.
 pub fn witness(program: &Program, rule: usize, percept: &Percept) -> Option<usize> {
+    witness_from(program, rule, percept, 0)
+}
+
+/// [`witness`] among the tracks from `from` on.
+fn witness_from(program: &Program, rule: usize, percept: &Percept, from: usize) -> Option<usize> {
     let bit = program.witness_group(rule)? * 64 * program.rule_words + rule;
     let at = program.witness_at[rule] as usize..program.witness_at[rule + 1] as usize;
     let columns = &program.witness_columns[at];
-    (0..percept.n_tracks()).find(|&t| {
+    (from..percept.n_tracks()).find(|&t| {
         let row = percept.track(t);
         columns.iter().all(|&i| {
             let c = &program.table.track[i as usize];
             bitset::contains(c.bits_for(row[c.feature as usize]), bit)
         })
     })
+}
+
+/// The witness of `rule`, which the last match found active, read off the
+/// scan: the first kept track that first satisfied its witness group (the
+/// rule was active before the scan, so its groups were pending until a
+/// track satisfied them), else the first later one.
+fn scanned_witness(
+    program: &Program,
+    scratch: &Scratch,
+    rule: usize,
+    percept: &Percept,
+) -> Option<usize> {
+    let bit = program.witness_group(rule)? * 64 * program.rule_words + rule;
+    let (word, mask) = (bit / 64, 1 << (bit % 64));
+    let kept = (0..scratch.kept)
+        .find(|&t| scratch.first_found[t * program.group_words + word] & mask != 0);
+    kept.or_else(|| witness_from(program, rule, percept, scratch.kept))
 }
 
 /// One decision: matches the rules, fires one, finds its witness. `None`
@@ -286,6 +332,96 @@ pub fn decide<R: Rng + ?Sized>(
     Some(Decision {
         rule,
         action: program.action(rule),
-        witness: witness(program, rule, percept),
+        witness: scanned_witness(program, scratch, rule, percept),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::build::{GroupSpec, RuleSpec, Set, TestSpec};
+    use crate::program::{ActionInfo, FeatureInfo, Signature};
+
+    /// One sensor-free signature: tracks of `Range` (a number) and `Kind`.
+    fn signature() -> Signature {
+        Signature {
+            sensors: vec![],
+            track_attrs: vec![
+                FeatureInfo {
+                    name: "Range".into(),
+                    values: vec![],
+                },
+                FeatureInfo {
+                    name: "Kind".into(),
+                    values: vec!["A".into(), "B".into()],
+                },
+            ],
+            actions: vec![ActionInfo {
+                name: "Go".into(),
+                params: vec![],
+            }],
+        }
+    }
+
+    /// A group no track satisfies, or `NOT EXIST` of it, then the witness
+    /// group `EXIST (Range = [r, r + 0.5], Kind = kind)`; strength `r`.
+    fn rule(r: usize, kind: u64, first_negated: bool) -> RuleSpec {
+        let range = |lo: f64| TestSpec {
+            feature: 0,
+            set: Set::Range {
+                lo,
+                lo_closed: true,
+                hi: lo + 0.5,
+                hi_closed: true,
+            },
+        };
+        let kind = TestSpec {
+            feature: 1,
+            set: Set::Members(kind),
+        };
+        RuleSpec {
+            name: format!("R{r}"),
+            strength: r as f64,
+            action: 0,
+            params: vec![],
+            own: vec![],
+            groups: vec![
+                GroupSpec {
+                    negated: first_negated,
+                    tests: vec![range(-10.0)],
+                },
+                GroupSpec {
+                    negated: false,
+                    tests: vec![range(r as f64), kind],
+                },
+            ],
+            witness: Some(1),
+        }
+    }
+
+    /// Beyond the tracks whose scan is kept, and with group sets scanned in
+    /// chunks of 8 words (300 rules of 2 groups: 10 words, 16 with padding;
+    /// the witness groups of rules 192 on are in the second chunk), the
+    /// witness is still the first track satisfying the witness group.
+    #[test]
+    fn witnesses_beyond_the_kept_tracks_and_across_chunks() {
+        let rules: Vec<RuleSpec> = (0..300).map(|r| rule(r, 0b01, r % 2 == 0)).collect();
+        let p = Program::build(1, signature(), &rules).unwrap();
+        assert_eq!(p.group_words, 16);
+        let mut s = Scratch::new(&p);
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
+        for (strongest, at) in [(298, 3), (298, 35), (150, 40), (2, 0)] {
+            // Tracks 0..50 at ranges of rules that cannot fire (odd ones
+            // need a group no track satisfies) or at `Kind = B`; the
+            // strongest rule that can fire matches at track `at` and later.
+            let mut view = Percept::new(0, 2, 50);
+            for t in 0..50 {
+                let kind = if t < at { 1.0 } else { 0.0 };
+                view.push_track(&[strongest as f64 + 0.25, kind]);
+            }
+            let d = decide(&p, p.strengths(), &view, &mut rng, &mut s).unwrap();
+            assert_eq!((d.rule, d.witness), (strongest, Some(at)));
+            assert_eq!(witness(&p, d.rule, &view), Some(at));
+        }
+    }
 }

@@ -13,6 +13,8 @@ pub struct Percept {
     pub sensors: Vec<f64>,
     tracks: Vec<f64>,
     stride: usize,
+    /// The number of tracks (kept, so that the engine does not divide).
+    n_tracks: usize,
 }
 
 impl Percept {
@@ -23,6 +25,7 @@ impl Percept {
             sensors: vec![0.0; n_sensors],
             tracks: Vec::with_capacity(n_attrs * track_capacity),
             stride: n_attrs,
+            n_tracks: 0,
         }
     }
 
@@ -33,7 +36,7 @@ impl Percept {
 
     /// The number of tracks.
     pub fn n_tracks(&self) -> usize {
-        self.tracks.len().checked_div(self.stride).unwrap_or(0)
+        self.n_tracks
     }
 
     /// Track `i`'s attribute values.
@@ -49,6 +52,7 @@ impl Percept {
     /// Removes every track, keeping the memory.
     pub fn clear_tracks(&mut self) {
         self.tracks.clear();
+        self.n_tracks = 0;
     }
 
     /// Appends a track; `values` must hold one value per attribute.
@@ -59,6 +63,7 @@ impl Percept {
             "a track needs one value per attribute"
         );
         self.tracks.extend_from_slice(values);
+        self.n_tracks += 1;
     }
 
     /// Sorts the tracks by attribute `attr` ascending (stable), e.g. by range

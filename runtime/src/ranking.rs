@@ -29,6 +29,8 @@ pub(crate) struct Ranking {
     strengths: Vec<f64>,
     /// Level after level, `words` words each.
     levels: Vec<u64>,
+    /// The number of levels.
+    n_levels: usize,
     /// The rules by decreasing strength, while ranking.
     order: Vec<u32>,
 }
@@ -41,6 +43,7 @@ impl Ranking {
             words,
             strengths: Vec::with_capacity(rules),
             levels: Vec::with_capacity(rules * words),
+            n_levels: 0,
             order: Vec::with_capacity(rules),
         }
     }
@@ -71,11 +74,13 @@ impl Ranking {
             key(strengths[b as usize]).total_cmp(&key(strengths[a as usize]))
         });
         self.levels.clear();
+        self.n_levels = 0;
         let mut last = None;
         for &r in &self.order {
             let k = key(strengths[r as usize]);
             if last != Some(k) {
                 self.levels.resize(self.levels.len() + self.words, 0);
+                self.n_levels += 1;
                 last = Some(k);
             }
             let at = self.levels.len() - self.words;
@@ -87,33 +92,34 @@ impl Ranking {
     /// `rng` when several share that strength (one `random_range` call, only
     /// then); ties are numbered in rule order. `None` when `active` is empty.
     pub fn fire<R: Rng + ?Sized>(&self, active: &[u64], rng: &mut R) -> Option<usize> {
-        for level in self.levels.chunks_exact(self.words.max(1)) {
-            let ties: u32 = level
-                .iter()
-                .zip(active)
-                .map(|(l, a)| (l & a).count_ones())
-                .sum();
-            if ties == 0 {
+        let w = self.words;
+        let hit = (0..self.n_levels).find(|&l| {
+            let level = &self.levels[l * w..(l + 1) * w];
+            level.iter().zip(active).any(|(l, a)| l & a != 0)
+        })?;
+        let level = &self.levels[hit * w..(hit + 1) * w];
+        let ties: u32 = level
+            .iter()
+            .zip(active)
+            .map(|(l, a)| (l & a).count_ones())
+            .sum();
+        let mut pick = if ties == 1 {
+            0
+        } else {
+            rng.random_range(0..ties as usize) as u32
+        };
+        for (i, (l, a)) in level.iter().zip(active).enumerate() {
+            let mut w = l & a;
+            if pick >= w.count_ones() {
+                pick -= w.count_ones();
                 continue;
             }
-            let mut pick = if ties == 1 {
-                0
-            } else {
-                rng.random_range(0..ties as usize) as u32
-            };
-            for (i, (l, a)) in level.iter().zip(active).enumerate() {
-                let mut w = l & a;
-                if pick >= w.count_ones() {
-                    pick -= w.count_ones();
-                    continue;
-                }
-                for _ in 0..pick {
-                    w &= w - 1;
-                }
-                return Some(i * 64 + w.trailing_zeros() as usize);
+            for _ in 0..pick {
+                w &= w - 1;
             }
+            return Some(i * 64 + w.trailing_zeros() as usize);
         }
-        None
+        unreachable!("the level holds `ties` active rules")
     }
 }
 
