@@ -91,7 +91,9 @@ impl<'a> RuleController<'a> {
         Ok(RuleController {
             program,
             strengths,
-            scratch: vec![Scratch::new(program); robots],
+            // One scratch each, made afresh: a clone would not keep the
+            // reserved capacity, and the first decisions would allocate.
+            scratch: (0..robots).map(|_| Scratch::new(program)).collect(),
             actions,
             pool: None,
         })
