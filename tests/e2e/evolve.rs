@@ -52,6 +52,22 @@ fn a_run_writes_a_checked_rulebase_a_log_and_a_plot() {
 }
 
 #[test]
+fn a_finished_run_is_reused_and_a_different_one_refused() {
+    let dir = temp_dir("evolve-rerun");
+    let config = write_config(&dir, TINY);
+    let out = dir.join("out");
+    let first = evolve(&config, &out, &[]);
+    assert!(first.status.success(), "{}", stderr(&first));
+    let again = evolve(&config, &out, &[]);
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert_eq!(stdout(&again), stdout(&first));
+    let other = write_config(&dir, &TINY.replace("seed = 5", "seed = 7"));
+    let o = evolve(&other, &out, &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--fresh"), "{}", stderr(&o));
+}
+
+#[test]
 fn results_do_not_depend_on_the_thread_count() {
     let dir = temp_dir("evolve-threads");
     let config = write_config(&dir, TINY);

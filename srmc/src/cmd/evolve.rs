@@ -93,8 +93,10 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     Ok(())
 }
 
-/// A fresh start, or the checkpoint to resume; refuses to overwrite a
-/// previous run's checkpoint unless told to.
+/// A fresh start, or the checkpoint to resume. Without `--resume` or
+/// `--fresh`, a finished run of the same configuration is reused (running it
+/// again would give the same bytes), and any other checkpoint is refused
+/// rather than overwritten.
 fn start_state(
     learner: &Learner,
     config: &Config,
@@ -107,9 +109,22 @@ fn start_state(
             .map_err(|e| Failure::Input(format!("cannot resume from {}: {e}", path.display())));
     }
     if path.exists() && !args.fresh {
+        let earlier = std::fs::read(path)
+            .ok()
+            .and_then(|b| Checkpoint::from_bytes(&b, config.fingerprint()).ok());
+        if let Some(done) = earlier.filter(|cp| cp.done) {
+            if !args.quiet {
+                eprintln!(
+                    "{} holds this configuration's finished run: its result follows \
+                     (--fresh runs it again)",
+                    path.display()
+                );
+            }
+            return Ok(done);
+        }
         return Err(Failure::Input(format!(
-            "{} holds the checkpoint of an earlier run: pass --resume to continue it, \
-             or --fresh to start over",
+            "{} holds the checkpoint of an unfinished or different run: pass --resume to \
+             continue it, or --fresh to start over",
             path.display()
         )));
     }
