@@ -406,7 +406,19 @@ impl Learner<'_> {
             subsumed_within: c.ga.subsumed_within,
             max_rules: c.ga.max_rules,
         };
-        let deleted = delete_rules(rb, &e.fired, policy);
+        // A rule "fired" if it did in the driving episode or in the last
+        // fitness evaluation (all scenarios): rare but vital rules, such as
+        // consuming a target, must not look idle after one quiet episode.
+        let fired: Vec<u64> = rb
+            .rules
+            .iter()
+            .enumerate()
+            .map(|(r, rule)| match e.fired.get(r) {
+                Some(f) => f + rule.stats.fired,
+                None => u64::MAX,
+            })
+            .collect();
+        let deleted = delete_rules(rb, &fired, policy);
         rb.fitness = None;
         (created, deleted)
     }
