@@ -12,6 +12,8 @@
 //! column; a rule (or group) that does not test a column's feature has its
 //! bit set in every cell, the last one included.
 
+use std::hint::select_unpredictable;
+
 use serde::{Deserialize, Serialize};
 
 /// What the cells of a column are.
@@ -145,21 +147,18 @@ impl Column {
     /// [`Column::locate`] in a bool or enum column.
     #[inline(always)]
     pub fn locate_value(&self, v: f64) -> usize {
-        // Rounds `v` into the low bits (see `ROUND_PLUS_ONE`); the exact
+        // Rounds `v` into the low bits (see `ROUND`); the exact
         // comparison sends fractions, negatives, NaN and huge values to
         // the last cell.
         let i = (v + ROUND).to_bits() as u32;
-        if (i as usize) < self.values && f64::from(i) == v {
-            i as usize
-        } else {
-            self.values
-        }
+        let valid = (i as usize) < self.values && f64::from(i) == v;
+        select_unpredictable(valid, i as usize, self.values)
     }
 
     /// [`Column::locate`] in a number column.
     #[inline(always)]
     pub fn locate_number(&self, v: f64) -> usize {
-        self.buckets.locate(v)
+        self.buckets.finder().locate(v)
     }
 
     /// The bit set of the cell holding value `v`.
@@ -171,30 +170,33 @@ impl Column {
 
 /// Finds a number's cell among sorted end points `p0 < ... < pk-1` in
 /// constant time, without a data-dependent branch. A monotone function cuts
-/// the line into buckets (equal ones over the finite points' span, -∞ alone
-/// in the first, +∞ and NaN in the last), fine enough that no bucket holds
-/// two points and that the last point lies in the last bucket. `starts[b]`
-/// counts the points of the buckets below `b`, so for a value `v` of bucket
-/// `b` and `j = starts[b]`, every point before `pj` is below `v`, every point
-/// after it above, and the cell is `2j + [v >= pj] + [v > pj] + [v is NaN]`
-/// (after the last point the list holds +∞, which no finite value reaches;
-/// NaN lands in the last bucket, on its point, and one cell further: the
-/// NaN cell). When points cluster too tightly for that within
-/// `MAX_BUCKETS`, or there are none, a binary search in the bucket takes
-/// over.
+/// the line into buckets, fine enough that no bucket holds two points: the
+/// value plus a power of two `P` at least twice the points' magnitude (so
+/// that the points land in one or two binades, where the float's bits grow
+/// linearly with it), read as an integer and shifted right; -∞ falls alone in
+/// the first bucket, the lowest finite point in the next, and the function is
+/// clamped at the last point's bucket. `starts[b]` counts the points of the
+/// buckets below `b`, so for a value `v` of bucket `b` and `j = starts[b]`,
+/// every point before `pj` is below `v`, every point after it above, and the
+/// cell is `2j + [v >= pj] + [v > pj]` (after the last point the list holds
+/// +∞, which no finite value reaches); NaN is selected apart. When points
+/// cluster too tightly for that within `MAX_BUCKETS` (closer than the
+/// float resolution at `P`), or there are none, a binary search in the
+/// bucket takes over.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Buckets {
-    /// The lowest finite point, which starts bucket 1.
-    base: f64,
-    scale: f64,
-    /// The last bucket less one, as a float for clamping.
-    top: f64,
+    /// `P`, added to values.
+    lift: f64,
+    shift: u32,
+    /// What the shifted bits of the lowest finite point exceed by 1.
+    base: i64,
+    /// The last bucket.
+    last: i64,
     /// One entry per bucket, and one more.
     starts: Vec<u32>,
     /// The points, then +∞.
     padded: Vec<f64>,
-    /// Whether no bucket holds two points (then the last point is in the
-    /// last bucket).
+    /// Whether no bucket holds two points.
     narrow: bool,
 }
 
@@ -211,8 +213,12 @@ const MAX_BUCKETS: usize = 1 << 14;
 /// low bits of the sum: a float-to-integer conversion without the range
 /// fix-ups of `as`.
 const ROUND: f64 = 4_503_599_627_370_496.0;
-/// The same, plus 1, which moves the finite points to bucket 1 on.
-const ROUND_PLUS_ONE: f64 = ROUND + 1.0;
+
+/// The least power of two at least `x`, for a positive normal `x`.
+fn power_of_two_above(x: f64) -> f64 {
+    const MANTISSA: u64 = (1 << 52) - 1;
+    f64::from_bits((x.to_bits() + MANTISSA) & !MANTISSA)
+}
 
 impl Buckets {
     fn new(points: &[f64]) -> Buckets {
@@ -221,41 +227,54 @@ impl Buckets {
             (Some(lo), hi) => (lo, hi.unwrap_or(lo)),
             _ => (0.0, 0.0),
         };
-        let mut n = (2 * points.len()).next_power_of_two();
-        loop {
-            // Halves keep a huge span finite; any positive finite scale
-            // gives a monotone bucket function, only a coarser one.
-            let scale = 0.5 * n as f64 / (0.5 * hi - 0.5 * lo);
-            let scale = if scale.is_finite() && scale > 0.0 {
-                scale
-            } else {
-                1.0
-            };
-            let b = Buckets::with(lo, scale, points);
-            if b.narrow || n >= MAX_BUCKETS {
-                return b;
-            }
-            n *= 2;
+        let magnitude = lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE);
+        if magnitude > f64::MAX / 4.0 {
+            // No room above the points: buckets by sign only (adding 0
+            // turns -0 into +0), searched.
+            return Buckets::with(0.0, 63, points);
         }
+        let lift = power_of_two_above(2.0 * magnitude);
+        // About 2 buckets per point over the finite span, then finer until
+        // no bucket holds two points.
+        let span = (hi + lift).to_bits() - (lo + lift).to_bits();
+        let wanted = (2 * points.len()).next_power_of_two() as u64;
+        let mut shift = (span / wanted).max(1).ilog2().max(1);
+        let mut best = Buckets::with(lift, shift, points);
+        while !best.narrow && shift > 1 {
+            shift -= 1;
+            let finer = Buckets::with(lift, shift, points);
+            if finer.starts.len() > MAX_BUCKETS {
+                break;
+            }
+            best = finer;
+        }
+        best
     }
 
-    /// Buckets for `(v - base) * scale + 1`, rounded, clamped at the last
-    /// point's bucket (one beyond the finite points' if that is +∞).
-    fn with(base: f64, scale: f64, points: &[f64]) -> Buckets {
+    /// Buckets for `((v + lift).to_bits() >> shift) - base`, clamped.
+    fn with(lift: f64, shift: u32, points: &[f64]) -> Buckets {
+        let lo = points
+            .iter()
+            .copied()
+            .find(|p| p.is_finite())
+            .unwrap_or(0.0);
         let mut b = Buckets {
-            base,
-            scale,
-            top: (2 * MAX_BUCKETS) as f64,
+            lift,
+            shift,
+            base: ((lo + lift).to_bits() as i64 >> shift) - 1,
+            last: i64::MAX,
             starts: Vec::new(),
             padded: points.iter().copied().chain([f64::INFINITY]).collect(),
             narrow: false,
         };
+        // The last bucket is the last point's; +∞ goes one beyond the
+        // finite points.
         let last = match points {
             [] => 0,
             [.., p] if *p < f64::INFINITY => b.bucket(*p),
             [rest @ .., _] => rest.last().map_or(1, |&p| b.bucket(p) + 1),
         };
-        b.top = last as f64 - 1.0;
+        b.last = last as i64;
         b.starts = vec![0; last + 2];
         for &p in points {
             let i = b.bucket(p) + 1;
@@ -269,35 +288,72 @@ impl Buckets {
         b
     }
 
-    /// The bucket of `v`: monotone non-decreasing on numbers, -∞ in bucket
-    /// 0, the lowest finite point in 1; NaN goes to the last bucket.
+    /// The look-up, its fields copied out.
     #[inline(always)]
-    fn bucket(&self, v: f64) -> usize {
-        let x = (v - self.base) * self.scale;
-        // Written so that NaN fails the first comparison (taking `top`);
-        // these compile to a plain `minsd` and `maxsd`.
-        let x = if x < self.top { x } else { self.top };
-        let x = if x > -1.0 { x } else { -1.0 };
-        (x + ROUND_PLUS_ONE).to_bits() as u32 as usize
+    pub fn finder(&self) -> Finder<'_> {
+        Finder {
+            lift: self.lift,
+            shift: self.shift,
+            base: self.base,
+            last: self.last,
+            k: self.padded.len() - 1,
+            starts: &self.starts,
+            padded: &self.padded,
+            narrow: self.narrow,
+        }
     }
 
-    /// The cell of `v` (see the type's documentation).
+    /// The bucket of `v` (see [`Finder::bucket`]).
+    fn bucket(&self, v: f64) -> usize {
+        self.finder().bucket(v)
+    }
+}
+
+/// A number column's look-up as plain values: what the engine keeps in
+/// registers while it looks up many values in the same column.
+#[derive(Clone, Copy)]
+pub(crate) struct Finder<'a> {
+    lift: f64,
+    shift: u32,
+    base: i64,
+    last: i64,
+    /// The number of points.
+    k: usize,
+    starts: &'a [u32],
+    padded: &'a [f64],
+    narrow: bool,
+}
+
+impl Finder<'_> {
+    /// The bucket of `v`: monotone non-decreasing on numbers, -∞ in bucket
+    /// 0, the lowest finite point in 1 (NaN anywhere).
     #[inline(always)]
-    fn locate(&self, v: f64) -> usize {
+    fn bucket(&self, v: f64) -> usize {
+        // The bits of a float read as an integer grow with it when it is
+        // positive; a negative one (or -0) has the sign bit set and reads
+        // as negative, below every positive one, and is clamped to 0.
+        let x = ((v + self.lift).to_bits() as i64 >> self.shift) - self.base;
+        // `x.clamp(0, last)` by arithmetic: LLVM makes a select here a
+        // branch, even an unpredictable one, which these data mispredict.
+        let x = x & !(x >> 63);
+        let over = x - self.last;
+        (self.last + (over & (over >> 63))) as usize
+    }
+
+    /// The cell of `v` (see [`Buckets`]).
+    #[inline(always)]
+    pub fn locate(&self, v: f64) -> usize {
         let b = self.bucket(v);
-        if self.narrow {
+        let cell = if self.narrow {
             let j = self.starts[b] as usize;
             let p = self.padded[j];
-            2 * j + usize::from(v >= p) + usize::from(v > p) + 3 * usize::from(v.is_nan())
+            2 * j + usize::from(v >= p) + usize::from(v > p)
         } else {
-            let k = self.padded.len() - 1;
-            if v.is_nan() {
-                return 2 * k + 1;
-            }
             let (start, end) = (self.starts[b] as usize, self.starts[b + 1] as usize);
             let i = start + self.padded[start..end].partition_point(|&p| p < v);
-            2 * i + usize::from(i < k && self.padded[i] == v)
-        }
+            2 * i + usize::from(i < self.k && self.padded[i] == v)
+        };
+        select_unpredictable(v.is_nan(), 2 * self.k + 1, cell)
     }
 }
 
@@ -364,6 +420,7 @@ mod tests {
         check(&[f64::NEG_INFINITY], &probes);
         check(&[f64::INFINITY], &probes);
         check(&[-1e308, 1e308], &probes);
+        check(&[-1e308, 0.0], &[-0.0, 0.0, -1e308]);
         check(&[0.0, 1e-310, 5e-310], &probes);
         check(&[3.0], &probes);
         check(&[], &probes);

@@ -193,11 +193,16 @@ struct Sets<'a> {
     kept: usize,
 }
 
+/// Tracks scanned together: each column is looked up for all of them in
+/// turn, its fields held in registers.
+const CHUNK: usize = 16;
+
 /// Finds the groups in words `at..at + W` of the group sets that some track
 /// satisfies, among those pending, into `satisfied`, and which track first
-/// satisfied each into `first_found`; stops early once all are. The sets
-/// live in registers: `W` is the width of the track columns' cells (or a
-/// chunk of it), `width` the cells' stride (a constant once inlined).
+/// satisfied each into `first_found`; stops early, between chunks of
+/// tracks, once all are. The sets live in registers: `W` is the width of the
+/// track columns' cells (or a chunk of it), `width` the cells' stride (a
+/// constant once inlined).
 #[inline(always)]
 fn scan<const W: usize>(
     program: &Program,
@@ -206,42 +211,55 @@ fn scan<const W: usize>(
     (width, at): (usize, usize),
 ) {
     let columns = &program.table.track;
+    let (values, stride, n) = (percept.track_values(), percept.stride(), percept.n_tracks());
     let cell = |c: &crate::column::Column, i: usize| -> [u64; W] {
         let o = i * width + at;
         c.cells[o..o + W].try_into().expect("W words")
     };
     let mut todo: [u64; W] = sets.pending[at..at + W].try_into().expect("W words");
     let mut found = [0u64; W];
-    let mut t = 0;
-    while t < percept.n_tracks() && todo != [0; W] {
-        let row = percept.track(t);
-        let mut here = todo;
+    let mut here = [[0u64; W]; CHUNK];
+    let mut t0 = 0;
+    while t0 < n && todo != [0; W] {
+        let here = &mut here[..(n - t0).min(CHUNK)];
+        here.fill(todo);
         for &i in &program.value_columns {
             let c = &columns[i];
-            let bits = cell(c, c.locate_value(row[c.feature as usize]));
-            for (h, b) in here.iter_mut().zip(bits) {
-                *h &= b;
+            let f = t0 * stride + c.feature as usize;
+            for (k, h) in here.iter_mut().enumerate() {
+                let bits = cell(c, c.locate_value(values[f + k * stride]));
+                for (h, b) in h.iter_mut().zip(bits) {
+                    *h &= b;
+                }
             }
         }
         for &i in &program.number_columns {
             let c = &columns[i];
-            let bits = cell(c, c.locate_number(row[c.feature as usize]));
-            for (h, b) in here.iter_mut().zip(bits) {
-                *h &= b;
+            let f = t0 * stride + c.feature as usize;
+            let finder = c.buckets.finder();
+            for (k, h) in here.iter_mut().enumerate() {
+                let bits = cell(c, finder.locate(values[f + k * stride]));
+                for (h, b) in h.iter_mut().zip(bits) {
+                    *h &= b;
+                }
             }
         }
-        if t < KEPT_TRACKS {
-            let o = t * width + at;
-            sets.first_found[o..o + W].copy_from_slice(&here);
+        for (k, h) in here.iter().enumerate() {
+            let mut first = *h;
+            for ((f, t), h) in found.iter_mut().zip(todo.iter_mut()).zip(first.iter_mut()) {
+                *h &= *t;
+                *f |= *h;
+                *t &= !*h;
+            }
+            if t0 + k < KEPT_TRACKS {
+                let o = (t0 + k) * width + at;
+                sets.first_found[o..o + W].copy_from_slice(&first);
+            }
         }
-        for ((f, t), h) in found.iter_mut().zip(todo.iter_mut()).zip(here) {
-            *f |= h;
-            *t &= !h;
-        }
-        t += 1;
+        t0 += here.len();
     }
     sets.satisfied[at..at + W].copy_from_slice(&found);
-    sets.kept = sets.kept.max(t.min(KEPT_TRACKS));
+    sets.kept = sets.kept.max(t0.min(KEPT_TRACKS));
 }
 
 /// The rule to fire among `active`: the highest strength, ties drawn with
