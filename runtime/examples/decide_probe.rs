@@ -1,6 +1,6 @@
 //! CPU time per decision, for measuring on a loaded machine: wall time
 //! counts the time other processes hold the core, the thread's CPU time
-//! (`/proc/thread-self/schedstat`, Linux) does not.
+//! (`benches/support/cpu_time.rs`, Linux) does not.
 //!
 //! `cargo run --release -p srm-runtime --example decide_probe -- RULES TRACKS [DECISIONS]`
 //! builds a random paper-like rulebase of RULES rules (the benchmark's,
@@ -11,25 +11,19 @@
 
 #[path = "../tests/common/mod.rs"]
 mod common;
+#[path = "../benches/support/cpu_time.rs"]
+mod cpu_time;
 
 use std::hint::black_box;
 use std::time::Instant;
+
+use cpu_time::thread_cpu_ns;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use srm_runtime::{Program, Scratch, decide};
 
 const PERCEPTS: usize = 1024;
-
-/// The nanoseconds this thread has run on a CPU.
-fn thread_cpu_ns() -> u64 {
-    let stat = std::fs::read_to_string("/proc/thread-self/schedstat")
-        .expect("Linux with schedstat: /proc/thread-self/schedstat");
-    stat.split_whitespace()
-        .next()
-        .and_then(|t| t.parse().ok())
-        .expect("schedstat starts with the run time in ns")
-}
 
 fn main() {
     let args: Vec<usize> = std::env::args()
