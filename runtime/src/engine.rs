@@ -4,19 +4,27 @@
 //! 1. **Match.** The active set A(s) starts as every rule and is ANDed with
 //!    the cell of each own-sensor column. For the track groups of the rules
 //!    still active, each track ANDs the cells of its attribute values into a
-//!    set of the groups it satisfies, and the sets of all tracks are ORed;
-//!    the scan stops once every group that matters is satisfied. A rule then holds when each of its
-//!    `EXIST` groups is satisfied and none of its `NOT EXIST` groups is.
+//!    set of the groups it satisfies, and the sets of all tracks are ORed.
+//!    Tracks go in chunks of 16, column by column (each column's look-up
+//!    stays in registers over the chunk); the scan stops after a chunk once
+//!    every group that matters is satisfied. A rule then holds when each of
+//!    its `EXIST` groups is satisfied and none of its `NOT EXIST` groups is.
 //! 2. **Fire.** The active rule of highest strength fires. When several
 //!    share the highest strength, one of them is drawn uniformly with the
 //!    caller's RNG: the RNG is used only then (one `random_range` call), so a
 //!    rulebase without ties never advances it. A NaN strength counts as -∞.
+//!    [`decide`] fires from a ranking of the strengths kept in the
+//!    [`Scratch`] (made again only when the strengths change); [`fire`] is
+//!    the same choice in one pass over the active set.
 //! 3. **Witness.** The fired rule's witness is the first track, in percept
 //!    order, that satisfies its witness group. Percepts list tracks nearest
-//!    first, so the witness is the nearest such track.
+//!    first, so the witness is the nearest such track. The scan records
+//!    which groups each track was the first to satisfy, so [`decide`] reads
+//!    the witness off it (looking up tracks beyond the first 32 if needed).
 //!
 //! Everything works in a [`Scratch`] made once per program and robot:
-//! a decision allocates nothing.
+//! a decision allocates nothing. Cell look-ups do not branch on the values
+//! (`column.rs`), so unpredictable percepts cost no mispredictions there.
 
 use rand::Rng;
 
