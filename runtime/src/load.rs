@@ -117,12 +117,7 @@ impl TryFrom<Table> for Program {
             "track attribute",
         )?;
         let rule_words = bitset::words_for(table.rules.len());
-        let layers = table
-            .rules
-            .iter()
-            .map(|r| r.groups.len())
-            .max()
-            .unwrap_or(0);
+        let layers = table.layers();
         for (columns, width) in [
             (&table.own, rule_words),
             (

@@ -85,6 +85,13 @@ pub(crate) struct Table {
     pub track: Vec<Column>,
 }
 
+impl Table {
+    /// The most track groups any rule has: the number of group layers.
+    pub(crate) fn layers(&self) -> usize {
+        self.rules.iter().map(|r| r.groups.len()).max().unwrap_or(0)
+    }
+}
+
 /// The width in words of the track columns' bit sets: `layers *
 /// rule_words` rounded up to 1, 2, 4 or a multiple of 8, so that the engine
 /// scans tracks with fixed-size sets held in registers. Padding bits are 0.
@@ -206,12 +213,7 @@ impl Program {
     /// [`crate::load`]'s validation.
     pub(crate) fn index(mut table: Table) -> Program {
         let rule_words = bitset::words_for(table.rules.len());
-        let layers = table
-            .rules
-            .iter()
-            .map(|r| r.groups.len())
-            .max()
-            .unwrap_or(0);
+        let layers = table.layers();
         let words = group_words(layers, rule_words);
         let mut has_group = vec![0; words];
         let mut negated = vec![0; words];
