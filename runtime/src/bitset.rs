@@ -52,6 +52,31 @@ pub fn ones(set: &[u64]) -> impl Iterator<Item = usize> + '_ {
     })
 }
 
+/// The 64 bits of `set` from bit `at` on; bits past its end read as 0.
+#[inline]
+pub fn word_at(set: &[u64], at: usize) -> u64 {
+    let (i, shift) = (at / 64, at % 64);
+    let low = set.get(i).map_or(0, |w| w >> shift);
+    let high = match shift {
+        0 => 0,
+        _ => set.get(i + 1).map_or(0, |w| w << (64 - shift)),
+    };
+    low | high
+}
+
+/// ORs `word` into the 64 bits of `set` from bit `at` on; bits that would
+/// fall past its end are dropped.
+#[inline]
+pub fn or_word_at(set: &mut [u64], at: usize, word: u64) {
+    let (i, shift) = (at / 64, at % 64);
+    if let Some(w) = set.get_mut(i) {
+        *w |= word << shift;
+    }
+    if let (1.., Some(w)) = (shift, set.get_mut(i + 1)) {
+        *w |= word >> (64 - shift);
+    }
+}
+
 /// A set of `n` bits, all set (the padding bits of the last word clear).
 pub fn full(n: usize) -> Vec<u64> {
     let mut set = vec![0; words_for(n)];
@@ -74,6 +99,21 @@ mod tests {
         assert_eq!(ones(&s).collect::<Vec<_>>(), vec![0, 5, 63, 64, 130]);
         assert_eq!(count(&s), 5);
         assert!(contains(&s, 63) && !contains(&s, 62));
+    }
+
+    #[test]
+    fn words_read_and_written_at_any_bit() {
+        let mut s = vec![0; 2];
+        or_word_at(&mut s, 40, 0xff);
+        assert_eq!(s, vec![0xff << 40, 0]);
+        or_word_at(&mut s, 60, 0xff);
+        assert_eq!(s, vec![(0xff << 40) | (0xf << 60), 0xf]);
+        assert_eq!(word_at(&s, 60), 0xff);
+        assert_eq!(word_at(&s, 40), 0x0ff0_00ff);
+        assert_eq!(word_at(&s, 64), 0xf);
+        assert_eq!(word_at(&s, 128), 0);
+        or_word_at(&mut s, 120, u64::MAX);
+        assert_eq!(s[1], 0xff00_0000_0000_000f);
     }
 
     #[test]

@@ -101,6 +101,7 @@ impl Program {
         }
         let rule_words = bitset::words_for(rules.len());
         let layers = rules.iter().map(|r| r.groups.len()).max().unwrap_or(0);
+        let layout = crate::program::GroupLayout::new(rules.len(), layers);
 
         // Own columns: bit `r` is rule `r`.
         let owners: Vec<(usize, Vec<&TestSpec>)> = rules
@@ -110,7 +111,7 @@ impl Program {
             .collect();
         let own = columns(&owners, &signature.sensors, rule_words);
 
-        // Track columns: bit `k * 64 * rule_words + r` is group `k` of rule `r`.
+        // Track columns: bit `layout.bit(r, k)` is group `k` of rule `r`.
         let owners: Vec<(usize, Vec<&TestSpec>)> = rules
             .iter()
             .enumerate()
@@ -118,11 +119,10 @@ impl Program {
                 rule.groups
                     .iter()
                     .enumerate()
-                    .map(move |(k, g)| (k * 64 * rule_words + r, g.tests.iter().collect()))
+                    .map(move |(k, g)| (layout.bit(r, k), g.tests.iter().collect()))
             })
             .collect();
-        let width = crate::program::group_words(layers, rule_words);
-        let track = columns(&owners, &signature.track_attrs, width);
+        let track = columns(&owners, &signature.track_attrs, layout.words);
 
         let table = Table {
             vocab_hash,

@@ -343,16 +343,35 @@ impl Finder<'_> {
     /// The cell of `v` (see [`Buckets`]).
     #[inline(always)]
     pub fn locate(&self, v: f64) -> usize {
-        let b = self.bucket(v);
-        let cell = if self.narrow {
-            let j = self.starts[b] as usize;
-            let p = self.padded[j];
-            2 * j + usize::from(v >= p) + usize::from(v > p)
+        if self.narrow {
+            self.locate_narrow(v)
         } else {
-            let (start, end) = (self.starts[b] as usize, self.starts[b + 1] as usize);
-            let i = start + self.padded[start..end].partition_point(|&p| p < v);
-            2 * i + usize::from(i < self.k && self.padded[i] == v)
-        };
+            self.locate_searched(v)
+        }
+    }
+
+    /// Whether no bucket holds two points: [`Finder::locate_narrow`] applies.
+    #[inline(always)]
+    pub fn is_narrow(&self) -> bool {
+        self.narrow
+    }
+
+    /// [`Finder::locate`] when no bucket holds two points: no search.
+    #[inline(always)]
+    pub fn locate_narrow(&self, v: f64) -> usize {
+        let j = self.starts[self.bucket(v)] as usize;
+        let p = self.padded[j];
+        let cell = 2 * j + usize::from(v >= p) + usize::from(v > p);
+        select_unpredictable(v.is_nan(), 2 * self.k + 1, cell)
+    }
+
+    /// [`Finder::locate`] by a binary search in the bucket.
+    #[inline(always)]
+    fn locate_searched(&self, v: f64) -> usize {
+        let b = self.bucket(v);
+        let (start, end) = (self.starts[b] as usize, self.starts[b + 1] as usize);
+        let i = start + self.padded[start..end].partition_point(|&p| p < v);
+        let cell = 2 * i + usize::from(i < self.k && self.padded[i] == v);
         select_unpredictable(v.is_nan(), 2 * self.k + 1, cell)
     }
 }

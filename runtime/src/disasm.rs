@@ -20,7 +20,7 @@ impl Program {
                 .iter()
                 .map(|c| sig.sensors[c.feature as usize].name.clone()),
         );
-        if self.layers > 0 {
+        if self.groups.layers > 0 {
             header.push("group".to_string());
             header.extend(
                 t.track
@@ -39,7 +39,7 @@ impl Program {
                     .map(|c| describe(c, &sig.sensors[c.feature as usize], r)),
             );
             let mut extra = Vec::new();
-            if self.layers > 0 {
+            if self.groups.layers > 0 {
                 if rule.groups.is_empty() {
                     row.push("-".to_string());
                     row.extend(t.track.iter().map(|_| String::new()));
@@ -50,7 +50,7 @@ impl Program {
                         (false, true) => "EXIST (witness)".to_string(),
                         (false, false) => "EXIST".to_string(),
                     }];
-                    let bit = k * 64 * self.rule_words + r;
+                    let bit = self.groups.bit(r, k);
                     cells.extend(
                         t.track
                             .iter()

@@ -32,28 +32,21 @@ use crate::Percept;
 use crate::bitset;
 use crate::program::Program;
 use crate::ranking::{Ranking, key};
+use crate::scan;
 
 /// One robot's working memory for one program.
 #[derive(Clone, Debug)]
 pub struct Scratch {
     active: Vec<u64>,
-    /// Groups satisfied by some track, per layer.
+    /// Groups satisfied by some track.
     satisfied: Vec<u64>,
     /// Groups that matter (those of rules still active).
     pending: Vec<u64>,
-    /// Per track of the first [`KEPT_TRACKS`], the groups it was the first
-    /// to satisfy (group sets of `group_words` words, track after track).
-    first_found: Vec<u64>,
-    /// How many tracks `first_found` holds.
-    kept: usize,
+    /// The track scan's own memory.
+    scan: scan::Memory,
     /// The rules by the strengths of the last decision.
     ranking: Ranking,
 }
-
-/// The tracks whose newly satisfied groups a decision keeps, so that the
-/// witness is read off the scan; the witness among later tracks (percepts
-/// rarely have that many) is looked up.
-const KEPT_TRACKS: usize = 32;
 
 /// What fired.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,13 +63,12 @@ pub struct Decision {
 impl Scratch {
     /// Working memory sized for `program`.
     pub fn new(program: &Program) -> Scratch {
-        let groups = program.group_words;
+        let groups = program.groups.words;
         Scratch {
             active: vec![0; program.rule_words],
             satisfied: vec![0; groups],
             pending: vec![0; groups],
-            first_found: vec![0; groups * KEPT_TRACKS],
-            kept: 0,
+            scan: scan::Memory::new(program),
             ranking: Ranking::new(program.n_rules()),
         }
     }
@@ -97,7 +89,9 @@ impl Scratch {
     }
 
     fn fits(&self, program: &Program) -> bool {
-        self.active.len() == program.rule_words && self.satisfied.len() == program.group_words
+        self.active.len() == program.rule_words
+            && self.satisfied.len() == program.groups.words
+            && self.scan.fits(program)
     }
 }
 
@@ -125,52 +119,55 @@ pub fn match_rules<'s>(
     );
     let active = &mut scratch.active;
     own_sensors(program, &percept.sensors, active);
-    scratch.kept = 0;
-    if program.layers == 0 || bitset::is_empty(active) {
+    scratch.scan.clear();
+    let layout = program.groups;
+    if layout.layers == 0 || bitset::is_empty(active) {
         return active;
     }
 
     let w = program.rule_words;
-    for k in 0..program.layers {
-        let layer = k * w..(k + 1) * w;
-        let parts = scratch.pending[layer.clone()]
-            .iter_mut()
-            .zip(&program.has_group[layer]);
-        for ((p, h), a) in parts.zip(active.iter()) {
-            *p = a & h;
+    if percept.n_tracks() == 0 {
+        // No track satisfies any group.
+        keep_holding(program, active, |_, _| 0);
+        return active;
+    }
+    scratch.pending.fill(0);
+    for k in 0..layout.layers {
+        for (i, (a, h)) in active.iter().zip(&program.has_group[k * w..]).enumerate() {
+            bitset::or_word_at(&mut scratch.pending, layout.bit(64 * i, k), a & h);
         }
     }
-    let mut sets = Sets {
-        pending: &scratch.pending,
-        satisfied: &mut scratch.satisfied,
-        first_found: &mut scratch.first_found,
-        kept: 0,
-    };
-    match program.group_words {
-        1 => scan::<1>(program, percept, &mut sets, (1, 0)),
-        2 => scan::<2>(program, percept, &mut sets, (2, 0)),
-        4 => scan::<4>(program, percept, &mut sets, (4, 0)),
-        g => {
-            for at in (0..g).step_by(8) {
-                scan::<8>(program, percept, &mut sets, (g, at));
-            }
-        }
-    }
-    scratch.kept = sets.kept;
+    scan::tracks(
+        program,
+        percept,
+        &scratch.pending,
+        &mut scratch.satisfied,
+        &mut scratch.scan,
+    );
+    let satisfied = &scratch.satisfied;
+    keep_holding(program, active, |k, i| {
+        bitset::word_at(satisfied, layout.bit(64 * i, k))
+    });
+    active
+}
 
-    for k in 0..program.layers {
+/// Keeps in `active` the rules whose track groups hold, given word `i` (rules
+/// `64 i..`) of the groups of layer `k` that some track satisfies as
+/// `satisfied(k, i)`: each `EXIST` group satisfied, no `NOT EXIST` one.
+#[inline(always)]
+fn keep_holding(program: &Program, active: &mut [u64], satisfied: impl Fn(usize, usize) -> u64) {
+    let w = program.rule_words;
+    for k in 0..program.groups.layers {
         let layer = k * w..(k + 1) * w;
-        let parts = scratch.satisfied[layer.clone()]
+        let parts = program.has_group[layer.clone()]
             .iter()
-            .zip(&program.has_group[layer.clone()])
             .zip(&program.negated[layer]);
-        for (a, ((s, h), n)) in active.iter_mut().zip(parts) {
+        for (i, (a, (h, n))) in active.iter_mut().zip(parts).enumerate() {
             // Rules without a group in this layer pass; others need their
             // group satisfied, or unsatisfied if negated.
-            *a &= !h | (s ^ n);
+            *a &= !h | (satisfied(k, i) ^ n);
         }
     }
-    active
 }
 
 /// `active` = the rules whose own-sensor tests hold.
@@ -190,84 +187,6 @@ fn own_sensors(program: &Program, sensors: &[f64], active: &mut [u64]) {
             bitset::and_assign(active, c.bits_for(sensors[c.feature as usize]));
         }
     }
-}
-
-/// The group sets a scan reads and fills.
-struct Sets<'a> {
-    pending: &'a [u64],
-    satisfied: &'a mut [u64],
-    first_found: &'a mut [u64],
-    /// The most tracks a scan recorded in `first_found`.
-    kept: usize,
-}
-
-/// Tracks scanned together: each column is looked up for all of them in
-/// turn, its fields held in registers.
-const CHUNK: usize = 16;
-
-/// Finds the groups in words `at..at + W` of the group sets that some track
-/// satisfies, among those pending, into `satisfied`, and which track first
-/// satisfied each into `first_found`; stops early, between chunks of
-/// tracks, once all are. The sets live in registers: `W` is the width of the
-/// track columns' cells (or a chunk of it), `width` the cells' stride (a
-/// constant once inlined).
-#[inline(always)]
-fn scan<const W: usize>(
-    program: &Program,
-    percept: &Percept,
-    sets: &mut Sets,
-    (width, at): (usize, usize),
-) {
-    let columns = &program.table.track;
-    let (values, stride, n) = (percept.track_values(), percept.stride(), percept.n_tracks());
-    let cell = |c: &crate::column::Column, i: usize| -> [u64; W] {
-        let o = i * width + at;
-        c.cells[o..o + W].try_into().expect("W words")
-    };
-    let mut todo: [u64; W] = sets.pending[at..at + W].try_into().expect("W words");
-    let mut found = [0u64; W];
-    let mut here = [[0u64; W]; CHUNK];
-    let mut t0 = 0;
-    while t0 < n && todo != [0; W] {
-        let here = &mut here[..(n - t0).min(CHUNK)];
-        here.fill(todo);
-        for &i in &program.value_columns {
-            let c = &columns[i];
-            let f = t0 * stride + c.feature as usize;
-            for (k, h) in here.iter_mut().enumerate() {
-                let bits = cell(c, c.locate_value(values[f + k * stride]));
-                for (h, b) in h.iter_mut().zip(bits) {
-                    *h &= b;
-                }
-            }
-        }
-        for &i in &program.number_columns {
-            let c = &columns[i];
-            let f = t0 * stride + c.feature as usize;
-            let finder = c.buckets.finder();
-            for (k, h) in here.iter_mut().enumerate() {
-                let bits = cell(c, finder.locate(values[f + k * stride]));
-                for (h, b) in h.iter_mut().zip(bits) {
-                    *h &= b;
-                }
-            }
-        }
-        for (k, h) in here.iter().enumerate() {
-            let mut first = *h;
-            for ((f, t), h) in found.iter_mut().zip(todo.iter_mut()).zip(first.iter_mut()) {
-                *h &= *t;
-                *f |= *h;
-                *t &= !*h;
-            }
-            if t0 + k < KEPT_TRACKS {
-                let o = (t0 + k) * width + at;
-                sets.first_found[o..o + W].copy_from_slice(&first);
-            }
-        }
-        t0 += here.len();
-    }
-    sets.satisfied[at..at + W].copy_from_slice(&found);
-    sets.kept = sets.kept.max(t0.min(KEPT_TRACKS));
 }
 
 /// The rule to fire among `active`: the highest strength, ties drawn with
@@ -309,7 +228,7 @@ pub fn witness(program: &Program, rule: usize, percept: &Percept) -> Option<usiz
 
 /// [`witness`] among the tracks from `from` on.
 fn witness_from(program: &Program, rule: usize, percept: &Percept, from: usize) -> Option<usize> {
-    let bit = program.witness_group(rule)? * 64 * program.rule_words + rule;
+    let bit = program.groups.bit(rule, program.witness_group(rule)?);
     let at = program.witness_at[rule] as usize..program.witness_at[rule + 1] as usize;
     let columns = &program.witness_columns[at];
     (from..percept.n_tracks()).find(|&t| {
@@ -322,20 +241,20 @@ fn witness_from(program: &Program, rule: usize, percept: &Percept, from: usize) 
 }
 
 /// The witness of `rule`, which the last match found active, read off the
-/// scan: the first kept track that first satisfied its witness group (the
-/// rule was active before the scan, so its groups were pending until a
-/// track satisfied them), else the first later one.
+/// scan: the first kept track that satisfied its witness group (the rule
+/// was active before the scan, so its groups were pending), else the first
+/// later one.
 fn scanned_witness(
     program: &Program,
     scratch: &Scratch,
     rule: usize,
     percept: &Percept,
 ) -> Option<usize> {
-    let bit = program.witness_group(rule)? * 64 * program.rule_words + rule;
-    let (word, mask) = (bit / 64, 1 << (bit % 64));
-    let kept = (0..scratch.kept)
-        .find(|&t| scratch.first_found[t * program.group_words + word] & mask != 0);
-    kept.or_else(|| witness_from(program, rule, percept, scratch.kept))
+    let bit = program.groups.bit(rule, program.witness_group(rule)?);
+    let kept = scratch.scan.kept();
+    (0..kept)
+        .find(|&t| scratch.scan.satisfies(t, bit))
+        .or_else(|| witness_from(program, rule, percept, kept))
 }
 
 /// One decision: matches the rules, fires one, finds its witness. `None`
@@ -426,14 +345,14 @@ mod tests {
     }
 
     /// Beyond the tracks whose scan is kept, and with group sets scanned in
-    /// chunks of 8 words (300 rules of 2 groups: 10 words, 16 with padding;
-    /// the witness groups of rules 192 on are in the second chunk), the
+    /// chunks of 8 words (300 rules of 2 groups: layers of 5 words; the
+    /// witness groups of rules 192 on are in the second chunk), the
     /// witness is still the first track satisfying the witness group.
     #[test]
     fn witnesses_beyond_the_kept_tracks_and_across_chunks() {
         let rules: Vec<RuleSpec> = (0..300).map(|r| rule(r, 0b01, r % 2 == 0)).collect();
         let p = Program::build(1, signature(), &rules).unwrap();
-        assert_eq!(p.group_words, 16);
+        assert_eq!(p.groups.words, 10);
         let mut s = Scratch::new(&p);
         let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
         for (strongest, at) in [(298, 3), (298, 35), (150, 40), (2, 0)] {

@@ -20,6 +20,7 @@ pub mod load;
 pub mod percept;
 pub mod program;
 mod ranking;
+mod scan;
 
 pub use build::{GroupSpec, RuleSpec, Set, TestSpec};
 pub use engine::{Decision, Scratch, decide, fire, match_rules, witness};

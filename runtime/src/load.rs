@@ -117,13 +117,9 @@ impl TryFrom<Table> for Program {
             "track attribute",
         )?;
         let rule_words = bitset::words_for(table.rules.len());
-        let layers = table.layers();
         for (columns, width) in [
             (&table.own, rule_words),
-            (
-                &table.track,
-                crate::program::group_words(layers, rule_words),
-            ),
+            (&table.track, table.group_layout().words),
         ] {
             for c in columns {
                 let n = c.kind.n_cells().checked_mul(width);
@@ -251,7 +247,13 @@ fn check_columns(
 /// No cell sets a bit of a rule or group that does not exist.
 fn check_padding(p: &Program) -> Result<(), LoadError> {
     let (own, track) = (&p.table.own, &p.table.track);
-    for (columns, mask) in [(own, &p.valid), (track, &p.has_group)] {
+    let mut groups = vec![0; p.groups.words];
+    for (r, rule) in p.table.rules.iter().enumerate() {
+        for k in 0..rule.groups.len() {
+            bitset::insert(&mut groups, p.groups.bit(r, k));
+        }
+    }
+    for (columns, mask) in [(own, &p.valid), (track, &groups)] {
         for c in columns {
             let stray = c
                 .cells

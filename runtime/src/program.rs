@@ -27,7 +27,7 @@ use crate::column::Column;
 /// The first four bytes of every program file.
 pub const MAGIC: [u8; 4] = *b"SRMB";
 /// The version of the file format this crate reads and writes.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 /// The length of the header in bytes.
 pub const HEADER_LEN: usize = 32;
 
@@ -63,9 +63,8 @@ pub(crate) struct RuleEntry {
     pub action: u32,
     pub params: Vec<f64>,
     /// One entry per track group of the rule, in source order: whether it is
-    /// a `NOT EXIST`. Group `k` of rule `r` is bit `k * 64 * rule_words + r`
-    /// of the track columns' bit sets ("layer" `k`), which are
-    /// [`group_words`] wide.
+    /// a `NOT EXIST`. Group `k` of rule `r` is bit [`GroupLayout::bit`] of
+    /// the track columns' bit sets.
     pub groups: Vec<bool>,
     /// The group whose first satisfying track is the witness.
     pub witness: Option<u32>,
@@ -86,20 +85,48 @@ pub(crate) struct Table {
 }
 
 impl Table {
-    /// The most track groups any rule has: the number of group layers.
-    pub(crate) fn layers(&self) -> usize {
-        self.rules.iter().map(|r| r.groups.len()).max().unwrap_or(0)
+    /// Where the track groups' bits are: the number of layers is the most
+    /// track groups any rule has.
+    pub(crate) fn group_layout(&self) -> GroupLayout {
+        let layers = self.rules.iter().map(|r| r.groups.len()).max().unwrap_or(0);
+        GroupLayout::new(self.rules.len(), layers)
     }
 }
 
-/// The width in words of the track columns' bit sets: `layers *
-/// rule_words` rounded up to 1, 2, 4 or a multiple of 8, so that the engine
-/// scans tracks with fixed-size sets held in registers. Padding bits are 0.
-pub(crate) fn group_words(layers: usize, rule_words: usize) -> usize {
-    match layers * rule_words {
-        g @ 0..=2 => g,
-        3..=4 => 4,
-        g => g.next_multiple_of(8),
+/// Where the track groups' bits are in the track columns' bit sets: group
+/// `k` of rule `r` is bit `k * stride + r` ("layer" `k`). Up to 64 rules the
+/// layers are packed end to end (`stride` is the rule count), so 8 rules of
+/// up to three groups share one word and 64 rules of two groups take two;
+/// beyond 64 rules each layer starts a word (`stride` is 64 × the rule
+/// words). The engine scans tracks with sets of `words` words held in
+/// registers, so the fewer the faster.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct GroupLayout {
+    pub stride: usize,
+    /// The most track groups any rule has.
+    pub layers: usize,
+    /// Words per set of groups.
+    pub words: usize,
+}
+
+impl GroupLayout {
+    /// The layout for `rules` rules of at most `layers` groups.
+    pub fn new(rules: usize, layers: usize) -> GroupLayout {
+        let stride = if rules <= 64 {
+            rules
+        } else {
+            64 * bitset::words_for(rules)
+        };
+        GroupLayout {
+            stride,
+            layers,
+            words: bitset::words_for(layers * stride),
+        }
+    }
+
+    /// The bit of group `k` of rule `rule`.
+    pub fn bit(&self, rule: usize, k: usize) -> usize {
+        k * self.stride + rule
     }
 }
 
@@ -113,10 +140,8 @@ pub struct Program {
     pub(crate) table: Table,
     /// Words per set of rules.
     pub(crate) rule_words: usize,
-    /// The most track groups any rule has.
-    pub(crate) layers: usize,
-    /// Words per set of groups: [`group_words`] of the above.
-    pub(crate) group_words: usize,
+    /// Where the track groups' bits are.
+    pub(crate) groups: GroupLayout,
     /// The bits of the rules that exist.
     pub(crate) valid: Vec<u64>,
     /// Per layer (`rule_words` words each): the rules that have a group there.
@@ -213,10 +238,11 @@ impl Program {
     /// [`crate::load`]'s validation.
     pub(crate) fn index(mut table: Table) -> Program {
         let rule_words = bitset::words_for(table.rules.len());
-        let layers = table.layers();
-        let words = group_words(layers, rule_words);
-        let mut has_group = vec![0; words];
-        let mut negated = vec![0; words];
+        let groups = table.group_layout();
+        let words = groups.words;
+        // Per layer, by rule: `rule_words` words each.
+        let mut has_group = vec![0; groups.layers * rule_words];
+        let mut negated = vec![0; groups.layers * rule_words];
         for (r, rule) in table.rules.iter().enumerate() {
             for (k, &neg) in rule.groups.iter().enumerate() {
                 bitset::insert(&mut has_group, k * 64 * rule_words + r);
@@ -238,7 +264,7 @@ impl Program {
         let mut witness_at = vec![0];
         for (r, rule) in table.rules.iter().enumerate() {
             if let Some(k) = rule.witness {
-                let bit = k as usize * 64 * rule_words + r;
+                let bit = groups.bit(r, k as usize);
                 witness_columns.extend(
                     value_columns
                         .iter()
@@ -253,8 +279,7 @@ impl Program {
             valid: bitset::full(table.rules.len()),
             table,
             rule_words,
-            layers,
-            group_words: words,
+            groups,
             has_group,
             negated,
             value_columns,
@@ -262,5 +287,25 @@ impl Program {
             witness_columns,
             witness_at,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::GroupLayout;
+
+    #[test]
+    fn small_rulebases_pack_their_group_layers_end_to_end() {
+        // 8 rules of up to 3 groups: 24 bits, one word; bit of group 2 of
+        // rule 5 is 2 * 8 + 5.
+        let l = GroupLayout::new(8, 3);
+        assert_eq!((l.stride, l.words, l.bit(5, 2)), (8, 1, 21));
+        // 64 rules of 2 groups: two words; 40 rules of 2: layer 1 straddles.
+        assert_eq!(GroupLayout::new(64, 2).words, 2);
+        assert_eq!(GroupLayout::new(40, 2).bit(30, 1), 70);
+        // Beyond 64 rules each layer starts a word.
+        let l = GroupLayout::new(65, 2);
+        assert_eq!((l.stride, l.words, l.bit(0, 1)), (128, 4, 128));
+        assert_eq!(GroupLayout::new(10, 0).words, 0);
     }
 }
