@@ -1,22 +1,23 @@
 //! The track scan: which pending track groups some track satisfies.
 //!
-//! Tracks go in chunks of [`CHUNK`]. For each chunk, every track column
-//! first finds the cells of all the chunk's tracks (one column at a time, so
-//! its look-up stays in registers); then each track ANDs its cells' group
-//! sets, starting from the pending groups, and the tracks' sets are ORed.
-//! The scan stops after a chunk once every pending group is satisfied. The
-//! sets of the first [`KEPT_TRACKS`] tracks are kept, so that the witness
-//! (the first track satisfying a group) is read off them.
+//! Tracks go in chunks of [`CHUNK`], column by column (each column's look-up
+//! stays in registers over the chunk; bools and enums first): each track
+//! ANDs its cell's group set into its own, which starts as the groups still
+//! to do. Then, track by track, the groups a track satisfies move from to
+//! do to found, and the scan stops after a chunk once nothing is left to
+//! do. For the first [`KEPT_TRACKS`] tracks it keeps the groups each was the
+//! first to satisfy, so that the witness is read off them.
 //!
-//! Group sets wider than 8 words are scanned 8 words at a time; each part is
-//! held in registers as a fixed-size array.
+//! A group set is a fixed-size array of up to 8 words, held in registers;
+//! wider sets are scanned 8 words at a time. When the set is scanned whole
+//! its width is a compile-time constant.
 
 use crate::Percept;
 use crate::column::Column;
+use crate::program::Program;
 
 /// Tracks scanned together.
 const CHUNK: usize = 16;
-use crate::program::Program;
 
 /// The tracks whose group sets a scan keeps for the witness; the witness
 /// among later tracks (percepts rarely have that many) is looked up.
@@ -194,11 +195,8 @@ impl<const W: usize, const WHOLE: bool> Scan<'_, W, WHOLE> {
         };
         c.cells[o..o + W].try_into().expect("W words")
     }
-}
 
-impl<const W: usize, const WHOLE: bool> Scan<'_, W, WHOLE> {
-    /// Scans tracks in chunks of [`CHUNK`], column by column (each column's
-    /// look-up stays in registers over the chunk), bools and enums first.
+    /// Scans the tracks.
     #[inline(always)]
     fn run(&mut self, program: &Program) {
         let mut here = [[0u64; W]; CHUNK];
@@ -206,35 +204,43 @@ impl<const W: usize, const WHOLE: bool> Scan<'_, W, WHOLE> {
         while t0 < self.n && self.todo != [0; W] {
             let here = &mut here[..(self.n - t0).min(CHUNK)];
             here.fill(self.todo);
+            let column = |c: &Column| {
+                let f = t0 * self.stride + c.feature as usize;
+                self.values[f..].iter().step_by(self.stride)
+            };
             for &i in &program.value_columns {
                 let c = &self.columns[i];
-                let f = t0 * self.stride + c.feature as usize;
-                for (k, h) in here.iter_mut().enumerate() {
-                    let bits = self.cell(c, c.locate_value(self.values[f + k * self.stride]));
-                    h.iter_mut().zip(bits).for_each(|(h, b)| *h &= b);
-                }
+                self.and_cells(here, c, column(c), |v| c.locate_value(v));
             }
             for &i in &program.number_columns {
                 let c = &self.columns[i];
-                let f = t0 * self.stride + c.feature as usize;
                 let finder = c.buckets.finder();
-                let values = self.values[f..].iter().step_by(self.stride);
                 if finder.is_narrow() {
-                    for (h, &v) in here.iter_mut().zip(values) {
-                        let bits = self.cell(c, finder.locate_narrow(v));
-                        h.iter_mut().zip(bits).for_each(|(h, b)| *h &= b);
-                    }
+                    self.and_cells(here, c, column(c), |v| finder.locate_narrow(v));
                 } else {
-                    for (h, &v) in here.iter_mut().zip(values) {
-                        let bits = self.cell(c, finder.locate(v));
-                        h.iter_mut().zip(bits).for_each(|(h, b)| *h &= b);
-                    }
+                    self.and_cells(here, c, column(c), |v| finder.locate(v));
                 }
             }
             for (k, h) in here.iter().enumerate() {
                 self.record(t0 + k, *h);
             }
             t0 += here.len();
+        }
+    }
+
+    /// ANDs into each track's set of `here` the cell of column `c` that
+    /// `locate` finds for its value.
+    #[inline(always)]
+    fn and_cells<'v>(
+        &self,
+        here: &mut [[u64; W]],
+        c: &Column,
+        values: impl Iterator<Item = &'v f64>,
+        locate: impl Fn(f64) -> usize,
+    ) {
+        for (h, &v) in here.iter_mut().zip(values) {
+            let bits = self.cell(c, locate(v));
+            h.iter_mut().zip(bits).for_each(|(h, b)| *h &= b);
         }
     }
 }
