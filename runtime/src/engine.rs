@@ -4,11 +4,10 @@
 //! 1. **Match.** The active set A(s) starts as every rule and is ANDed with
 //!    the cell of each own-sensor column. For the track groups of the rules
 //!    still active, each track ANDs the cells of its attribute values into a
-//!    set of the groups it satisfies, and the sets of all tracks are ORed.
-//!    Tracks go in chunks of 16, column by column (each column's look-up
-//!    stays in registers over the chunk); the scan stops after a chunk once
-//!    every group that matters is satisfied. A rule then holds when each of
-//!    its `EXIST` groups is satisfied and none of its `NOT EXIST` groups is.
+//!    set of the groups it satisfies, and the sets of all tracks are ORed
+//!    (the track scan, `scan/`; skipped when there is no track). A rule then
+//!    holds when each of its `EXIST` groups is satisfied and none of its
+//!    `NOT EXIST` groups is.
 //! 2. **Fire.** The active rule of highest strength fires. When several
 //!    share the highest strength, one of them is drawn uniformly with the
 //!    caller's RNG: the RNG is used only then (one `random_range` call), so a

@@ -7,6 +7,7 @@
 //! - [`load`]: reading and validating a program file;
 //! - [`engine`]: matching, firing and the witness ([`decide`]);
 //! - [`disasm`]: a program as a readable table;
+//! - `scan`: the track scan, which track groups some track satisfies;
 //! - `ranking`: the rules by strength, which [`decide`] fires from;
 //! - [`percept`]: what a robot perceives, laid out for the engine;
 //! - [`bitset`]: the word-slice bit sets the engine computes with.
