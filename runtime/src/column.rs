@@ -198,6 +198,10 @@ pub(crate) struct Buckets {
     padded: Vec<f64>,
     /// Whether no bucket holds two points.
     narrow: bool,
+    /// The least and greatest sums `v + lift` of bucket 0 and of the last
+    /// bucket, when they are positive floats: a narrow look-up then clamps
+    /// the sum between them (two instructions) rather than the bucket.
+    sums: Option<(f64, f64)>,
 }
 
 /// Buckets are derived from the points, which the columns compare.
@@ -266,6 +270,7 @@ impl Buckets {
             starts: Vec::new(),
             padded: points.iter().copied().chain([f64::INFINITY]).collect(),
             narrow: false,
+            sums: None,
         };
         // The last bucket is the last point's; +∞ goes one beyond the
         // finite points.
@@ -285,7 +290,22 @@ impl Buckets {
             b.narrow &= b.starts[i] <= 1;
             b.starts[i] += b.starts[i - 1];
         }
+        b.sums = b.sum_bounds();
         b
+    }
+
+    /// The least sum of bucket 0 and the greatest of the last bucket (at
+    /// most +∞), if bucket 0 holds positive sums: between them, a sum's
+    /// bucket needs no clamp, and below or above them its clamped bucket is
+    /// theirs.
+    fn sum_bounds(&self) -> Option<(f64, f64)> {
+        let base = u64::try_from(self.base).ok()?;
+        let end = (u128::from(base) + self.last as u128 + 1) << self.shift;
+        let greatest = (end - 1).min(u128::from(f64::INFINITY.to_bits()));
+        Some((
+            f64::from_bits(base << self.shift),
+            f64::from_bits(greatest as u64),
+        ))
     }
 
     /// The look-up, its fields copied out.
@@ -300,6 +320,7 @@ impl Buckets {
             starts: &self.starts,
             padded: &self.padded,
             narrow: self.narrow,
+            sums: self.sums,
         }
     }
 
@@ -322,6 +343,7 @@ pub(crate) struct Finder<'a> {
     starts: &'a [u32],
     padded: &'a [f64],
     narrow: bool,
+    sums: Option<(f64, f64)>,
 }
 
 impl Finder<'_> {
@@ -343,23 +365,44 @@ impl Finder<'_> {
     /// The cell of `v` (see [`Buckets`]).
     #[inline(always)]
     pub fn locate(&self, v: f64) -> usize {
-        if self.narrow {
-            self.locate_narrow(v)
-        } else {
-            self.locate_searched(v)
+        match (self.narrow, self.sums) {
+            (true, Some(sums)) => self.locate_clamped(v, sums),
+            (true, None) => self.locate_narrow(v),
+            (false, _) => self.locate_searched(v),
         }
     }
 
-    /// Whether no bucket holds two points: [`Finder::locate_narrow`] applies.
+    /// The bounds of the sums for [`Finder::locate_clamped`], when no bucket
+    /// holds two points and bucket 0 holds positive sums.
     #[inline(always)]
-    pub fn is_narrow(&self) -> bool {
-        self.narrow
+    pub fn clamped(&self) -> Option<(f64, f64)> {
+        self.sums.filter(|_| self.narrow)
+    }
+
+    /// [`Finder::locate`] with the bounds of [`Finder::clamped`]: the same
+    /// cell, the sum clamped as a float (`maxsd`, `minsd`) instead of the
+    /// bucket as an integer.
+    #[inline(always)]
+    pub fn locate_clamped(&self, v: f64, (least, greatest): (f64, f64)) -> usize {
+        let sum = v + self.lift;
+        // NaN compares false and takes `least`; its cell is selected apart.
+        let sum = if sum > least { sum } else { least };
+        let sum = if sum < greatest { sum } else { greatest };
+        let bucket = (sum.to_bits() >> self.shift) as i64 - self.base;
+        self.narrow_cell(v, bucket as usize)
     }
 
     /// [`Finder::locate`] when no bucket holds two points: no search.
     #[inline(always)]
-    pub fn locate_narrow(&self, v: f64) -> usize {
-        let j = self.starts[self.bucket(v)] as usize;
+    fn locate_narrow(&self, v: f64) -> usize {
+        self.narrow_cell(v, self.bucket(v))
+    }
+
+    /// The cell of `v` in `bucket`, its bucket, when no bucket holds two
+    /// points.
+    #[inline(always)]
+    fn narrow_cell(&self, v: f64, bucket: usize) -> usize {
+        let j = self.starts[bucket] as usize;
         let p = self.padded[j];
         let cell = 2 * j + usize::from(v >= p) + usize::from(v > p);
         select_unpredictable(v.is_nan(), 2 * self.k + 1, cell)
@@ -489,7 +532,10 @@ mod tests {
             .chain([f64::INFINITY])
             .collect();
         for points in [&quarters[..], &with_ends, &[2.5], &[f64::NEG_INFINITY, 0.0]] {
-            assert!(Buckets::new(points).narrow, "{points:?}");
+            let b = Buckets::new(points);
+            assert!(b.narrow, "{points:?}");
+            // And the sum is clamped as a float: the path the scan takes.
+            assert!(b.finder().clamped().is_some(), "{points:?}");
         }
         assert!(!Buckets::new(&[]).narrow);
         assert!(!Buckets::new(&[1.0, 1.0 + f64::EPSILON, 1e9]).narrow);

@@ -188,12 +188,12 @@ impl<const W: usize, const WHOLE: bool> Scan<'_, W, WHOLE> {
     /// The `W` words of cell `cell` of column `c` that this scan reads.
     #[inline(always)]
     fn cell(&self, c: &Column, cell: usize) -> [u64; W] {
-        let o = if WHOLE {
-            cell * W
+        if WHOLE {
+            c.cells.as_chunks::<W>().0[cell]
         } else {
-            cell * self.width + self.at
-        };
-        c.cells[o..o + W].try_into().expect("W words")
+            let o = cell * self.width + self.at;
+            c.cells[o..o + W].try_into().expect("W words")
+        }
     }
 
     /// Scans the tracks.
@@ -215,8 +215,8 @@ impl<const W: usize, const WHOLE: bool> Scan<'_, W, WHOLE> {
             for &i in &program.number_columns {
                 let c = &self.columns[i];
                 let finder = c.buckets.finder();
-                if finder.is_narrow() {
-                    self.and_cells(here, c, column(c), |v| finder.locate_narrow(v));
+                if let Some(sums) = finder.clamped() {
+                    self.and_cells(here, c, column(c), |v| finder.locate_clamped(v, sums));
                 } else {
                     self.and_cells(here, c, column(c), |v| finder.locate(v));
                 }
