@@ -21,7 +21,7 @@ const CHUNK: usize = 16;
 
 /// The tracks whose group sets a scan keeps for the witness; the witness
 /// among later tracks (percepts rarely have that many) is looked up.
-pub(crate) const KEPT_TRACKS: usize = 32;
+const KEPT_TRACKS: usize = 32;
 
 /// The scan's working memory, sized for one program.
 #[derive(Clone, Debug)]
