@@ -6,8 +6,9 @@
 //! engine` measures wall time with criterion; on a loaded machine,
 //! `SRM_BENCH_CPU=SECONDS cargo bench -p srm-compiler --bench engine`
 //! instead prints the table of CPU time per decision (the thread's own, at
-//! least SECONDS of it per measurement), which other processes do not
-//! inflate.
+//! least SECONDS of it per measurement, the lowest of `SRM_BENCH_ROUNDS`
+//! measurements, default 3, engine and reference alternating), which other
+//! processes inflate less.
 
 mod support {
     pub mod rulegen;
@@ -132,8 +133,9 @@ fn engine_vs_reference(c: &mut Criterion) {
     group.finish();
 }
 
-/// The CPU-time table, a Markdown row per rulebase.
-fn cpu_table(seconds: f64) {
+/// The CPU-time table, a Markdown row per rulebase: each figure the lowest
+/// of `rounds` measurements, the engine's and the reference's alternating.
+fn cpu_table(seconds: f64, rounds: usize) {
     let vocab = standard_vocabulary();
     let ns = |v: f64| {
         if v < 1e3 {
@@ -149,8 +151,13 @@ fn cpu_table(seconds: f64) {
         let (mut engine, mut refer) = (Vec::new(), Vec::new());
         for (_, views) in &case.views {
             let mut d = Deciders::new(&case, views, &vocab);
-            engine.push(cpu_time::cpu_ns_per_call(seconds, || d.engine()));
-            refer.push(cpu_time::cpu_ns_per_call(seconds, || d.reference()));
+            let (mut e, mut r) = (f64::INFINITY, f64::INFINITY);
+            for _ in 0..rounds {
+                e = e.min(cpu_time::cpu_ns_per_call(seconds, || d.engine()));
+                r = r.min(cpu_time::cpu_ns_per_call(seconds, || d.reference()));
+            }
+            engine.push(e);
+            refer.push(r);
         }
         let join = |xs: Vec<String>| xs.join(" / ");
         println!(
@@ -171,7 +178,10 @@ fn cpu_table(seconds: f64) {
 
 fn main() {
     if let Ok(seconds) = std::env::var("SRM_BENCH_CPU") {
-        cpu_table(seconds.parse().expect("SRM_BENCH_CPU=SECONDS"));
+        let rounds = std::env::var("SRM_BENCH_ROUNDS").map_or(3, |r| {
+            r.parse().expect("SRM_BENCH_ROUNDS=N, a number of rounds")
+        });
+        cpu_table(seconds.parse().expect("SRM_BENCH_CPU=SECONDS"), rounds);
         return;
     }
     let mut c = Criterion::default().configure_from_args();
