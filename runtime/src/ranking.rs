@@ -20,6 +20,26 @@ pub(crate) fn key(strength: f64) -> f64 {
     }
 }
 
+/// Whether `a` and `b` hold the same numbers, bit for bit. Checked on
+/// every decision, so written to vectorize: eight lanes of differences,
+/// ORed, then the rest.
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    if a.len() != b.len() {
+        return false;
+    }
+    let diff = |a: &f64, b: &f64| a.to_bits() ^ b.to_bits();
+    let ((a8, a_rest), (b8, b_rest)) = (a.as_chunks::<8>(), b.as_chunks::<8>());
+    let mut lanes = [0u64; 8];
+    for (a, b) in a8.iter().zip(b8) {
+        lanes = std::array::from_fn(|i| lanes[i] | diff(&a[i], &b[i]));
+    }
+    let rest = a_rest
+        .iter()
+        .zip(b_rest)
+        .fold(0, |d, (a, b)| d | diff(a, b));
+    lanes.iter().fold(rest, |d, l| d | l) == 0
+}
+
 /// Rules of equal strength as bit sets, strongest level first.
 #[derive(Clone, Debug)]
 pub(crate) struct Ranking {
@@ -51,14 +71,7 @@ impl Ranking {
     /// Makes the ranking fit `strengths` (one per rule), ranking again only
     /// if they differ from the last ones.
     pub fn refresh(&mut self, strengths: &[f64]) {
-        let same = self.strengths.len() == strengths.len()
-            && self
-                .strengths
-                .iter()
-                .zip(strengths)
-                .fold(0, |diff, (a, b)| diff | (a.to_bits() ^ b.to_bits()))
-                == 0;
-        if !same {
+        if !same_bits(&self.strengths, strengths) {
             self.rank(strengths);
         }
     }
@@ -187,6 +200,29 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A difference anywhere, in the eight-lane part or the rest, even of
+    /// the sign of a zero or between NaNs, is seen; equal bits are equal.
+    #[test]
+    fn same_bits_sees_every_position() {
+        for n in [0u32, 3, 8, 13, 64, 67] {
+            let a: Vec<f64> = (0..n).map(|i| f64::from(i) / 8.0).collect();
+            assert!(same_bits(&a, &a.clone()));
+            if let Some((_, shorter)) = a.split_last() {
+                assert!(!same_bits(&a, shorter));
+            }
+            for i in 0..a.len() {
+                for other in [0.3, -a[i], f64::NAN] {
+                    let mut b = a.clone();
+                    b[i] = other;
+                    assert!(!same_bits(&a, &b), "n {n}, position {i}, {other}");
+                }
+            }
+        }
+        let nan = f64::from_bits(f64::NAN.to_bits() | 1);
+        assert!(!same_bits(&[f64::NAN], &[nan]));
+        assert!(same_bits(&[f64::NAN], &[f64::NAN]));
     }
 
     #[test]
