@@ -19,7 +19,7 @@ use crate::vocab::{Feature, Vocabulary};
 /// If a rule was not checked against `vocab` (an id out of range, or a test
 /// of the wrong kind): the checker never produces such a rule.
 pub fn lower(rules: &[CheckedRule], vocab: &Vocabulary) -> Program {
-    let specs: Vec<RuleSpec> = rules.iter().map(spec).collect();
+    let specs: Vec<RuleSpec> = rules.iter().map(|r| spec(r, vocab)).collect();
     Program::build(vocab.hash(), signature(vocab), &specs)
         .unwrap_or_else(|e| panic!("checked rules always lower: {e}"))
 }
@@ -44,38 +44,43 @@ pub fn signature(vocab: &Vocabulary) -> Signature {
     }
 }
 
-fn spec(rule: &CheckedRule) -> RuleSpec {
+fn spec(rule: &CheckedRule, vocab: &Vocabulary) -> RuleSpec {
     RuleSpec {
         name: rule.name.clone(),
         strength: rule.strength,
         action: rule.action,
         params: rule.params.clone(),
-        own: tests(&rule.condition.own),
+        own: tests(&rule.condition.own, &vocab.sensors),
         groups: rule
             .condition
             .groups
             .iter()
             .map(|g| GroupSpec {
                 negated: g.negated,
-                tests: tests(&g.conj),
+                tests: tests(&g.conj, &vocab.tracks),
             })
             .collect(),
         witness: rule.witness,
     }
 }
 
-fn tests(conj: &Conj) -> Vec<TestSpec> {
+/// The tests of `conj` on `features`, number tests widened to readings
+/// beyond the declared range ([`crate::vocab::FeatureType::widen_to_readings`]).
+fn tests(conj: &Conj, features: &[Feature]) -> Vec<TestSpec> {
     conj.tests
         .iter()
         .map(|t| TestSpec {
             feature: t.feature,
             set: match t.set {
-                ValueSet::Range(i) => Set::Range {
-                    lo: i.lo,
-                    lo_closed: i.lo_closed,
-                    hi: i.hi,
-                    hi_closed: i.hi_closed,
-                },
+                ValueSet::Range(i) => {
+                    let i = features[t.feature].ty.widen_to_readings(i);
+                    Set::Range {
+                        lo: i.lo,
+                        lo_closed: i.lo_closed,
+                        hi: i.hi,
+                        hi_closed: i.hi_closed,
+                    }
+                }
                 ValueSet::Members(m) => Set::Members(m),
             },
         })
@@ -86,6 +91,36 @@ fn tests(conj: &Conj) -> Vec<TestSpec> {
 mod tests {
     use super::*;
     use crate::check::{check_source, standard_vocabulary};
+
+    /// A reading beyond the declared range is judged as the nearest bound:
+    /// more than 32 tracks still make `No_of_tracks > 0` hold, a 4.2 m track
+    /// counts as 4 m, a -1 m one as 0 m.
+    #[test]
+    fn readings_beyond_the_declared_range_count_as_its_bound() {
+        let src = "RULE Many (strength = 0.5) IF No_of_tracks > 0 THEN Action = ConsumeTarget\n\
+                   RULE Far (strength = 0.5) IF EXIST (Range = [3, 4]) THEN Action = ConsumeTarget\n\
+                   RULE Near (strength = 0.5) IF EXIST (Range < 4) THEN Action = ConsumeTarget\n\
+                   RULE Past (strength = 0.5) IF EXIST (Range > 4) THEN Action = ConsumeTarget\n";
+        let (_, checked) = check_source(src, &|_| Err("no files".into()));
+        assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+        let p = lower(&checked.rules, &standard_vocabulary());
+        let mut scratch = srm_runtime::Scratch::new(&p);
+        let active = |tracks: f64, range: f64, scratch: &mut srm_runtime::Scratch| {
+            let mut view = srm_runtime::Percept::new(3, 4, 1);
+            view.sensors = vec![0.0, 0.0, tracks];
+            view.push_track(&[range, 0.0, 0.0, 1.0]);
+            srm_runtime::match_rules(&p, &view, scratch);
+            let names: Vec<&str> = scratch.active_rules().map(|r| p.rule_name(r)).collect();
+            names.join(" ")
+        };
+        assert_eq!(active(40.0, 4.2, &mut scratch), "Many Far");
+        assert_eq!(
+            active(f64::INFINITY, f64::INFINITY, &mut scratch),
+            "Many Far"
+        );
+        assert_eq!(active(0.0, -1.0, &mut scratch), "Near");
+        assert_eq!(active(-3.0, 3.5, &mut scratch), "Far Near");
+    }
 
     #[test]
     fn the_paper_rule_lowers_and_reads_back() {

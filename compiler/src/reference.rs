@@ -11,10 +11,11 @@
 //! value that matters, not by the checker's subset test), else the first
 //! `EXIST` group.
 //!
-//! Both agree on percepts whose values lie in their declared types (a bool
-//! 0 or 1, an enum a value index, an int an integer, every number inside its
-//! range): the checker's normal form may clamp a test to the declared range
-//! or drop a test that every declared value passes.
+//! A number beyond its declared range is judged as the nearest bound
+//! ([`FeatureType::as_declared`]), as the engine's table does. Both agree on
+//! percepts whose bools are 0 or 1, enums value indices and ints integers,
+//! with no NaN: the checker's normal form drops a test that every declared
+//! value passes, which would hold for those too.
 
 use rand::Rng;
 use srm_runtime::Percept;
@@ -71,7 +72,8 @@ pub fn holds(rule: &Rule, vocab: &Vocabulary, percept: &Percept) -> bool {
     rule.condition.iter().all(|c| match c {
         Conjunct::Pred(p) => {
             let f = vocab.sensor(&p.feature.name).expect("a sensor");
-            pred_holds(p, &vocab.sensors[f].ty, percept.sensors[f])
+            let ty = &vocab.sensors[f].ty;
+            pred_holds(p, ty, ty.as_declared(percept.sensors[f]))
         }
         Conjunct::Exist(e) => {
             let found =
@@ -103,7 +105,8 @@ fn body_holds(body: &[Conjunct], vocab: &Vocabulary, track: &[f64]) -> bool {
     body.iter().all(|c| match c {
         Conjunct::Pred(p) => {
             let a = vocab.track(&p.feature.name).expect("a track attribute");
-            pred_holds(p, &vocab.tracks[a].ty, track[a])
+            let ty = &vocab.tracks[a].ty;
+            pred_holds(p, ty, ty.as_declared(track[a]))
         }
         Conjunct::Exist(_) => unreachable!("type-correct rules do not nest EXIST"),
     })

@@ -73,6 +73,38 @@ impl FeatureType {
         }
     }
 
+    /// The value rules judge for a reading `v`: a number outside the
+    /// declared range (an infinity included) counts as the nearest bound,
+    /// so a 4.2 m reading of `Range : real [0, 4] m` is judged as 4 m; NaN
+    /// and every bool or enum value stay as they are.
+    pub fn as_declared(&self, v: f64) -> f64 {
+        match self.range() {
+            Some((lo, hi)) if !v.is_nan() => v.clamp(lo, hi),
+            _ => v,
+        }
+    }
+
+    /// A number test's `set` (normalized) widened so that the table judges
+    /// readings outside the declared range as [`FeatureType::as_declared`]
+    /// does: an end closed at a declared bound extends, closed, to the
+    /// infinity beyond it. An empty set stays empty.
+    pub fn widen_to_readings(&self, set: Interval) -> Interval {
+        let Some((lo, hi)) = self.range() else {
+            return set;
+        };
+        if set.is_empty() {
+            return set;
+        }
+        let mut wide = set;
+        if set.lo_closed && set.lo == lo {
+            wide.lo = f64::NEG_INFINITY;
+        }
+        if set.hi_closed && set.hi == hi {
+            wide.hi = f64::INFINITY;
+        }
+        wide
+    }
+
     /// The names of the values of a bool (`false`, `true`) or an enum.
     pub fn value_names(&self) -> Vec<&str> {
         match self {

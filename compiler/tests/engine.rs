@@ -1,7 +1,9 @@
 //! The decision-table engine against the tree-walking reference evaluator:
 //! random type-correct rulebases (checked by the checker, then lowered) and
-//! random percepts inside the declared types give the same active set, the
-//! same fired rule with the same RNG seed, and the same witness.
+//! random percepts give the same active set, the same fired rule with the
+//! same RNG seed, and the same witness. Percepts hold declared values and,
+//! now and then, numbers beyond their declared ranges, which both judge as
+//! the nearest bound.
 
 #[path = "../benches/support/rulegen.rs"]
 mod rulegen;
@@ -29,7 +31,7 @@ fn agree(seed: u64, n_rules: usize, percepts: usize) -> Result<usize, TestCaseEr
     let mut witnessed = 0;
     for i in 0..percepts {
         let n_tracks = rand::Rng::random_range(&mut rng, 0..=20);
-        let view = rulegen::percept(&mut rng, &vocab, n_tracks);
+        let view = rulegen::robot_percept(&mut rng, &vocab, n_tracks);
         let (mut r1, mut r2) = (
             ChaCha8Rng::seed_from_u64(i as u64),
             ChaCha8Rng::seed_from_u64(i as u64),

@@ -178,10 +178,9 @@ fn interval_text(first: Cell, last: Cell) -> String {
     };
     let op =
         |closed: bool, strict: &str, loose: &str| if closed { loose } else { strict }.to_string();
-    match (
-        lo == f64::NEG_INFINITY && !lo_closed,
-        hi == f64::INFINITY && !hi_closed,
-    ) {
+    // An infinite end reads as no bound, whether the infinity itself is
+    // admitted or not.
+    match (lo == f64::NEG_INFINITY, hi == f64::INFINITY) {
         (true, true) => "any number".to_string(),
         (true, false) => format!("{} {hi}", op(hi_closed, "<", "<=")),
         (false, true) => format!("{} {lo}", op(lo_closed, ">", ">=")),

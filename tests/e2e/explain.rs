@@ -95,7 +95,7 @@ fn bad_states_list_every_error() {
     std::fs::write(
         &state,
         "Stal = false\nTarget_in_gripper = 1\nNo_of_tracks = 2.5\n\
-         tracks = [{ Range = 9, Bearing = 0, Orientation = 0, Identity = \"Robt\" }, { Range = 1 }]\n",
+         tracks = [{ Range = \"far\", Bearing = 0, Orientation = 0, Identity = \"Robt\" }, { Range = 1 }]\n",
     )
     .unwrap();
     let o = srmc(&["explain", TEAM, "--state", state.to_str().unwrap()], None);
@@ -106,7 +106,7 @@ fn bad_states_list_every_error() {
         "the robot: `Stall` (bool) is missing",
         "`Target_in_gripper` of the robot is bool, so 1 is not a value of it",
         "`No_of_tracks` of the robot is int [0, 32], so 2.5 is not a value of it",
-        "`Range` of track 0 is real [0, 4] m, so 9 is not a value of it",
+        "`Range` of track 0 is real [0, 4] m, so \"far\" is not a value of it",
         "`Identity` of track 0 is enum {Robot, Target, Obstacle, Opening}, so \"Robt\" is not a value of it",
         "track 1: `Bearing` (real [-90, 90] deg) is missing",
     ] {

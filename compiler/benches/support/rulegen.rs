@@ -230,19 +230,50 @@ fn feature_value<R: Rng>(rng: &mut R, f: &Feature) -> f64 {
     }
 }
 
-/// A random percept with `n_tracks` tracks, sorted by `Range` (nearest
-/// first) when the vocabulary has one.
+/// A random percept with `n_tracks` tracks of declared values, sorted by
+/// `Range` (nearest first) when the vocabulary has one.
 pub fn percept<R: Rng>(rng: &mut R, vocab: &Vocabulary, n_tracks: usize) -> Percept {
+    percept_of(rng, vocab, n_tracks, feature_value)
+}
+
+/// [`percept`] with readings as a robot's driver may pass them: now and
+/// then a number beyond its declared range, or an infinity.
+pub fn robot_percept<R: Rng>(rng: &mut R, vocab: &Vocabulary, n_tracks: usize) -> Percept {
+    percept_of(rng, vocab, n_tracks, reading)
+}
+
+fn percept_of<R: Rng>(
+    rng: &mut R,
+    vocab: &Vocabulary,
+    n_tracks: usize,
+    value: fn(&mut R, &Feature) -> f64,
+) -> Percept {
     let mut p = Percept::new(vocab.sensors.len(), vocab.tracks.len(), n_tracks);
     for (s, f) in p.sensors.iter_mut().zip(&vocab.sensors) {
-        *s = feature_value(rng, f);
+        *s = value(rng, f);
     }
     for _ in 0..n_tracks {
-        let row: Vec<f64> = vocab.tracks.iter().map(|f| feature_value(rng, f)).collect();
+        let row: Vec<f64> = vocab.tracks.iter().map(|f| value(rng, f)).collect();
         p.push_track(&row);
     }
     if let Some(range) = vocab.track("Range") {
         p.sort_tracks_by(range);
     }
     p
+}
+
+/// A value of `f` that may lie outside its declared range (one in four for
+/// a number: one or a half beyond either end, or an infinity).
+fn reading<R: Rng>(rng: &mut R, f: &Feature) -> f64 {
+    match f.ty.range() {
+        Some((lo, hi)) if rng.random_bool(0.25) => match rng.random_range(0..6) {
+            0 => lo - 1.0,
+            1 => lo - 0.5,
+            2 => hi + 0.5,
+            3 => hi + 1.0,
+            4 => f64::NEG_INFINITY,
+            _ => f64::INFINITY,
+        },
+        _ => feature_value(rng, f),
+    }
 }

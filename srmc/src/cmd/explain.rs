@@ -15,7 +15,9 @@
 //! ```
 //!
 //! or the same as JSON. Values are checked against the vocabulary: a bool
-//! is `true` or `false`, an enum value its name, a number inside its range.
+//! is `true` or `false`, an enum value its name, an int an integer. A number
+//! beyond its declared range is what a real sensor may report: the rules
+//! judge it as the nearest bound, and the report says so.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -75,15 +77,16 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let percept = match parse_state(&text, format).and_then(|v| percept(&v, &checked.vocab)) {
-        Ok(p) => p,
-        Err(errors) => {
-            for e in &errors {
-                eprintln!("error: {state_name}: {e}");
+    let (percept, notes) =
+        match parse_state(&text, format).and_then(|v| percept(&v, &checked.vocab)) {
+            Ok(p) => p,
+            Err(errors) => {
+                for e in &errors {
+                    eprintln!("error: {state_name}: {e}");
+                }
+                return ExitCode::from(1);
             }
-            return ExitCode::from(1);
-        }
-    };
+        };
     let program = lower(&checked.rules, &checked.vocab);
     let report = explain(
         &program,
@@ -93,12 +96,18 @@ pub fn run(args: Args) -> ExitCode {
         &source.text,
         args.seed,
     );
-    let header = format!(
+    let mut header = format!(
         "rules `{}`, state `{state_name}`: {} sensors, {} tracks\n\n",
         source.name,
         percept.sensors.len(),
         percept.n_tracks()
     );
+    for note in &notes {
+        let _ = writeln!(header, "note: {note}");
+    }
+    if !notes.is_empty() {
+        header.push('\n');
+    }
     let _ = std::io::stdout()
         .lock()
         .write_all((header + &report).as_bytes());
@@ -148,10 +157,10 @@ fn value(f: &Feature, v: &Value, what: &str) -> Result<f64, String> {
                 .map(|i| i as f64)
                 .ok_or_else(wrong)
         }
-        FeatureType::Int { lo, hi } | FeatureType::Real { lo, hi } => {
+        FeatureType::Int { .. } | FeatureType::Real { .. } => {
             let x = v.as_f64().ok_or_else(wrong)?;
             let int = matches!(f.ty, FeatureType::Int { .. });
-            if x < *lo || x > *hi || (int && x.fract() != 0.0) {
+            if x.is_nan() || (int && x.is_finite() && x.fract() != 0.0) {
                 return Err(wrong());
             }
             Ok(x)
@@ -159,16 +168,25 @@ fn value(f: &Feature, v: &Value, what: &str) -> Result<f64, String> {
     }
 }
 
-/// The values of `object` for `features`, in id order; an error for each
-/// missing, unknown or ill-typed entry. `skip` is a key that is not a
-/// feature, `place` says whose features they are.
+/// What a state says, for the report.
+struct Said {
+    /// Each missing, unknown or ill-typed entry.
+    errors: Vec<String>,
+    /// Each number beyond its declared range, and what it is judged as.
+    notes: Vec<String>,
+}
+
+/// The values of `object` for `features`, in id order, into `said` what is
+/// wrong or beyond a range. `skip` is a key that is not a feature, `place`
+/// says whose features they are.
 fn values(
     object: &serde_json::Map<String, Value>,
     features: &[Feature],
     skip: Option<&str>,
     place: &str,
-    errors: &mut Vec<String>,
+    said: &mut Said,
 ) -> Vec<f64> {
+    let errors = &mut said.errors;
     for key in object.keys().filter(|k| Some(k.as_str()) != skip) {
         if !features.iter().any(|f| &f.name == key) {
             let names: Vec<&str> = features.iter().map(|f| f.name.as_str()).collect();
@@ -189,34 +207,46 @@ fn values(
                 ));
                 0.0
             }
-            Some(v) => value(f, v, &format!("`{}` of {place}", f.name)).unwrap_or_else(|e| {
-                errors.push(e);
-                0.0
-            }),
+            Some(v) => match value(f, v, &format!("`{}` of {place}", f.name)) {
+                Ok(x) => {
+                    let judged = f.ty.as_declared(x);
+                    if judged != x {
+                        said.notes.push(format!(
+                            "`{}` of {place} is {x}, beyond {}: the rules judge it as {judged}",
+                            f.name,
+                            type_text(f)
+                        ));
+                    }
+                    x
+                }
+                Err(e) => {
+                    errors.push(e);
+                    0.0
+                }
+            },
         })
         .collect()
 }
 
-/// The percept a state describes, or every error in it.
-fn percept(state: &Value, vocab: &Vocabulary) -> Result<Percept, Vec<String>> {
-    let mut errors = Vec::new();
+/// The percept a state describes with a note for each number beyond its
+/// range, or every error in it.
+fn percept(state: &Value, vocab: &Vocabulary) -> Result<(Percept, Vec<String>), Vec<String>> {
+    let mut said = Said {
+        errors: Vec::new(),
+        notes: Vec::new(),
+    };
     let Some(top) = state.as_object() else {
         return Err(vec![
             "a state is a table of sensor values and `tracks`".to_string(),
         ]);
     };
-    let sensors = values(
-        top,
-        &vocab.sensors,
-        Some("tracks"),
-        "the robot",
-        &mut errors,
-    );
+    let sensors = values(top, &vocab.sensors, Some("tracks"), "the robot", &mut said);
     let tracks = match top.get("tracks") {
         None => Vec::new(),
         Some(Value::Array(list)) => list.iter().collect(),
         Some(other) => {
-            errors.push(format!("`tracks` is a list of tables, not {other}"));
+            said.errors
+                .push(format!("`tracks` is a list of tables, not {other}"));
             Vec::new()
         }
     };
@@ -225,16 +255,18 @@ fn percept(state: &Value, vocab: &Vocabulary) -> Result<Percept, Vec<String>> {
     for (i, t) in tracks.iter().enumerate() {
         match t.as_object() {
             Some(obj) => {
-                let row = values(obj, &vocab.tracks, None, &format!("track {i}"), &mut errors);
+                let row = values(obj, &vocab.tracks, None, &format!("track {i}"), &mut said);
                 p.push_track(&row);
             }
-            None => errors.push(format!("track {i} is a table of attribute values, not {t}")),
+            None => said
+                .errors
+                .push(format!("track {i} is a table of attribute values, not {t}")),
         }
     }
-    if errors.is_empty() {
-        Ok(p)
+    if said.errors.is_empty() {
+        Ok((p, said.notes))
     } else {
-        Err(errors)
+        Err(said.errors)
     }
 }
 
@@ -267,10 +299,11 @@ fn set_text(f: &Feature, set: &ValueSet) -> String {
     }
 }
 
-/// Why `t` fails on `values`, if it does.
+/// Why `t` fails on `values`, if it does (on the value as judged: a
+/// number beyond its range as the nearest bound).
 fn test_failure(t: &Test, features: &[Feature], values: &[f64], src: &str) -> Option<String> {
     let (f, v) = (&features[t.feature], values[t.feature]);
-    (!t.set.contains(v)).then(|| {
+    (!t.set.contains(f.ty.as_declared(v))).then(|| {
         format!(
             "`{}` fails: {} is {}, not in {}",
             &src[t.span.clone()],
@@ -307,8 +340,12 @@ fn why_not(rule: &CheckedRule, vocab: &Vocabulary, percept: &Percept, src: &str)
             }
             Part::Group(g) => {
                 let text = &src[g.span.clone()];
+                let judged = |row: &[f64]| -> Vec<f64> {
+                    let judge = |(v, f): (&f64, &Feature)| f.ty.as_declared(*v);
+                    row.iter().zip(&vocab.tracks).map(judge).collect()
+                };
                 let meets = tracks()
-                    .find(|(_, row)| g.conj.matches(row))
+                    .find(|(_, row)| g.conj.matches(&judged(row)))
                     .map(|(t, _)| t);
                 match (g.negated, meets) {
                     (true, Some(t)) => return format!("`{text}` fails: track {t} meets it"),
