@@ -11,6 +11,70 @@
 //! - `ranking`: the rules by strength, which [`decide`] fires from;
 //! - [`percept`]: what a robot perceives, laid out for the engine;
 //! - [`bitset`]: the word-slice bit sets the engine computes with.
+//!
+//! # On a robot
+//!
+//! A robot links this crate alone. It loads the rulebase that `srmc build
+//! rules.srm -o rules.srmb` compiled, binds its sensors to the vocabulary's
+//! ids by name (so a rulebase compiled against another vocabulary fails at
+//! start, not in the field), keeps one [`Percept`] and one [`Scratch`], and
+//! at each control step refills the percept, in the vocabulary's units,
+//! and decides. Readings beyond a declared range count as its nearest bound.
+//!
+//! ```
+//! # use srm_runtime::*;
+//! # fn compiled() -> Vec<u8> {
+//! #     let feature = |name: &str, values: &[&str]| FeatureInfo {
+//! #         name: name.into(),
+//! #         values: values.iter().map(|v| v.to_string()).collect(),
+//! #     };
+//! #     let action = |name: &str| ActionInfo { name: name.into(), params: vec!["Speed".into()] };
+//! #     let signature = Signature {
+//! #         sensors: vec![feature("Stall", &["false", "true"])],
+//! #         track_attrs: vec![feature("Range", &[]), feature("Identity", &["Robot", "Target"])],
+//! #         actions: vec![action("ApproachTarget"), action("MoveStraight")],
+//! #     };
+//! #     let near_target = vec![
+//! #         TestSpec { feature: 0, set: Set::Range { lo: 0.0, lo_closed: true, hi: 2.0, hi_closed: false } },
+//! #         TestSpec { feature: 1, set: Set::Members(0b10) },
+//! #     ];
+//! #     let rules = [
+//! #         RuleSpec { name: "GoToTarget".into(), strength: 0.8, action: 0, params: vec![0.5],
+//! #             own: vec![], groups: vec![GroupSpec { negated: false, tests: near_target }],
+//! #             witness: Some(0) },
+//! #         RuleSpec { name: "Wander".into(), strength: 0.1, action: 1, params: vec![0.3],
+//! #             own: vec![], groups: vec![], witness: None },
+//! #     ];
+//! #     Program::build(7, signature, &rules).unwrap().to_bytes()
+//! # }
+//! use rand::SeedableRng;
+//!
+//! let bytes = compiled(); // std::fs::read("rules.srmb")?
+//! let program = Program::from_bytes(&bytes, None)?;
+//! let sig = program.signature();
+//! let stall = sig.sensor("Stall").ok_or("the rules know no `Stall`")?;
+//! let range = sig.track_attr("Range").ok_or("the rules know no `Range`")?;
+//! let identity = sig.track_attr("Identity").ok_or("the rules know no `Identity`")?;
+//! let target = sig.track_attrs[identity].value("Target").ok_or("no `Target`")?;
+//! let mut percept = Percept::new(sig.sensors.len(), sig.track_attrs.len(), 32);
+//! let mut scratch = Scratch::new(&program);
+//! let mut ties = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+//!
+//! // One control step: own sensors, then the tracks, nearest first.
+//! percept.sensors[stall] = 0.0;
+//! percept.clear_tracks();
+//! let mut track = vec![0.0; sig.track_attrs.len()];
+//! (track[range], track[identity]) = (1.2, target);
+//! percept.push_track(&track);
+//! percept.sort_tracks_by(range);
+//! let d = decide(&program, program.strengths(), &percept, &mut ties, &mut scratch)
+//!     .ok_or("no rule matches: stand still")?;
+//! // Drive: the action, its parameters, the track it steers to.
+//! assert_eq!(program.rule_name(d.rule), "GoToTarget");
+//! assert_eq!(sig.actions[d.action].name, "ApproachTarget");
+//! assert_eq!((program.params(d.rule), d.witness), (&[0.5][..], Some(0)));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod bitset;
 pub mod build;

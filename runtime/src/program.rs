@@ -49,6 +49,33 @@ pub struct FeatureInfo {
     pub values: Vec<String>,
 }
 
+impl Signature {
+    /// The id of the sensor called `name`: where its value goes in
+    /// [`crate::Percept::sensors`].
+    pub fn sensor(&self, name: &str) -> Option<usize> {
+        self.sensors.iter().position(|f| f.name == name)
+    }
+
+    /// The id of the track attribute called `name`: its place in a track.
+    pub fn track_attr(&self, name: &str) -> Option<usize> {
+        self.track_attrs.iter().position(|f| f.name == name)
+    }
+
+    /// The id of the action called `name`, as [`crate::Decision::action`]
+    /// gives it.
+    pub fn action(&self, name: &str) -> Option<usize> {
+        self.actions.iter().position(|a| a.name == name)
+    }
+}
+
+impl FeatureInfo {
+    /// The number a percept holds for the bool or enum value called `name`
+    /// (its index); `None` for a number or an unknown name.
+    pub fn value(&self, name: &str) -> Option<f64> {
+        self.values.iter().position(|v| v == name).map(|i| i as f64)
+    }
+}
+
 /// An action and its parameters' names.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ActionInfo {
@@ -292,7 +319,33 @@ impl Program {
 
 #[cfg(test)]
 mod tests {
-    use super::GroupLayout;
+    use super::{ActionInfo, FeatureInfo, GroupLayout, Signature};
+
+    #[test]
+    fn names_find_ids_and_value_numbers() {
+        let feature = |name: &str, values: &[&str]| FeatureInfo {
+            name: name.into(),
+            values: values.iter().map(|v| v.to_string()).collect(),
+        };
+        let sig = Signature {
+            sensors: vec![feature("Stall", &["false", "true"]), feature("N", &[])],
+            track_attrs: vec![feature("Range", &[]), feature("Kind", &["A", "B", "C"])],
+            actions: vec![ActionInfo {
+                name: "Go".into(),
+                params: vec![],
+            }],
+        };
+        assert_eq!((sig.sensor("N"), sig.sensor("Range")), (Some(1), None));
+        assert_eq!(
+            (sig.track_attr("Kind"), sig.track_attr("N")),
+            (Some(1), None)
+        );
+        assert_eq!((sig.action("Go"), sig.action("Stop")), (Some(0), None));
+        assert_eq!(sig.sensors[0].value("true"), Some(1.0));
+        assert_eq!(sig.track_attrs[1].value("C"), Some(2.0));
+        assert_eq!(sig.track_attrs[1].value("D"), None);
+        assert_eq!(sig.track_attrs[0].value("A"), None);
+    }
 
     #[test]
     fn small_rulebases_pack_their_group_layers_end_to_end() {
