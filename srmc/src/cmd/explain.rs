@@ -369,8 +369,11 @@ fn why_not(rule: &CheckedRule, vocab: &Vocabulary, percept: &Percept, src: &str)
             }
         }
     }
-    "every test holds, yet the engine found no match (please report this)".to_string()
+    NO_REASON.to_string()
 }
+
+/// What [`why_not`] says of a rule whose every test holds.
+const NO_REASON: &str = "every test holds, yet the engine found no match (please report this)";
 
 /// The explanation, as text.
 fn explain(
@@ -485,4 +488,50 @@ fn explain(
         }
     }
     out
+}
+
+/// Random rulebases and percepts, shared with the compiler's tests.
+#[cfg(test)]
+#[path = "../../../compiler/benches/support/rulegen.rs"]
+mod rulegen;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::Rng;
+    use srm_compiler::check::{check_source, standard_vocabulary};
+    use srm_compiler::print::print_rule;
+
+    /// On random rulebases and percepts, readings beyond the declared
+    /// ranges included, explain reads the tests as the engine does: a rule
+    /// it finds a failing test in is exactly one the engine found inactive.
+    #[test]
+    fn a_reason_is_found_exactly_for_the_rules_that_do_not_match() {
+        let vocab = standard_vocabulary();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut reasons = 0;
+        for _ in 0..30 {
+            let rules = rulegen::rules(&mut rng, &vocab, 30);
+            let src: String = rules.iter().map(|r| print_rule(r) + "\n").collect();
+            let (_, checked) = check_source(&src, &|_| Err("no files".into()));
+            assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+            let program = lower(&checked.rules, &checked.vocab);
+            let mut scratch = Scratch::new(&program);
+            for _ in 0..20 {
+                let n_tracks = rng.random_range(0..8);
+                let view = rulegen::robot_percept(&mut rng, &vocab, n_tracks);
+                srm_runtime::match_rules(&program, &view, &mut scratch);
+                for (r, rule) in checked.rules.iter().enumerate() {
+                    let why = why_not(rule, &checked.vocab, &view, &src);
+                    assert_eq!(
+                        why == NO_REASON,
+                        scratch.is_active(r),
+                        "rule {r}: {why}\n{src}\n{view:?}"
+                    );
+                    reasons += usize::from(why != NO_REASON);
+                }
+            }
+        }
+        assert!(reasons > 1000, "only {reasons} rules failed a test");
+    }
 }
