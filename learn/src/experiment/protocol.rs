@@ -653,25 +653,29 @@ mod tests {
         );
     }
 
-    #[test]
-    fn job_results_round_trip_exactly_and_refuse_others() {
-        let p = parse("").unwrap();
-        let job = p.jobs()[0].clone();
-        let r = JobResult {
+    /// The result of `job` of `p` (seeds 1 and 2, key of rulebase hash 1),
+    /// checksummed.
+    fn job_result(p: &Protocol, job: &Job, rewards: Vec<Vec<f64>>, seconds: f64) -> JobResult {
+        let key = job.key(p, 1);
+        JobResult {
             format: FORMAT.to_string(),
-            key: job.key(&p, 1),
+            key,
             rules: job.rules,
             test: job.test.clone(),
             seed: p.seed,
             seeds: vec![1, 2],
-            rewards: vec![vec![0.1 + 0.2, 1.0 / 3.0], vec![0.35, 2f64.sqrt() / 3.0]],
-            checksum: 0,
-            seconds: 0.5,
-        };
-        let r = JobResult {
-            checksum: JobResult::checksum(r.key, &r.rewards),
-            ..r
-        };
+            checksum: JobResult::checksum(key, &rewards),
+            rewards,
+            seconds,
+        }
+    }
+
+    #[test]
+    fn job_results_round_trip_exactly_and_refuse_others() {
+        let p = parse("").unwrap();
+        let job = p.jobs()[0].clone();
+        let rewards = vec![vec![0.1 + 0.2, 1.0 / 3.0], vec![0.35, 2f64.sqrt() / 3.0]];
+        let r = job_result(&p, &job, rewards, 0.5);
         let text = r.to_json();
         assert_eq!(
             JobResult::from_json(text.as_bytes(), &job, r.key, 2, 2),
@@ -708,17 +712,7 @@ mod tests {
         ) {
             let p = parse("seeds = 2").unwrap();
             let job = p.jobs()[0].clone();
-            let r = JobResult {
-                format: FORMAT.to_string(),
-                key: job.key(&p, 1),
-                rules: job.rules,
-                test: job.test.clone(),
-                seed: p.seed,
-                seeds: vec![1, 2],
-                rewards: vec![vec![0.25, 0.5]; 6],
-                checksum: JobResult::checksum(job.key(&p, 1), &vec![vec![0.25, 0.5]; 6]),
-                seconds: 1.5,
-            };
+            let r = job_result(&p, &job, vec![vec![0.25, 0.5]; 6], 1.5);
             let mut bytes = r.to_json().into_bytes();
             let at = at % bytes.len();
             bytes[at] = byte;
