@@ -202,11 +202,14 @@ impl<const W: usize, const WHOLE: bool> Scan<'_, W, WHOLE> {
         let mut here = [[0u64; W]; CHUNK];
         let mut t0 = 0;
         while t0 < self.n && self.todo != [0; W] {
-            let here = &mut here[..(self.n - t0).min(CHUNK)];
+            let len = (self.n - t0).min(CHUNK);
+            let here = &mut here[..len];
             here.fill(self.todo);
             let column = |c: &Column| {
                 let f = t0 * self.stride + c.feature as usize;
-                self.values[f..].iter().step_by(self.stride)
+                let stride = self.stride;
+                let values = &self.values[f..];
+                (0..len).map(move |k| &values[k * stride])
             };
             for &i in &program.value_columns {
                 let c = &self.columns[i];
