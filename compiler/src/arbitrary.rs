@@ -49,9 +49,13 @@ pub fn number() -> BoxedStrategy<Number> {
     .boxed()
 }
 
-/// A unit such as `m`, `deg/s` or `%`.
+/// A unit such as `m`, `deg/s` or `%`; it does not start with a keyword
+/// (`int/%` is the type word `int` followed by a stray `/`).
 pub fn unit() -> BoxedStrategy<Ident> {
     vec(prop_oneof!["[a-z]{1,3}", Just("%".to_string())], 1..3)
+        .prop_filter("starts with a keyword", |atoms| {
+            !KEYWORDS.contains(&atoms[0].as_str())
+        })
         .prop_map(|atoms| Ident {
             name: atoms.join("/"),
             span: 0..0,
