@@ -196,6 +196,25 @@ fn empty_and_comment_only_files() {
     );
 }
 
+/// A unit may not start with a keyword (the item would be ambiguous with the
+/// next one: `SENSOR A : bool SENSOR ...`), so `arbitrary::unit` makes none.
+#[test]
+fn a_unit_does_not_start_with_a_keyword() {
+    for bad in [
+        "TRACK A : bool int",
+        "TRACK A : bool int/%",
+        "SENSOR A : bool RULE",
+    ] {
+        assert!(!parse(bad).1.is_empty(), "{bad} parsed");
+    }
+    let (file, diags) = parse("TRACK A : bool m/int");
+    assert!(diags.is_empty(), "{diags:?}");
+    let Item::Track(decl) = &file.items[0] else {
+        panic!("{file:?}")
+    };
+    assert_eq!(decl.unit.as_ref().map(|u| u.name.as_str()), Some("m/int"));
+}
+
 #[test]
 fn numbers_read_back_exactly() {
     let cases = [
