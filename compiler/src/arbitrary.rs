@@ -11,11 +11,7 @@ use proptest::prelude::*;
 
 use crate::ast::*;
 
-/// The words the grammar reserves; no generated name is one of them.
-pub const KEYWORDS: &[&str] = &[
-    "PLATFORM", "USE", "SENSOR", "TRACK", "ACTION", "NEEDS", "RULE", "IF", "THEN", "AND", "NOT",
-    "EXIST", "strength", "Action", "bool", "int", "real", "enum",
-];
+pub use crate::lex::KEYWORDS;
 
 /// A name: letters, digits and `_`, sometimes close to a keyword (`RULEs`,
 /// `ANDx`, `If`).

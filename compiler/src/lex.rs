@@ -11,6 +11,14 @@ use logos::Logos;
 
 use crate::ast::Span;
 
+/// The words the grammar reserves (`keyword` in `grammar/srm.pest`): no
+/// name or unit is one of them. The lower-case ones and `strength` and
+/// `Action` lex as [`Tok::Ident`].
+pub const KEYWORDS: &[&str] = &[
+    "PLATFORM", "USE", "SENSOR", "TRACK", "ACTION", "NEEDS", "RULE", "IF", "THEN", "AND", "NOT",
+    "EXIST", "strength", "Action", "bool", "int", "real", "enum",
+];
+
 /// A token kind.
 #[derive(Logos, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Tok {

@@ -114,7 +114,22 @@ fn syntax_error(
                 .iter()
                 .any(|t| t.span.start == pos && !t.tok.is_trivia())
     };
-    let (at, expected) = match furthest_attempt(&e).filter(|(pos, _)| at_token(base + pos)) {
+    // Nor is it when it stands right after a keyword where pest itself
+    // stops at the keyword (`int/s` as a unit: the attempt is the keyword
+    // look-ahead's, after `int`; the error is the keyword).
+    let stops_at_keyword = |pos: usize| {
+        let here = match e.location {
+            InputLocation::Pos(p) | InputLocation::Span((p, _)) => base + p,
+        };
+        tokens.iter().any(|t| {
+            t.span.start == here
+                && t.span.end == pos
+                && lex::KEYWORDS.contains(&&src[t.span.clone()])
+        })
+    };
+    let (at, expected) = match furthest_attempt(&e)
+        .filter(|(pos, _)| at_token(base + pos) && !stops_at_keyword(base + pos))
+    {
         Some((pos, expected)) => (base + pos, expected),
         None => {
             let pos = match e.location {
@@ -146,7 +161,24 @@ fn syntax_error(
         ),
         _ => (at..at + next_char_len(src, at), "here".to_string()),
     };
-    Diagnostic::new(Code::Syntax, format!("expected {expected}")).primary(span, found_text)
+    let diag = Diagnostic::new(Code::Syntax, format!("expected {expected}"));
+    // A reserved word that looks like a name (`int`, `real`, `strength`)
+    // where a name or unit could stand.
+    let word = &src[span.clone()];
+    let looks_like_name = found.is_some_and(|t| t.tok == Tok::Ident && t.span == span);
+    let reserved = looks_like_name
+        && lex::KEYWORDS.contains(&word)
+        && ["a name", "a unit", "a condition"]
+            .iter()
+            .any(|e| expected.contains(e));
+    let diag = diag.primary(span, found_text);
+    if reserved {
+        diag.help(format!(
+            "`{word}` is a keyword; names and units cannot be keywords"
+        ))
+    } else {
+        diag
+    }
 }
 
 /// The furthest position pest tried and what it expected there.
