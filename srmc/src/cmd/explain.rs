@@ -534,4 +534,152 @@ mod tests {
         }
         assert!(reasons > 1000, "only {reasons} rules failed a test");
     }
+
+    /// A value given for a feature: what it is, and whether it is a value
+    /// of the feature (`Some(beyond)`: it is, and beyond the declared range
+    /// or not) or is wrong (`None`).
+    type Given = (Value, Option<bool>);
+
+    /// Values for each feature of the standard vocabulary, by name: right
+    /// ones, ones beyond the range, wrong ones.
+    fn givens(feature: &str) -> Vec<Given> {
+        let v = |x: Value, ok: Option<bool>| (x, ok);
+        let (ok, beyond, wrong) = (Some(false), Some(true), None);
+        match feature {
+            "Stall" | "Target_in_gripper" => vec![
+                v(false.into(), ok),
+                v(true.into(), ok),
+                v(1.into(), wrong),
+                v("yes".into(), wrong),
+            ],
+            "No_of_tracks" => vec![
+                v(0.into(), ok),
+                v(32.into(), ok),
+                v(40.into(), beyond),
+                v((-5).into(), beyond),
+                v(2.5.into(), wrong),
+                v("3".into(), wrong),
+            ],
+            "Range" => vec![
+                v(1.2.into(), ok),
+                v(9.into(), beyond),
+                v((-1.0).into(), beyond),
+                v("far".into(), wrong),
+            ],
+            "Bearing" | "Orientation" => vec![
+                v(10.into(), ok),
+                v((-1e9).into(), beyond),
+                v(true.into(), wrong),
+            ],
+            "Identity" => vec![
+                v("Robot".into(), ok),
+                v("Opening".into(), ok),
+                v("Nobody".into(), wrong),
+                v(2.into(), wrong),
+            ],
+            other => panic!("no values for {other}"),
+        }
+    }
+
+    /// Entries for `features`: each given (a choice of its values) or
+    /// left out, and maybe a key that is no feature.
+    fn entries(features: &[&'static str]) -> impl Strategy<Value = Vec<(String, Option<Given>)>> {
+        let each: Vec<_> = features
+            .iter()
+            .map(|&f| {
+                let (right, wrong): (Vec<_>, Vec<_>) =
+                    givens(f).into_iter().partition(|g| g.1.is_some());
+                let present = prop_oneof![
+                    14 => proptest::sample::select(right),
+                    1 => proptest::sample::select(wrong),
+                ];
+                // Mostly right, so that about a third of the states are.
+                let entry = prop_oneof![19 => present.prop_map(Some), 1 => Just(None)];
+                entry.prop_map(move |g| (f.to_string(), g))
+            })
+            .collect();
+        (each, proptest::bool::weighted(0.1)).prop_map(|(mut list, unknown)| {
+            if unknown {
+                list.push(("Stal".to_string(), Some((false.into(), None))));
+            }
+            list
+        })
+    }
+
+    /// The JSON object of `entries` (those given), and whether all are
+    /// right, and how many are beyond their ranges.
+    fn object(
+        entries: &[(String, Option<Given>)],
+    ) -> (serde_json::Map<String, Value>, bool, usize) {
+        let mut map = serde_json::Map::new();
+        let (mut right, mut beyond) = (true, 0);
+        for (name, given) in entries {
+            match given {
+                Some((value, ok)) => {
+                    map.insert(name.clone(), value.clone());
+                    right &= ok.is_some();
+                    beyond += usize::from(*ok == Some(true));
+                }
+                None => right = false,
+            }
+        }
+        (map, right, beyond)
+    }
+
+    use proptest::prelude::*;
+
+    proptest::proptest! {
+        /// A state written as TOML or JSON gives its percept exactly when
+        /// every sensor and track attribute is there with a value of its
+        /// type and nothing else is, with one note per number beyond its
+        /// range; otherwise errors, never a panic.
+        #[test]
+        fn a_state_is_read_exactly_when_it_is_right(
+            sensors in entries(&["Stall", "Target_in_gripper", "No_of_tracks"]),
+            tracks in proptest::collection::vec(
+                entries(&["Range", "Bearing", "Orientation", "Identity"]), 0..4),
+            json in proptest::bool::ANY,
+        ) {
+            let vocab = standard_vocabulary();
+            let (mut top, mut right, mut beyond) = object(&sensors);
+            let mut rows = Vec::new();
+            for t in &tracks {
+                let (row, r, b) = object(t);
+                rows.push(Value::Object(row));
+                right &= r;
+                beyond += b;
+            }
+            top.insert("tracks".into(), Value::Array(rows));
+            let state = Value::Object(top);
+            let (text, format) = if json {
+                (state.to_string(), StateFormat::Json)
+            } else {
+                (toml::to_string(&state).expect("a table"), StateFormat::Toml)
+            };
+            match parse_state(&text, format).and_then(|v| percept(&v, &vocab)) {
+                Ok((p, notes)) => {
+                    prop_assert!(right, "read although wrong:\n{text}");
+                    prop_assert_eq!(p.n_tracks(), tracks.len());
+                    prop_assert_eq!(notes.len(), beyond, "{:?}\n{}", notes, text);
+                    for (f, feature) in vocab.sensors.iter().enumerate() {
+                        let given = state[&feature.name].clone();
+                        prop_assert_eq!(value(feature, &given, "x"), Ok(p.sensors[f]));
+                    }
+                }
+                Err(errors) => {
+                    prop_assert!(!right, "refused although right: {errors:?}\n{text}");
+                    prop_assert!(!errors.is_empty());
+                }
+            }
+        }
+
+        /// Any text at all: a percept or errors, never a panic.
+        #[test]
+        fn any_state_text_gives_a_percept_or_errors(text in "\\PC{0,200}", json in proptest::bool::ANY) {
+            let format = if json { StateFormat::Json } else { StateFormat::Toml };
+            if let Err(errors) = parse_state(&text, format).and_then(|v| percept(&v, &standard_vocabulary())) {
+                prop_assert!(!errors.is_empty());
+            }
+        }
+    }
 }

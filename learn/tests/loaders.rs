@@ -1,0 +1,109 @@
+//! The evolve configuration and the experiment protocol never panic,
+//! whatever the text: they give a value, or an error located in the text
+//! (a byte range inside it, so that `file:line:column` points somewhere).
+
+use proptest::prelude::*;
+use srm_learn::config::{Config, ConfigError};
+use srm_learn::experiment::Protocol;
+
+const SETUPS: &[(&str, usize)] = &[("1", 6), ("3-15", 6), ("5c", 2)];
+
+/// Lines of configuration and protocol files, right and wrong.
+const PIECES: &[&str] = &[
+    "seed = 1\n",
+    "seed = -1\n",
+    "seed = 0xA55E55\n",
+    "setup = \"1\"\n",
+    "setup = \"9\"\n",
+    "setup = 1\n",
+    "noise = true\n",
+    "scenarios = [0, 1]\n",
+    "scenarios = []\n",
+    "scenarios = [7]\n",
+    "[ga]\n",
+    "[rl]\n",
+    "[operators]\n",
+    "[ga.x]\n",
+    "population = 10\n",
+    "population = 0\n",
+    "generations = 15\n",
+    "generations = 99999999999999999999\n",
+    "max_rules = 1\n",
+    "delete_below = 0.05\n",
+    "delete_below = nan\n",
+    "cover_fraction = 1.5\n",
+    "elitism = 11\n",
+    "stop_at_fitness = inf\n",
+    "max_episodes = 4\n",
+    "learning_rate = -0.2\n",
+    "default_strength = 0.5\n",
+    "widen_interval = 1.0\n",
+    "drop_exist = -1\n",
+    "change_action = 0\n",
+    "seeds = 10\n",
+    "seeds = 0\n",
+    "setups = [\"1\", \"3-15\"]\n",
+    "setups = [\"nope\"]\n",
+    "noisy = [\"5c\"]\n",
+    "apriori = false\n",
+    "alpha = 0.05\n",
+    "alpha = 1\n",
+    "learning = \"best.srm\"\n",
+    "populaton = 4\n",
+    "= 3\n",
+    "[\n",
+    "\"\n",
+    "'''\n",
+    "é",
+    "\r\n",
+    "\n",
+    " ",
+];
+
+/// An error located inside `src` (a toml syntax error may point just past
+/// its end: at the end of the file).
+fn located(e: &ConfigError, src: &str) -> bool {
+    e.span
+        .as_ref()
+        .is_some_and(|s| s.start <= s.end && s.end <= src.len() + 1)
+        && e.line_col(src).is_some()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(600))]
+
+    #[test]
+    fn configurations_load_or_fail_with_a_location(
+        pieces in prop::collection::vec(prop::sample::select(PIECES), 0..24),
+    ) {
+        let src = pieces.concat();
+        match Config::parse(&src, SETUPS) {
+            Ok(c) => {
+                prop_assert!(c.ga.population >= 1 && c.ga.elitism < c.ga.population, "{c:?}");
+                prop_assert!(!c.scenarios.is_empty());
+            }
+            Err(e) => prop_assert!(located(&e, &src), "{e:?} in\n{src}"),
+        }
+    }
+
+    #[test]
+    fn protocols_load_or_fail_with_a_location(
+        pieces in prop::collection::vec(prop::sample::select(PIECES), 0..24),
+    ) {
+        let src = pieces.concat();
+        match Protocol::parse(&src, SETUPS) {
+            Ok(p) => prop_assert!(p.seeds >= 1 && p.alpha > 0.0 && p.alpha < 1.0, "{p:?}"),
+            Err(e) => prop_assert!(located(&e, &src), "{e:?} in\n{src}"),
+        }
+    }
+
+    #[test]
+    fn arbitrary_text_never_panics(src in "\\PC{0,200}") {
+        if let Err(e) = Config::parse(&src, SETUPS) {
+            prop_assert!(located(&e, &src), "{e:?}");
+        }
+        if let Err(e) = Protocol::parse(&src, SETUPS) {
+            prop_assert!(located(&e, &src), "{e:?}");
+        }
+    }
+}
