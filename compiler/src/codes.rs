@@ -3,7 +3,8 @@
 //! `srmc check --explain CODE` prints. Codes are never reused or renumbered.
 //!
 //! Ranges: `E0xx` syntax, `E1xx` vocabulary declarations, `E2xx` names,
-//! `E3xx` types and values, `W4xx` rule-level warnings, `E5xx` bytecode.
+//! `E3xx` types and values, `W4xx` rule-level warnings, `E6xx` state files
+//! (`srmc explain --state`).
 
 use serde::{Serialize, Serializer};
 
@@ -227,6 +228,34 @@ codes! {
         "A stronger rule's condition provably holds whenever this one's does, and the rule \
          engine fires the strongest matching rule, so this rule never fires. Raise its \
          strength above the other's, narrow the other rule, or delete this one.";
+
+    /// A state file that is not valid TOML or JSON.
+    StateSyntax = "E601", Error, "state file is not valid TOML or JSON",
+        "`srmc explain --state FILE` reads a perceived state as TOML (`.toml`) or JSON \
+         (`.json`). The label shows where the file stops being valid. A state reads:\n\n    \
+         Stall = false\n    Target_in_gripper = false\n    No_of_tracks = 1\n    tracks = [{ \
+         Range = 1.2, Bearing = 10, Orientation = 0, Identity = \"Robot\" }]";
+    /// A state entry that names no sensor or track attribute.
+    StateUnknown = "E602", Error, "no such sensor or track attribute",
+        "The top level of a state gives each own sensor of the vocabulary by name, and \
+         `tracks`; each track gives each track attribute by name. This entry names neither: \
+         check the spelling (names are case-sensitive; the help suggests the closest name), or \
+         delete the entry.";
+    /// A sensor or track attribute that a state leaves out.
+    StateMissing = "E603", Error, "sensor or track attribute missing",
+        "A state gives every own sensor of the vocabulary, and every track gives every track \
+         attribute: the rule engine judges each rule on all of them. Add the entry the label \
+         names, with a value of its type.";
+    /// A state entry whose value is not a value of its feature.
+    StateValue = "E604", Error, "not a value of the feature",
+        "A bool is `true` or `false`, an enum value its name in quotes (`Identity = \
+         \"Robot\"`), an int an integer and a real a number; `tracks` is a list of tables. A \
+         number beyond the declared range is allowed (a real sensor may report it) and judged \
+         as the nearest bound; NaN is not.";
+    /// A state entry given twice in one table (JSON allows it).
+    StateDuplicate = "E605", Error, "entry given twice",
+        "Each sensor, and each attribute of a track, is given once. Delete one of the two \
+         entries the labels show.";
 }
 
 impl Serialize for Code {

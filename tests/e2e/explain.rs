@@ -88,31 +88,28 @@ fn ties_are_drawn_with_the_seed() {
     assert_eq!(fired.len(), 2, "both rules fire for some seed: {fired:?}");
 }
 
+/// Each broken state of `bad_states/`: every error at once, each with its
+/// code and a label in the state file; and among them every `E6xx` code.
 #[test]
-fn bad_states_list_every_error() {
-    let dir = temp_dir("explain_bad_state");
-    let state = dir.join("bad.toml");
-    std::fs::write(
-        &state,
-        "Stal = false\nTarget_in_gripper = 1\nNo_of_tracks = 2.5\n\
-         tracks = [{ Range = \"far\", Bearing = 0, Orientation = 0, Identity = \"Robt\" }, { Range = 1 }]\n",
-    )
-    .unwrap();
-    let o = srmc(&["explain", TEAM, "--state", state.to_str().unwrap()], None);
-    assert_eq!(code(&o), 1);
-    let err = stderr(&o);
-    for expected in [
-        "the robot has no `Stal` (it has Stall, Target_in_gripper, No_of_tracks)",
-        "the robot: `Stall` (bool) is missing",
-        "`Target_in_gripper` of the robot is bool, so 1 is not a value of it",
-        "`No_of_tracks` of the robot is int [0, 32], so 2.5 is not a value of it",
-        "`Range` of track 0 is real [0, 4] m, so \"far\" is not a value of it",
-        "`Identity` of track 0 is enum {Robot, Target, Obstacle, Opening}, so \"Robt\" is not a value of it",
-        "track 1: `Bearing` (real [-90, 90] deg) is missing",
-    ] {
-        assert!(err.contains(expected), "missing {expected:?} in\n{err}");
-    }
-    assert_eq!(stdout(&o), "");
+fn bad_states_list_every_error_located() {
+    let mut seen = std::collections::BTreeSet::new();
+    insta::glob!("bad_states/*.{toml,json}", |path| {
+        let state = path.strip_prefix(root()).unwrap().to_str().unwrap();
+        let o = srmc(
+            &["explain", "--color", "never", TEAM, "--state", state],
+            None,
+        );
+        assert_eq!(code(&o), 1, "{}", stderr(&o));
+        assert_eq!(stdout(&o), "");
+        let err = stderr(&o);
+        seen.extend(
+            err.match_indices("[E6")
+                .map(|(i, _)| err[i + 1..i + 5].to_string()),
+        );
+        insta::assert_snapshot!(err);
+    });
+    let codes: Vec<String> = (1..=5).map(|n| format!("E60{n}")).collect();
+    assert_eq!(seen.into_iter().collect::<Vec<_>>(), codes);
 }
 
 #[test]

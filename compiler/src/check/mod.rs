@@ -17,7 +17,7 @@
 mod describe;
 mod lint;
 mod rule;
-mod suggest;
+pub mod suggest;
 mod typing;
 mod vocab;
 

@@ -1,0 +1,633 @@
+//! Reading a perceived state for `srmc explain --state`: a TOML or JSON
+//! file giving each own sensor by name and `tracks`, a list of tables of
+//! track attributes, in the order the robot sees them (nearest first):
+//!
+//! ```toml
+//! Stall = false
+//! Target_in_gripper = false
+//! No_of_tracks = 1
+//! tracks = [{ Range = 1.2, Bearing = 10, Orientation = 0, Identity = "Robot" }]
+//! ```
+//!
+//! Values are checked against the vocabulary: a bool is `true` or `false`,
+//! an enum value its name, an int an integer. A number beyond its declared
+//! range is what a real sensor may report: the rules judge it as the
+//! nearest bound, and a note says so. Every error is a diagnostic (`E6xx`)
+//! labelling the entry it is about, and all of a file's errors are given.
+
+use std::ops::Range;
+use std::path::Path;
+
+use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
+use serde_json::value::RawValue;
+use srm_compiler::check::suggest::closest;
+use srm_compiler::codes::Code;
+use srm_compiler::diag::Diagnostic;
+use srm_compiler::vocab::{Feature, FeatureType, Vocabulary};
+use srm_runtime::Percept;
+
+/// The formats of state files.
+#[derive(Clone, Copy, Debug)]
+pub enum Format {
+    Json,
+    Toml,
+}
+
+impl Format {
+    /// The format of a state file by its extension.
+    pub fn of(path: &Path) -> Option<Format> {
+        match path.extension()?.to_str()? {
+            "json" => Some(Format::Json),
+            "toml" => Some(Format::Toml),
+            _ => None,
+        }
+    }
+}
+
+/// A state read from a file.
+#[derive(Debug)]
+pub struct State {
+    pub percept: Percept,
+    /// For each number beyond its declared range, what the rules judge it as.
+    pub notes: Vec<String>,
+}
+
+/// Reads the state of `text` against `vocab`: the state, or every error.
+pub fn read(text: &str, format: Format, vocab: &Vocabulary) -> Result<State, Vec<Diagnostic>> {
+    let root = match format {
+        Format::Toml => toml_tree(text),
+        Format::Json => json_tree(text),
+    }
+    .map_err(|d| vec![d])?;
+    let mut reader = Reader {
+        src: text,
+        notes: Vec::new(),
+        errors: Vec::new(),
+    };
+    let percept = reader.percept(&root, vocab);
+    if reader.errors.is_empty() {
+        Ok(State {
+            percept,
+            notes: reader.notes,
+        })
+    } else {
+        srm_compiler::diag::sort(&mut reader.errors);
+        Err(reader.errors)
+    }
+}
+
+/// How `f`'s type reads: `bool`, `real [0, 4] m`, `enum {Robot, Target}`.
+pub fn type_text(f: &Feature) -> String {
+    let unit = f.unit.as_ref().map(|u| format!(" {u}")).unwrap_or_default();
+    match &f.ty {
+        FeatureType::Bool => "bool".to_string(),
+        FeatureType::Int { lo, hi } => format!("int [{lo}, {hi}]{unit}"),
+        FeatureType::Real { lo, hi } => format!("real [{lo}, {hi}]{unit}"),
+        FeatureType::Enum(v) => format!("enum {{{}}}", v.join(", ")),
+    }
+}
+
+/// A value of a state file and the span of its text.
+#[derive(Debug)]
+struct Node {
+    span: Range<usize>,
+    kind: Kind,
+}
+
+#[derive(Debug)]
+enum Kind {
+    Bool(bool),
+    Number(f64),
+    Text(String),
+    List(Vec<Node>),
+    Table(Vec<Entry>),
+    /// What no state holds: a date, a JSON `null`.
+    Other,
+}
+
+/// A key of a table, where it stands, and its value.
+#[derive(Debug)]
+struct Entry {
+    key: String,
+    key_span: Range<usize>,
+    value: Node,
+}
+
+impl Node {
+    /// How the value reads in a message: its text, shortened.
+    fn text<'s>(&self, src: &'s str) -> &'s str {
+        let t = src.get(self.span.clone()).unwrap_or("").trim();
+        match t.char_indices().nth(40) {
+            Some((i, _)) => &t[..i],
+            None => t,
+        }
+    }
+}
+
+/// The TOML tree of `text`, with spans.
+fn toml_tree(text: &str) -> Result<Node, Diagnostic> {
+    use toml::de::{DeTable, DeValue};
+    fn node(v: &toml::Spanned<DeValue<'_>>) -> Node {
+        let kind = match v.get_ref() {
+            DeValue::Boolean(b) => Kind::Bool(*b),
+            DeValue::String(s) => Kind::Text(s.to_string()),
+            DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix())
+                .map_or(Kind::Other, |n| Kind::Number(n as f64)),
+            DeValue::Float(f) => f.as_str().parse().map_or(Kind::Other, Kind::Number),
+            DeValue::Datetime(_) => Kind::Other,
+            DeValue::Array(items) => Kind::List(items.iter().map(node).collect()),
+            DeValue::Table(t) => Kind::Table(entries(t)),
+        };
+        Node {
+            span: v.span(),
+            kind,
+        }
+    }
+    fn entries(t: &DeTable<'_>) -> Vec<Entry> {
+        t.iter()
+            .map(|(k, v)| Entry {
+                key: k.get_ref().to_string(),
+                key_span: k.span(),
+                value: node(v),
+            })
+            .collect()
+    }
+    let table = DeTable::parse(text).map_err(|e| {
+        let span = e.span().unwrap_or(0..0);
+        syntax_error("TOML", e.message().trim(), span)
+    })?;
+    let entries = entries(table.get_ref());
+    // The top-level table starts at its first key (after any comments).
+    let start = entries.iter().map(|e| e.key_span.start).min().unwrap_or(0);
+    Ok(Node {
+        span: start..text.len(),
+        kind: Kind::Table(entries),
+    })
+}
+
+/// The JSON tree of `text`, with spans: each value is read as raw text
+/// first, whose place in `text` is its span.
+fn json_tree(text: &str) -> Result<Node, Diagnostic> {
+    let json_error = |e: serde_json::Error| {
+        let at = offset_of(text, e.line(), e.column());
+        let message = e.to_string();
+        // serde_json appends " at line L column C", which the label shows.
+        let message = message.split(" at line ").next().unwrap_or(&message);
+        syntax_error("JSON", message, at..at)
+    };
+    let root: &RawValue = serde_json::from_str(text).map_err(json_error)?;
+    json_node(root, text).map_err(json_error)
+}
+
+fn json_node(raw: &RawValue, text: &str) -> Result<Node, serde_json::Error> {
+    let s = raw.get();
+    // `raw` borrows from `text`, so its address says where it stands.
+    let start = s.as_ptr() as usize - text.as_ptr() as usize;
+    let span = start..start + s.len();
+    let kind = match s.as_bytes().first() {
+        Some(b'{') => {
+            let Entries(raw_entries) = serde_json::from_str(s)?;
+            let mut entries = Vec::new();
+            for (key, value) in raw_entries {
+                let value = json_node(value, text)?;
+                let key_span = json_key_span(text, &key, value.span.start);
+                entries.push(Entry {
+                    key,
+                    key_span,
+                    value,
+                });
+            }
+            Kind::Table(entries)
+        }
+        Some(b'[') => {
+            let items: Vec<&RawValue> = serde_json::from_str(s)?;
+            Kind::List(
+                items
+                    .into_iter()
+                    .map(|v| json_node(v, text))
+                    .collect::<Result<_, _>>()?,
+            )
+        }
+        Some(b'"') => Kind::Text(serde_json::from_str(s)?),
+        Some(b't' | b'f') => Kind::Bool(serde_json::from_str(s)?),
+        Some(b'n') => Kind::Other,
+        _ => Kind::Number(serde_json::from_str(s)?),
+    };
+    Ok(Node { span, kind })
+}
+
+/// The span of the key `"key"` written before the value at `value_start`
+/// (`"key" : value`); the value's own start if the key is written with
+/// escapes.
+fn json_key_span(text: &str, key: &str, value_start: usize) -> Range<usize> {
+    let before = text[..value_start].trim_end();
+    let before = before.strip_suffix(':').unwrap_or(before).trim_end();
+    let quoted = format!("\"{key}\"");
+    if before.ends_with(&quoted) {
+        before.len() - quoted.len()..before.len()
+    } else {
+        value_start..value_start
+    }
+}
+
+/// A JSON object's entries, in order, duplicates kept.
+struct Entries<'a>(Vec<(String, &'a RawValue)>);
+
+impl<'de: 'a, 'a> Deserialize<'de> for Entries<'a> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Entries<'de>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a JSON object")
+            }
+            fn visit_map<M: MapAccess<'de>>(self, mut m: M) -> Result<Self::Value, M::Error> {
+                let mut out = Vec::new();
+                while let Some(entry) = m.next_entry()? {
+                    out.push(entry);
+                }
+                Ok(Entries(out))
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+/// The byte offset of 1-based `line` and `column` (serde_json's, in bytes).
+fn offset_of(text: &str, line: usize, column: usize) -> usize {
+    let line_start: usize = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    (line_start + column.saturating_sub(1)).min(text.len())
+}
+
+fn syntax_error(format: &str, message: &str, span: Range<usize>) -> Diagnostic {
+    Diagnostic::new(Code::StateSyntax, format!("not valid {format}: {message}"))
+        .primary(span, "here")
+}
+
+/// What reading a state finds besides the percept.
+struct Reader<'s> {
+    src: &'s str,
+    notes: Vec<String>,
+    errors: Vec<Diagnostic>,
+}
+
+impl Reader<'_> {
+    fn percept(&mut self, root: &Node, vocab: &Vocabulary) -> Percept {
+        let Kind::Table(top) = &root.kind else {
+            self.errors.push(
+                Diagnostic::new(Code::StateValue, "a state is a table").primary(
+                    root.span.clone(),
+                    "expected a table of sensor values and `tracks`",
+                ),
+            );
+            return Percept::new(vocab.sensors.len(), vocab.tracks.len(), 0);
+        };
+        let sensors = self.values(top, &root.span, &vocab.sensors, "the robot", true);
+        let tracks: Vec<&Node> = match top.iter().find(|e| e.key == "tracks") {
+            None => Vec::new(),
+            Some(e) => match &e.value.kind {
+                Kind::List(list) => list.iter().collect(),
+                _ => {
+                    self.errors.push(
+                        Diagnostic::new(Code::StateValue, "`tracks` is a list of tables")
+                            .primary(e.value.span.clone(), "expected a list `[{ ... }, ...]`"),
+                    );
+                    Vec::new()
+                }
+            },
+        };
+        let mut p = Percept::new(vocab.sensors.len(), vocab.tracks.len(), tracks.len());
+        p.sensors = sensors;
+        for (i, t) in tracks.iter().enumerate() {
+            match &t.kind {
+                Kind::Table(entries) => {
+                    let place = format!("track {i}");
+                    let row = self.values(entries, &t.span, &vocab.tracks, &place, false);
+                    p.push_track(&row);
+                }
+                _ => self.errors.push(
+                    Diagnostic::new(Code::StateValue, format!("track {i} is not a table"))
+                        .primary(t.span.clone(), "expected a table of attribute values"),
+                ),
+            }
+        }
+        p
+    }
+
+    /// The values of `entries` (of the table at `span`) for `features`, in
+    /// id order. `place` names the table; `top` says it is the robot's,
+    /// where `tracks` is no feature.
+    fn values(
+        &mut self,
+        entries: &[Entry],
+        span: &Range<usize>,
+        features: &[Feature],
+        place: &str,
+        top: bool,
+    ) -> Vec<f64> {
+        let kind = if top { "sensor" } else { "track attribute" };
+        // Features a misspelt key stands for: the key's error says so, and
+        // they are not reported missing as well.
+        let mut meant = Vec::new();
+        for e in entries {
+            if (top && e.key == "tracks") || features.iter().any(|f| f.name == e.key) {
+                continue;
+            }
+            let names = features.iter().map(|f| f.name.as_str());
+            let help = match closest(&e.key, names.clone()) {
+                Some(c) => {
+                    meant.push(c);
+                    format!("did you mean `{c}`?")
+                }
+                None => format!("the {kind}s are {}", names.collect::<Vec<_>>().join(", ")),
+            };
+            self.errors.push(
+                Diagnostic::new(
+                    Code::StateUnknown,
+                    format!("{place} has no {kind} `{}`", e.key),
+                )
+                .primary(e.key_span.clone(), format!("no {kind} of this name"))
+                .help(help),
+            );
+        }
+        // A missing entry is labelled at the table: its first line.
+        let table_start = span.start..span.start;
+        features
+            .iter()
+            .map(|f| {
+                let mut found = entries.iter().filter(|e| e.key == f.name);
+                let first = found.next();
+                for again in found {
+                    let first = first.expect("a first entry");
+                    self.errors.push(
+                        Diagnostic::new(
+                            Code::StateDuplicate,
+                            format!("{place}: `{}` is given twice", f.name),
+                        )
+                        .primary(again.key_span.clone(), "given again here")
+                        .secondary(first.key_span.clone(), "first given here"),
+                    );
+                }
+                let Some(e) = first else {
+                    if meant.contains(&f.name.as_str()) {
+                        return 0.0;
+                    }
+                    self.errors.push(
+                        Diagnostic::new(
+                            Code::StateMissing,
+                            format!("{place}: `{}` is missing", f.name),
+                        )
+                        .primary(table_start.clone(), format!("no `{}` here", f.name))
+                        .help(format!(
+                            "give `{}`, a value of {}",
+                            f.name,
+                            type_text(f)
+                        )),
+                    );
+                    return 0.0;
+                };
+                match value(f, &e.value) {
+                    Some(x) => {
+                        let judged = f.ty.as_declared(x);
+                        if judged != x {
+                            self.notes.push(format!(
+                                "`{}` of {place} is {x}, beyond {}: the rules judge it as {judged}",
+                                f.name,
+                                type_text(f)
+                            ));
+                        }
+                        x
+                    }
+                    None => {
+                        self.errors.push(self.not_a_value(f, &e.value, place));
+                        0.0
+                    }
+                }
+            })
+            .collect()
+    }
+
+    /// The error for `node`, given for feature `f` of `place`, which is no
+    /// value of it; a misspelt enum value gets the closest one as help.
+    fn not_a_value(&self, f: &Feature, node: &Node, place: &str) -> Diagnostic {
+        let ty = type_text(f);
+        let d = Diagnostic::new(
+            Code::StateValue,
+            format!(
+                "`{}` of {place} is {ty}, so {} is not a value of it",
+                f.name,
+                node.text(self.src)
+            ),
+        )
+        .primary(node.span.clone(), format!("not a value of {ty}"));
+        let suggestion = match (&f.ty, &node.kind) {
+            (FeatureType::Enum(names), Kind::Text(name)) => {
+                closest(name, names.iter().map(String::as_str))
+            }
+            _ => None,
+        };
+        match suggestion {
+            Some(c) => d.help(format!("did you mean \"{c}\"?")),
+            None => d,
+        }
+    }
+}
+
+/// The run-time value of `node` for feature `f`, if it is a value of it.
+fn value(f: &Feature, node: &Node) -> Option<f64> {
+    match (&f.ty, &node.kind) {
+        (FeatureType::Bool, Kind::Bool(b)) => Some(f64::from(*b)),
+        (FeatureType::Enum(names), Kind::Text(name)) => {
+            names.iter().position(|n| n == name).map(|i| i as f64)
+        }
+        (FeatureType::Int { .. }, Kind::Number(x)) if x.is_infinite() || x.fract() == 0.0 => {
+            Some(*x)
+        }
+        (FeatureType::Real { .. }, Kind::Number(x)) if !x.is_nan() => Some(*x),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use serde_json::Value;
+    use srm_compiler::check::standard_vocabulary;
+
+    /// A value given for a feature, and whether it is a value of it
+    /// (`Some(beyond)`: it is, beyond the declared range or not) or not
+    /// (`None`).
+    type Given = (Value, Option<bool>);
+
+    /// Values for each feature of the standard vocabulary, by name: right
+    /// ones, ones beyond the range, wrong ones.
+    fn givens(feature: &str) -> Vec<Given> {
+        let v = |x: Value, ok: Option<bool>| (x, ok);
+        let (ok, beyond, wrong) = (Some(false), Some(true), None);
+        match feature {
+            "Stall" | "Target_in_gripper" => vec![
+                v(false.into(), ok),
+                v(true.into(), ok),
+                v(1.into(), wrong),
+                v("yes".into(), wrong),
+            ],
+            "No_of_tracks" => vec![
+                v(0.into(), ok),
+                v(32.into(), ok),
+                v(40.into(), beyond),
+                v((-5).into(), beyond),
+                v(2.5.into(), wrong),
+                v("3".into(), wrong),
+            ],
+            "Range" => vec![
+                v(1.2.into(), ok),
+                v(9.into(), beyond),
+                v((-1.0).into(), beyond),
+                v("far".into(), wrong),
+            ],
+            "Bearing" | "Orientation" => vec![
+                v(10.into(), ok),
+                v((-1e9).into(), beyond),
+                v(true.into(), wrong),
+                v(Value::Null, wrong),
+            ],
+            "Identity" => vec![
+                v("Robot".into(), ok),
+                v("Opening".into(), ok),
+                v("Nobody".into(), wrong),
+                v(2.into(), wrong),
+            ],
+            other => panic!("no values for {other}"),
+        }
+    }
+
+    /// Entries for `features`, each mostly given a right value, sometimes
+    /// a wrong one or none; now and then a key that is no feature.
+    fn entries(features: &[&'static str]) -> impl Strategy<Value = Vec<(String, Option<Given>)>> {
+        let each: Vec<_> = features
+            .iter()
+            .map(|&f| {
+                let (right, wrong): (Vec<_>, Vec<_>) =
+                    givens(f).into_iter().partition(|g| g.1.is_some());
+                let present = prop_oneof![
+                    14 => proptest::sample::select(right),
+                    1 => proptest::sample::select(wrong),
+                ];
+                // Mostly right, so that about a third of the states are.
+                let entry = prop_oneof![19 => present.prop_map(Some), 1 => Just(None)];
+                entry.prop_map(move |g| (f.to_string(), g))
+            })
+            .collect();
+        (each, proptest::bool::weighted(0.1)).prop_map(|(mut list, unknown)| {
+            if unknown {
+                list.push(("Stal".to_string(), Some((false.into(), None))));
+            }
+            list
+        })
+    }
+
+    /// The JSON object of `entries` (those given), whether all are right,
+    /// and how many are beyond their ranges.
+    fn object(
+        entries: &[(String, Option<Given>)],
+    ) -> (serde_json::Map<String, Value>, bool, usize) {
+        let mut map = serde_json::Map::new();
+        let (mut right, mut beyond) = (true, 0);
+        for (name, given) in entries {
+            match given {
+                Some((value, ok)) => {
+                    map.insert(name.clone(), value.clone());
+                    right &= ok.is_some();
+                    beyond += usize::from(*ok == Some(true));
+                }
+                None => right = false,
+            }
+        }
+        (map, right, beyond)
+    }
+
+    /// The run-time value of a right `given` for feature `f`.
+    fn expected(f: &Feature, given: &Value) -> f64 {
+        match given {
+            Value::Bool(b) => f64::from(*b),
+            Value::String(s) => f.ty.value_names().iter().position(|n| n == s).unwrap() as f64,
+            v => v.as_f64().unwrap(),
+        }
+    }
+
+    /// Every error has an `E6xx` code and a primary label inside `text`.
+    fn located(errors: &[Diagnostic], text: &str) -> bool {
+        !errors.is_empty()
+            && errors.iter().all(|d| {
+                d.code.as_str().starts_with("E6")
+                    && d.labels
+                        .iter()
+                        .any(|l| l.primary && l.span.end <= text.len())
+            })
+    }
+
+    proptest! {
+        /// A state written as TOML or JSON gives its percept exactly when
+        /// every sensor and track attribute is there with a value of its
+        /// type and nothing else is, with one note per number beyond its
+        /// range; otherwise located errors.
+        #[test]
+        fn a_state_is_read_exactly_when_it_is_right(
+            sensors in entries(&["Stall", "Target_in_gripper", "No_of_tracks"]),
+            tracks in proptest::collection::vec(
+                entries(&["Range", "Bearing", "Orientation", "Identity"]), 0..4),
+            json in proptest::bool::ANY,
+        ) {
+            let vocab = standard_vocabulary();
+            let (mut top, mut right, mut beyond) = object(&sensors);
+            let mut rows = Vec::new();
+            for t in &tracks {
+                let (row, r, b) = object(t);
+                rows.push(Value::Object(row));
+                right &= r;
+                beyond += b;
+            }
+            top.insert("tracks".into(), Value::Array(rows.clone()));
+            let state = Value::Object(top);
+            // TOML has no null: such a state is written as JSON.
+            let toml = (!json).then(|| toml::to_string(&state).ok()).flatten();
+            let (text, format) = match toml {
+                Some(t) => (t, Format::Toml),
+                None => (state.to_string(), Format::Json),
+            };
+            match read(&text, format, &vocab) {
+                Ok(s) => {
+                    prop_assert!(right, "read although wrong:\n{text}");
+                    prop_assert_eq!(s.notes.len(), beyond, "{:?}\n{}", s.notes, text);
+                    for (i, f) in vocab.sensors.iter().enumerate() {
+                        prop_assert_eq!(s.percept.sensors[i], expected(f, &state[&f.name]));
+                    }
+                    prop_assert_eq!(s.percept.n_tracks(), rows.len());
+                    for (t, row) in rows.iter().enumerate() {
+                        for (i, f) in vocab.tracks.iter().enumerate() {
+                            prop_assert_eq!(s.percept.track(t)[i], expected(f, &row[&f.name]));
+                        }
+                    }
+                }
+                Err(errors) => {
+                    prop_assert!(!right, "refused although right: {errors:?}\n{text}");
+                    prop_assert!(located(&errors, &text), "{errors:?}\n{text}");
+                }
+            }
+        }
+
+        /// Any text at all: a state or located errors, never a panic.
+        #[test]
+        fn any_text_gives_a_state_or_located_errors(text in "\\PC{0,200}", json in proptest::bool::ANY) {
+            let format = if json { Format::Json } else { Format::Toml };
+            if let Err(errors) = read(&text, format, &standard_vocabulary()) {
+                prop_assert!(located(&errors, &text), "{errors:?}\n{text}");
+            }
+        }
+    }
+}
