@@ -165,31 +165,47 @@ fn toml_tree(text: &str) -> Result<Node, Diagnostic> {
     })
 }
 
+/// How deep a JSON state may nest (a state needs three levels: the
+/// state, `tracks`, a track).
+const MAX_JSON_DEPTH: usize = 16;
+
 /// The JSON tree of `text`, with spans: each value is read as raw text
 /// first, whose place in `text` is its span.
 fn json_tree(text: &str) -> Result<Node, Diagnostic> {
-    let json_error = |e: serde_json::Error| {
-        let at = offset_of(text, e.line(), e.column());
-        let message = e.to_string();
-        // serde_json appends " at line L column C", which the label shows.
-        let message = message.split(" at line ").next().unwrap_or(&message);
-        syntax_error("JSON", message, at..at)
-    };
-    let root: &RawValue = serde_json::from_str(text).map_err(json_error)?;
-    json_node(root, text).map_err(json_error)
+    let root: &RawValue = serde_json::from_str(text).map_err(|e| json_error(text, 0, &e))?;
+    json_node(root, text, 0)
 }
 
-fn json_node(raw: &RawValue, text: &str) -> Result<Node, serde_json::Error> {
+/// The diagnostic of serde_json's error `e` in the part of `text` that
+/// starts at `base`.
+fn json_error(text: &str, base: usize, e: &serde_json::Error) -> Diagnostic {
+    let at = (base + offset_of(&text[base..], e.line(), e.column())).min(text.len());
+    let message = e.to_string();
+    // serde_json appends " at line L column C", which the label shows.
+    let message = message.split(" at line ").next().unwrap_or(&message);
+    syntax_error("JSON", message, at..at)
+}
+
+fn json_node(raw: &RawValue, text: &str, depth: usize) -> Result<Node, Diagnostic> {
     let s = raw.get();
     // `raw` borrows from `text`, so its address says where it stands.
     let start = s.as_ptr() as usize - text.as_ptr() as usize;
     let span = start..start + s.len();
+    if depth > MAX_JSON_DEPTH {
+        return Err(
+            Diagnostic::new(Code::StateSyntax, "the state nests too deep").primary(
+                start..start + 1,
+                format!("more than {MAX_JSON_DEPTH} levels deep here"),
+            ),
+        );
+    }
+    let parse_err = |e: serde_json::Error| json_error(text, start, &e);
     let kind = match s.as_bytes().first() {
         Some(b'{') => {
-            let Entries(raw_entries) = serde_json::from_str(s)?;
+            let Entries(raw_entries) = serde_json::from_str(s).map_err(parse_err)?;
             let mut entries = Vec::new();
             for (key, value) in raw_entries {
-                let value = json_node(value, text)?;
+                let value = json_node(value, text, depth + 1)?;
                 let key_span = json_key_span(text, &key, value.span.start);
                 entries.push(Entry {
                     key,
@@ -200,18 +216,18 @@ fn json_node(raw: &RawValue, text: &str) -> Result<Node, serde_json::Error> {
             Kind::Table(entries)
         }
         Some(b'[') => {
-            let items: Vec<&RawValue> = serde_json::from_str(s)?;
+            let items: Vec<&RawValue> = serde_json::from_str(s).map_err(parse_err)?;
             Kind::List(
                 items
                     .into_iter()
-                    .map(|v| json_node(v, text))
+                    .map(|v| json_node(v, text, depth + 1))
                     .collect::<Result<_, _>>()?,
             )
         }
-        Some(b'"') => Kind::Text(serde_json::from_str(s)?),
-        Some(b't' | b'f') => Kind::Bool(serde_json::from_str(s)?),
+        Some(b'"') => Kind::Text(serde_json::from_str(s).map_err(parse_err)?),
+        Some(b't' | b'f') => Kind::Bool(serde_json::from_str(s).map_err(parse_err)?),
         Some(b'n') => Kind::Other,
-        _ => Kind::Number(serde_json::from_str(s)?),
+        _ => Kind::Number(serde_json::from_str(s).map_err(parse_err)?),
     };
     Ok(Node { span, kind })
 }
@@ -569,6 +585,24 @@ mod tests {
                         .iter()
                         .any(|l| l.primary && l.span.end <= text.len())
             })
+    }
+
+    /// Deep nesting is an error at the place it gets too deep, not a stack
+    /// overflow; so is a number beyond `f64`.
+    #[test]
+    fn deep_nesting_and_huge_numbers_are_located_errors() {
+        let vocab = standard_vocabulary();
+        let deep = "[".repeat(100_000) + &"]".repeat(100_000);
+        for (text, format) in [
+            (format!("tracks = {deep}"), Format::Toml),
+            (format!("{{\"tracks\": {deep}}}"), Format::Json),
+            ("{\"Stall\": 1e400}".to_string(), Format::Json),
+        ] {
+            let errors = read(&text, format, &vocab).unwrap_err();
+            assert_eq!(errors.len(), 1, "{errors:?}");
+            assert_eq!(errors[0].code, Code::StateSyntax);
+            assert!(located(&errors, &text), "{errors:?}");
+        }
     }
 
     proptest! {
