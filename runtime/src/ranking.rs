@@ -70,6 +70,7 @@ impl Ranking {
 
     /// Makes the ranking fit `strengths` (one per rule), ranking again only
     /// if they differ from the last ones.
+    #[inline(always)]
     pub fn refresh(&mut self, strengths: &[f64]) {
         if !same_bits(&self.strengths, strengths) {
             self.rank(strengths);
@@ -104,6 +105,7 @@ impl Ranking {
     /// The rule to fire among `active`: one of the strongest, drawn with
     /// `rng` when several share that strength (one `random_range` call, only
     /// then); ties are numbered in rule order. `None` when `active` is empty.
+    #[inline(always)]
     pub fn fire<R: Rng + ?Sized>(&self, active: &[u64], rng: &mut R) -> Option<usize> {
         let w = self.words;
         let hit = (0..self.n_levels).find(|&l| {
