@@ -161,23 +161,21 @@ fn syntax_error(
         ),
         _ => (at..at + next_char_len(src, at), "here".to_string()),
     };
-    let diag = Diagnostic::new(Code::Syntax, format!("expected {expected}"));
     // A reserved word that looks like a name (`int`, `real`, `strength`)
-    // where a name or unit could stand.
+    // where a name, unit or condition could stand gets a help line.
     let word = &src[span.clone()];
-    let looks_like_name = found.is_some_and(|t| t.tok == Tok::Ident && t.span == span);
-    let reserved = looks_like_name
+    let reserved = found.is_some_and(|t| t.tok == Tok::Ident && t.span == span)
         && lex::KEYWORDS.contains(&word)
         && ["a name", "a unit", "a condition"]
             .iter()
             .any(|e| expected.contains(e));
-    let diag = diag.primary(span, found_text);
-    if reserved {
-        diag.help(format!(
-            "`{word}` is a keyword; names and units cannot be keywords"
-        ))
-    } else {
-        diag
+    let help =
+        reserved.then(|| format!("`{word}` is a keyword; names and units cannot be keywords"));
+    let diag =
+        Diagnostic::new(Code::Syntax, format!("expected {expected}")).primary(span, found_text);
+    match help {
+        Some(h) => diag.help(h),
+        None => diag,
     }
 }
 
