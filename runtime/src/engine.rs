@@ -156,6 +156,13 @@ pub fn match_rules<'s>(
 #[inline(always)]
 fn keep_holding(program: &Program, active: &mut [u64], satisfied: impl Fn(usize, usize) -> u64) {
     let w = program.rule_words;
+    if let [a] = active {
+        // Up to 64 rules: one word, in a register.
+        for k in 0..program.groups.layers {
+            *a &= !program.has_group[k] | (satisfied(k, 0) ^ program.negated[k]);
+        }
+        return;
+    }
     for k in 0..program.groups.layers {
         let layer = k * w..(k + 1) * w;
         let parts = program.has_group[layer.clone()]

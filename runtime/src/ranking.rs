@@ -43,7 +43,7 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool {
 /// Rules of equal strength as bit sets, strongest level first.
 #[derive(Clone, Debug)]
 pub(crate) struct Ranking {
-    /// Words per set of rules.
+    /// Words per set of rules: as many as the strengths ranked need.
     words: usize,
     /// The strengths ranked (none before the first decision).
     strengths: Vec<f64>,
@@ -78,6 +78,7 @@ impl Ranking {
     }
 
     fn rank(&mut self, strengths: &[f64]) {
+        self.words = crate::bitset::words_for(strengths.len());
         self.strengths.clear();
         self.strengths.extend_from_slice(strengths);
         self.order.clear();
@@ -107,6 +108,17 @@ impl Ranking {
     /// then); ties are numbered in rule order. `None` when `active` is empty.
     #[inline(always)]
     pub fn fire<R: Rng + ?Sized>(&self, active: &[u64], rng: &mut R) -> Option<usize> {
+        if let ([a], 1) = (active, self.words) {
+            // Up to 64 rules: a level is one word.
+            let level = self.levels[..self.n_levels].iter().find(|&&l| l & a != 0)?;
+            let mut w = level & a;
+            if w.count_ones() > 1 {
+                for _ in 0..rng.random_range(0..w.count_ones() as usize) {
+                    w &= w - 1;
+                }
+            }
+            return Some(w.trailing_zeros() as usize);
+        }
         let w = self.words;
         let hit = (0..self.n_levels).find(|&l| {
             let level = &self.levels[l * w..(l + 1) * w];
