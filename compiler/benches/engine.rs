@@ -94,7 +94,6 @@ impl<'a> Deciders<'a> {
         let p = &self.case.program;
         let d = decide(
             p,
-            p.strengths(),
             black_box(&self.views[self.i]),
             &mut self.rng,
             &mut self.scratch,

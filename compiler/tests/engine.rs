@@ -36,7 +36,7 @@ fn agree(seed: u64, n_rules: usize, percepts: usize) -> Result<usize, TestCaseEr
             ChaCha8Rng::seed_from_u64(i as u64),
             ChaCha8Rng::seed_from_u64(i as u64),
         );
-        let got = decide(&program, program.strengths(), &view, &mut r1, &mut scratch);
+        let got = decide(&program, &view, &mut r1, &mut scratch);
         let want = reference::evaluate(&rules, &vocab, &view, &mut r2);
         prop_assert_eq!(
             scratch.active_rules().collect::<Vec<_>>(),

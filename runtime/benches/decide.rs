@@ -39,13 +39,7 @@ fn decisions(c: &mut Criterion) {
                 |b| {
                     b.iter(|| {
                         i = (i + 1) % PERCEPTS;
-                        let d = decide(
-                            &program,
-                            program.strengths(),
-                            black_box(&views[i]),
-                            &mut rng,
-                            &mut scratch,
-                        );
+                        let d = decide(&program, black_box(&views[i]), &mut rng, &mut scratch);
                         black_box(d)
                     })
                 },

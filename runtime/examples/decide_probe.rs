@@ -51,7 +51,6 @@ fn main() {
     for i in 0..decisions {
         let d = decide(
             &program,
-            program.strengths(),
             black_box(&views[i % PERCEPTS]),
             &mut rng,
             &mut scratch,

@@ -12,9 +12,10 @@
 //!    share the highest strength, one of them is drawn uniformly with the
 //!    caller's RNG: the RNG is used only then (one `random_range` call), so a
 //!    rulebase without ties never advances it. A NaN strength counts as -∞.
-//!    [`decide`] fires from a ranking of the strengths kept in the
-//!    [`Scratch`] (made again only when the strengths change); [`fire`] is
-//!    the same choice in one pass over the active set.
+//!    [`decide`] fires by the strengths the [`Scratch`] holds, ranked when
+//!    they are set ([`Scratch::set_strengths`]; the program's own at first),
+//!    so that a decision does not look at every strength; [`fire`] is the
+//!    same choice in one pass over the active set.
 //! 3. **Witness.** The fired rule's witness is the first track, in percept
 //!    order, that satisfies its witness group. Percepts list tracks nearest
 //!    first, so the witness is the nearest such track. The scan records
@@ -43,7 +44,7 @@ pub struct Scratch {
     pending: Vec<u64>,
     /// The track scan's own memory.
     scan: scan::Memory,
-    /// The rules by the strengths of the last decision.
+    /// The rules by the strengths decisions fire by.
     ranking: Ranking,
 }
 
@@ -60,16 +61,40 @@ pub struct Decision {
 }
 
 impl Scratch {
-    /// Working memory sized for `program`.
+    /// Working memory sized for `program`, firing by its own strengths.
     pub fn new(program: &Program) -> Scratch {
         let groups = program.groups.words;
+        let mut ranking = Ranking::new(program.n_rules());
+        ranking.refresh(program.strengths());
         Scratch {
             active: vec![0; program.rule_words],
             satisfied: vec![0; groups],
             pending: vec![0; groups],
             scan: scan::Memory::new(program),
-            ranking: Ranking::new(program.n_rules()),
+            ranking,
         }
+    }
+
+    /// Makes decisions fire by `strengths` (one per rule, copied), e.g.
+    /// after reinforcement learning changed them: the program stays as it
+    /// is. Ranks them again only if they differ from the ones held; allocates
+    /// nothing.
+    ///
+    /// # Panics
+    /// If `strengths` does not have one entry per rule of the program the
+    /// scratch was made for.
+    pub fn set_strengths(&mut self, strengths: &[f64]) {
+        assert_eq!(
+            strengths.len(),
+            self.ranking.capacity(),
+            "one strength per rule"
+        );
+        self.ranking.refresh(strengths);
+    }
+
+    /// The strengths decisions fire by, one per rule.
+    pub fn strengths(&self) -> &[f64] {
+        self.ranking.strengths()
     }
 
     /// The active set A(s) of the last decision: bit `r` is rule `r`.
@@ -89,6 +114,7 @@ impl Scratch {
 
     fn fits(&self, program: &Program) -> bool {
         self.active.len() == program.rule_words
+            && self.ranking.capacity() == program.n_rules()
             && self.satisfied.len() == program.groups.words
             && self.scan.fits(program)
     }
@@ -197,8 +223,8 @@ fn own_sensors(program: &Program, sensors: &[f64], active: &mut [u64]) {
 
 /// The rule to fire among `active`: the highest strength, ties drawn with
 /// `rng` (only when there is a tie). `None` when `active` is empty.
-/// [`decide`] fires the same rule, drawing the same number, from a ranking
-/// of the strengths kept in its [`Scratch`].
+/// [`decide`] fires the same rule, drawing the same number, from the
+/// ranking of the strengths its [`Scratch`] holds.
 pub fn fire<R: Rng + ?Sized>(strengths: &[f64], active: &[u64], rng: &mut R) -> Option<usize> {
     let key = |r: usize| key(strengths[r]);
     // Branch-free passes: the highest strength, then how many have it.
@@ -263,22 +289,19 @@ fn scanned_witness(
         .or_else(|| witness_from(program, rule, percept, kept))
 }
 
-/// One decision: matches the rules, fires one, finds its witness. `None`
-/// when no rule matches. `strengths` has one entry per rule (the program's
-/// own, or the learner's copy). The active set is left in `scratch`.
+/// One decision: matches the rules, fires one by the strengths `scratch`
+/// holds ([`Scratch::set_strengths`]), finds its witness. `None` when no
+/// rule matches. The active set is left in `scratch`.
 ///
 /// # Panics
-/// As [`match_rules`]; also if `strengths` does not have one entry per rule.
+/// As [`match_rules`].
 pub fn decide<R: Rng + ?Sized>(
     program: &Program,
-    strengths: &[f64],
     percept: &Percept,
     rng: &mut R,
     scratch: &mut Scratch,
 ) -> Option<Decision> {
-    assert_eq!(strengths.len(), program.n_rules(), "one strength per rule");
     match_rules(program, percept, scratch);
-    scratch.ranking.refresh(strengths);
     let rule = scratch.ranking.fire(&scratch.active, rng)?;
     Some(Decision {
         rule,
@@ -370,7 +393,7 @@ mod tests {
                 let kind = if t < at { 1.0 } else { 0.0 };
                 view.push_track(&[strongest as f64 + 0.25, kind]);
             }
-            let d = decide(&p, p.strengths(), &view, &mut rng, &mut s).unwrap();
+            let d = decide(&p, &view, &mut rng, &mut s).unwrap();
             assert_eq!((d.rule, d.witness), (strongest, Some(at)));
             assert_eq!(witness(&p, d.rule, &view), Some(at));
         }

@@ -67,7 +67,7 @@
 //! (track[range], track[identity]) = (1.2, target);
 //! percept.push_track(&track);
 //! percept.sort_tracks_by(range);
-//! let d = decide(&program, program.strengths(), &percept, &mut ties, &mut scratch)
+//! let d = decide(&program, &percept, &mut ties, &mut scratch)
 //!     .ok_or("no rule matches: stand still")?;
 //! // Drive: the action, its parameters, the track it steers to.
 //! assert_eq!(program.rule_name(d.rule), "GoToTarget");

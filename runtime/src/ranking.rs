@@ -3,10 +3,10 @@
 //! every active rule.
 //!
 //! A ranking is made for one strength vector and kept in the robot's
-//! [`crate::Scratch`]; each decision compares the strengths it is given with
-//! the ones the ranking was made from, bit for bit, and ranks again only when
-//! they differ (the learner changes strengths between episodes, not between
-//! steps). Ranking allocates nothing: every buffer has room for all rules.
+//! [`crate::Scratch`], which is given new strengths when the learner changes
+//! them (between episodes, not between steps); it ranks again only when they
+//! differ from the ones held, bit for bit. Ranking allocates nothing: every
+//! buffer has room for all rules.
 
 use rand::Rng;
 
@@ -20,9 +20,8 @@ pub(crate) fn key(strength: f64) -> f64 {
     }
 }
 
-/// Whether `a` and `b` hold the same numbers, bit for bit. Checked on
-/// every decision, so written to vectorize: eight lanes of differences,
-/// ORed, then the rest.
+/// Whether `a` and `b` hold the same numbers, bit for bit. Written to
+/// vectorize: eight lanes of differences, ORed, then the rest.
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
     if a.len() != b.len() {
         return false;
@@ -53,6 +52,8 @@ pub(crate) struct Ranking {
     n_levels: usize,
     /// The rules by decreasing strength, while ranking.
     order: Vec<u32>,
+    /// The number of rules there is room for.
+    capacity: usize,
 }
 
 impl Ranking {
@@ -65,12 +66,22 @@ impl Ranking {
             levels: Vec::with_capacity(rules * words),
             n_levels: 0,
             order: Vec::with_capacity(rules),
+            capacity: rules,
         }
+    }
+
+    /// The number of rules the ranking has room for.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// The strengths ranked.
+    pub fn strengths(&self) -> &[f64] {
+        &self.strengths
     }
 
     /// Makes the ranking fit `strengths` (one per rule), ranking again only
     /// if they differ from the last ones.
-    #[inline(always)]
     pub fn refresh(&mut self, strengths: &[f64]) {
         if !same_bits(&self.strengths, strengths) {
             self.rank(strengths);

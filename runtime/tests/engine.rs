@@ -100,16 +100,20 @@ fn the_strongest_fires_and_the_witness_is_the_first_matching_track() {
     let view = percept([0.0, 0.0, 4.0], &tracks);
     let mut s = Scratch::new(&p);
     let mut rng = ChaCha8Rng::seed_from_u64(1);
-    let d = decide(&p, p.strengths(), &view, &mut rng, &mut s).unwrap();
+    let d = decide(&p, &view, &mut rng, &mut s).unwrap();
     assert_eq!((d.rule, d.action, d.witness), (1, 1, Some(2)));
     assert_eq!(s.active_rules().collect::<Vec<_>>(), vec![0, 1, 2]);
     assert_eq!(p.params(d.rule), &[0.5]);
 
     // Strengths live apart from the table: the learner's copy decides.
-    let d = decide(&p, &[0.95, 0.9, 0.1], &view, &mut rng, &mut s).unwrap();
+    s.set_strengths(&[0.95, 0.9, 0.1]);
+    let d = decide(&p, &view, &mut rng, &mut s).unwrap();
     assert_eq!((d.rule, d.witness), (0, Some(1)));
-    let d = decide(&p, &[0.0, 0.0, 0.1], &view, &mut rng, &mut s).unwrap();
+    s.set_strengths(&[0.0, 0.0, 0.1]);
+    let d = decide(&p, &view, &mut rng, &mut s).unwrap();
     assert_eq!((d.rule, d.action, d.witness), (2, 2, None));
+    assert_eq!(s.strengths(), &[0.0, 0.0, 0.1]);
+    assert_eq!(Scratch::new(&p).strengths(), p.strengths());
 }
 
 #[test]
@@ -118,13 +122,7 @@ fn no_match_gives_none_and_an_empty_active_set() {
     let mut s = Scratch::new(&p);
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     assert_eq!(
-        decide(
-            &p,
-            p.strengths(),
-            &percept([1.0, 0.0, 0.0], &[]),
-            &mut rng,
-            &mut s
-        ),
+        decide(&p, &percept([1.0, 0.0, 0.0], &[]), &mut rng, &mut s),
         None
     );
     assert_eq!(s.active(), &[0]);
@@ -141,9 +139,7 @@ fn ties_are_drawn_uniformly_and_only_ties_use_the_rng() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut counts = [0; 4];
     for _ in 0..4000 {
-        counts[decide(&p, p.strengths(), &view, &mut rng, &mut s)
-            .unwrap()
-            .rule] += 1;
+        counts[decide(&p, &view, &mut rng, &mut s).unwrap().rule] += 1;
     }
     assert!(
         counts.iter().all(|&c| (850..1150).contains(&c)),
@@ -152,18 +148,13 @@ fn ties_are_drawn_uniformly_and_only_ties_use_the_rng() {
 
     // A unique best does not touch the RNG.
     let before = rng.clone();
-    let d = decide(&p, &[0.5, 0.7, 0.5, 0.5], &view, &mut rng, &mut s).unwrap();
+    s.set_strengths(&[0.5, 0.7, 0.5, 0.5]);
+    let d = decide(&p, &view, &mut rng, &mut s).unwrap();
     assert_eq!(d.rule, 1);
     assert_eq!(rng, before);
     // NaN counts as -inf.
-    let d = decide(
-        &p,
-        &[f64::NAN, 0.2, f64::NAN, f64::NAN],
-        &view,
-        &mut rng,
-        &mut s,
-    )
-    .unwrap();
+    s.set_strengths(&[f64::NAN, 0.2, f64::NAN, f64::NAN]);
+    let d = decide(&p, &view, &mut rng, &mut s).unwrap();
     assert_eq!(d.rule, 1);
 }
 
@@ -197,7 +188,6 @@ fn not_exist_and_several_groups_combine() {
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let d = decide(
         &p,
-        p.strengths(),
         &percept([0.0; 3], &[far_robot, target]),
         &mut rng,
         &mut s,
@@ -224,7 +214,7 @@ fn a_program_without_rules_decides_nothing() {
     let mut s = Scratch::new(&p);
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let view = percept([0.0; 3], &[[1.0, 0.0, 0.0, 0.0]]);
-    assert_eq!(decide(&p, &[], &view, &mut rng, &mut s), None);
+    assert_eq!(decide(&p, &view, &mut rng, &mut s), None);
 }
 
 #[test]
@@ -316,7 +306,7 @@ proptest! {
         for _ in 0..20 {
             let tracks = rng.random_range(0..20);
             let view = random_percept(&mut rng, tracks);
-            let d = decide(&p, p.strengths(), &view, &mut rng, &mut s);
+            let d = decide(&p, &view, &mut rng, &mut s);
             let expected: Vec<usize> = (0..n).filter(|&r| naive_holds(&rules[r], &view)).collect();
             prop_assert_eq!(s.active_rules().collect::<Vec<_>>(), expected.clone());
             match d {

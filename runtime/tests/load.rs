@@ -37,7 +37,7 @@ fn exercise(p: &Program, seed: u64) {
     for _ in 0..10 {
         let tracks = rng.random_range(0..6);
         let view = random_percept(&mut rng, tracks);
-        let d = decide(p, p.strengths(), &view, &mut rng, &mut s);
+        let d = decide(p, &view, &mut rng, &mut s);
         assert!(s.active_rules().all(|r| r < p.n_rules()));
         if let Some(d) = d {
             assert!(s.is_active(d.rule) && d.witness.is_none_or(|w| w < tracks));

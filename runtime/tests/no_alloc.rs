@@ -1,5 +1,6 @@
-//! A decision allocates nothing: a counting allocator sees no allocation on
-//! this thread while the engine decides, over many percepts and programs.
+//! A decision allocates nothing, nor does giving the engine new strengths: a
+//! counting allocator sees no allocation on this thread while the engine
+//! decides, over many percepts, strengths and programs.
 
 #[path = "../../tests/support/counting_alloc.rs"]
 mod counting_alloc;
@@ -23,10 +24,17 @@ fn deciding_allocates_nothing() {
         let p = Program::build(1, signature(), &rules).unwrap();
         let views: Vec<_> = (0..100).map(|i| random_percept(&mut rng, i % 21)).collect();
         let mut scratch = Scratch::new(&p);
+        // Learned strengths: many ties, set anew every ten decisions.
+        let learned: Vec<Vec<f64>> = (0..10)
+            .map(|k| (0..n).map(|r| ((r * k) % 7) as f64 / 7.0).collect())
+            .collect();
         let mut fired = 0;
         let count = allocations(|| {
-            for v in &views {
-                fired += decide(&p, p.strengths(), v, &mut rng, &mut scratch).is_some() as usize;
+            for (i, v) in views.iter().enumerate() {
+                if i % 10 == 0 {
+                    scratch.set_strengths(&learned[i / 10]);
+                }
+                fired += decide(&p, v, &mut rng, &mut scratch).is_some() as usize;
             }
         });
         assert_eq!(count, 0, "{n} rules");

@@ -60,7 +60,7 @@ fn action_kind(name: &str, params: &[String], values: &[f64]) -> Option<ActionKi
 /// A [`Controller`] running a compiled rulebase with the given strengths.
 pub struct RuleController<'a> {
     program: &'a Program,
-    strengths: &'a [f64],
+    /// One per robot, each holding the strengths.
     scratch: Vec<Scratch>,
     /// Each rule's action with its parameters.
     actions: Vec<ActionKind>,
@@ -71,7 +71,7 @@ impl<'a> RuleController<'a> {
     /// A controller for `robots` robots. Fails if the program was not
     /// compiled against the standard vocabulary's sensors and actions, or
     /// `strengths` does not have one entry per rule.
-    pub fn new(program: &'a Program, strengths: &'a [f64], robots: usize) -> Result<Self, String> {
+    pub fn new(program: &'a Program, strengths: &[f64], robots: usize) -> Result<Self, String> {
         check_signature(program.signature())?;
         if strengths.len() != program.n_rules() {
             return Err(format!(
@@ -88,12 +88,18 @@ impl<'a> RuleController<'a> {
                     .ok_or(format!("rule {} has a bad action", program.rule_name(r)))
             })
             .collect::<Result<_, _>>()?;
+        // One scratch each, made afresh: a clone would not keep the
+        // reserved capacity, and the first decisions would allocate.
+        let scratch = (0..robots)
+            .map(|_| {
+                let mut s = Scratch::new(program);
+                s.set_strengths(strengths);
+                s
+            })
+            .collect();
         Ok(RuleController {
             program,
-            strengths,
-            // One scratch each, made afresh: a clone would not keep the
-            // reserved capacity, and the first decisions would allocate.
-            scratch: (0..robots).map(|_| Scratch::new(program)).collect(),
+            scratch,
             actions,
             pool: None,
         })
@@ -139,7 +145,7 @@ impl Controller for RuleController<'_> {
         rng: &mut ChaCha8Rng,
     ) -> Option<Command> {
         let scratch = &mut self.scratch[robot];
-        let d = decide(self.program, self.strengths, percept, rng, scratch);
+        let d = decide(self.program, percept, rng, scratch);
         if let Some(pool) = &mut self.pool {
             pool.record(robot, t, percept, scratch.active(), d.map(|d| d.rule));
         }

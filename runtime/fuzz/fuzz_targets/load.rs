@@ -29,5 +29,5 @@ fuzz_target!(|data: &[u8]| {
     percept.push_track(&row);
     let mut scratch = Scratch::new(&program);
     let mut rng = SmallRng::seed_from_u64(0);
-    let _ = decide(&program, program.strengths(), &percept, &mut rng, &mut scratch);
+    let _ = decide(&program, &percept, &mut rng, &mut scratch);
 });

@@ -216,13 +216,7 @@ fn explain(
 ) -> String {
     let mut scratch = Scratch::new(program);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let decision = decide(
-        program,
-        program.strengths(),
-        percept,
-        &mut rng,
-        &mut scratch,
-    );
+    let decision = decide(program, percept, &mut rng, &mut scratch);
     let line = |r: usize| line_col(src, rules[r].name_span.start).line;
     let mut out = String::new();
 
