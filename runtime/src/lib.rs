@@ -20,6 +20,8 @@
 //! start, not in the field), keeps one [`Percept`] and one [`Scratch`], and
 //! at each control step refills the percept, in the vocabulary's units,
 //! and decides. Readings beyond a declared range count as its nearest bound.
+//! The scratch fires by the strengths compiled into the program; a robot
+//! that keeps learning gives it new ones with [`Scratch::set_strengths`].
 //!
 //! ```
 //! # use srm_runtime::*;
