@@ -20,23 +20,10 @@ pub(crate) fn key(strength: f64) -> f64 {
     }
 }
 
-/// Whether `a` and `b` hold the same numbers, bit for bit. Written to
-/// vectorize: eight lanes of differences, ORed, then the rest.
+/// Whether `a` and `b` hold the same numbers, bit for bit (so a NaN equals
+/// itself and -0 differs from +0).
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
-    if a.len() != b.len() {
-        return false;
-    }
-    let diff = |a: &f64, b: &f64| a.to_bits() ^ b.to_bits();
-    let ((a8, a_rest), (b8, b_rest)) = (a.as_chunks::<8>(), b.as_chunks::<8>());
-    let mut lanes = [0u64; 8];
-    for (a, b) in a8.iter().zip(b8) {
-        lanes = std::array::from_fn(|i| lanes[i] | diff(&a[i], &b[i]));
-    }
-    let rest = a_rest
-        .iter()
-        .zip(b_rest)
-        .fold(0, |d, (a, b)| d | diff(a, b));
-    lanes.iter().fold(rest, |d, l| d | l) == 0
+    a.len() == b.len() && a.iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits())
 }
 
 /// Rules of equal strength as bit sets, strongest level first.
@@ -44,7 +31,7 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool {
 pub(crate) struct Ranking {
     /// Words per set of rules: as many as the strengths ranked need.
     words: usize,
-    /// The strengths ranked (none before the first decision).
+    /// The strengths ranked (none before the first ranking).
     strengths: Vec<f64>,
     /// Level after level, `words` words each.
     levels: Vec<u64>,
@@ -227,8 +214,8 @@ mod tests {
         }
     }
 
-    /// A difference anywhere, in the eight-lane part or the rest, even of
-    /// the sign of a zero or between NaNs, is seen; equal bits are equal.
+    /// A difference anywhere, even of the sign of a zero or between NaNs,
+    /// is seen; equal bits are equal.
     #[test]
     fn same_bits_sees_every_position() {
         for n in [0u32, 3, 8, 13, 64, 67] {
