@@ -218,6 +218,13 @@ fn a_program_without_rules_decides_nothing() {
 }
 
 #[test]
+#[should_panic(expected = "one strength per rule")]
+fn strengths_of_another_rule_count_are_refused() {
+    let p = program(&[avd_front_robot(), rule("Wander", 0.1, vec![], vec![])]);
+    Scratch::new(&p).set_strengths(&[0.5]);
+}
+
+#[test]
 fn build_refuses_specs_that_do_not_fit_the_signature() {
     let bad = |r: RuleSpec| {
         Program::build(1, signature(), &[r])
