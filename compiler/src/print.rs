@@ -38,11 +38,14 @@
 //! - Numbers print with [`format_number`].
 //! - Comments (from `format_source`) on their own line take the indentation
 //!   of the line they precede; comments at the end of consecutive lines are
-//!   aligned one space after the longest of those lines.
+//!   aligned one space after the longest of those lines, in display columns
+//!   (a wide character in a `USE "..."` path counts two).
 //!
 //! The printer expects trees the parser can produce: an empty `EXIST` body, a
 //! name that is a keyword or a non-finite number print as text that does not
 //! parse back.
+
+use unicode_width::UnicodeWidthStr;
 
 use crate::ast::*;
 use crate::lex::Tok;
@@ -263,7 +266,7 @@ fn finish(rows: Vec<Row>) -> String {
         let width = kept[i..i + block]
             .iter()
             .map(|r| match r {
-                Row::Text { text, .. } => text.chars().count(),
+                Row::Text { text, .. } => text.width(),
                 Row::Blank => 0,
             })
             .max()
@@ -274,7 +277,7 @@ fn finish(rows: Vec<Row>) -> String {
                 comment: Some(c),
             } = row
             {
-                let pad = width - text.chars().count() + 1;
+                let pad = width - text.width() + 1;
                 out.push_str(&format!("{text}{:pad$}{c}\n", ""));
             }
         }

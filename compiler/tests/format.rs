@@ -175,6 +175,16 @@ fn a_second_comment_on_one_printed_line_moves_below_it() {
 }
 
 #[test]
+fn trailing_comments_align_in_display_columns() {
+    // `ロボ` is two characters four columns wide; `é` one column.
+    let src = "USE \"ロボ.srm\" // wide\nUSE \"robot.srm\" // narrow\nUSE \"é.srm\" // accent\n";
+    assert_eq!(
+        format_source(src).unwrap(),
+        "USE \"ロボ.srm\"  // wide\nUSE \"robot.srm\" // narrow\nUSE \"é.srm\"     // accent\n"
+    );
+}
+
+#[test]
 fn blank_lines_are_kept_between_items_only_and_never_doubled() {
     let src = "PLATFORM P\nSENSOR A : bool\n\n\n\nSENSOR B : bool\n// b\n\nSENSOR C : bool\n\
                RULE R (strength = 1)\n\nIF A = true\n\nTHEN Action = X\n\n\n";
