@@ -4,7 +4,7 @@
 //!
 //! Ranges: `E0xx` syntax, `E1xx` vocabulary declarations, `E2xx` names,
 //! `E3xx` types and values, `W4xx` rule-level warnings, `E6xx` state files
-//! (`srmc explain --state`).
+//! (`srmc explain --state`), `E7xx` compiled program files (`.srmb`).
 
 use serde::{Serialize, Serializer};
 
@@ -256,6 +256,40 @@ codes! {
     StateDuplicate = "E605", Error, "entry given twice",
         "Each sensor, and each attribute of a track, is given once. Delete one of the two \
          entries the labels show.";
+
+    /// A file that is not a compiled program at all.
+    NotProgram = "E701", Error, "not an srm program file",
+        "A compiled program (`.srmb`, written by `srmc build RULES.srm -o RULES.srmb`) starts \
+         with the four bytes `SRMB` and a 32-byte header. This file does not: it may be a rule \
+         file (pass the `.srm` to `srmc build` first), another kind of file, or cut short \
+         before the end of the header.";
+    /// A program written in a format version this srm does not read.
+    ProgramVersion = "E702", Error, "program format version not supported",
+        "The header's format version (bytes 4..8) is not the one this srm reads: the file was \
+         written by an older or newer srm. Programs are not converted between versions; \
+         compile the rules again with this srm's `srmc build`.";
+    /// A program compiled against another vocabulary than the one expected.
+    ProgramVocabulary = "E703", Error, "program compiled against another vocabulary",
+        "A program refers to sensors, track attributes and actions by number, so it only \
+         makes sense with the vocabulary it was compiled against; the header (bytes 8..16) \
+         holds that vocabulary's hash. The vocabulary has changed since (or the program is \
+         for another robot): compile the rules again with `srmc build`, or name the \
+         program's vocabulary with `--vocab FILE`.";
+    /// A program file cut short, or with bytes after its end.
+    ProgramLength = "E704", Error, "program file truncated or too long",
+        "The header's length field (bytes 16..24) says how many payload bytes follow the \
+         header. The file holds fewer (it was cut short, e.g. by an interrupted copy) or more \
+         (something was appended). Copy or build the file again.";
+    /// A program file whose payload checksum does not match.
+    ProgramChecksum = "E705", Error, "program file corrupted (checksum)",
+        "The header's checksum (bytes 24..32, XXH3 of the payload) does not match the payload: \
+         some bytes changed after `srmc build` wrote the file (a faulty disk or transfer). Copy \
+         or build the file again.";
+    /// A program payload that does not decode or is inconsistent.
+    ProgramPayload = "E706", Error, "program payload invalid",
+        "The payload has the right length and checksum but does not decode as a program, or \
+         decodes into one that refers to rules, features or cells that do not exist. Such a \
+         file was not written by `srmc build` of this version; build it again.";
 }
 
 impl Serialize for Code {

@@ -43,6 +43,24 @@ pub enum LoadError {
     Invalid(String),
 }
 
+impl LoadError {
+    /// The bytes of a file of `file_len` bytes that the error is about: a
+    /// header field (see [`crate::program`]), the payload, or what follows it.
+    pub fn bytes(&self, file_len: usize) -> std::ops::Range<usize> {
+        let field = |r: std::ops::Range<usize>| r.start.min(file_len)..r.end.min(file_len);
+        match self {
+            LoadError::TooShort { .. } => 0..file_len,
+            LoadError::BadMagic => field(0..MAGIC.len()),
+            LoadError::Version { .. } => field(4..8),
+            LoadError::Vocabulary { .. } => field(8..16),
+            LoadError::Truncated { .. } => field(16..24),
+            LoadError::Checksum { .. } => field(24..HEADER_LEN),
+            LoadError::TrailingBytes { extra } => file_len.saturating_sub(*extra)..file_len,
+            LoadError::Decode(_) | LoadError::Invalid(_) => field(HEADER_LEN..file_len),
+        }
+    }
+}
+
 impl Program {
     /// Reads and validates a program file. With `expected_vocab`, a program
     /// compiled against another vocabulary is refused.

@@ -82,6 +82,7 @@ fn header_damage_has_a_clear_error() {
         }
     );
     assert!(e.to_string().contains("rebuild it with `srmc build`"));
+    assert_eq!(e.bytes(v2.len()), 4..8);
 
     let e = load(&bytes, Some(VOCAB + 1));
     assert_eq!(
@@ -92,6 +93,7 @@ fn header_damage_has_a_clear_error() {
         }
     );
     assert!(e.to_string().contains("another vocabulary"), "{e}");
+    assert_eq!(e.bytes(bytes.len()), 8..16);
 
     let payload = (bytes.len() - HEADER_LEN) as u64;
     let e = load(&bytes[..bytes.len() - 7], None);
@@ -109,14 +111,21 @@ fn header_damage_has_a_clear_error() {
             payload - 7
         )
     );
+    assert_eq!(e.bytes(bytes.len() - 7), 16..24);
 
     let mut longer = bytes.clone();
     longer.extend_from_slice(b"xyz");
     assert_eq!(load(&longer, None), LoadError::TrailingBytes { extra: 3 });
+    assert_eq!(
+        load(&longer, None).bytes(longer.len()),
+        bytes.len()..longer.len()
+    );
 
     let mut flipped = bytes.clone();
     *flipped.last_mut().unwrap() ^= 0x40;
     assert!(matches!(load(&flipped, None), LoadError::Checksum { .. }));
+    assert_eq!(load(&flipped, None).bytes(flipped.len()), 24..32);
+    assert_eq!(load(b"PK\x03", None).bytes(3), 0..3);
     assert!(
         load(&flipped, None)
             .to_string()
@@ -156,8 +165,13 @@ proptest! {
         if bytes.len() >= HEADER_LEN {
             reseal(&mut bytes);
         }
-        if let Ok(p) = Program::from_bytes(&bytes, None) {
-            exercise(&p, 0);
+        match Program::from_bytes(&bytes, None) {
+            Ok(p) => exercise(&p, 0),
+            Err(e) => {
+                // The error names bytes of the file.
+                let at = e.bytes(bytes.len());
+                prop_assert!(at.start <= at.end && at.end <= bytes.len(), "{at:?}");
+            }
         }
     }
 
@@ -178,7 +192,10 @@ proptest! {
         reseal(&mut bytes);
         match Program::from_bytes(&bytes, None) {
             Ok(p) => exercise(&p, seed),
-            Err(e) => prop_assert!(!e.to_string().is_empty()),
+            Err(e) => {
+                prop_assert!(!e.to_string().is_empty());
+                prop_assert!(e.bytes(bytes.len()).end <= bytes.len());
+            }
         }
     }
 }

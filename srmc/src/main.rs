@@ -10,6 +10,7 @@ mod cmd;
 mod fsutil;
 mod learning;
 mod load;
+mod program_file;
 mod state;
 
 /// Simulation-based Rules Mining: check, format, compile, run and evolve robot

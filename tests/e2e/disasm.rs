@@ -1,6 +1,6 @@
 //! `srmc disasm`: golden tables of the programs in `programs/` (each
-//! snapshot shows the source, then the table), and every damaged file an
-//! error with exit 1.
+//! snapshot shows the source, then the table), and every damaged file a
+//! coded error with exit 1.
 
 use crate::util::{srmc, stderr, stdout, temp_dir};
 
@@ -39,48 +39,62 @@ fn programs_disassemble_to_their_golden_tables() {
     });
 }
 
+/// Every damaged file is an error with exit 1, its code (`E701` to `E706`,
+/// each at least once) and labels on the fields of the file at fault.
 #[test]
-fn damaged_files_are_clear_errors() {
+fn damaged_files_are_coded_errors_labelled_at_the_fault() {
     let dir = temp_dir("disasm_damaged");
     let program = build(&dir, "paper", include_str!("../../examples/paper_rule.srm"));
     let bytes = std::fs::read(&program).unwrap();
-    let write = |name: &str, b: &[u8]| {
-        let p = dir.join(name);
-        std::fs::write(&p, b).unwrap();
-        p.to_str().unwrap().to_string()
+    let changed = |at: usize, value: u8| {
+        let mut b = bytes.clone();
+        b[at] = value;
+        b
     };
-    let mut newer = bytes.clone();
-    newer[4] = 9;
-    let mut flipped = bytes.clone();
-    *flipped.last_mut().unwrap() ^= 1;
-    let cases = [
+    // A payload of the right length and checksum that does not decode.
+    let mut garbage = bytes.clone();
+    garbage[32..].fill(0xff);
+    let sum = srm_runtime::hash(&garbage[32..]);
+    garbage[24..32].copy_from_slice(&sum.to_le_bytes());
+    let mut longer = bytes.clone();
+    longer.extend_from_slice(b"xyz");
+    let cases: [(&str, Vec<u8>); 9] = [
+        ("empty", vec![]),
+        ("head", bytes[..12].to_vec()),
         (
-            write("cut.srmb", &bytes[..bytes.len() - 10]),
-            "the program is truncated",
+            "text",
+            b"RULE A (strength = 1) THEN Action = ConsumeTarget".to_vec(),
         ),
+        ("newer", changed(4, 9)),
+        ("vocabulary", changed(9, bytes[9] ^ 1)),
+        ("cut", bytes[..bytes.len() - 10].to_vec()),
+        ("longer", longer),
         (
-            write("head.srmb", &bytes[..12]),
-            "shorter than the 32-byte header",
+            "flipped",
+            changed(bytes.len() - 1, bytes[bytes.len() - 1] ^ 1),
         ),
-        (
-            write(
-                "text.srmb",
-                b"RULE A (strength = 1) THEN Action = ConsumeTarget",
-            ),
-            "does not start with `SRMB`",
-        ),
-        (
-            write("newer.srmb", &newer),
-            "format version 9 is not supported",
-        ),
-        (write("flipped.srmb", &flipped), "checksum"),
+        ("garbage", garbage),
     ];
-    for (path, expected) in cases {
-        let o = srmc(&["disasm", &path], None);
-        assert_eq!(code(&o), 1, "{path}: {}", stderr(&o));
-        assert!(stderr(&o).contains(expected), "{path}: {}", stderr(&o));
+    let mut seen = std::collections::BTreeSet::new();
+    for (name, damaged) in cases {
+        let path = dir.join(format!("{name}.srmb"));
+        std::fs::write(&path, damaged).unwrap();
+        let o = srmc(
+            &["disasm", "--color", "never", path.to_str().unwrap()],
+            None,
+        );
+        assert_eq!(code(&o), 1, "{name}: {}", stderr(&o));
         assert_eq!(stdout(&o), "");
+        let err = stderr(&o).replace(dir.to_str().unwrap(), "<dir>");
+        seen.extend(
+            err.match_indices("[E7")
+                .map(|(i, _)| err[i + 1..i + 5].to_string()),
+        );
+        insta::assert_snapshot!(format!("damaged_{name}"), err);
     }
+    let codes: Vec<String> = (1..=6).map(|n| format!("E70{n}")).collect();
+    assert_eq!(seen.into_iter().collect::<Vec<_>>(), codes);
+
     let o = srmc(
         &["disasm", dir.join("missing.srmb").to_str().unwrap()],
         None,

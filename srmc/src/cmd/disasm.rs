@@ -7,10 +7,12 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use srm_compiler::check::standard_vocabulary;
+use srm_compiler::render;
 use srm_runtime::Program;
 
 use crate::cmd::check::{Color, Format, report};
 use crate::load::{self, LoadError};
+use crate::program_file;
 
 /// Print a compiled program (`.srmb`) as a table, after validating it.
 #[derive(clap::Args)]
@@ -22,6 +24,11 @@ pub struct Args {
     /// file declaring it (or using it). By default, the standard one.
     #[arg(long, value_name = "FILE")]
     vocab: Option<String>,
+
+    /// Colour in diagnostics: `auto` colours when standard error is a
+    /// terminal and `NO_COLOR` is not set.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
 }
 
 pub fn run(args: Args) -> ExitCode {
@@ -35,7 +42,7 @@ pub fn run(args: Args) -> ExitCode {
                         &checked.diagnostics,
                         &source,
                         Format::Text,
-                        Color::Auto.enabled(),
+                        args.color.enabled(),
                     );
                     eprintln!("error: the vocabulary `{}` has errors", source.name);
                     return ExitCode::from(1);
@@ -43,7 +50,7 @@ pub fn run(args: Args) -> ExitCode {
                 checked.vocab.hash()
             }
             Err(LoadError::NotUtf8 { source, diagnostic }) => {
-                report(&[diagnostic], &source, Format::Text, Color::Auto.enabled());
+                report(&[diagnostic], &source, Format::Text, args.color.enabled());
                 return ExitCode::from(1);
             }
             Err(e @ LoadError::Io { .. }) => {
@@ -67,7 +74,11 @@ pub fn run(args: Args) -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: `{}`: {e}", args.file.display());
+            let view = program_file::View::new(&bytes);
+            let name = format!("{} as fields", args.file.display());
+            let diagnostic = program_file::diagnostic(&e, &view);
+            let text = render::to_text(&[diagnostic], &name, &view.text, args.color.enabled());
+            let _ = std::io::stderr().lock().write_all(text.as_bytes());
             ExitCode::from(1)
         }
     }
