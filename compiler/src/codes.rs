@@ -4,7 +4,8 @@
 //!
 //! Ranges: `E0xx` syntax, `E1xx` vocabulary declarations, `E2xx` names,
 //! `E3xx` types and values, `W4xx` rule-level warnings, `E6xx` state files
-//! (`srmc explain --state`), `E7xx` compiled program files (`.srmb`).
+//! (`srmc explain --state`), `E7xx` compiled program files (`.srmb`), `E8xx`
+//! configuration files (`srmc evolve`, `srmc experiment`).
 
 use serde::{Serialize, Serializer};
 
@@ -290,6 +291,21 @@ codes! {
         "The payload has the right length and checksum but does not decode as a program, or \
          decodes into one that refers to rules, features or cells that do not exist. Such a \
          file was not written by `srmc build` of this version; build it again.";
+
+    /// A configuration that is not TOML, or has an unknown key or a value of the wrong type.
+    ConfigSyntax = "E801", Error, "configuration not readable",
+        "A learning configuration (`srmc evolve CONFIG`) or an experiment protocol (`srmc \
+         experiment CONFIG`) is TOML with the keys documented in `examples/evolve/setup1.toml` \
+         and `examples/experiments/paper.toml`, every key optional. The label shows where the \
+         file is not TOML, a key that is none of them (check its spelling and its table: \
+         `population` belongs under `[ga]`), or a value of the wrong type (a number in quotes, \
+         a list where a number goes).";
+    /// A configuration value of the right type that is not allowed.
+    ConfigValue = "E802", Error, "configuration value not allowed",
+        "The value has the right type but not an allowed value: a count below its least (a \
+         population of at least 2, at least one generation), a fraction outside 0 to 1, a \
+         setup or scenario that does not exist, a setup listed twice. The message says what \
+         the key allows; every such value of the file is reported at once.";
 }
 
 impl Serialize for Code {

@@ -84,33 +84,6 @@ pub struct ConfigError {
     pub message: String,
 }
 
-impl ConfigError {
-    /// `line:column` (1-based) of the error in `src`, if it has a span.
-    pub fn line_col(&self, src: &str) -> Option<(usize, usize)> {
-        let at = self.span.as_ref()?.start.min(src.len());
-        let before = &src[..at];
-        let line = before.matches('\n').count() + 1;
-        let col = before[before.rfind('\n').map_or(0, |i| i + 1)..]
-            .chars()
-            .count()
-            + 1;
-        Some((line, col))
-    }
-
-    /// The error as one line, `file:line:col: key: message`.
-    pub fn display(&self, file: &str, src: &str) -> String {
-        let place = match self.line_col(src) {
-            Some((l, c)) => format!("{file}:{l}:{c}"),
-            None => file.to_string(),
-        };
-        if self.key.is_empty() {
-            format!("{place}: {}", self.message)
-        } else {
-            format!("{place}: `{}`: {}", self.key, self.message)
-        }
-    }
-}
-
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawConfig {
@@ -180,22 +153,61 @@ impl Default for Config {
     }
 }
 
-/// Takes a value if present after checking it, else keeps the default.
-fn take<T: Clone>(
-    slot: &mut T,
-    raw: &Option<Spanned<T>>,
-    key: &str,
-    ok: impl Fn(&T) -> Result<(), String>,
-) -> Result<(), ConfigError> {
-    if let Some(v) = raw {
-        ok(v.get_ref()).map_err(|message| ConfigError {
+/// Collects the errors of a configuration's values, so that all of them are
+/// reported at once.
+#[derive(Default)]
+pub(crate) struct Errors(pub Vec<ConfigError>);
+
+impl Errors {
+    /// An error of key `key` at `span`.
+    pub fn push(&mut self, key: &str, span: Range<usize>, message: String) {
+        self.0.push(ConfigError {
             key: key.to_string(),
-            span: Some(v.span()),
+            span: Some(span),
             message,
-        })?;
-        *slot = v.get_ref().clone();
+        });
     }
-    Ok(())
+
+    /// Takes a value if present after checking it (else keeps the default);
+    /// whether it was taken or absent.
+    pub fn take<T: Clone>(
+        &mut self,
+        slot: &mut T,
+        raw: &Option<Spanned<T>>,
+        key: &str,
+        ok: impl Fn(&T) -> Result<(), String>,
+    ) -> bool {
+        let Some(v) = raw else { return true };
+        match ok(v.get_ref()) {
+            Ok(()) => {
+                *slot = v.get_ref().clone();
+                true
+            }
+            Err(message) => {
+                self.push(key, v.span(), message);
+                false
+            }
+        }
+    }
+
+    /// `value` if no error was collected, else the errors.
+    pub fn or_value<T>(self, value: T) -> Result<T, Vec<ConfigError>> {
+        if self.0.is_empty() {
+            Ok(value)
+        } else {
+            Err(self.0)
+        }
+    }
+}
+
+/// The error of a text that does not deserialize: not TOML, an unknown
+/// key, or a value of the wrong type.
+pub(crate) fn toml_error(e: toml::de::Error) -> Vec<ConfigError> {
+    vec![ConfigError {
+        key: String::new(),
+        span: e.span(),
+        message: e.message().trim().to_string(),
+    }]
 }
 
 fn at_least<T: PartialOrd + std::fmt::Display>(min: T) -> impl Fn(&T) -> Result<(), String> {
@@ -225,99 +237,99 @@ impl Config {
     /// Parses and validates a configuration. `known_setups` lists the setup
     /// ids that exist, with their scenario counts, so that a missing setup or
     /// scenario is reported here, before any work starts.
-    pub fn parse(src: &str, known_setups: &[(&str, usize)]) -> Result<Config, ConfigError> {
-        let raw: RawConfig = toml::from_str(src).map_err(|e| ConfigError {
-            key: String::new(),
-            span: e.span(),
-            message: e.message().trim().to_string(),
-        })?;
+    pub fn parse(src: &str, known_setups: &[(&str, usize)]) -> Result<Config, Vec<ConfigError>> {
+        let raw: RawConfig = toml::from_str(src).map_err(toml_error)?;
         let mut c = Config::default();
-        take(&mut c.seed, &raw.seed, "seed", any)?;
-        take(&mut c.setup, &raw.setup, "setup", |s: &String| {
+        let mut errors = Errors::default();
+        errors.take(&mut c.seed, &raw.seed, "seed", any);
+        let setup_known = errors.take(&mut c.setup, &raw.setup, "setup", |s: &String| {
             if known_setups.iter().any(|(id, _)| id == s) {
                 Ok(())
             } else {
                 let ids: Vec<&str> = known_setups.iter().map(|(id, _)| *id).collect();
                 Err(format!("no setup `{s}`; the setups are {}", ids.join(", ")))
             }
-        })?;
+        });
         let n_scenarios = known_setups
             .iter()
             .find(|(id, _)| *id == c.setup)
             .map_or(0, |(_, n)| *n);
         c.scenarios = (0..n_scenarios).collect();
-        take(
-            &mut c.scenarios,
-            &raw.scenarios,
-            "scenarios",
-            |v: &Vec<usize>| {
-                if v.is_empty() {
-                    return Err("must list at least one scenario".to_string());
-                }
-                match v.iter().find(|&&k| k >= n_scenarios) {
-                    Some(k) => Err(format!(
-                        "setup {} has scenarios 0 to {} (got {k})",
-                        c.setup,
-                        n_scenarios.saturating_sub(1)
-                    )),
-                    None => Ok(()),
-                }
-            },
-        )?;
+        // Scenarios are checked against a setup that exists.
+        if setup_known {
+            errors.take(
+                &mut c.scenarios,
+                &raw.scenarios,
+                "scenarios",
+                |v: &Vec<usize>| {
+                    if v.is_empty() {
+                        return Err("must list at least one scenario".to_string());
+                    }
+                    match v.iter().find(|&&k| k >= n_scenarios) {
+                        Some(k) => Err(format!(
+                            "setup {} has scenarios 0 to {} (got {k})",
+                            c.setup,
+                            n_scenarios.saturating_sub(1)
+                        )),
+                        None => Ok(()),
+                    }
+                },
+            );
+        }
         c.noise = raw.noise.unwrap_or(c.noise);
 
         let (g, rg) = (&mut c.ga, &raw.ga);
-        take(
+        errors.take(
             &mut g.population,
             &rg.population,
             "ga.population",
             at_least(2),
-        )?;
-        take(
+        );
+        errors.take(
             &mut g.generations,
             &rg.generations,
             "ga.generations",
             at_least(1),
-        )?;
-        take(
+        );
+        errors.take(
             &mut g.initial_random_rules,
             &rg.initial_random_rules,
             "ga.initial_random_rules",
             any,
-        )?;
-        take(
+        );
+        errors.take(
             &mut g.create_per_generation,
             &rg.create_per_generation,
             "ga.create_per_generation",
             any,
-        )?;
-        take(
+        );
+        errors.take(
             &mut g.cover_fraction,
             &rg.cover_fraction,
             "ga.cover_fraction",
             unit_interval,
-        )?;
-        take(&mut g.max_rules, &rg.max_rules, "ga.max_rules", at_least(1))?;
-        take(
+        );
+        errors.take(&mut g.max_rules, &rg.max_rules, "ga.max_rules", at_least(1));
+        errors.take(
             &mut g.delete_below,
             &rg.delete_below,
             "ga.delete_below",
             unit_interval,
-        )?;
-        take(
+        );
+        errors.take(
             &mut g.subsumed_within,
             &rg.subsumed_within,
             "ga.subsumed_within",
             unit_interval,
-        )?;
-        take(
+        );
+        errors.take(
             &mut g.crossover_rules,
             &rg.crossover_rules,
             "ga.crossover_rules",
             any,
-        )?;
+        );
         let population = g.population;
-        take(&mut g.elitism, &rg.elitism, "ga.elitism", |v: &usize| {
+        errors.take(&mut g.elitism, &rg.elitism, "ga.elitism", |v: &usize| {
             if *v < population {
                 Ok(())
             } else {
@@ -325,22 +337,22 @@ impl Config {
                     "must be less than ga.population ({population}), got {v}"
                 ))
             }
-        })?;
-        take(
+        });
+        errors.take(
             &mut g.stop_at_fitness,
             &rg.stop_at_fitness,
             "ga.stop_at_fitness",
             unit_interval,
-        )?;
+        );
 
         let (r, rr) = (&mut c.rl, &raw.rl);
-        take(
+        errors.take(
             &mut r.max_episodes,
             &rr.max_episodes,
             "rl.max_episodes",
             any,
-        )?;
-        take(
+        );
+        errors.take(
             &mut r.learning_rate,
             &rr.learning_rate,
             "rl.learning_rate",
@@ -351,13 +363,13 @@ impl Config {
                     Err(format!("must be in (0, 1] (got {v})"))
                 }
             },
-        )?;
-        take(
+        );
+        errors.take(
             &mut r.default_strength,
             &rr.default_strength,
             "rl.default_strength",
             unit_interval,
-        )?;
+        );
 
         if let Some(ops) = &raw.operators {
             let rates = ops.get_ref();
@@ -366,24 +378,24 @@ impl Config {
                 let v = rates.rate(op);
                 let raw_v = rates.written(op);
                 if !(raw_v.is_finite() && raw_v >= 0.0) {
-                    return Err(ConfigError {
-                        key: format!("operators.{}", op.name()),
-                        span: Some(ops.span()),
-                        message: format!("must be a non-negative number (got {raw_v})"),
-                    });
+                    errors.push(
+                        &format!("operators.{}", op.name()),
+                        ops.span(),
+                        format!("must be a non-negative number (got {raw_v})"),
+                    );
                 }
                 total += v;
             }
             if total <= 0.0 {
-                return Err(ConfigError {
-                    key: "operators".to_string(),
-                    span: Some(ops.span()),
-                    message: "at least one mutation operator needs a positive rate".to_string(),
-                });
+                errors.push(
+                    "operators",
+                    ops.span(),
+                    "at least one mutation operator needs a positive rate".to_string(),
+                );
             }
             c.operators = rates.clone();
         }
-        Ok(c)
+        errors.or_value(c)
     }
 
     /// A fingerprint of the configuration, stored in checkpoints so that a
@@ -414,9 +426,13 @@ mod tests {
         assert_eq!(Config::parse("", SETUPS).unwrap().ga.generations, 15);
     }
 
+    /// The first error's key, and `c.toml:line:column: message`.
     fn error(src: &str) -> (String, String) {
-        let e = Config::parse(src, SETUPS).unwrap_err();
-        (e.key.clone(), e.display("c.toml", src))
+        let e = &Config::parse(src, SETUPS).unwrap_err()[0];
+        let before = &src[..e.span.clone().unwrap().start];
+        let line = before.matches('\n').count() + 1;
+        let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+        (e.key.clone(), format!("c.toml:{line}:{col}: {}", e.message))
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! The evolve configuration and the experiment protocol never panic,
-//! whatever the text: they give a value, or an error located in the text
-//! (a byte range inside it, so that `file:line:column` points somewhere).
+//! whatever the text: they give a value, or errors located in the text (a
+//! byte range inside it, which the diagnostic labels), every wrong value
+//! at once.
 
 use proptest::prelude::*;
 use srm_learn::config::{Config, ConfigError};
@@ -60,13 +61,15 @@ const PIECES: &[&str] = &[
     " ",
 ];
 
-/// An error located inside `src` (a toml syntax error may point just past
-/// its end: at the end of the file).
-fn located(e: &ConfigError, src: &str) -> bool {
-    e.span
-        .as_ref()
-        .is_some_and(|s| s.start <= s.end && s.end <= src.len() + 1)
-        && e.line_col(src).is_some()
+/// Errors, each located inside `src` (a toml syntax error may point just
+/// past its end: at the end of the file).
+fn located(errors: &[ConfigError], src: &str) -> bool {
+    !errors.is_empty()
+        && errors.iter().all(|e| {
+            e.span
+                .as_ref()
+                .is_some_and(|s| s.start <= s.end && s.end <= src.len() + 1)
+        })
 }
 
 proptest! {
@@ -106,4 +109,36 @@ proptest! {
             prop_assert!(located(&e, &src), "{e:?}");
         }
     }
+}
+
+#[test]
+fn every_wrong_value_is_reported_at_once() {
+    let src = "setup = \"9\"\nscenarios = [7]\n[ga]\npopulation = 0\ngenerations = 0\n[rl]\nlearning_rate = 2\n";
+    let errors = Config::parse(src, SETUPS).unwrap_err();
+    let keys: Vec<&str> = errors.iter().map(|e| e.key.as_str()).collect();
+    // `scenarios` is not checked against a setup that does not exist.
+    assert_eq!(
+        keys,
+        [
+            "setup",
+            "ga.population",
+            "ga.generations",
+            "rl.learning_rate"
+        ]
+    );
+    let src = "seeds = 0\nalpha = 2\nsetups = [\"nope\", \"1\", \"1\"]\n";
+    let errors = Protocol::parse(src, SETUPS).unwrap_err();
+    let messages: Vec<String> = errors
+        .iter()
+        .map(|e| format!("{}: {}", e.key, e.message))
+        .collect();
+    assert_eq!(
+        messages,
+        [
+            "seeds: must be at least 1",
+            "alpha: must be between 0 and 1 (got 2)",
+            "setups: no setup `nope`; the setups are 1, 3-15, 5c",
+            "setups: setup `1` is listed twice",
+        ]
+    );
 }

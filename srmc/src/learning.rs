@@ -2,14 +2,19 @@
 //! LearnRules with a progress bar and a checkpoint after every generation,
 //! and the files a learning run leaves.
 
+use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
 use indicatif::{ProgressBar, ProgressStyle};
+use srm_compiler::codes::Code;
+use srm_compiler::diag::Diagnostic;
+use srm_compiler::render;
 use srm_learn::checkpoint::Checkpoint;
-use srm_learn::config::Config;
+use srm_learn::config::{Config, ConfigError};
 use srm_learn::learn_rules::{Learner, Progress};
 
+use crate::cmd::check::Color;
 use crate::fsutil::write_atomic;
 
 /// Why a command stopped.
@@ -19,6 +24,8 @@ pub enum Failure {
     Input(String),
     /// Reading or writing failed (exit code 2).
     Io(String),
+    /// Diagnostics of an input, rendered (exit code 1).
+    Report(String),
 }
 
 impl Failure {
@@ -27,10 +34,41 @@ impl Failure {
         let (msg, code) = match self {
             Failure::Input(m) => (m, 1),
             Failure::Io(m) => (m, 2),
+            Failure::Report(text) => {
+                let _ = std::io::stderr().lock().write_all(text.as_bytes());
+                return ExitCode::from(1);
+            }
         };
         eprintln!("error: {msg}");
         ExitCode::from(code)
     }
+}
+
+/// The errors of configuration file `name` (text `src`) as coded
+/// diagnostics, in the order of the file: `E801` where it is not TOML, a key
+/// is unknown or a value has the wrong type, `E802` for a value not allowed.
+pub fn config_failure(errors: &[ConfigError], name: &str, src: &str) -> Failure {
+    let mut diagnostics: Vec<Diagnostic> = errors
+        .iter()
+        .map(|e| {
+            // toml may point just past the end, at the end of the file.
+            let span = e.span.clone().unwrap_or(0..0);
+            let span = span.start.min(src.len())..span.end.min(src.len());
+            if e.key.is_empty() {
+                Diagnostic::new(Code::ConfigSyntax, e.message.clone()).primary(span, "here")
+            } else {
+                Diagnostic::new(Code::ConfigValue, format!("`{}`: {}", e.key, e.message))
+                    .primary(span, "this value")
+            }
+        })
+        .collect();
+    diagnostics.sort_by_key(|d| d.labels[0].span.start);
+    Failure::Report(render::to_text(
+        &diagnostics,
+        name,
+        src,
+        Color::Auto.enabled(),
+    ))
 }
 
 /// An I/O failure: "cannot WHAT PATH: ERROR".

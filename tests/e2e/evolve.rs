@@ -168,4 +168,20 @@ fn a_bad_config_names_the_key_and_line_before_any_work() {
     let config = write_config(&dir, "setup = \"9\"\n");
     let err = stderr(&evolve(&config, &out, &[]));
     assert!(err.contains("no setup `9`"), "{err}");
+
+    // Every wrong value at once, coded and labelled, in the file's order.
+    let config = write_config(
+        &dir,
+        "[rl]\nlearning_rate = 2\n[ga]\npopulation = 0\ncover_fraction = 1.5\n",
+    );
+    let o = evolve(&config, &out, &[]);
+    assert_eq!(o.status.code(), Some(1));
+    insta::assert_snapshot!(stderr(&o).replace(dir.to_str().unwrap(), "<dir>"));
+    let config = write_config(&dir, "[ga]\npopulaton = 4\n");
+    let err = stderr(&evolve(&config, &out, &[]));
+    assert!(
+        err.starts_with("[E801] Error: unknown field `populaton`"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing was written");
 }

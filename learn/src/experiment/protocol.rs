@@ -9,7 +9,7 @@ use srm_runtime::Program;
 use toml::Spanned;
 
 use crate::assess::rewards;
-use crate::config::ConfigError;
+use crate::config::{ConfigError, Errors, toml_error};
 use crate::rulebase::Rulebase;
 use crate::sim_eval::SimEvaluator;
 
@@ -138,40 +138,31 @@ impl Protocol {
     /// Parses and validates a protocol. `known_setups` lists the setup ids
     /// that exist (as [`crate::sim_eval::setup_catalogue`] gives them); `3`
     /// stands for its five robot counts.
-    pub fn parse(src: &str, known_setups: &[(&str, usize)]) -> Result<Protocol, ConfigError> {
-        let raw: RawProtocol = toml::from_str(src).map_err(|e| ConfigError {
-            key: String::new(),
-            span: e.span(),
-            message: e.message().trim().to_string(),
-        })?;
-        let error = |key: &str, span: std::ops::Range<usize>, message: String| ConfigError {
-            key: key.to_string(),
-            span: Some(span),
-            message,
-        };
-        let seeds = raw.seeds.as_ref().map_or(Ok(10), |s| match *s.get_ref() {
-            0 => Err(error("seeds", s.span(), "must be at least 1".to_string())),
-            n => Ok(n),
-        })?;
-        let alpha = raw.alpha.as_ref().map_or(Ok(0.05), |a| {
-            let v = *a.get_ref();
+    pub fn parse(src: &str, known_setups: &[(&str, usize)]) -> Result<Protocol, Vec<ConfigError>> {
+        let raw: RawProtocol = toml::from_str(src).map_err(toml_error)?;
+        let mut errors = Errors::default();
+        let mut seeds = 10;
+        errors.take(&mut seeds, &raw.seeds, "seeds", |&n| match n {
+            0 => Err("must be at least 1".to_string()),
+            _ => Ok(()),
+        });
+        let mut alpha = 0.05;
+        errors.take(&mut alpha, &raw.alpha, "alpha", |&v| {
             if v > 0.0 && v < 1.0 {
-                Ok(v)
+                Ok(())
             } else {
-                Err(error(
-                    "alpha",
-                    a.span(),
-                    format!("must be between 0 and 1 (got {v})"),
-                ))
+                Err(format!("must be between 0 and 1 (got {v})"))
             }
-        })?;
-        let expand = |key: &str, list: &Spanned<Vec<String>>| -> Result<Vec<String>, ConfigError> {
+        });
+        // The setups of a list, `3` expanded, each listed once.
+        let expand = |errors: &mut Errors, key: &str, list: &Spanned<Vec<String>>| {
             let mut out = Vec::new();
             for id in list.get_ref() {
                 if !known_setups.iter().any(|(k, _)| k == id) {
                     let ids: Vec<&str> = known_setups.iter().map(|(k, _)| *k).collect();
                     let message = format!("no setup `{id}`; the setups are {}", ids.join(", "));
-                    return Err(error(key, list.span(), message));
+                    errors.push(key, list.span(), message);
+                    continue;
                 }
                 let ids: Vec<String> = if id == "3" {
                     TABLE1_SETUPS
@@ -184,31 +175,30 @@ impl Protocol {
                 };
                 for id in ids {
                     if out.contains(&id) {
-                        return Err(error(
-                            key,
-                            list.span(),
-                            format!("setup `{id}` is listed twice"),
-                        ));
+                        errors.push(key, list.span(), format!("setup `{id}` is listed twice"));
+                    } else {
+                        out.push(id);
                     }
-                    out.push(id);
                 }
             }
-            Ok(out)
+            out
         };
         let setups = match &raw.setups {
-            Some(list) => expand("setups", list)?,
+            Some(list) => {
+                let setups = expand(&mut errors, "setups", list);
+                if list.get_ref().is_empty() {
+                    errors.push(
+                        "setups",
+                        list.span(),
+                        "must list at least one setup".to_string(),
+                    );
+                }
+                setups
+            }
             None => TABLE1_SETUPS.iter().map(|s| s.to_string()).collect(),
         };
-        if setups.is_empty() {
-            let span = raw.setups.as_ref().map_or(0..0, |s| s.span());
-            return Err(error(
-                "setups",
-                span,
-                "must list at least one setup".to_string(),
-            ));
-        }
         let noisy = match &raw.noisy {
-            Some(list) => expand("noisy", list)?,
+            Some(list) => expand(&mut errors, "noisy", list),
             None => vec!["6".to_string()],
         };
         let mut tests: Vec<Test> = setups
@@ -226,7 +216,7 @@ impl Protocol {
                 .map_or(tests.len(), |i| i + 1);
             tests.insert(at, Test { setup, noise: true });
         }
-        Ok(Protocol {
+        errors.or_value(Protocol {
             learning: raw.learning.map(|l| l.into_inner()),
             seed: raw.seed.unwrap_or(DEFAULT_SEED),
             seeds,
@@ -574,7 +564,7 @@ mod tests {
         crate::sim_eval::setup_catalogue()
     }
 
-    fn parse(src: &str) -> Result<Protocol, ConfigError> {
+    fn parse(src: &str) -> Result<Protocol, Vec<ConfigError>> {
         let k = known();
         let k: Vec<(&str, usize)> = k.iter().map(|(i, n)| (i.as_str(), *n)).collect();
         Protocol::parse(src, &k)
@@ -608,9 +598,9 @@ mod tests {
             ("setups = [\"1\", \"1\"]", "setups"),
             ("noisy = [\"9\"]", "noisy"),
         ] {
-            assert_eq!(parse(src).unwrap_err().key, key, "{src}");
+            assert_eq!(parse(src).unwrap_err()[0].key, key, "{src}");
         }
-        assert_eq!(parse("sedes = 3").unwrap_err().key, "");
+        assert_eq!(parse("sedes = 3").unwrap_err()[0].key, "");
         assert!(parse("seeds = \"ten\"").is_err());
     }
 

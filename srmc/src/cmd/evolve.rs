@@ -10,7 +10,7 @@ use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, DEFAULT_TOML};
 use srm_learn::learn_rules::Learner;
 
-use crate::learning::{self, Failure, io};
+use crate::learning::{self, Failure, config_failure, io};
 
 /// Evolve a rulebase (the paper's GA + RL) and print the best one.
 #[derive(clap::Args)]
@@ -56,7 +56,7 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     };
     let setups = srm_learn::sim_eval::setup_catalogue();
     let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
-    let config = Config::parse(&src, &known).map_err(|e| Failure::Input(e.display(&name, &src)))?;
+    let config = Config::parse(&src, &known).map_err(|e| config_failure(&e, &name, &src))?;
     if let Some(n) = args.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))

@@ -16,13 +16,13 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use srm_learn::checkpoint::Checkpoint;
-use srm_learn::config::{Config, ConfigError, DEFAULT_TOML};
+use srm_learn::config::{Config, DEFAULT_TOML};
 use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, TestedRules};
 use srm_learn::experiment::table::LearnedSummary;
 use srm_learn::experiment::{Job, JobResult, Protocol, Report, Rules, Shard, figures};
 use srm_learn::learn_rules::Learner;
 
-use crate::learning::{self, Failure, io};
+use crate::learning::{self, Failure, config_failure, io};
 
 /// Run the paper's experiments: learn, test on every setup, report.
 #[derive(clap::Args)]
@@ -74,10 +74,6 @@ pub fn run(args: Args) -> ExitCode {
     }
 }
 
-fn config_error(e: ConfigError, name: &str, src: &str) -> Failure {
-    Failure::Input(e.display(name, src))
-}
-
 /// The protocol and the learning configuration, read and validated.
 struct Setup {
     protocol: Protocol,
@@ -96,7 +92,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
     };
     let setups = srm_learn::sim_eval::setup_catalogue();
     let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
-    let protocol = Protocol::parse(&src, &known).map_err(|e| config_error(e, &name, &src))?;
+    let protocol = Protocol::parse(&src, &known).map_err(|e| config_failure(&e, &name, &src))?;
     let (learning_name, file, learning_src) = match &protocol.learning {
         None => (
             "the built-in setup 1 configuration (examples/evolve/setup1.toml)".to_string(),
@@ -114,8 +110,8 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
             (format!("`{rel}`"), path.display().to_string(), text)
         }
     };
-    let learning =
-        Config::parse(&learning_src, &known).map_err(|e| config_error(e, &file, &learning_src))?;
+    let learning = Config::parse(&learning_src, &known)
+        .map_err(|e| config_failure(&e, &file, &learning_src))?;
     let learning_name = format!(
         "{learning_name}: setup {}, seed {}, population {}, {} generations",
         learning.setup, learning.seed, learning.ga.population, learning.ga.generations
