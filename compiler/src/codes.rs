@@ -5,7 +5,8 @@
 //! Ranges: `E0xx` syntax, `E1xx` vocabulary declarations, `E2xx` names,
 //! `E3xx` types and values, `W4xx` rule-level warnings, `E6xx` state files
 //! (`srmc explain --state`), `E7xx` compiled program files (`.srmb`), `E8xx`
-//! configuration files (`srmc evolve`, `srmc experiment`).
+//! configuration and layout files (`srmc evolve`, `srmc experiment`, `srmc
+//! sim --layout`).
 
 use serde::{Serialize, Serializer};
 
@@ -306,6 +307,19 @@ codes! {
          population of at least 2, at least one generation), a fraction outside 0 to 1, a \
          setup or scenario that does not exist, a setup listed twice. The message says what \
          the key allows; every such value of the file is reported at once.";
+    /// A layout file that is not TOML of a layout's shape.
+    LayoutSyntax = "E803", Error, "layout file not readable",
+        "A layout (`srmc sim --layout FILE`; the built-in ones are in `examples/layouts/`) is \
+         TOML with three keys: `name`, a string; `cell`, the metres per plan character; and \
+         `plan`, a multi-line string, one character per cell. The label shows where the file \
+         is not TOML, a key that is none of these, or a value of the wrong type.";
+    /// A layout whose values or floor plan are not valid.
+    LayoutInvalid = "E804", Error, "layout not valid",
+        "The plan uses `#` for a wall, `.` floor, `D` a doorway (each straight run of `D` \
+         between two walls is one), `S` a start cell (floor where robots are placed) and a \
+         space for outside; the floor must be enclosed by walls and there must be a start \
+         zone. `cell` is a positive number of metres. The label shows the character or value \
+         at fault.";
 }
 
 impl Serialize for Code {

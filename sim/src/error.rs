@@ -1,7 +1,8 @@
-//! Errors of the layout and setup loaders: plain data naming the file, line
-//! and column; `srmc` renders them.
+//! Errors of the layout and setup loaders: plain data naming the file, the
+//! line and column, and the bytes at fault; `srmc` renders them.
 
 use std::fmt;
+use std::ops::Range;
 
 /// A bad layout or setup file, or one that cannot be read.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -10,6 +11,11 @@ pub struct SimError {
     pub file: String,
     /// 1-based line and column of the offending text, when known.
     pub location: Option<(usize, usize)>,
+    /// The offending text's bytes in the file, when known.
+    pub span: Option<Range<usize>>,
+    /// Whether the file is not TOML of the expected shape (an unknown key,
+    /// a value of the wrong type), rather than a wrong value.
+    pub syntax: bool,
     pub message: String,
 }
 
@@ -23,28 +29,48 @@ impl fmt::Display for SimError {
 }
 
 impl SimError {
-    /// An error at byte offset `at` of `source`, or with no location.
-    pub(crate) fn at(
-        file: &str,
-        source: &str,
-        at: Option<usize>,
-        message: impl Into<String>,
-    ) -> Self {
+    /// An error about file `file` as a whole, or that it cannot be read.
+    pub(crate) fn new(file: &str, message: impl Into<String>) -> Self {
         SimError {
             file: file.to_string(),
-            location: at.map(|a| line_column(source, a)),
+            location: None,
+            span: None,
+            syntax: false,
             message: message.into(),
         }
     }
 
+    /// An error at bytes `span` of `source`.
+    pub(crate) fn at(
+        file: &str,
+        source: &str,
+        span: Range<usize>,
+        message: impl Into<String>,
+    ) -> Self {
+        SimError {
+            location: Some(line_column(source, span.start)),
+            span: Some(span),
+            ..SimError::new(file, message)
+        }
+    }
+
+    /// An error at the character at byte `at` of `source`.
+    pub(crate) fn at_char(file: &str, source: &str, at: usize, message: impl Into<String>) -> Self {
+        let at = at.min(source.len());
+        let len = source[at..].chars().next().map_or(0, char::len_utf8);
+        SimError::at(file, source, at..at + len, message)
+    }
+
     /// A TOML syntax or shape error, located by the span `toml` reports.
     pub(crate) fn toml(file: &str, source: &str, e: &toml::de::Error) -> Self {
-        SimError::at(
-            file,
-            source,
-            e.span().map(|s| s.start),
-            e.message().trim_end(),
-        )
+        let message = e.message().trim_end();
+        SimError {
+            syntax: true,
+            ..match e.span() {
+                Some(span) => SimError::at(file, source, span, message),
+                None => SimError::new(file, message),
+            }
+        }
     }
 }
 
@@ -70,7 +96,8 @@ mod tests {
         assert_eq!(line_column(s, 0), (1, 1));
         assert_eq!(line_column(s, 3), (2, 1));
         assert_eq!(line_column(s, 7), (2, 4));
-        let e = SimError::at("f.toml", s, Some(4), "bad");
+        let e = SimError::at_char("f.toml", s, 4, "bad");
+        assert_eq!(e.span, Some(4..5));
         assert_eq!(e.to_string(), "f.toml:2:2: bad");
     }
 }

@@ -99,11 +99,8 @@ struct LayoutFile {
 pub fn load_layout(path: impl AsRef<Path>) -> Result<Layout, SimError> {
     let path = path.as_ref();
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SimError {
-        file: file.clone(),
-        location: None,
-        message: format!("cannot read the layout: {e}"),
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SimError::new(&file, format!("cannot read the layout: {e}")))?;
     parse_layout(&file, &text)
 }
 
@@ -115,13 +112,13 @@ pub fn parse_layout(file: &str, text: &str) -> Result<Layout, SimError> {
         return Err(SimError::at(
             file,
             text,
-            Some(raw.cell.span().start),
+            raw.cell.span(),
             "`cell` must be a positive number of metres",
         ));
     }
     let plan = PlanText::new(text, &raw.plan);
     Layout::from_plan(raw.name, cell, &plan)
-        .map_err(|(at, msg)| SimError::at(file, text, Some(at), msg))
+        .map_err(|(at, msg)| SimError::at_char(file, text, at, msg))
 }
 
 /// The plan string with a way back to byte offsets in the file, for errors.

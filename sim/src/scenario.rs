@@ -140,11 +140,10 @@ pub fn builtin_setup(id: &str) -> Result<Setup, SimError> {
     }
     let Some(&(_, text)) = BUILTIN_SETUPS.iter().find(|(s, _)| *s == id) else {
         let ids: Vec<_> = builtin_setup_ids().collect();
-        return Err(SimError {
-            file: format!("setup {id}"),
-            location: None,
-            message: format!("no such built-in setup; choose one of {}", ids.join(", ")),
-        });
+        return Err(SimError::new(
+            &format!("setup {id}"),
+            format!("no such built-in setup; choose one of {}", ids.join(", ")),
+        ));
     };
     parse_setup(&format!("examples/setups/setup{id}.toml"), text, &|name| {
         let file = Path::new(name)
@@ -153,11 +152,7 @@ pub fn builtin_setup(id: &str) -> Result<Setup, SimError> {
             .unwrap_or(name);
         match BUILTIN_LAYOUTS.iter().find(|(f, _)| *f == file) {
             Some(&(f, text)) => parse_layout(&format!("examples/layouts/{f}"), text),
-            None => Err(SimError {
-                file: name.into(),
-                location: None,
-                message: "no such built-in layout".into(),
-            }),
+            None => Err(SimError::new(name, "no such built-in layout")),
         }
     })
 }
@@ -176,14 +171,13 @@ pub fn builtin_layout(name: &str) -> Result<Layout, SimError> {
                 .iter()
                 .map(|(f, _)| f.trim_end_matches(".toml"))
                 .collect();
-            Err(SimError {
-                file: name.into(),
-                location: None,
-                message: format!(
+            Err(SimError::new(
+                &name,
+                format!(
                     "no such built-in layout; choose one of {}",
                     names.join(", ")
                 ),
-            })
+            ))
         }
     }
 }
@@ -192,11 +186,8 @@ pub fn builtin_layout(name: &str) -> Result<Layout, SimError> {
 pub fn load_setup(path: impl AsRef<Path>) -> Result<Setup, SimError> {
     let path = path.as_ref();
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SimError {
-        file: file.clone(),
-        location: None,
-        message: format!("cannot read the setup: {e}"),
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SimError::new(&file, format!("cannot read the setup: {e}")))?;
     let dir = path.parent().unwrap_or(Path::new("."));
     parse_setup(&file, &text, &|name| {
         crate::layout::load_layout(dir.join(name))
@@ -230,7 +221,7 @@ pub fn parse_setup(
     text: &str,
     load: &dyn Fn(&str) -> Result<Layout, SimError>,
 ) -> Result<Setup, SimError> {
-    let err = |at: usize, msg: String| SimError::at(file, text, Some(at), msg);
+    let err = |at: usize, msg: String| SimError::at_char(file, text, at, msg);
     let raw: SetupFile = toml::from_str(text).map_err(|e| SimError::toml(file, text, &e))?;
     let layout = Arc::new(load(raw.layout.get_ref()).map_err(|e| {
         if e.location.is_some() {
@@ -376,13 +367,7 @@ mod tests {
         let missing = parse_setup(
             "s.toml",
             &with("robots = [[1.0, 1.0, 0]]\ntargets = [[3.0, 0.8]]\n"),
-            &|n| {
-                Err(SimError {
-                    file: n.into(),
-                    location: None,
-                    message: "cannot read the layout: not found".into(),
-                })
-            },
+            &|n| Err(SimError::new(n, "cannot read the layout: not found")),
         );
         assert_eq!(
             missing.unwrap_err().to_string(),

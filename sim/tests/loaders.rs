@@ -36,6 +36,16 @@ const PIECES: &[&str] = &[
     "targets = [[inf, 1]]\n",
 ];
 
+/// An error with a line and column and a span of whole characters inside
+/// `text` (toml may point just past the end: at the end of the file).
+fn located(e: &srm_sim::SimError, text: &str) -> bool {
+    e.location.is_some()
+        && e.span.as_ref().is_some_and(|s| {
+            let end = s.end.min(text.len());
+            s.start <= end && text.is_char_boundary(s.start.min(end)) && text.is_char_boundary(end)
+        })
+}
+
 const LAYOUT: &str =
     "name = \"box\"\ncell = 0.5\nplan = '''\n######\n#S...#\n#....#\n######\n'''\n";
 
@@ -46,7 +56,7 @@ proptest! {
     fn layouts_load_or_fail_with_a_location(pieces in prop::collection::vec(prop::sample::select(PIECES), 0..24)) {
         let text: String = pieces.concat();
         if let Err(e) = parse_layout("f.toml", &text) {
-            prop_assert!(e.location.is_some(), "{e}");
+            prop_assert!(located(&e, &text), "{e}");
         }
     }
 
@@ -54,13 +64,15 @@ proptest! {
     fn setups_load_or_fail_with_a_location(pieces in prop::collection::vec(prop::sample::select(PIECES), 0..24)) {
         let text: String = pieces.concat();
         if let Err(e) = parse_setup("s.toml", &text, &|_| parse_layout("l.toml", LAYOUT)) {
-            prop_assert!(e.location.is_some(), "{e}");
+            prop_assert!(located(&e, &text), "{e}");
         }
     }
 
     #[test]
     fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
-        let _ = parse_layout("f.toml", &text);
+        if let Err(e) = parse_layout("f.toml", &text) {
+            prop_assert!(e.span.is_none() || located(&e, &text), "{e}");
+        }
         let _ = parse_setup("s.toml", &text, &|_| parse_layout("l.toml", LAYOUT));
     }
 }

@@ -122,11 +122,7 @@ fn bad_layouts_setups_and_rules_are_refused() {
         None,
     );
     assert_eq!(code(&o), 1);
-    assert!(
-        stderr(&o).contains("bad.toml:5:4: unknown plan character '?'"),
-        "{}",
-        stderr(&o)
-    );
+    insta::assert_snapshot!(stderr(&o).replace(dir.to_str().unwrap(), "<dir>"));
     let o = srmc(&["sim", "stdlib/apriori.srm", "--setup", "9"], None);
     assert_eq!(code(&o), 2);
     assert!(

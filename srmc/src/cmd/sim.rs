@@ -2,12 +2,16 @@
 //! a Table 1 scenario (or of a scenario generated on any layout file) with a
 //! rulebase, print what the team achieved, and optionally draw it as SVG.
 
-use std::path::PathBuf;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
+use srm_compiler::codes::Code;
+use srm_compiler::diag::Diagnostic;
 use srm_compiler::lower::lower;
-use srm_sim::{NoiseConfig, RuleController, Scenario, SimConfig, SimError, World};
+use srm_compiler::render;
+use srm_sim::{Layout, NoiseConfig, RuleController, Scenario, SimConfig, SimError, World};
 
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
@@ -52,16 +56,38 @@ pub struct Args {
     color: Color,
 }
 
-/// A located problem in a layout or setup file is bad input (1); a missing
-/// file or an unknown setup is a usage or I/O error (2).
+/// An unknown setup is a usage error (2).
 fn sim_error(e: &SimError) -> ExitCode {
     eprintln!("error: {e}");
-    ExitCode::from(if e.location.is_some() { 1 } else { 2 })
+    ExitCode::from(2)
+}
+
+/// The layout file at `path`; a problem in it is bad input (1), shown as a
+/// coded diagnostic, one that cannot be read an I/O error (2).
+fn layout(path: &Path, color: Color) -> Result<Layout, ExitCode> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        eprintln!("error: cannot read the layout {name}: {e}");
+        ExitCode::from(2)
+    })?;
+    srm_sim::parse_layout(&name, &text).map_err(|e| {
+        let code = if e.syntax {
+            Code::LayoutSyntax
+        } else {
+            Code::LayoutInvalid
+        };
+        let span = e.span.clone().unwrap_or(0..0);
+        let span = span.start.min(text.len())..span.end.min(text.len());
+        let diagnostic = Diagnostic::new(code, e.message).primary(span, "here");
+        let report = render::to_text(&[diagnostic], &name, &text, color.enabled());
+        let _ = std::io::stderr().lock().write_all(report.as_bytes());
+        ExitCode::from(1)
+    })
 }
 
 fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
     if let Some(path) = &args.layout {
-        let layout = srm_sim::load_layout(path).map_err(|e| sim_error(&e))?;
+        let layout = layout(path, args.color)?;
         if args.robots == 0 || args.targets == 0 || args.steps == 0 {
             eprintln!("error: --robots, --targets and --steps must be at least 1");
             return Err(ExitCode::from(2));
