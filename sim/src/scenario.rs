@@ -172,7 +172,7 @@ pub fn builtin_layout(name: &str) -> Result<Layout, SimError> {
                 .map(|(f, _)| f.trim_end_matches(".toml"))
                 .collect();
             Err(SimError::new(
-                &name,
+                name,
                 format!(
                     "no such built-in layout; choose one of {}",
                     names.join(", ")
