@@ -13,6 +13,8 @@ pub struct SimError {
     pub location: Option<(usize, usize)>,
     /// The offending text's bytes in the file, when known.
     pub span: Option<Range<usize>>,
+    /// Other places in the file with the same fault, in file order.
+    pub also: Box<[Range<usize>]>,
     /// Whether the file is not TOML of the expected shape (an unknown key,
     /// a value of the wrong type), rather than a wrong value.
     pub syntax: bool,
@@ -35,6 +37,7 @@ impl SimError {
             file: file.to_string(),
             location: None,
             span: None,
+            also: Box::default(),
             syntax: false,
             message: message.into(),
         }
@@ -56,9 +59,7 @@ impl SimError {
 
     /// An error at the character at byte `at` of `source`.
     pub(crate) fn at_char(file: &str, source: &str, at: usize, message: impl Into<String>) -> Self {
-        let at = at.min(source.len());
-        let len = source[at..].chars().next().map_or(0, char::len_utf8);
-        SimError::at(file, source, at..at + len, message)
+        SimError::at(file, source, char_span(source, at), message)
     }
 
     /// A TOML syntax or shape error, located by the span `toml` reports.
@@ -72,6 +73,15 @@ impl SimError {
             }
         }
     }
+}
+
+/// The bytes of the character at byte `at` of `source` (empty at the end).
+pub(crate) fn char_span(source: &str, at: usize) -> Range<usize> {
+    let mut at = at.min(source.len());
+    while !source.is_char_boundary(at) {
+        at -= 1;
+    }
+    at..at + source[at..].chars().next().map_or(0, char::len_utf8)
 }
 
 /// The 1-based line and column (in characters) of byte offset `at`.

@@ -33,7 +33,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::error::SimError;
+use crate::error::{SimError, char_span};
 use crate::geometry::{Point, Vec2};
 
 /// The largest plan accepted, in cells, against accidental huge allocations.
@@ -117,8 +117,11 @@ pub fn parse_layout(file: &str, text: &str) -> Result<Layout, SimError> {
         ));
     }
     let plan = PlanText::new(text, &raw.plan);
-    Layout::from_plan(raw.name, cell, &plan)
-        .map_err(|(at, msg)| SimError::at_char(file, text, at, msg))
+    Layout::from_plan(raw.name, cell, &plan).map_err(|(at, msg)| {
+        let mut e = SimError::at_char(file, text, at[0], msg);
+        e.also = at[1..].iter().map(|&a| char_span(text, a)).collect();
+        e
+    })
 }
 
 /// The plan string with a way back to byte offsets in the file, for errors.
@@ -165,7 +168,9 @@ impl<'a> PlanText<'a> {
 }
 
 impl Layout {
-    fn from_plan(name: String, cell: f64, plan: &PlanText) -> Result<Layout, (usize, String)> {
+    /// The layout of a plan, or the error with the plan offsets of every
+    /// character at fault (at least one).
+    fn from_plan(name: String, cell: f64, plan: &PlanText) -> Result<Layout, (Vec<usize>, String)> {
         // Each plan line with the plan offset of every cell's character.
         let mut lines: Vec<Vec<(char, usize)>> = Vec::new();
         let mut offset = 0;
@@ -181,17 +186,19 @@ impl Layout {
         let cols = lines.iter().map(Vec::len).max().unwrap_or(0);
         let at_end = plan.offset(0);
         if rows == 0 || cols == 0 {
-            return Err((at_end, "the plan is empty".into()));
+            return Err((vec![at_end], "the plan is empty".into()));
         }
         if rows * cols > MAX_CELLS {
             return Err((
-                at_end,
+                vec![at_end],
                 format!("the plan has {rows} x {cols} cells, more than {MAX_CELLS}"),
             ));
         }
         let mut cells = vec![CellKind::Outside; rows * cols];
         // The file offset of every cell, for errors found after the scan.
         let mut where_ = vec![at_end; rows * cols];
+        // Every unknown character, and the distinct ones in order.
+        let (mut unknown, mut chars) = (Vec::new(), Vec::new());
         for (r, line) in lines.iter().enumerate() {
             let j = rows - 1 - r;
             for (i, &(c, at)) in line.iter().enumerate() {
@@ -202,17 +209,27 @@ impl Layout {
                     'S' => CellKind::Start,
                     ' ' => CellKind::Outside,
                     other => {
-                        return Err((
-                            plan.offset(at),
-                            format!(
-                                "unknown plan character {other:?}: use `#` wall, `.` floor, `D` doorway, `S` start, space outside"
-                            ),
-                        ));
+                        unknown.push(plan.offset(at));
+                        if !chars.contains(&other) {
+                            chars.push(other);
+                        }
+                        CellKind::Outside
                     }
                 };
                 cells[j * cols + i] = kind;
                 where_[j * cols + i] = plan.offset(at);
             }
+        }
+        if !unknown.is_empty() {
+            let chars: Vec<String> = chars.iter().map(|c| format!("{c:?}")).collect();
+            let s = if chars.len() == 1 { "" } else { "s" };
+            return Err((
+                unknown,
+                format!(
+                    "unknown plan character{s} {}: use `#` wall, `.` floor, `D` doorway, `S` start, space outside",
+                    chars.join(", ")
+                ),
+            ));
         }
         let kind = |i: isize, j: isize| -> CellKind {
             if i < 0 || j < 0 || i >= cols as isize || j >= rows as isize {
@@ -223,6 +240,7 @@ impl Layout {
         };
         // The floor must be enclosed: no floor cell touches the outside, not
         // even at a corner.
+        let mut open = Vec::new();
         for j in 0..rows as isize {
             for i in 0..cols as isize {
                 if kind(i, j).is_solid() {
@@ -239,22 +257,27 @@ impl Layout {
                     (1, 1),
                 ] {
                     if kind(i + di, j + dj) == CellKind::Outside {
-                        return Err((
-                            where_[j as usize * cols + i as usize],
-                            "this floor cell is open to the outside: enclose the building with `#` walls".into(),
-                        ));
+                        open.push(where_[j as usize * cols + i as usize]);
+                        break;
                     }
                 }
             }
         }
+        if !open.is_empty() {
+            open.sort_unstable();
+            return Err((
+                open,
+                "floor open to the outside: enclose the building with `#` walls".into(),
+            ));
+        }
         if !cells.contains(&CellKind::Start) {
             return Err((
-                at_end,
+                vec![at_end],
                 "the plan has no start zone: mark some floor cells with `S`".into(),
             ));
         }
-        let openings =
-            find_openings(&mut cells, cols, rows, cell).map_err(|(idx, msg)| (where_[idx], msg))?;
+        let openings = find_openings(&mut cells, cols, rows, cell)
+            .map_err(|(idx, msg)| (vec![where_[idx]], msg))?;
         let solid = cells.iter().map(|c| u8::from(c.is_solid())).collect();
         Ok(Layout {
             name,
@@ -595,7 +618,7 @@ mod tests {
         );
         assert_eq!(
             err(&wrap("#####\n#S...\n#####\n")),
-            "bad.toml:5:5: this floor cell is open to the outside: enclose the building with `#` walls"
+            "bad.toml:5:5: floor open to the outside: enclose the building with `#` walls"
         );
         assert_eq!(
             err(&wrap("#####\n#...#\n#####\n")),
@@ -620,6 +643,30 @@ mod tests {
         );
         assert!(err("name = \"x\"\ncell = 0.5\nplan = 3\n").starts_with("bad.toml:3:8:"));
         assert_eq!(err(&wrap("")), "bad.toml:4:1: the plan is empty");
+    }
+
+    #[test]
+    fn every_place_at_fault_is_named_at_once() {
+        let text = "name = \"x\"\ncell = 0.5\nplan = '''\n######\n#S?.x#\n#..?.#\n######\n'''\n";
+        let e = parse_layout("bad.toml", text).unwrap_err();
+        assert!(
+            e.message.starts_with("unknown plan characters '?', 'x': "),
+            "{e}"
+        );
+        let at = |s: &std::ops::Range<usize>| &text[s.clone()];
+        assert_eq!(at(e.span.as_ref().unwrap()), "?");
+        assert_eq!(e.also.iter().map(at).collect::<Vec<_>>(), ["x", "?"]);
+        assert_eq!(e.also[0].start, e.span.unwrap().start + 2);
+        // Two gaps in the wall: each floor cell beside one is named.
+        let text = "name = \"x\"\ncell = 0.5\nplan = '''\n#####\n#S..\n#...#\n##.##\n'''\n";
+        let e = parse_layout("bad.toml", text).unwrap_err();
+        assert_eq!(e.location, Some((5, 4)), "{e}");
+        let lines: Vec<usize> = e
+            .also
+            .iter()
+            .map(|s| text[..s.start].lines().count())
+            .collect();
+        assert_eq!(lines, [6, 7], "{e}");
     }
 
     #[test]

@@ -76,9 +76,12 @@ fn layout(path: &Path, color: Color) -> Result<Layout, ExitCode> {
         } else {
             Code::LayoutInvalid
         };
-        let span = e.span.clone().unwrap_or(0..0);
-        let span = span.start.min(text.len())..span.end.min(text.len());
-        let diagnostic = Diagnostic::new(code, e.message).primary(span, "here");
+        let clamp = |s: &std::ops::Range<usize>| s.start.min(text.len())..s.end.min(text.len());
+        let span = clamp(&e.span.clone().unwrap_or(0..0));
+        let diagnostic = e.also.iter().fold(
+            Diagnostic::new(code, e.message).primary(span, "here"),
+            |d, also| d.secondary(clamp(also), "and here"),
+        );
         let report = render::to_text(&[diagnostic], &name, &text, color.enabled());
         let _ = std::io::stderr().lock().write_all(report.as_bytes());
         ExitCode::from(1)
