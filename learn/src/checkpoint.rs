@@ -59,7 +59,8 @@ impl std::fmt::Display for CheckpointError {
             CheckpointError::Foreign { expected, found } => write!(
                 f,
                 "checkpoint belongs to another configuration (fingerprint {found:016x}, \
-                 this configuration is {expected:016x}); start afresh without --resume"
+                 this configuration is {expected:016x}): resume it with its own configuration, \
+                 or start over with --fresh"
             ),
             CheckpointError::Undecodable(e) => write!(f, "checkpoint cannot be decoded: {e}"),
         }
