@@ -25,7 +25,7 @@ const FIELDS: [(&str, Range<usize>); 5] = [
 const NAME: usize = 12;
 
 /// The code of a load error.
-pub fn code(e: &LoadError) -> Code {
+fn code(e: &LoadError) -> Code {
     match e {
         LoadError::TooShort { .. } | LoadError::BadMagic => Code::NotProgram,
         LoadError::Version { .. } => Code::ProgramVersion,
