@@ -155,7 +155,7 @@ pub fn outputs(
         return Err(Failure::Input("no generation was completed".to_string()));
     };
     let n = config.scenarios.len();
-    let header = vec![
+    let mut header = vec![
         format!("{by}: setup {}, seed {}.", config.setup, config.seed),
         format!(
             "Best of {} generations: generation {generation}, fitness {:.4} \
@@ -166,6 +166,13 @@ pub fn outputs(
         ),
         "Rules by strength; counts are from that fitness evaluation.".to_string(),
     ];
+    let idle = best.rules.iter().filter(|r| r.stats.fired == 0).count();
+    if idle > 0 {
+        header.push(format!(
+            "{idle} of {} rules never fired in it: check them before they go to a robot.",
+            best.rules.len()
+        ));
+    }
     Ok(Outputs {
         best: best.to_srm(&header),
         log: srm_learn::report::to_csv(&state.log),

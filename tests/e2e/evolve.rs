@@ -43,6 +43,11 @@ fn a_run_writes_a_checked_rulebase_a_log_and_a_plot() {
     assert_eq!(stdout(&o), best, "the best rulebase is printed");
     assert!(best.starts_with("// Evolved by srmc evolve"), "{best}");
     assert!(best.contains("RULE "), "{best}");
+    // The header counts the rules that never fired, if any.
+    let idle = best.matches("// fired 0 times").count();
+    let rules = best.matches("\nRULE ").count();
+    let note = format!("// {idle} of {rules} rules never fired in it: check them");
+    assert_eq!(best.contains(&note), idle > 0, "{note}\n{best}");
     let check = srmc(&["check", out.join("best.srm").to_str().unwrap()], None);
     assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
     let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
