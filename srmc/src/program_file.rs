@@ -4,13 +4,52 @@
 //! then the payload's size, since a binary file has no lines of its own to
 //! point into.
 
+use std::io::Write;
 use std::ops::Range;
+use std::path::Path;
+use std::process::ExitCode;
+use std::sync::Arc;
 
 use srm_compiler::ast::Span;
+use srm_compiler::check::standard_vocabulary;
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
-use srm_runtime::LoadError;
+use srm_compiler::lower::lower;
+use srm_compiler::render;
+use srm_compiler::vocab::Vocabulary;
 use srm_runtime::program::{HEADER_LEN, MAGIC};
+use srm_runtime::{LoadError, Program};
+
+use crate::cmd::build::checked_rules;
+use crate::cmd::check::Color;
+
+/// A rulebase to run: checked and compiled from a `.srm` file, or a
+/// compiled `.srmb` (the bytes a robot runs), which must be of the standard
+/// vocabulary. Diagnostics are reported here; the error is the exit code.
+pub fn rulebase(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
+    if !file.ends_with(".srmb") {
+        let (_, checked) = checked_rules(file, color)?;
+        return Ok((lower(&checked.rules, &checked.vocab), checked.vocab));
+    }
+    let bytes = std::fs::read(file).map_err(|e| {
+        eprintln!("error: cannot read `{file}`: {e}");
+        ExitCode::from(2)
+    })?;
+    let vocab = standard_vocabulary();
+    Program::from_bytes(&bytes, Some(vocab.hash()))
+        .map(|program| (program, vocab))
+        .map_err(|e| report(Path::new(file), &bytes, &e, color))
+}
+
+/// Reports `e`, the error loading program file `path` of `bytes`, on
+/// standard error; the exit code of bad input.
+pub fn report(path: &Path, bytes: &[u8], e: &LoadError, color: Color) -> ExitCode {
+    let view = View::new(bytes);
+    let name = format!("{} as fields", path.display());
+    let text = render::to_text(&[diagnostic(e, &view)], &name, &view.text, color.enabled());
+    let _ = std::io::stderr().lock().write_all(text.as_bytes());
+    ExitCode::from(1)
+}
 
 /// The header's fields: name and bytes (`srm_runtime::program`).
 const FIELDS: [(&str, Range<usize>); 5] = [
@@ -37,9 +76,9 @@ fn code(e: &LoadError) -> Code {
 }
 
 /// A file's bytes laid out as text, a line per part of the file.
-pub struct View {
+struct View {
     /// The lines, each ending with a newline.
-    pub text: String,
+    text: String,
     /// Per line: the file bytes it shows and its span in `text`.
     lines: Vec<(Range<usize>, Span)>,
     /// The file's length.
@@ -50,7 +89,7 @@ impl View {
     /// The view of `bytes`: each header field the file reaches, with the
     /// number it holds where that helps; the payload's size; and, for a file
     /// that ends inside the header, where it ends.
-    pub fn new(bytes: &[u8]) -> View {
+    fn new(bytes: &[u8]) -> View {
         let len = bytes.len();
         let mut view = View {
             text: String::new(),
@@ -98,7 +137,7 @@ impl View {
 
     /// The span of the lines showing file bytes `at`; the last line if
     /// none does (bytes beyond the file's end).
-    pub fn span(&self, at: &Range<usize>) -> Span {
+    fn span(&self, at: &Range<usize>) -> Span {
         let mut shown = self
             .lines
             .iter()
@@ -113,7 +152,7 @@ impl View {
 
 /// The diagnostic of `e`, an error loading the file `view` shows, labelled
 /// in the view.
-pub fn diagnostic(e: &LoadError, view: &View) -> Diagnostic {
+fn diagnostic(e: &LoadError, view: &View) -> Diagnostic {
     let len = view.len;
     let here = view.span(&e.bytes(len));
     let payload = view.span(&(HEADER_LEN..len));

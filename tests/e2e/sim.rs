@@ -153,3 +153,48 @@ fn bad_layouts_setups_and_rules_are_refused() {
     );
     assert_eq!(code(&o), 1, "{}", stderr(&o));
 }
+
+/// The compiled file a robot runs simulates and assesses exactly as its
+/// rules do; a damaged one is refused with its program-file code.
+#[test]
+fn a_compiled_program_runs_as_its_rules_do() {
+    let dir = temp_dir("sim_srmb");
+    let program = dir.join("apriori.srmb");
+    let built = srmc(
+        &[
+            "build",
+            "stdlib/apriori.srm",
+            "-o",
+            program.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&built), 0, "{}", stderr(&built));
+    let program = program.to_str().unwrap();
+    for args in [
+        vec!["sim", "--setup", "2", "--scenario", "3", "--seed", "4"],
+        vec!["assess", "--setup", "4a", "--seeds", "2"],
+    ] {
+        let run = |file: &str| {
+            let mut a = args.clone();
+            a.insert(1, file);
+            let o = srmc(&a, None);
+            assert_eq!(code(&o), 0, "{a:?}: {}", stderr(&o));
+            stdout(&o)
+        };
+        let from_rules = run("stdlib/apriori.srm");
+        assert!(from_rules.contains("reward"), "{from_rules}");
+        assert_eq!(run(program), from_rules, "{args:?}");
+    }
+    let mut bytes = std::fs::read(program).unwrap();
+    bytes.truncate(40);
+    let cut = dir.join("cut.srmb");
+    std::fs::write(&cut, bytes).unwrap();
+    let o = srmc(&["sim", cut.to_str().unwrap()], None);
+    assert_eq!(code(&o), 1);
+    assert!(
+        stderr(&o).starts_with("[E704] Error: the program is truncated"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -7,13 +7,14 @@ use std::process::ExitCode;
 use srm_learn::assess::{Summary, rewards};
 use srm_learn::sim_eval::SimEvaluator;
 
-use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
+use crate::program_file::rulebase;
 
 /// Score a rulebase on a Table 1 setup: mean ± std of equation (2).
 #[derive(clap::Args)]
 pub struct Args {
-    /// The rule file; `-` reads standard input.
+    /// The rule file (`-` reads standard input), or a compiled `.srmb` of
+    /// the standard vocabulary.
     file: String,
     /// The Table 1 setup: 1, 2, 3 (or 3-15 .. 3-35), 4a, 4b, 4c, 5a, 5b, 5c, 6.
     #[arg(long, default_value = "1")]
@@ -34,24 +35,22 @@ pub struct Args {
 pub const ASSESS_SEED: u64 = 0xA55E55;
 
 pub fn run(args: Args) -> ExitCode {
-    let (_, checked) = match checked_rules(&args.file, args.color) {
-        Ok(c) => c,
+    let (program, vocab) = match rulebase(&args.file, args.color) {
+        Ok(r) => r,
         Err(code) => return code,
     };
-    let eval =
-        match SimEvaluator::for_setup(&args.setup, None, args.noise, ASSESS_SEED, &checked.vocab) {
-            Ok(e) => e,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
-            }
-        };
+    let eval = match SimEvaluator::for_setup(&args.setup, None, args.noise, ASSESS_SEED, &vocab) {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
     if args.seeds == 0 {
         eprintln!("error: --seeds must be at least 1");
         return ExitCode::from(2);
     }
-    let program = srm_compiler::lower::lower(&checked.rules, &checked.vocab);
-    let strengths: Vec<f64> = checked.rules.iter().map(|r| r.strength).collect();
+    let strengths = program.strengths().to_vec();
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let all = rewards(&eval, eval.n_scenarios(), &program, &strengths, &seeds);
     for (k, chunk) in all.chunks(seeds.len()).enumerate() {

@@ -7,7 +7,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use srm_compiler::check::standard_vocabulary;
-use srm_compiler::render;
 use srm_runtime::Program;
 
 use crate::cmd::check::{Color, Format, report};
@@ -73,13 +72,6 @@ pub fn run(args: Args) -> ExitCode {
                 .write_all(program.disasm().as_bytes());
             ExitCode::SUCCESS
         }
-        Err(e) => {
-            let view = program_file::View::new(&bytes);
-            let name = format!("{} as fields", args.file.display());
-            let diagnostic = program_file::diagnostic(&e, &view);
-            let text = render::to_text(&[diagnostic], &name, &view.text, args.color.enabled());
-            let _ = std::io::stderr().lock().write_all(text.as_bytes());
-            ExitCode::from(1)
-        }
+        Err(e) => program_file::report(&args.file, &bytes, &e, args.color),
     }
 }

@@ -9,18 +9,18 @@ use std::sync::Arc;
 
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
-use srm_compiler::lower::lower;
 use srm_compiler::render;
 use srm_sim::{Layout, NoiseConfig, RuleController, Scenario, SimConfig, SimError, World};
 
-use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
 use crate::fsutil::write_atomic;
+use crate::program_file::rulebase;
 
 /// Run one simulated episode with a rulebase and report the reward.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The rule file; `-` reads standard input.
+    /// The rule file (`-` reads standard input), or a compiled `.srmb` of
+    /// the standard vocabulary.
     file: String,
     /// The Table 1 setup: 1, 2, 3-15 .. 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6.
     #[arg(long, default_value = "1", conflicts_with = "layout")]
@@ -126,23 +126,24 @@ fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    let (source, checked) = match checked_rules(&args.file, args.color) {
-        Ok(c) => c,
+    let (program, _) = match rulebase(&args.file, args.color) {
+        Ok(r) => r,
         Err(code) => return code,
     };
     let scenario = match scenario(&args) {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let program = lower(&checked.rules, &checked.vocab);
     let strengths = program.strengths().to_vec();
     let mut controller = match RuleController::new(&program, &strengths, scenario.robots.len()) {
         Ok(c) => c,
         Err(e) => {
-            eprintln!(
-                "error: `{}` cannot drive the simulated robots: {e}",
-                source.name
-            );
+            let name = if args.file == "-" {
+                "<stdin>"
+            } else {
+                &args.file
+            };
+            eprintln!("error: `{name}` cannot drive the simulated robots: {e}");
             return ExitCode::from(1);
         }
     };
