@@ -78,8 +78,12 @@ pub fn run(args: Args) -> ExitCode {
 struct Setup {
     protocol: Protocol,
     learning: Config,
-    /// How the report names the learning configuration.
+    /// How the report names the learning configuration, with its setup,
+    /// seed, population and generations.
     learning_name: String,
+    /// Where the learning configuration comes from, for the rulebase's header
+    /// (which adds setup and seed itself).
+    learning_source: String,
 }
 
 fn read_setup(args: &Args) -> Result<Setup, Failure> {
@@ -112,14 +116,14 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
     };
     let learning = Config::parse(&learning_src, &known)
         .map_err(|e| config_failure(&e, &file, &learning_src))?;
-    let learning_name = format!(
-        "{learning_name}: setup {}, seed {}, population {}, {} generations",
-        learning.setup, learning.seed, learning.ga.population, learning.ga.generations
-    );
     Ok(Setup {
+        learning_name: format!(
+            "{learning_name}: setup {}, seed {}, population {}, {} generations",
+            learning.setup, learning.seed, learning.ga.population, learning.ga.generations
+        ),
+        learning_source: learning_name,
         protocol,
         learning,
-        learning_name,
     })
 }
 
@@ -334,7 +338,7 @@ fn write_learning_outputs(out: &Path, state: &Checkpoint, setup: &Setup) -> Resu
     let outputs = learning::outputs(
         state,
         config,
-        &format!("Learned by srmc experiment from {}", setup.learning_name),
+        &format!("Learned by srmc experiment from {}", setup.learning_source),
         &format!(
             "srmc experiment: learning on setup {}, seed {}",
             config.setup, config.seed
