@@ -1,11 +1,7 @@
 //! `srmc build`: a checked file becomes a loadable program; a file with
 //! errors is refused and nothing is written.
 
-use crate::util::{srmc, stderr, temp_dir};
-
-fn code(o: &std::process::Output) -> i32 {
-    o.status.code().expect("srmc exits normally")
-}
+use crate::util::{code, srmc, stderr, temp_dir};
 
 #[test]
 fn a_clean_file_builds_a_program_that_loads() {

@@ -2,13 +2,9 @@
 //! `--explain`, standard input, several files, and files that cannot be read
 //! or are not UTF-8.
 
-use crate::util::{srmc, stderr, stdout, temp_dir};
+use crate::util::{code, srmc, stderr, stdout, temp_dir};
 
 /// The exit code of a finished run.
-fn code(o: &std::process::Output) -> i32 {
-    o.status.code().expect("srmc exits normally")
-}
-
 /// The JSON objects of `--format json` output.
 fn json_lines(o: &std::process::Output) -> Vec<serde_json::Value> {
     stdout(o)

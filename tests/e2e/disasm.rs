@@ -2,29 +2,7 @@
 //! snapshot shows the source, then the table), and every damaged file a
 //! coded error with exit 1.
 
-use crate::util::{srmc, stderr, stdout, temp_dir};
-
-fn code(o: &std::process::Output) -> i32 {
-    o.status.code().expect("srmc exits normally")
-}
-
-/// Builds `src` into `dir/name.srmb` and returns its path.
-fn build(dir: &std::path::Path, name: &str, src: &str) -> String {
-    let rules = dir.join(format!("{name}.srm"));
-    std::fs::write(&rules, src).unwrap();
-    let out = dir.join(format!("{name}.srmb"));
-    let o = srmc(
-        &[
-            "build",
-            rules.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-        ],
-        None,
-    );
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
-    out.to_str().unwrap().to_string()
-}
+use crate::util::{build, code, srmc, stderr, stdout, temp_dir};
 
 #[test]
 fn programs_disassemble_to_their_golden_tables() {

@@ -2,11 +2,7 @@
 //! the first failing test of every other rule; states in TOML or JSON,
 //! checked against the vocabulary.
 
-use crate::util::{root, srmc, stderr, stdout, temp_dir};
-
-fn code(o: &std::process::Output) -> i32 {
-    o.status.code().expect("srmc exits normally")
-}
+use crate::util::{code, root, srmc, stderr, stdout, temp_dir};
 
 const TEAM: &str = "tests/e2e/programs/team.srm";
 

@@ -3,13 +3,9 @@
 
 use std::path::Path;
 
-use crate::util::{srmc, stderr, stdout, temp_dir};
+use crate::util::{code, srmc, stderr, stdout, temp_dir};
 
 /// The exit code of a finished run.
-fn code(o: &std::process::Output) -> i32 {
-    o.status.code().expect("srmc exits normally")
-}
-
 const MESSY: &str = "// Avoid robots in front.
 RULE AvdFrontRobot (strength = 0.85)   // from the paper
 IF ( Stall = false AND

@@ -1,11 +1,7 @@
 //! `srmc sim`: one episode, its numbers consistent with equation (2),
 //! repeatable, drawn as SVG; bad layouts, setups and rules refused.
 
-use crate::util::{srmc, stderr, stdout, temp_dir};
-
-fn code(o: &std::process::Output) -> i32 {
-    o.status.code().expect("srmc exits normally")
-}
+use crate::util::{build, code, srmc, stderr, stdout, temp_dir};
 
 /// The first number after `label` in the report.
 fn number(report: &str, label: &str) -> f64 {
@@ -159,18 +155,8 @@ fn bad_layouts_setups_and_rules_are_refused() {
 #[test]
 fn a_compiled_program_runs_as_its_rules_do() {
     let dir = temp_dir("sim_srmb");
-    let program = dir.join("apriori.srmb");
-    let built = srmc(
-        &[
-            "build",
-            "stdlib/apriori.srm",
-            "-o",
-            program.to_str().unwrap(),
-        ],
-        None,
-    );
-    assert_eq!(code(&built), 0, "{}", stderr(&built));
-    let program = program.to_str().unwrap();
+    let program = build(&dir, "apriori", include_str!("../../stdlib/apriori.srm"));
+    let program = program.as_str();
     for args in [
         vec!["sim", "--setup", "2", "--scenario", "3", "--seed", "4"],
         vec!["assess", "--setup", "4a", "--seeds", "2"],

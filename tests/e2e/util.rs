@@ -30,6 +30,11 @@ pub fn srmc(args: &[&str], stdin: Option<&str>) -> Output {
     child.wait_with_output().expect("srmc runs")
 }
 
+/// The exit code.
+pub fn code(o: &Output) -> i32 {
+    o.status.code().expect("srmc exits normally")
+}
+
 /// Standard output as text.
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
@@ -46,4 +51,22 @@ pub fn temp_dir(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// Builds `src` into `dir/name.srmb` and returns its path.
+pub fn build(dir: &Path, name: &str, src: &str) -> String {
+    let rules = dir.join(format!("{name}.srm"));
+    std::fs::write(&rules, src).unwrap();
+    let out = dir.join(format!("{name}.srmb"));
+    let o = srmc(
+        &[
+            "build",
+            rules.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    out.to_str().unwrap().to_string()
 }
