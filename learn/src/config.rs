@@ -156,7 +156,7 @@ impl Default for Config {
 /// Collects the errors of a configuration's values, so that all of them are
 /// reported at once.
 #[derive(Default)]
-pub(crate) struct Errors(pub Vec<ConfigError>);
+pub(crate) struct Errors(Vec<ConfigError>);
 
 impl Errors {
     /// An error of key `key` at `span`.
