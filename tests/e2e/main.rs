@@ -8,5 +8,6 @@ mod evolve;
 mod experiment;
 mod explain;
 mod fmt;
+mod readme;
 mod sim;
 mod util;
