@@ -10,7 +10,12 @@ fn rule_blocks() -> Vec<String> {
         .split("```")
         .skip(1)
         .step_by(2)
-        .map(|block| block.trim_start_matches(|c: char| c != '\n').trim_start().to_string())
+        .map(|block| {
+            block
+                .trim_start_matches(|c: char| c != '\n')
+                .trim_start()
+                .to_string()
+        })
         .filter(|block| block.contains("RULE "))
         .collect()
 }
@@ -22,7 +27,11 @@ fn readme_rules_check_and_are_formatted() {
     for block in blocks {
         let o = srmc(&["check", "-"], Some(&block));
         assert_eq!(code(&o), 0, "{block}\n{}", stderr(&o));
-        assert!(stderr(&o).contains("0 errors, 0 warnings"), "{block}\n{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("0 errors, 0 warnings"),
+            "{block}\n{}",
+            stderr(&o)
+        );
         let o = srmc(&["fmt", "-"], Some(&block));
         assert_eq!(code(&o), 0, "{}", stderr(&o));
         assert_eq!(stdout(&o), block, "the README's layout is `srmc fmt`'s");
