@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod byte_view;
 mod cmd;
 mod fsutil;
 mod learning;

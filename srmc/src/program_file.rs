@@ -1,16 +1,13 @@
-//! A compiled program file (`.srmb`) that does not load, as a diagnostic:
-//! the runtime's [`LoadError`] gets its code (`E7xx`), and its labels point
-//! into a view of the file, a line per header field with its bytes in hex,
-//! then the payload's size, since a binary file has no lines of its own to
-//! point into.
+//! Compiled program files (`.srmb`) as `srmc` reads them: a rulebase to run
+//! from rules or from a program, and a program that does not load as a
+//! diagnostic, the runtime's [`LoadError`] with its code (`E701` to `E706`)
+//! and labels in a [`View`] of the file.
 
 use std::io::Write;
-use std::ops::Range;
 use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use srm_compiler::ast::Span;
 use srm_compiler::check::standard_vocabulary;
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
@@ -20,6 +17,7 @@ use srm_compiler::vocab::Vocabulary;
 use srm_runtime::program::{HEADER_LEN, MAGIC};
 use srm_runtime::{LoadError, Program};
 
+use crate::byte_view::{Field, Shown, View};
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
 
@@ -44,24 +42,21 @@ pub fn rulebase(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), 
 /// Reports `e`, the error loading program file `path` of `bytes`, on
 /// standard error; the exit code of bad input.
 pub fn report(path: &Path, bytes: &[u8], e: &LoadError, color: Color) -> ExitCode {
-    let view = View::new(bytes);
+    let view = View::new(bytes, FIELDS);
     let name = format!("{} as fields", path.display());
-    let text = render::to_text(&[diagnostic(e, &view)], &name, &view.text, color.enabled());
+    let text = render::to_text(&[diagnostic(e, &view)], &name, view.text(), color.enabled());
     let _ = std::io::stderr().lock().write_all(text.as_bytes());
     ExitCode::from(1)
 }
 
-/// The header's fields: name and bytes (`srm_runtime::program`).
-const FIELDS: [(&str, Range<usize>); 5] = [
-    ("magic", 0..4),
-    ("version", 4..8),
-    ("vocabulary", 8..16),
-    ("length", 16..24),
-    ("checksum", 24..HEADER_LEN),
+/// The header's fields (`srm_runtime::program`).
+const FIELDS: &[Field] = &[
+    Field::new("magic", 0..4, Shown::Text),
+    Field::new("version", 4..8, Shown::Number),
+    Field::new("vocabulary", 8..16, Shown::Hex),
+    Field::new("length", 16..24, Shown::Number),
+    Field::new("checksum", 24..HEADER_LEN, Shown::Hex),
 ];
-
-/// The width of the parts' names in a [`View`].
-const NAME: usize = 12;
 
 /// The code of a load error.
 fn code(e: &LoadError) -> Code {
@@ -75,85 +70,10 @@ fn code(e: &LoadError) -> Code {
     }
 }
 
-/// A file's bytes laid out as text, a line per part of the file.
-struct View {
-    /// The lines, each ending with a newline.
-    text: String,
-    /// Per line: the file bytes it shows and its span in `text`.
-    lines: Vec<(Range<usize>, Span)>,
-    /// The file's length.
-    len: usize,
-}
-
-impl View {
-    /// The view of `bytes`: each header field the file reaches, with the
-    /// number it holds where that helps; the payload's size; and, for a file
-    /// that ends inside the header, where it ends.
-    fn new(bytes: &[u8]) -> View {
-        let len = bytes.len();
-        let mut view = View {
-            text: String::new(),
-            lines: Vec::new(),
-            len,
-        };
-        for (name, at) in FIELDS {
-            let at = at.start.min(len)..at.end.min(len);
-            if at.is_empty() {
-                continue;
-            }
-            let field = &bytes[at.clone()];
-            let hex: Vec<String> = field.iter().map(|b| format!("{b:02x}")).collect();
-            let value = match (name, field.len()) {
-                ("magic", _) => format!("{:?}", String::from_utf8_lossy(field)),
-                ("version", 4) => {
-                    u32::from_le_bytes(field.try_into().expect("4 bytes")).to_string()
-                }
-                ("length", 8) => u64::from_le_bytes(field.try_into().expect("8 bytes")).to_string(),
-                _ => String::new(),
-            };
-            view.line(at, name, format!("{:<24} {value}", hex.join(" ")));
-        }
-        if len < HEADER_LEN {
-            view.line(len..len, "end", format!("after {len} bytes"));
-        } else {
-            view.line(
-                HEADER_LEN..len,
-                "payload",
-                format!("{} bytes", len - HEADER_LEN),
-            );
-        }
-        view
-    }
-
-    /// Adds a line: a part's name in the first `NAME` columns, then what it
-    /// holds, which is what labels point at.
-    fn line(&mut self, at: Range<usize>, name: &str, shown: String) {
-        self.text.push_str(&format!("{name:<NAME$}"));
-        let start = self.text.len();
-        self.text.push_str(shown.trim_end());
-        self.lines.push((at, start..self.text.len()));
-        self.text.push('\n');
-    }
-
-    /// The span of the lines showing file bytes `at`; the last line if
-    /// none does (bytes beyond the file's end).
-    fn span(&self, at: &Range<usize>) -> Span {
-        let mut shown = self
-            .lines
-            .iter()
-            .filter(|(r, _)| r.start < at.end && at.start < r.end)
-            .map(|(_, s)| s);
-        match (shown.next(), shown.next_back()) {
-            (Some(first), last) => first.start..last.unwrap_or(first).end,
-            (None, _) => self.lines.last().map_or(0..0, |(_, s)| s.clone()),
-        }
-    }
-}
-
 /// The diagnostic of `e`, an error loading the file `view` shows, labelled
 /// in the view.
 fn diagnostic(e: &LoadError, view: &View) -> Diagnostic {
-    let len = view.len;
+    let len = view.file_len();
     let here = view.span(&e.bytes(len));
     let payload = view.span(&(HEADER_LEN..len));
     let d = Diagnostic::new(code(e), e.to_string());
@@ -215,17 +135,17 @@ mod tests {
         let Err(e) = Program::from_bytes(bytes, Some(vocab)) else {
             return Ok(false);
         };
-        let view = View::new(bytes);
+        let view = View::new(bytes, FIELDS);
         let d = diagnostic(&e, &view);
         prop_assert!(d.code.as_str().starts_with("E7"));
         prop_assert!(!d.labels.is_empty());
         for label in &d.labels {
             let span = &label.span;
             prop_assert!(
-                span.start < span.end && span.end <= view.text.len(),
+                span.start < span.end && span.end <= view.text().len(),
                 "{span:?}"
             );
-            prop_assert!(view.text[span.clone()].trim() == &view.text[span.clone()]);
+            prop_assert!(view.text()[span.clone()].trim() == &view.text()[span.clone()]);
             prop_assert!(!label.message.is_empty());
         }
         Ok(true)
@@ -234,8 +154,12 @@ mod tests {
     #[test]
     fn a_valid_file_shows_every_field_and_the_payload() {
         let bytes = valid();
-        let view = View::new(&bytes);
-        let names: Vec<&str> = view.text.lines().map(|l| &l[..NAME]).collect();
+        let view = View::new(&bytes, FIELDS);
+        let names: Vec<&str> = view
+            .text()
+            .lines()
+            .map(|l| &l[..crate::byte_view::NAME])
+            .collect();
         assert_eq!(
             names.iter().map(|n| n.trim()).collect::<Vec<_>>(),
             [
@@ -248,13 +172,19 @@ mod tests {
             ]
         );
         assert!(
-            view.text
+            view.text()
                 .starts_with("magic       53 52 4d 42              \"SRMB\"\n")
         );
         assert_eq!(view.span(&(4..8)), view.span(&(5..6)));
-        assert_eq!(&view.text[view.span(&(4..8))], "02 00 00 00              2");
+        assert_eq!(
+            &view.text()[view.span(&(4..8))],
+            "02 00 00 00              2"
+        );
         let payload = format!("{} bytes", bytes.len() - HEADER_LEN);
-        assert_eq!(&view.text[view.span(&(bytes.len()..bytes.len()))], payload);
+        assert_eq!(
+            &view.text()[view.span(&(bytes.len()..bytes.len()))],
+            payload
+        );
     }
 
     proptest! {
