@@ -4,7 +4,8 @@
 //!
 //! Ranges: `E0xx` syntax, `E1xx` vocabulary declarations, `E2xx` names,
 //! `E3xx` types and values, `W4xx` rule-level warnings, `E6xx` state files
-//! (`srmc explain --state`), `E7xx` compiled program files (`.srmb`), `E8xx`
+//! (`srmc explain --state`), `E7xx` binary files (compiled programs `.srmb`,
+//! checkpoints `.srmck`), `E8xx`
 //! configuration and layout files (`srmc evolve`, `srmc experiment`, `srmc
 //! sim --layout`).
 
@@ -292,6 +293,20 @@ codes! {
         "The payload has the right length and checksum but does not decode as a program, or \
          decodes into one that refers to rules, features or cells that do not exist. Such a \
          file was not written by `srmc build` of this version; build it again.";
+    /// A learning checkpoint that cannot be read.
+    CheckpointDamaged = "E707", Error, "checkpoint not readable",
+        "`srmc evolve --resume` and `srmc experiment` continue a learning run from its \
+         checkpoint (`checkpoint.srmck`, written atomically after every generation). This one \
+         is not a checkpoint of this version of srm, is cut short, or its bytes changed (its \
+         checksum, bytes 24..32, does not match). The run cannot continue from it: start over \
+         with `--fresh`.";
+    /// A checkpoint written under another learning configuration.
+    CheckpointForeign = "E708", Error, "checkpoint of another configuration",
+        "A checkpoint holds the fingerprint of the configuration it was written under (bytes \
+         8..16), and a run only continues under that same configuration, so that a resumed \
+         run ends exactly like an uninterrupted one. The configuration (or srm's defaults) \
+         changed since: resume with the configuration the run started with, or start over with \
+         `--fresh`.";
 
     /// A configuration that is not TOML, or has an unknown key or a value of the wrong type.
     ConfigSyntax = "E801", Error, "configuration not readable",

@@ -69,6 +69,23 @@ impl std::fmt::Display for CheckpointError {
 
 impl std::error::Error for CheckpointError {}
 
+impl CheckpointError {
+    /// The bytes of a file of `file_len` bytes that the error is about: the
+    /// magic (bytes 0..8), the fingerprint (8..16), the length (16..24), the
+    /// checksum (24..32) or the payload.
+    pub fn bytes(&self, file_len: usize) -> std::ops::Range<usize> {
+        let field = |r: std::ops::Range<usize>| r.start.min(file_len)..r.end.min(file_len);
+        match self {
+            CheckpointError::NotACheckpoint => field(0..MAGIC.len()),
+            CheckpointError::Truncated { .. } if file_len < HEADER => file_len..file_len,
+            CheckpointError::Truncated { .. } => field(16..24),
+            CheckpointError::Foreign { .. } => field(8..16),
+            CheckpointError::Corrupted => field(24..HEADER),
+            CheckpointError::Undecodable(_) => field(HEADER..file_len),
+        }
+    }
+}
+
 impl Checkpoint {
     /// The checkpoint as bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
@@ -186,8 +203,27 @@ mod tests {
     fn any_prefix_or_garbage_is_an_error_not_a_panic() {
         let bytes = sample().to_bytes();
         for n in 0..bytes.len() {
-            assert!(Checkpoint::from_bytes(&bytes[..n], 42).is_err());
+            let e = Checkpoint::from_bytes(&bytes[..n], 42).unwrap_err();
+            // The bytes at fault: the magic, the end inside the header, or
+            // the length field.
+            let at = e.bytes(n);
+            let expected = match n {
+                0..8 => 0..n,
+                8..32 => n..n,
+                _ => 16..24,
+            };
+            assert_eq!(at, expected, "{n} bytes: {e}");
         }
+        assert_eq!(
+            Checkpoint::from_bytes(&bytes, 43)
+                .unwrap_err()
+                .bytes(bytes.len()),
+            8..16
+        );
+        let mut flipped = bytes.clone();
+        *flipped.last_mut().unwrap() ^= 1;
+        let e = Checkpoint::from_bytes(&flipped, 42).unwrap_err();
+        assert_eq!(e.bytes(flipped.len()), 24..32);
         let mut huge = bytes.clone();
         huge[16..24].copy_from_slice(&u64::MAX.to_le_bytes());
         assert!(Checkpoint::from_bytes(&huge, 42).is_err());

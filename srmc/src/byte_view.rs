@@ -32,6 +32,11 @@ impl Field {
     pub const fn new(name: &'static str, bytes: Range<usize>, shown: Shown) -> Field {
         Field { name, bytes, shown }
     }
+
+    /// Where the field ends.
+    pub fn end(&self) -> usize {
+        self.bytes.end
+    }
 }
 
 /// A file's bytes laid out as text, a line per part of the file.

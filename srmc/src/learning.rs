@@ -10,10 +10,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
-use srm_learn::checkpoint::Checkpoint;
+use srm_learn::checkpoint::{Checkpoint, CheckpointError};
 use srm_learn::config::{Config, ConfigError};
 use srm_learn::learn_rules::{Learner, Progress};
 
+use crate::byte_view::{Field, Shown, View};
 use crate::cmd::check::Color;
 use crate::fsutil::write_atomic;
 
@@ -67,6 +68,58 @@ pub fn config_failure(errors: &[ConfigError], name: &str, src: &str) -> Failure 
         &diagnostics,
         name,
         src,
+        Color::Auto.enabled(),
+    ))
+}
+
+/// A checkpoint's header fields (`srm_learn::checkpoint`).
+const CHECKPOINT_FIELDS: &[Field] = &[
+    Field::new("magic", 0..8, Shown::Text),
+    Field::new("fingerprint", 8..16, Shown::Hex),
+    Field::new("length", 16..24, Shown::Number),
+    Field::new("checksum", 24..32, Shown::Hex),
+];
+
+/// Why checkpoint `path` (its `bytes`) cannot be used to `what` ("resume",
+/// "continue"): a coded diagnostic labelled in a view of its bytes (`E707`
+/// damaged, `E708` of another configuration).
+pub fn checkpoint_failure(path: &Path, bytes: &[u8], e: &CheckpointError, what: &str) -> Failure {
+    let view = View::new(bytes, CHECKPOINT_FIELDS);
+    let header = CHECKPOINT_FIELDS[3].end();
+    let here = view.span(&e.bytes(bytes.len()));
+    let payload = view.span(&(header..bytes.len()));
+    let message = format!("cannot {what} from {}: {e}", path.display());
+    let code = match e {
+        CheckpointError::Foreign { .. } => Code::CheckpointForeign,
+        _ => Code::CheckpointDamaged,
+    };
+    let d = Diagnostic::new(code, message);
+    let d = match e {
+        CheckpointError::Foreign { expected, found } => d.primary(
+            here,
+            format!("written under configuration {found:016x}; this one is {expected:016x}"),
+        ),
+        CheckpointError::NotACheckpoint => d.primary(here, "a checkpoint starts with \"SRMCKPT1\""),
+        CheckpointError::Truncated { got, .. } if *got < header => d.primary(
+            here,
+            format!("the file ends after {got} bytes, inside the {header}-byte header"),
+        ),
+        CheckpointError::Truncated { expected, got } => d
+            .primary(
+                here,
+                format!("announces {} payload bytes", expected - header),
+            )
+            .secondary(payload, format!("the file holds {}", got - header)),
+        CheckpointError::Corrupted => d
+            .primary(here, "does not match the payload")
+            .secondary(payload, "these bytes"),
+        CheckpointError::Undecodable(_) => d.primary(here, "does not decode"),
+    };
+    let name = format!("{} as fields", path.display());
+    Failure::Report(render::to_text(
+        &[d],
+        &name,
+        view.text(),
         Color::Auto.enabled(),
     ))
 }

@@ -140,7 +140,9 @@ fn foreign_and_corrupted_checkpoints_are_refused() {
     let o = evolve(&other, &out, &["--resume"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
-        stderr(&o).contains("another configuration"),
+        stderr(&o).starts_with("[E708] Error: cannot resume from ")
+            && stderr(&o).contains("another configuration")
+            && stderr(&o).contains("fingerprint "),
         "{}",
         stderr(&o)
     );
@@ -153,7 +155,15 @@ fn foreign_and_corrupted_checkpoints_are_refused() {
     std::fs::write(&ckpt, &bytes).unwrap();
     let o = evolve(&config, &out, &["--resume"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("corrupted"), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.starts_with("[E707] Error: ") && err.contains("corrupted"),
+        "{err}"
+    );
+    assert!(
+        err.contains("checksum ") && err.contains("does not match the payload"),
+        "{err}"
+    );
 }
 
 #[test]

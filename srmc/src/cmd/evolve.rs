@@ -10,7 +10,7 @@ use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, DEFAULT_TOML};
 use srm_learn::learn_rules::Learner;
 
-use crate::learning::{self, Failure, config_failure, io};
+use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
 
 /// Evolve a rulebase (the paper's GA + RL) and print the best one.
 #[derive(clap::Args)]
@@ -106,7 +106,7 @@ fn start_state(
     if args.resume {
         let bytes = std::fs::read(path).map_err(|e| io("resume: cannot read", path, e))?;
         return Checkpoint::from_bytes(&bytes, config.fingerprint())
-            .map_err(|e| Failure::Input(format!("cannot resume from {}: {e}", path.display())));
+            .map_err(|e| checkpoint_failure(path, &bytes, &e, "resume"));
     }
     if path.exists() && !args.fresh {
         let earlier = std::fs::read(path)

@@ -22,7 +22,7 @@ use srm_learn::experiment::table::LearnedSummary;
 use srm_learn::experiment::{Job, JobResult, Protocol, Report, Rules, Shard, figures};
 use srm_learn::learn_rules::Learner;
 
-use crate::learning::{self, Failure, config_failure, io};
+use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
 
 /// Run the paper's experiments: learn, test on every setup, report.
 #[derive(clap::Args)]
@@ -290,7 +290,7 @@ fn read_checkpoint(out: &Path, config: &Config) -> Result<Option<Checkpoint>, Fa
     };
     Checkpoint::from_bytes(&bytes, config.fingerprint())
         .map(Some)
-        .map_err(|e| Failure::Input(format!("cannot continue from {}: {e}", path.display())))
+        .map_err(|e| checkpoint_failure(&path, &bytes, &e, "continue"))
 }
 
 /// For `--merge`: the finished learning run.
