@@ -307,6 +307,20 @@ codes! {
          run ends exactly like an uninterrupted one. The configuration (or srm's defaults) \
          changed since: resume with the configuration the run started with, or start over with \
          `--fresh`.";
+    /// An experiment's job result that cannot be read.
+    JobDamaged = "E709", Error, "job result not readable",
+        "`srmc experiment` writes each test job's rewards to `jobs/<job>.json` as soon as the \
+         job is done, with a checksum, and reads them back instead of running the job again \
+         (on `--resume`, on another shard, on `--merge`). This file is not JSON of that format, \
+         lacks rows of rewards, or its rewards no longer match its checksum: it was cut short \
+         or edited. Remove it, and the job runs again; or start the experiment over with \
+         `--fresh`.";
+    /// A job result computed for another job or under another protocol.
+    JobForeign = "E710", Error, "job result of another configuration",
+        "A job result carries the key of what it was computed from (the rulebase, the setup, \
+         the noise, the seeds). The experiment's configuration or its learned rules changed \
+         since the file was written, so the result does not belong to this run: remove it (the \
+         job runs again), or start the experiment over with `--fresh`.";
 
     /// A configuration that is not TOML, or has an unknown key or a value of the wrong type.
     ConfigSyntax = "E801", Error, "configuration not readable",

@@ -187,7 +187,10 @@ fn an_interrupted_run_resumes_and_foreign_state_is_refused() {
     let edited = experiment(&protocol, &out, &["--resume"]);
     assert_eq!(edited.status.code(), Some(1));
     assert!(
-        stderr(&edited).contains("learned-1.json") && stderr(&edited).contains("checksum"),
+        stderr(&edited).contains("E709")
+            && stderr(&edited).contains("learned-1.json")
+            && stderr(&edited).contains("checksum mismatch")
+            && stderr(&edited).contains("this field"),
         "{}",
         stderr(&edited)
     );
@@ -200,7 +203,7 @@ fn an_interrupted_run_resumes_and_foreign_state_is_refused() {
     let foreign = experiment(other_path.to_str().unwrap(), &out, &["--resume"]);
     assert_eq!(foreign.status.code(), Some(1));
     assert!(
-        stderr(&foreign).contains("another configuration"),
+        stderr(&foreign).contains("E710") && stderr(&foreign).contains("not the key of this job"),
         "{}",
         stderr(&foreign)
     );
@@ -214,7 +217,7 @@ fn an_interrupted_run_resumes_and_foreign_state_is_refused() {
     let relearn = experiment(&protocol, &out, &["--resume"]);
     assert_eq!(relearn.status.code(), Some(1));
     assert!(
-        stderr(&relearn).contains("another configuration"),
+        stderr(&relearn).contains("E708") && stderr(&relearn).contains("another configuration"),
         "{}",
         stderr(&relearn)
     );

@@ -19,5 +19,5 @@ pub mod protocol;
 pub mod stats;
 pub mod table;
 
-pub use protocol::{Job, JobResult, Protocol, Rules, Shard, Test};
+pub use protocol::{Job, JobError, JobResult, Protocol, Rules, Shard, Test};
 pub use table::Report;

@@ -1,6 +1,7 @@
 //! The protocol configuration (`examples/experiments/paper.toml`), its jobs,
 //! their results as serde data, and the split of the jobs into shards.
 
+use std::ops::Range;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
@@ -395,23 +396,78 @@ pub struct JobResult {
 /// Why a job file was refused.
 #[derive(Clone, Debug, PartialEq)]
 pub enum JobError {
-    /// Not JSON of the job-file format.
-    Undecodable(String),
+    /// Not JSON of the job-file format: serde's message, and where it
+    /// stopped (1-based line and column).
+    Undecodable {
+        message: String,
+        line: usize,
+        column: usize,
+    },
     /// The result of another job, or of this job under another protocol.
     Foreign,
-    /// Rows or columns missing.
-    Malformed(String),
+    /// Well-formed JSON whose `field` is wrong: another format version, rows
+    /// or columns missing, a reward that is not a number, a checksum that
+    /// does not match.
+    Malformed {
+        field: &'static str,
+        message: String,
+    },
+}
+
+impl JobError {
+    fn malformed(field: &'static str, message: impl Into<String>) -> JobError {
+        JobError::Malformed {
+            field,
+            message: message.into(),
+        }
+    }
+
+    /// The bytes of `text`, the refused file, at fault: where decoding
+    /// stopped, or the name of the field that is wrong (the whole text if
+    /// it has no such field).
+    pub fn span(&self, text: &str) -> Range<usize> {
+        let field = match self {
+            JobError::Undecodable { line, column, .. } => {
+                let start = position(text, *line, *column);
+                let end = text[start..]
+                    .chars()
+                    .next()
+                    .map_or(start, |c| start + c.len_utf8());
+                return start..end;
+            }
+            JobError::Foreign => "key",
+            JobError::Malformed { field, .. } => field,
+        };
+        let name = format!("\"{field}\"");
+        text.find(&name)
+            .map_or(0..text.len(), |at| at..at + name.len())
+    }
+}
+
+/// The byte offset of 1-based `line` and `column` (in bytes, as serde_json
+/// counts) in `text`, clamped to the text and to a character boundary.
+fn position(text: &str, line: usize, column: usize) -> usize {
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    let mut at = (start + column.saturating_sub(1)).min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    at
 }
 
 impl std::fmt::Display for JobError {
     fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
         match self {
-            JobError::Undecodable(e) => write!(f, "not a job result: {e}"),
+            JobError::Undecodable { message, .. } => write!(f, "not a job result: {message}"),
             JobError::Foreign => write!(
                 f,
                 "computed under another configuration (rules, seeds or setup differ)"
             ),
-            JobError::Malformed(e) => write!(f, "malformed job result: {e}"),
+            JobError::Malformed { message, .. } => write!(f, "malformed job result: {message}"),
         }
     }
 }
@@ -475,35 +531,39 @@ impl JobResult {
         scenarios: usize,
         seeds: usize,
     ) -> Result<JobResult, JobError> {
-        let r: JobResult =
-            serde_json::from_slice(text).map_err(|e| JobError::Undecodable(e.to_string()))?;
+        let r: JobResult = serde_json::from_slice(text).map_err(|e| JobError::Undecodable {
+            message: e.to_string(),
+            line: e.line(),
+            column: e.column(),
+        })?;
         if r.format != FORMAT {
-            return Err(JobError::Undecodable(format!(
-                "format `{}`, expected `{FORMAT}`",
-                r.format
-            )));
+            return Err(JobError::malformed(
+                "format",
+                format!("format `{}`, expected `{FORMAT}`", r.format),
+            ));
         }
         if r.key != key || r.rules != job.rules || r.test != job.test {
             return Err(JobError::Foreign);
         }
         if r.rewards.len() != scenarios {
-            return Err(JobError::Malformed(format!(
-                "{} scenarios, expected {scenarios}",
-                r.rewards.len()
-            )));
+            return Err(JobError::malformed(
+                "rewards",
+                format!("{} scenarios, expected {scenarios}", r.rewards.len()),
+            ));
         }
         if let Some(row) = r.rewards.iter().find(|row| row.len() != seeds) {
-            return Err(JobError::Malformed(format!(
-                "{} seeds, expected {seeds}",
-                row.len()
-            )));
+            return Err(JobError::malformed(
+                "rewards",
+                format!("{} seeds, expected {seeds}", row.len()),
+            ));
         }
         if r.rewards.iter().flatten().any(|x| !x.is_finite()) {
-            return Err(JobError::Malformed("a reward is not a number".to_string()));
+            return Err(JobError::malformed("rewards", "a reward is not a number"));
         }
         if r.checksum != JobResult::checksum(r.key, &r.rewards) {
-            return Err(JobError::Malformed(
-                "checksum mismatch: the file was damaged or edited".to_string(),
+            return Err(JobError::malformed(
+                "checksum",
+                "checksum mismatch: the file was damaged or edited",
             ));
         }
         Ok(r)
@@ -682,11 +742,38 @@ mod tests {
         );
         assert!(matches!(
             JobResult::from_json(text.as_bytes(), &job, r.key, 3, 2),
-            Err(JobError::Malformed(_))
+            Err(JobError::Malformed {
+                field: "rewards",
+                ..
+            })
         ));
         for n in 0..text.len() - 1 {
             assert!(JobResult::from_json(&text.as_bytes()[..n], &job, r.key, 2, 2).is_err());
         }
+    }
+
+    #[test]
+    fn a_refused_job_file_is_labelled_where_it_is_wrong() {
+        let p = parse("").unwrap();
+        let job = p.jobs()[0].clone();
+        let r = job_result(&p, &job, vec![vec![0.5, 0.25]; 2], 0.5);
+        let text = r.to_json();
+        let refused = |text: &str, key| {
+            let e = JobResult::from_json(text.as_bytes(), &job, key, 2, 2).unwrap_err();
+            text[e.span(text)].to_string()
+        };
+        assert_eq!(refused(&text, 9), "\"key\"");
+        let edited = text.replacen("0.25", "0.26", 1);
+        assert_eq!(refused(&edited, r.key), "\"checksum\"");
+        let short = text.replacen("[0.5,0.25]", "[0.5]", 1);
+        assert_eq!(refused(&short, r.key), "\"rewards\"");
+        // Decoding stops at the first character that cannot be JSON here.
+        let broken = text.replacen(":", "=", 1);
+        assert_eq!(refused(&broken, r.key), "=");
+        let two_lines = text
+            .replacen(",", ",\n", 1)
+            .replacen("\"seed\":", "\"seed\":x", 1);
+        assert_eq!(refused(&two_lines, r.key), "x");
     }
 
     proptest::proptest! {
@@ -706,11 +793,19 @@ mod tests {
             let mut bytes = r.to_json().into_bytes();
             let at = at % bytes.len();
             bytes[at] = byte;
-            if let Ok(read) = JobResult::from_json(&bytes, &job, r.key, 6, 2) {
+            match JobResult::from_json(&bytes, &job, r.key, 6, 2) {
                 // Only a change that keeps every checked field (such as a
                 // digit of the wall time) can pass.
-                proptest::prop_assert_eq!(&read.rewards, &r.rewards);
-                proptest::prop_assert_eq!(read.key, r.key);
+                Ok(read) => {
+                    proptest::prop_assert_eq!(&read.rewards, &r.rewards);
+                    proptest::prop_assert_eq!(read.key, r.key);
+                }
+                Err(e) => {
+                    let text = String::from_utf8_lossy(&bytes);
+                    let span = e.span(&text);
+                    proptest::prop_assert!(span.end <= text.len());
+                    proptest::prop_assert!(text.get(span).is_some());
+                }
             }
         }
     }

@@ -15,13 +15,17 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
+use srm_compiler::codes::Code;
+use srm_compiler::diag::Diagnostic;
+use srm_compiler::render;
 use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, DEFAULT_TOML};
 use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, TestedRules};
 use srm_learn::experiment::table::LearnedSummary;
-use srm_learn::experiment::{Job, JobResult, Protocol, Report, Rules, Shard, figures};
+use srm_learn::experiment::{Job, JobError, JobResult, Protocol, Report, Rules, Shard, figures};
 use srm_learn::learn_rules::Learner;
 
+use crate::cmd::check::Color;
 use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
 
 /// Run the paper's experiments: learn, test on every setup, report.
@@ -366,12 +370,34 @@ fn read_job(
     let key = job.key(protocol, rules.hash);
     JobResult::from_json(&bytes, job, key, info.scenarios, protocol.seeds as usize)
         .map(Some)
-        .map_err(|e| {
-            Failure::Input(format!(
-                "{}: {e}; remove it, or pass --fresh to start the experiment over",
-                path.display()
-            ))
-        })
+        .map_err(|e| job_failure(&path, &bytes, &e))
+}
+
+/// Why job file `path` (its `bytes`) cannot be used: a coded diagnostic
+/// labelled in its text (`E709` damaged, `E710` of another job or protocol).
+fn job_failure(path: &Path, bytes: &[u8], e: &JobError) -> Failure {
+    let text = String::from_utf8_lossy(bytes);
+    let (code, label) = match e {
+        JobError::Undecodable { .. } => (Code::JobDamaged, "decoding stops here"),
+        JobError::Malformed { .. } => (Code::JobDamaged, "this field"),
+        JobError::Foreign => (
+            Code::JobForeign,
+            "not the key of this job in this experiment",
+        ),
+    };
+    let d = Diagnostic::new(
+        code,
+        format!(
+            "{e}; remove it (the job runs again), or pass --fresh to start the experiment over"
+        ),
+    )
+    .primary(e.span(&text), label);
+    Failure::Report(render::to_text(
+        &[d],
+        &path.display().to_string(),
+        &text,
+        Color::Auto.enabled(),
+    ))
 }
 
 /// The rulebases under test.
