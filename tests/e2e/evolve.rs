@@ -69,7 +69,12 @@ fn a_finished_run_is_reused_and_a_different_one_refused() {
     let other = write_config(&dir, &TINY.replace("seed = 5", "seed = 7"));
     let o = evolve(&other, &out, &[]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("--fresh"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).starts_with("[E708] Error: cannot reuse or resume from ")
+            && stderr(&o).contains("--fresh"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -120,7 +125,11 @@ fn a_killed_run_resumes_to_the_uninterrupted_result() {
         Some(1),
         "a checkpoint is not silently overwritten"
     );
-    assert!(stderr(&again).contains("--resume"), "{}", stderr(&again));
+    assert!(
+        stderr(&again).contains("unfinished run: pass --resume"),
+        "{}",
+        stderr(&again)
+    );
 
     let resumed = evolve(&config, &cut, &["--resume"]);
     assert!(resumed.status.success(), "{}", stderr(&resumed));

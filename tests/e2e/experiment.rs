@@ -221,7 +221,20 @@ fn an_interrupted_run_resumes_and_foreign_state_is_refused() {
         "{}",
         stderr(&relearn)
     );
+    // --fresh removes the experiment's files, and only those.
+    let mine = [out.join("learning/notes.txt"), out.join("fig1_mine.svg")];
+    for p in &mine {
+        std::fs::write(p, "mine").unwrap();
+    }
     ok(&experiment(&protocol, &out, &["--fresh"]));
+    for p in &mine {
+        assert_eq!(
+            std::fs::read_to_string(p).unwrap(),
+            "mine",
+            "{}",
+            p.display()
+        );
+    }
 }
 
 #[test]

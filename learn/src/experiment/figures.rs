@@ -30,6 +30,16 @@ fn cat(label: impl Into<String>, setup: &'static str, noise: bool) -> Category {
     }
 }
 
+/// The files of Figures 6 to 10, in order: what an experiment may write
+/// besides its tables.
+pub const FILE_NAMES: [&str; 5] = [
+    "fig6_target_positions.svg",
+    "fig7_robot_numbers.svg",
+    "fig8_layouts.svg",
+    "fig9_layouts_and_robots.svg",
+    "fig10_transfer.svg",
+];
+
 /// The figures whose setups were tested (a figure with none is left out).
 pub fn figures(r: &Report) -> Vec<Figure> {
     let label = |setup: &str| {
@@ -39,7 +49,7 @@ pub fn figures(r: &Report) -> Vec<Figure> {
     let layouts = |ids: &[&'static str]| ids.iter().map(|&s| cat(label(s), s, false)).collect();
     let specs: Vec<(&'static str, &str, &str, Vec<Category>)> = vec![
         (
-            "fig6_target_positions.svg",
+            FILE_NAMES[0],
             "Fig. 6: different target positions",
             "setup",
             vec![
@@ -48,7 +58,7 @@ pub fn figures(r: &Report) -> Vec<Figure> {
             ],
         ),
         (
-            "fig7_robot_numbers.svg",
+            FILE_NAMES[1],
             "Fig. 7: increasing robot numbers (8 rooms, 10 targets)",
             "robots",
             vec![
@@ -61,19 +71,19 @@ pub fn figures(r: &Report) -> Vec<Figure> {
             ],
         ),
         (
-            "fig8_layouts.svg",
+            FILE_NAMES[2],
             "Fig. 8: different room layouts",
             "[rooms, robots]",
             layouts(&["1", "4a", "4b", "4c"]),
         ),
         (
-            "fig9_layouts_and_robots.svg",
+            FILE_NAMES[3],
             "Fig. 9: layouts and robot numbers, each next to its scaled-down version",
             "[rooms, robots]",
             layouts(&["4a", "5a", "1", "5b", "4c", "5c"]),
         ),
         (
-            "fig10_transfer.svg",
+            FILE_NAMES[4],
             "Fig. 10: transfer (setup 6), simulation and noise model",
             "setup 6",
             vec![

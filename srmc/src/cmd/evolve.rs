@@ -96,7 +96,8 @@ fn evolve(args: &Args) -> Result<(), Failure> {
 /// A fresh start, or the checkpoint to resume. Without `--resume` or
 /// `--fresh`, a finished run of the same configuration is reused (running it
 /// again would give the same bytes), and any other checkpoint is refused
-/// rather than overwritten.
+/// rather than overwritten: an unfinished one with a hint to resume it, a
+/// damaged or foreign one with its diagnostic.
 fn start_state(
     learner: &Learner,
     config: &Config,
@@ -109,24 +110,25 @@ fn start_state(
             .map_err(|e| checkpoint_failure(path, &bytes, &e, "resume"));
     }
     if path.exists() && !args.fresh {
-        let earlier = std::fs::read(path)
-            .ok()
-            .and_then(|b| Checkpoint::from_bytes(&b, config.fingerprint()).ok());
-        if let Some(done) = earlier.filter(|cp| cp.done) {
-            if !args.quiet {
-                eprintln!(
-                    "{} holds this configuration's finished run: its result follows \
-                     (--fresh runs it again)",
-                    path.display()
-                );
-            }
-            return Ok(done);
+        // One that cannot be resumed either says so (E707, E708).
+        let bytes = std::fs::read(path).map_err(|e| io("read", path, e))?;
+        let earlier = Checkpoint::from_bytes(&bytes, config.fingerprint())
+            .map_err(|e| checkpoint_failure(path, &bytes, &e, "reuse or resume"))?;
+        if !earlier.done {
+            return Err(Failure::Input(format!(
+                "{} holds this configuration's unfinished run: pass --resume to continue it, \
+                 or --fresh to start over",
+                path.display()
+            )));
         }
-        return Err(Failure::Input(format!(
-            "{} holds the checkpoint of an unfinished or different run: pass --resume to \
-             continue it, or --fresh to start over",
-            path.display()
-        )));
+        if !args.quiet {
+            eprintln!(
+                "{} holds this configuration's finished run: its result follows \
+                 (--fresh runs it again)",
+                path.display()
+            );
+        }
+        return Ok(earlier);
     }
     learner
         .initial()

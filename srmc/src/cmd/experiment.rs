@@ -62,8 +62,14 @@ pub struct Args {
     quiet: bool,
 }
 
+const LEARNING: &str = "learning";
 const CHECKPOINT: &str = "learning/checkpoint.srmck";
+const LOG: &str = "learning/log.csv";
+const CURVE: &str = "learning/curve.svg";
+const LEARNED: &str = "learned.srm";
 const JOBS: &str = "jobs";
+/// The report's tables, besides the figures.
+const REPORT_FILES: [&str; 4] = ["results.md", "results.csv", "scenarios.csv", "timings.csv"];
 
 pub fn run(args: Args) -> ExitCode {
     let started = Instant::now();
@@ -229,29 +235,48 @@ fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
 }
 
-/// The files of an experiment that `--fresh` removes: its state and report.
-fn state_paths(out: &Path) -> Vec<PathBuf> {
-    let mut paths = vec![
-        out.join("learning"),
-        out.join(JOBS),
-        out.join("learned.srm"),
-    ];
-    for f in ["results.md", "results.csv", "scenarios.csv", "timings.csv"] {
-        paths.push(out.join(f));
-    }
-    if let Ok(entries) = std::fs::read_dir(out) {
-        let mut figs: Vec<PathBuf> = entries
+/// The files of an experiment that `--fresh` removes: its state and report,
+/// by name, and nothing else the folder holds.
+fn state_files(out: &Path) -> Vec<PathBuf> {
+    let mut paths: Vec<PathBuf> = [CHECKPOINT, LOG, CURVE, LEARNED]
+        .into_iter()
+        .chain(REPORT_FILES)
+        .chain(figures::FILE_NAMES)
+        .map(|f| out.join(f))
+        .collect();
+    let prefixes = [Rules::Learned, Rules::Apriori].map(|r| format!("{}-", r.name()));
+    if let Ok(entries) = std::fs::read_dir(out.join(JOBS)) {
+        let mut jobs: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| {
-                p.file_name()
-                    .and_then(|n| n.to_str())
-                    .is_some_and(|n| n.starts_with("fig") && n.ends_with(".svg"))
+                p.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
+                    n.ends_with(".json") && prefixes.iter().any(|pre| n.starts_with(pre))
+                })
             })
             .collect();
-        figs.sort();
-        paths.extend(figs);
+        jobs.sort();
+        paths.extend(jobs);
     }
     paths
+}
+
+/// Removes the experiment in `out` (`--fresh`): its files, then its folders
+/// if that left them empty.
+fn remove_experiment(out: &Path) -> Result<(), Failure> {
+    let gone = |r: std::io::Result<()>, p: &Path| match r {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io("remove", p, e)),
+        _ => Ok(()),
+    };
+    for p in state_files(out) {
+        gone(std::fs::remove_file(&p), &p)?;
+    }
+    for dir in [out.join(LEARNING), out.join(JOBS)] {
+        // A folder that still holds files of the user's stays.
+        if std::fs::read_dir(&dir).is_ok_and(|mut d| d.next().is_none()) {
+            gone(std::fs::remove_dir(&dir), &dir)?;
+        }
+    }
+    Ok(())
 }
 
 /// Creates the output folder; refuses to run over an earlier experiment
@@ -260,25 +285,14 @@ fn state_paths(out: &Path) -> Vec<PathBuf> {
 fn prepare_folder(out: &Path, args: &Args) -> Result<(), Failure> {
     let earlier = out.join(CHECKPOINT).exists() || out.join(JOBS).exists();
     if args.fresh {
-        for p in state_paths(out) {
-            let removed = if p.is_dir() {
-                std::fs::remove_dir_all(&p)
-            } else {
-                std::fs::remove_file(&p)
-            };
-            match removed {
-                Ok(()) => {}
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(e) => return Err(io("remove", &p, e)),
-            }
-        }
+        remove_experiment(out)?;
     } else if earlier && !(args.resume || args.shard.is_some() || args.merge || args.learn_only) {
         return Err(Failure::Input(format!(
             "{} holds an earlier experiment: pass --resume to continue it, or --fresh to start over",
             out.display()
         )));
     }
-    for dir in [out.join("learning"), out.join(JOBS)] {
+    for dir in [out.join(LEARNING), out.join(JOBS)] {
         std::fs::create_dir_all(&dir).map_err(|e| io("create", &dir, e))?;
     }
     Ok(())
@@ -348,9 +362,9 @@ fn write_learning_outputs(out: &Path, state: &Checkpoint, setup: &Setup) -> Resu
             config.setup, config.seed
         ),
     )?;
-    learning::write(&out.join("learned.srm"), outputs.best.as_bytes())?;
-    learning::write(&out.join("learning/log.csv"), outputs.log.as_bytes())?;
-    learning::write(&out.join("learning/curve.svg"), outputs.curve.as_bytes())?;
+    learning::write(&out.join(LEARNED), outputs.best.as_bytes())?;
+    learning::write(&out.join(LOG), outputs.log.as_bytes())?;
+    learning::write(&out.join(CURVE), outputs.curve.as_bytes())?;
     Ok(())
 }
 
@@ -470,16 +484,17 @@ fn write_report(
         };
         timings.push_str(&format!("{},{:.3}\n", job.id(), r.seconds));
     }
-    let mut files = vec![
-        ("results.md".to_string(), report.markdown()),
-        ("results.csv".to_string(), report.csv()),
-        ("scenarios.csv".to_string(), report.scenarios_csv()),
-        ("timings.csv".to_string(), timings),
+    let tables = [
+        report.markdown(),
+        report.csv(),
+        report.scenarios_csv(),
+        timings,
     ];
+    let mut files: Vec<(&str, String)> = REPORT_FILES.into_iter().zip(tables).collect();
     files.extend(
         figures::figures(report)
             .into_iter()
-            .map(|f| (f.file.to_string(), f.svg)),
+            .map(|f| (f.file, f.svg)),
     );
     for (file, text) in &files {
         let path = out.join(file);
@@ -496,6 +511,6 @@ fn write_report(
             .collect();
         println!("setup {}: {}", row.name(), cells.join(", "));
     }
-    println!("report: {}", out.join("results.md").display());
+    println!("report: {}", out.join(REPORT_FILES[0]).display());
     Ok(())
 }
