@@ -45,6 +45,26 @@ impl Failure {
     }
 }
 
+/// The most worker threads `--threads` takes.
+const MAX_THREADS: i64 = 256;
+
+/// `--threads`: 1 to [`MAX_THREADS`].
+pub fn threads_arg() -> clap::builder::RangedI64ValueParser<u16> {
+    clap::value_parser!(u16).range(1..=MAX_THREADS)
+}
+
+/// Starts `threads` worker threads for the parallel evaluation, or one per
+/// core if not given.
+pub fn start_threads(threads: Option<u16>) -> Result<(), Failure> {
+    let Some(n) = threads else {
+        return Ok(());
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n.into())
+        .build_global()
+        .map_err(|e| Failure::Io(format!("cannot start {n} threads: {e}")))
+}
+
 /// The errors of configuration file `name` (text `src`) as coded
 /// diagnostics, in the order of the file: `E801` where it is not TOML, a key
 /// is unknown or a value has the wrong type, `E802` for a value not allowed.

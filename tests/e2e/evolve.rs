@@ -87,6 +87,11 @@ fn results_do_not_depend_on_the_thread_count() {
     let read = |d: &Path| std::fs::read(d.join("best.srm")).unwrap();
     assert_eq!(read(&one), read(&two));
     assert_eq!(log_without_times(&one), log_without_times(&two));
+    for bad in ["0", "100000"] {
+        let o = evolve(&config, &dir.join("bad"), &["--threads", bad]);
+        assert_eq!(o.status.code(), Some(2), "--threads {bad}");
+        assert!(stderr(&o).contains("1..=256"), "{}", stderr(&o));
+    }
 }
 
 #[test]

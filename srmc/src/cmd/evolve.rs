@@ -26,9 +26,9 @@ pub struct Args {
     /// Start afresh even if the output folder holds a checkpoint (it is replaced).
     #[arg(long, conflicts_with = "resume")]
     fresh: bool,
-    /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long)]
-    threads: Option<usize>,
+    /// Worker threads, 1 to 256 (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = learning::threads_arg())]
+    threads: Option<u16>,
     /// No progress bar and no per-generation lines.
     #[arg(long, short)]
     quiet: bool,
@@ -57,12 +57,7 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     let setups = srm_learn::sim_eval::setup_catalogue();
     let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
     let config = Config::parse(&src, &known).map_err(|e| config_failure(&e, &name, &src))?;
-    if let Some(n) = args.threads {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
-            .build_global()
-            .map_err(|e| Failure::Io(format!("cannot start {n} threads: {e}")))?;
-    }
+    learning::start_threads(args.threads)?;
 
     let vocab = srm_compiler::check::standard_vocabulary();
     let apriori = srm_learn::apriori_rules().map_err(Failure::Input)?;

@@ -54,9 +54,9 @@ pub struct Args {
     /// Only merge the shards' job results into the report (every job must be done).
     #[arg(long, conflicts_with = "shard")]
     merge: bool,
-    /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long)]
-    threads: Option<usize>,
+    /// Worker threads, 1 to 256 (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = learning::threads_arg())]
+    threads: Option<u16>,
     /// No progress bars.
     #[arg(long, short)]
     quiet: bool,
@@ -139,12 +139,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
 
 fn experiment(args: &Args) -> Result<(), Failure> {
     let setup = read_setup(args)?;
-    if let Some(n) = args.threads {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
-            .build_global()
-            .map_err(|e| Failure::Io(format!("cannot start {n} threads: {e}")))?;
-    }
+    learning::start_threads(args.threads)?;
     let out = &args.out;
     prepare_folder(out, args)?;
 
