@@ -4,6 +4,12 @@
 //! `examples/evolve/setup1.toml`, which is also the embedded default
 //! ([`DEFAULT_TOML`]). Unknown keys, wrong types and out-of-range values are
 //! errors that name the key and its line, reported before any work starts.
+//!
+//! Every count has an upper bound besides its lower one (the `MAX_*`
+//! constants below), so that no value of the right type makes the learner
+//! allocate beyond any memory or run for ever: each is a hundred times the
+//! paper's value or more, far beyond what a run that finishes in days uses,
+//! and a value above it is an `E802` error like any other.
 
 use std::ops::Range;
 
@@ -14,6 +20,26 @@ use crate::create::{Operator, OperatorRates};
 
 /// The paper's setup 1 configuration, `examples/evolve/setup1.toml`.
 pub const DEFAULT_TOML: &str = include_str!("../../examples/evolve/setup1.toml");
+
+/// The most rulebases in `ga.population` (the paper: 10). Each is simulated
+/// `1 + rl.max_episodes + scenarios` times per generation.
+pub const MAX_POPULATION: usize = 10_000;
+/// The most `ga.generations` (the paper: 15); the log keeps a row of each.
+pub const MAX_GENERATIONS: usize = 10_000;
+/// The most `ga.initial_random_rules` (the default: 6): the initial
+/// rulebases hold them all until the first deletion.
+pub const MAX_INITIAL_RANDOM_RULES: usize = 1_000;
+/// The most `ga.create_per_generation` (the default: 4).
+pub const MAX_CREATE_PER_GENERATION: usize = 1_000;
+/// The largest rule cap `ga.max_rules` (the default: 32): a rulebase of this
+/// many rules is compiled and matched on every step of every robot.
+pub const MAX_RULE_CAP: usize = 1_000;
+/// The most `ga.crossover_rules` (the default: 2); no more than a rulebase
+/// can hold.
+pub const MAX_CROSSOVER_RULES: usize = MAX_RULE_CAP;
+/// The most `rl.max_episodes` (the paper's MAX_EPISODES: 4), simulated per
+/// rulebase per generation.
+pub const MAX_RL_EPISODES: usize = 1_000;
 
 /// A validated configuration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -95,7 +121,53 @@ struct RawConfig {
     ga: RawGa,
     #[serde(default)]
     rl: RawRl,
-    operators: Option<Spanned<OperatorRates>>,
+    operators: Option<Spanned<RawOperators>>,
+}
+
+/// `[operators]`, each rate with its span.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOperators {
+    widen_interval: Option<Spanned<f64>>,
+    narrow_interval: Option<Spanned<f64>>,
+    add_predicate: Option<Spanned<f64>>,
+    drop_predicate: Option<Spanned<f64>>,
+    add_exist: Option<Spanned<f64>>,
+    drop_exist: Option<Spanned<f64>>,
+    change_action: Option<Spanned<f64>>,
+    mutate_params: Option<Spanned<f64>>,
+}
+
+impl RawOperators {
+    /// The rate of mutation `op` as written, if it is.
+    fn get(&self, op: Operator) -> Option<&Spanned<f64>> {
+        match op {
+            Operator::Apriori | Operator::Random | Operator::Cover => None,
+            Operator::WidenInterval => self.widen_interval.as_ref(),
+            Operator::NarrowInterval => self.narrow_interval.as_ref(),
+            Operator::AddPredicate => self.add_predicate.as_ref(),
+            Operator::DropPredicate => self.drop_predicate.as_ref(),
+            Operator::AddExist => self.add_exist.as_ref(),
+            Operator::DropExist => self.drop_exist.as_ref(),
+            Operator::ChangeAction => self.change_action.as_ref(),
+            Operator::MutateParams => self.mutate_params.as_ref(),
+        }
+    }
+}
+
+/// The rate of mutation `op` in `rates`.
+fn rate_mut(rates: &mut OperatorRates, op: Operator) -> Option<&mut f64> {
+    match op {
+        Operator::Apriori | Operator::Random | Operator::Cover => None,
+        Operator::WidenInterval => Some(&mut rates.widen_interval),
+        Operator::NarrowInterval => Some(&mut rates.narrow_interval),
+        Operator::AddPredicate => Some(&mut rates.add_predicate),
+        Operator::DropPredicate => Some(&mut rates.drop_predicate),
+        Operator::AddExist => Some(&mut rates.add_exist),
+        Operator::DropExist => Some(&mut rates.drop_exist),
+        Operator::ChangeAction => Some(&mut rates.change_action),
+        Operator::MutateParams => Some(&mut rates.mutate_params),
+    }
 }
 
 #[derive(Deserialize, Default)]
@@ -210,12 +282,18 @@ pub(crate) fn toml_error(e: toml::de::Error) -> Vec<ConfigError> {
     }]
 }
 
-fn at_least<T: PartialOrd + std::fmt::Display>(min: T) -> impl Fn(&T) -> Result<(), String> {
+/// Accepts the values from `min` to `max`.
+pub(crate) fn within<T: PartialOrd + std::fmt::Display>(
+    min: T,
+    max: T,
+) -> impl Fn(&T) -> Result<(), String> {
     move |v| {
-        if *v >= min {
-            Ok(())
-        } else {
+        if *v < min {
             Err(format!("must be at least {min} (got {v})"))
+        } else if *v > max {
+            Err(format!("must be at most {max} (got {v})"))
+        } else {
+            Ok(())
         }
     }
 }
@@ -223,6 +301,45 @@ fn at_least<T: PartialOrd + std::fmt::Display>(min: T) -> impl Fn(&T) -> Result<
 /// Accepts any value of the type.
 fn any<T>(_: &T) -> Result<(), String> {
     Ok(())
+}
+
+/// Setup ids for a message, in their natural order (`3` before `3-15`,
+/// `3-15` before `3-20`, `5c` before `6`), each once, comma-separated.
+pub fn setup_list<'a>(ids: impl IntoIterator<Item = &'a str>) -> String {
+    let mut ids: Vec<&str> = ids.into_iter().collect();
+    ids.sort_by(|a, b| natural_order(a, b));
+    ids.dedup();
+    ids.join(", ")
+}
+
+/// Compares the runs of digits of `a` and `b` by value and the rest by
+/// character: `2` < `10`, `3` < `3-15` < `3-20` < `4a`.
+fn natural_order(a: &str, b: &str) -> std::cmp::Ordering {
+    /// The first run of `s`: all digits or none, and the rest.
+    fn run(s: &str) -> (&str, &str) {
+        let digits = s.starts_with(|c: char| c.is_ascii_digit());
+        let end = s
+            .find(|c: char| c.is_ascii_digit() != digits)
+            .unwrap_or(s.len());
+        s.split_at(end)
+    }
+    let (mut a, mut b) = (a, b);
+    while !a.is_empty() && !b.is_empty() {
+        let ((ra, rest_a), (rb, rest_b)) = (run(a), run(b));
+        let both_digits = ra.starts_with(|c: char| c.is_ascii_digit())
+            && rb.starts_with(|c: char| c.is_ascii_digit());
+        let order = if both_digits {
+            let (ta, tb) = (ra.trim_start_matches('0'), rb.trim_start_matches('0'));
+            ta.len().cmp(&tb.len()).then(ta.cmp(tb)).then(ra.cmp(rb))
+        } else {
+            ra.cmp(rb)
+        };
+        if order.is_ne() {
+            return order;
+        }
+        (a, b) = (rest_a, rest_b);
+    }
+    a.len().cmp(&b.len())
 }
 
 fn unit_interval(v: &f64) -> Result<(), String> {
@@ -246,8 +363,8 @@ impl Config {
             if known_setups.iter().any(|(id, _)| id == s) {
                 Ok(())
             } else {
-                let ids: Vec<&str> = known_setups.iter().map(|(id, _)| *id).collect();
-                Err(format!("no setup `{s}`; the setups are {}", ids.join(", ")))
+                let ids = setup_list(known_setups.iter().map(|(id, _)| *id));
+                Err(format!("no setup `{s}`; the setups are {ids}"))
             }
         });
         let n_scenarios = known_setups
@@ -257,6 +374,10 @@ impl Config {
         c.scenarios = (0..n_scenarios).collect();
         // Scenarios are checked against a setup that exists.
         if setup_known {
+            let setup = match raw.setup {
+                Some(_) => c.setup.clone(),
+                None => format!("{} (the default)", c.setup),
+            };
             errors.take(
                 &mut c.scenarios,
                 &raw.scenarios,
@@ -267,8 +388,7 @@ impl Config {
                     }
                     match v.iter().find(|&&k| k >= n_scenarios) {
                         Some(k) => Err(format!(
-                            "setup {} has scenarios 0 to {} (got {k})",
-                            c.setup,
+                            "setup {setup} has scenarios 0 to {} (got {k})",
                             n_scenarios.saturating_sub(1)
                         )),
                         None => Ok(()),
@@ -279,29 +399,29 @@ impl Config {
         c.noise = raw.noise.unwrap_or(c.noise);
 
         let (g, rg) = (&mut c.ga, &raw.ga);
-        errors.take(
+        let population_ok = errors.take(
             &mut g.population,
             &rg.population,
             "ga.population",
-            at_least(2),
+            within(2, MAX_POPULATION),
         );
         errors.take(
             &mut g.generations,
             &rg.generations,
             "ga.generations",
-            at_least(1),
+            within(1, MAX_GENERATIONS),
         );
         errors.take(
             &mut g.initial_random_rules,
             &rg.initial_random_rules,
             "ga.initial_random_rules",
-            any,
+            within(0, MAX_INITIAL_RANDOM_RULES),
         );
         errors.take(
             &mut g.create_per_generation,
             &rg.create_per_generation,
             "ga.create_per_generation",
-            any,
+            within(0, MAX_CREATE_PER_GENERATION),
         );
         errors.take(
             &mut g.cover_fraction,
@@ -309,7 +429,12 @@ impl Config {
             "ga.cover_fraction",
             unit_interval,
         );
-        errors.take(&mut g.max_rules, &rg.max_rules, "ga.max_rules", at_least(1));
+        errors.take(
+            &mut g.max_rules,
+            &rg.max_rules,
+            "ga.max_rules",
+            within(1, MAX_RULE_CAP),
+        );
         errors.take(
             &mut g.delete_below,
             &rg.delete_below,
@@ -326,18 +451,24 @@ impl Config {
             &mut g.crossover_rules,
             &rg.crossover_rules,
             "ga.crossover_rules",
-            any,
+            within(0, MAX_CROSSOVER_RULES),
         );
-        let population = g.population;
-        errors.take(&mut g.elitism, &rg.elitism, "ga.elitism", |v: &usize| {
-            if *v < population {
-                Ok(())
-            } else {
-                Err(format!(
-                    "must be less than ga.population ({population}), got {v}"
-                ))
-            }
-        });
+        // Elitism is checked against the population in effect; not at all
+        // when the population is itself in error.
+        if population_ok {
+            let population = g.population;
+            let what = match rg.population {
+                Some(_) => population.to_string(),
+                None => format!("{population}, the default"),
+            };
+            errors.take(&mut g.elitism, &rg.elitism, "ga.elitism", |v: &usize| {
+                if *v < population {
+                    Ok(())
+                } else {
+                    Err(format!("must be less than ga.population ({what}), got {v}"))
+                }
+            });
+        }
         errors.take(
             &mut g.stop_at_fitness,
             &rg.stop_at_fitness,
@@ -350,7 +481,7 @@ impl Config {
             &mut r.max_episodes,
             &rr.max_episodes,
             "rl.max_episodes",
-            any,
+            within(0, MAX_RL_EPISODES),
         );
         errors.take(
             &mut r.learning_rate,
@@ -372,28 +503,35 @@ impl Config {
         );
 
         if let Some(ops) = &raw.operators {
-            let rates = ops.get_ref();
-            let mut total = 0.0;
+            let mut all_ok = true;
             for op in Operator::MUTATIONS {
-                let v = rates.rate(op);
-                let raw_v = rates.written(op);
-                if !(raw_v.is_finite() && raw_v >= 0.0) {
-                    errors.push(
-                        &format!("operators.{}", op.name()),
-                        ops.span(),
-                        format!("must be a non-negative number (got {raw_v})"),
-                    );
-                }
-                total += v;
+                let slot = rate_mut(&mut c.operators, op).expect("a mutation has a rate");
+                all_ok &= errors.take(
+                    slot,
+                    &ops.get_ref().get(op).cloned(),
+                    &format!("operators.{}", op.name()),
+                    |v: &f64| {
+                        if v.is_finite() && *v >= 0.0 {
+                            Ok(())
+                        } else {
+                            Err(format!("must be a non-negative number (got {v})"))
+                        }
+                    },
+                );
             }
-            if total <= 0.0 {
+            // Whether any rate is positive says nothing while one of them
+            // is itself in error.
+            let total: f64 = Operator::MUTATIONS
+                .iter()
+                .map(|&op| c.operators.rate(op))
+                .sum();
+            if all_ok && total <= 0.0 {
                 errors.push(
                     "operators",
                     ops.span(),
                     "at least one mutation operator needs a positive rate".to_string(),
                 );
             }
-            c.operators = rates.clone();
         }
         errors.or_value(c)
     }
@@ -480,6 +618,122 @@ mod tests {
         let (key, text) = error("setup = \"5c\"\nscenarios = [0, 2]\n");
         assert_eq!(key, "scenarios");
         assert!(text.contains("0 to 1"), "{text}");
+    }
+
+    /// Every error as `key: text of its span: message`.
+    fn errors(src: &str) -> Vec<String> {
+        Config::parse(src, SETUPS)
+            .unwrap_err()
+            .iter()
+            .map(|e| {
+                format!(
+                    "{}: {}: {}",
+                    e.key,
+                    &src[e.span.clone().unwrap()],
+                    e.message
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn huge_counts_are_errors_on_their_values_all_at_once() {
+        let huge = 100_000_000_000usize;
+        let src = format!(
+            "[ga]\npopulation = {huge}\ngenerations = {huge}\ninitial_random_rules = {huge}\n\
+             create_per_generation = {huge}\nmax_rules = {huge}\ncrossover_rules = {huge}\n\
+             [rl]\nmax_episodes = {huge}\nlearning_rate = 0\n"
+        );
+        let at_most =
+            |key: &str, max: usize| format!("{key}: {huge}: must be at most {max} (got {huge})");
+        assert_eq!(
+            errors(&src),
+            [
+                at_most("ga.population", MAX_POPULATION),
+                at_most("ga.generations", MAX_GENERATIONS),
+                at_most("ga.initial_random_rules", MAX_INITIAL_RANDOM_RULES),
+                at_most("ga.create_per_generation", MAX_CREATE_PER_GENERATION),
+                at_most("ga.max_rules", MAX_RULE_CAP),
+                at_most("ga.crossover_rules", MAX_CROSSOVER_RULES),
+                at_most("rl.max_episodes", MAX_RL_EPISODES),
+                "rl.learning_rate: 0: must be in (0, 1] (got 0)".to_string(),
+            ]
+        );
+        // The bounds themselves are allowed.
+        let src = format!(
+            "[ga]\npopulation = {MAX_POPULATION}\ngenerations = {MAX_GENERATIONS}\n\
+             initial_random_rules = {MAX_INITIAL_RANDOM_RULES}\n\
+             create_per_generation = {MAX_CREATE_PER_GENERATION}\nmax_rules = {MAX_RULE_CAP}\n\
+             crossover_rules = {MAX_CROSSOVER_RULES}\n[rl]\nmax_episodes = {MAX_RL_EPISODES}\n"
+        );
+        let c = Config::parse(&src, SETUPS).unwrap();
+        assert_eq!(c.ga.population, MAX_POPULATION);
+        assert_eq!(c.rl.max_episodes, MAX_RL_EPISODES);
+    }
+
+    #[test]
+    fn operator_errors_label_the_value() {
+        assert_eq!(
+            errors("[operators]\nadd_exist = 2\nwiden_interval = -1.0\ndrop_exist = nan\n"),
+            [
+                "operators.widen_interval: -1.0: must be a non-negative number (got -1)",
+                "operators.drop_exist: nan: must be a non-negative number (got NaN)",
+            ]
+        );
+        // All rates zero is the table's error, but not while a rate is
+        // itself wrong.
+        let zeros = "widen_interval = 0\nnarrow_interval = 0\nadd_predicate = 0\n\
+                     drop_predicate = 0\nadd_exist = 0\ndrop_exist = 0\nchange_action = 0\n";
+        assert_eq!(
+            errors(&format!("[operators]\n{zeros}mutate_params = 0\n")),
+            ["operators: [operators]: at least one mutation operator needs a positive rate"]
+        );
+        assert_eq!(
+            errors(&format!("[operators]\n{zeros}mutate_params = -2\n")),
+            ["operators.mutate_params: -2: must be a non-negative number (got -2)"]
+        );
+    }
+
+    #[test]
+    fn elitism_is_checked_against_the_population_in_effect() {
+        assert_eq!(
+            errors("[ga]\npopulation = 0\nelitism = 11\n"),
+            ["ga.population: 0: must be at least 2 (got 0)"],
+            "no consequence of the population's own error"
+        );
+        assert_eq!(
+            errors("[ga]\npopulation = 4\nelitism = 4\n"),
+            ["ga.elitism: 4: must be less than ga.population (4), got 4"]
+        );
+        assert_eq!(
+            errors("[ga]\nelitism = 10\n"),
+            ["ga.elitism: 10: must be less than ga.population (10, the default), got 10"]
+        );
+        assert_eq!(
+            Config::parse("[ga]\npopulation = 40\nelitism = 12\n", SETUPS)
+                .unwrap()
+                .ga
+                .elitism,
+            12
+        );
+        assert_eq!(
+            errors("scenarios = [6]\n"),
+            ["scenarios: [6]: setup 1 (the default) has scenarios 0 to 5 (got 6)"]
+        );
+    }
+
+    #[test]
+    fn setup_lists_are_in_their_natural_order() {
+        let ids = [
+            "1", "2", "3-15", "3-20", "3-35", "4a", "5c", "6", "3", "10", "3-5", "2",
+        ];
+        assert_eq!(
+            setup_list(ids),
+            "1, 2, 3, 3-5, 3-15, 3-20, 3-35, 4a, 5c, 6, 10"
+        );
+        let setups = [("1", 6), ("6", 5), ("3-15", 6), ("3", 30)];
+        let e = &Config::parse("setup = \"7\"\n", &setups).unwrap_err()[0];
+        assert_eq!(e.message, "no setup `7`; the setups are 1, 3, 3-15, 6");
     }
 
     #[test]

@@ -4,8 +4,12 @@
 //! at once.
 
 use proptest::prelude::*;
-use srm_learn::config::{Config, ConfigError};
+use srm_learn::config::{
+    Config, ConfigError, MAX_CREATE_PER_GENERATION, MAX_CROSSOVER_RULES, MAX_GENERATIONS,
+    MAX_INITIAL_RANDOM_RULES, MAX_POPULATION, MAX_RL_EPISODES, MAX_RULE_CAP,
+};
 use srm_learn::experiment::Protocol;
+use srm_learn::experiment::protocol::MAX_SEEDS;
 
 const SETUPS: &[(&str, usize)] = &[("1", 6), ("3-15", 6), ("5c", 2)];
 
@@ -29,6 +33,10 @@ const PIECES: &[&str] = &[
     "population = 0\n",
     "generations = 15\n",
     "generations = 99999999999999999999\n",
+    "population = 100000000000\n",
+    "initial_random_rules = 100000000000\n",
+    "max_rules = 100000000000\n",
+    "max_episodes = 100000000000\n",
     "max_rules = 1\n",
     "delete_below = 0.05\n",
     "delete_below = nan\n",
@@ -43,6 +51,7 @@ const PIECES: &[&str] = &[
     "change_action = 0\n",
     "seeds = 10\n",
     "seeds = 0\n",
+    "seeds = 100000000000\n",
     "setups = [\"1\", \"3-15\"]\n",
     "setups = [\"nope\"]\n",
     "noisy = [\"5c\"]\n",
@@ -83,6 +92,13 @@ proptest! {
         match Config::parse(&src, SETUPS) {
             Ok(c) => {
                 prop_assert!(c.ga.population >= 1 && c.ga.elitism < c.ga.population, "{c:?}");
+                // Every count is within its bound.
+                let g = &c.ga;
+                prop_assert!(g.population <= MAX_POPULATION && g.generations <= MAX_GENERATIONS);
+                prop_assert!(g.initial_random_rules <= MAX_INITIAL_RANDOM_RULES);
+                prop_assert!(g.create_per_generation <= MAX_CREATE_PER_GENERATION);
+                prop_assert!(g.max_rules <= MAX_RULE_CAP && g.crossover_rules <= MAX_CROSSOVER_RULES);
+                prop_assert!(c.rl.max_episodes <= MAX_RL_EPISODES);
                 prop_assert!(!c.scenarios.is_empty());
             }
             Err(e) => prop_assert!(located(&e, &src), "{e:?} in\n{src}"),
@@ -95,7 +111,10 @@ proptest! {
     ) {
         let src = pieces.concat();
         match Protocol::parse(&src, SETUPS) {
-            Ok(p) => prop_assert!(p.seeds >= 1 && p.alpha > 0.0 && p.alpha < 1.0, "{p:?}"),
+            Ok(p) => prop_assert!(
+                (1..=MAX_SEEDS).contains(&p.seeds) && p.alpha > 0.0 && p.alpha < 1.0,
+                "{p:?}"
+            ),
             Err(e) => prop_assert!(located(&e, &src), "{e:?} in\n{src}"),
         }
     }
@@ -135,7 +154,7 @@ fn every_wrong_value_is_reported_at_once() {
     assert_eq!(
         messages,
         [
-            "seeds: must be at least 1",
+            "seeds: must be at least 1 (got 0)",
             "alpha: must be between 0 and 1 (got 2)",
             "setups: no setup `nope`; the setups are 1, 3-15, 5c",
             "setups: setup `1` is listed twice",

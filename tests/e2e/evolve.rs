@@ -214,3 +214,39 @@ fn a_bad_config_names_the_key_and_line_before_any_work() {
     );
     assert!(!out.exists(), "nothing was written");
 }
+
+#[test]
+fn huge_counts_are_e802_errors_not_crashes() {
+    let dir = temp_dir("evolve-huge-counts");
+    let config = write_config(
+        &dir,
+        "[ga]\npopulation = 100000000000\ninitial_random_rules = 100000000000\n\
+         max_rules = 100000000000\n[operators]\nwiden_interval = -1.0\n",
+    );
+    let out = dir.join("out");
+    let o = evolve(&config, &out, &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert_eq!(err.matches("[E802] Error: ").count(), 4, "{err}");
+    for (at, message) in [
+        (
+            "config.toml:2:14",
+            "`ga.population`: must be at most 10000 (got 100000000000)",
+        ),
+        (
+            "config.toml:3:24",
+            "`ga.initial_random_rules`: must be at most 1000",
+        ),
+        ("config.toml:4:13", "`ga.max_rules`: must be at most 1000"),
+        (
+            "config.toml:6:18",
+            "`operators.widen_interval`: must be a non-negative number (got -1)",
+        ),
+    ] {
+        assert!(
+            err.contains(at) && err.contains(message),
+            "{at} {message}: {err}"
+        );
+    }
+    assert!(!out.exists(), "nothing was written");
+}

@@ -1,6 +1,7 @@
 //! End-to-end tests of `srmc`: each module drives the built binary on files
 //! and checks its output and exit code.
 
+mod assess;
 mod build;
 mod check;
 mod disasm;

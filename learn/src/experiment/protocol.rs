@@ -10,7 +10,7 @@ use srm_runtime::Program;
 use toml::Spanned;
 
 use crate::assess::rewards;
-use crate::config::{ConfigError, Errors, toml_error};
+use crate::config::{ConfigError, Errors, setup_list, toml_error, within};
 use crate::rulebase::Rulebase;
 use crate::sim_eval::SimEvaluator;
 
@@ -24,6 +24,12 @@ const FORMAT: &str = "srm-experiment-job/2";
 pub const TABLE1_SETUPS: &[&str] = &[
     "1", "2", "3-15", "3-20", "3-25", "3-30", "3-35", "4a", "4b", "4c", "5a", "5b", "5c", "6",
 ];
+
+/// The most `seeds` of a protocol, and of `srmc assess --seeds` (the
+/// default: 10): every test simulates each scenario this many times, and a
+/// job's result file holds a reward per scenario and seed; the spread of the
+/// mean is long settled by then.
+pub const MAX_SEEDS: u64 = 10_000;
 
 /// A validated protocol.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -129,8 +135,8 @@ struct RawProtocol {
     learning: Option<Spanned<String>>,
     seed: Option<u64>,
     seeds: Option<Spanned<u64>>,
-    setups: Option<Spanned<Vec<String>>>,
-    noisy: Option<Spanned<Vec<String>>>,
+    setups: Option<Spanned<Vec<Spanned<String>>>>,
+    noisy: Option<Spanned<Vec<Spanned<String>>>>,
     apriori: Option<bool>,
     alpha: Option<Spanned<f64>>,
 }
@@ -143,10 +149,7 @@ impl Protocol {
         let raw: RawProtocol = toml::from_str(src).map_err(toml_error)?;
         let mut errors = Errors::default();
         let mut seeds = 10;
-        errors.take(&mut seeds, &raw.seeds, "seeds", |&n| match n {
-            0 => Err("must be at least 1".to_string()),
-            _ => Ok(()),
-        });
+        errors.take(&mut seeds, &raw.seeds, "seeds", within(1, MAX_SEEDS));
         let mut alpha = 0.05;
         errors.take(&mut alpha, &raw.alpha, "alpha", |&v| {
             if v > 0.0 && v < 1.0 {
@@ -155,14 +158,16 @@ impl Protocol {
                 Err(format!("must be between 0 and 1 (got {v})"))
             }
         });
-        // The setups of a list, `3` expanded, each listed once.
-        let expand = |errors: &mut Errors, key: &str, list: &Spanned<Vec<String>>| {
+        // The setups of a list, `3` expanded, each listed once; an error
+        // labels the element at fault.
+        let expand = |errors: &mut Errors, key: &str, list: &Spanned<Vec<Spanned<String>>>| {
             let mut out = Vec::new();
-            for id in list.get_ref() {
+            for element in list.get_ref() {
+                let id = element.get_ref();
                 if !known_setups.iter().any(|(k, _)| k == id) {
-                    let ids: Vec<&str> = known_setups.iter().map(|(k, _)| *k).collect();
-                    let message = format!("no setup `{id}`; the setups are {}", ids.join(", "));
-                    errors.push(key, list.span(), message);
+                    let ids = setup_list(known_setups.iter().map(|(k, _)| *k));
+                    let message = format!("no setup `{id}`; the setups are {ids}");
+                    errors.push(key, element.span(), message);
                     continue;
                 }
                 let ids: Vec<String> = if id == "3" {
@@ -176,7 +181,7 @@ impl Protocol {
                 };
                 for id in ids {
                     if out.contains(&id) {
-                        errors.push(key, list.span(), format!("setup `{id}` is listed twice"));
+                        errors.push(key, element.span(), format!("setup `{id}` is listed twice"));
                     } else {
                         out.push(id);
                     }
@@ -662,6 +667,61 @@ mod tests {
         }
         assert_eq!(parse("sedes = 3").unwrap_err()[0].key, "");
         assert!(parse("seeds = \"ten\"").is_err());
+    }
+
+    /// Every error as `key: text of its span: message`.
+    fn errors(src: &str) -> Vec<String> {
+        parse(src)
+            .unwrap_err()
+            .iter()
+            .map(|e| {
+                format!(
+                    "{}: {}: {}",
+                    e.key,
+                    &src[e.span.clone().unwrap()],
+                    e.message
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn seeds_are_bounded() {
+        assert_eq!(
+            errors("seeds = 100000000000\nalpha = 0\n"),
+            [
+                "seeds: 100000000000: must be at most 10000 (got 100000000000)",
+                "alpha: 0: must be between 0 and 1 (got 0)",
+            ]
+        );
+        assert_eq!(
+            errors("seeds = 0\n"),
+            ["seeds: 0: must be at least 1 (got 0)"]
+        );
+        let p = parse(&format!("seeds = {MAX_SEEDS}\n")).unwrap();
+        assert_eq!(p.seed_list().len() as u64, MAX_SEEDS);
+    }
+
+    #[test]
+    fn setup_errors_label_the_element_at_fault() {
+        let ids = setup_list(known().iter().map(|(k, _)| k.as_str()));
+        assert_eq!(
+            ids,
+            "1, 2, 3, 3-15, 3-20, 3-25, 3-30, 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6"
+        );
+        assert_eq!(
+            errors("setups = [\"6\", \"99\", \"6\"]\nnoisy = [\"3-20\", \"3\", \"x\"]\n"),
+            [
+                format!("setups: \"99\": no setup `99`; the setups are {ids}"),
+                "setups: \"6\": setup `6` is listed twice".to_string(),
+                "noisy: \"3\": setup `3-20` is listed twice".to_string(),
+                format!("noisy: \"x\": no setup `x`; the setups are {ids}"),
+            ]
+        );
+        // The second `6`, not the first.
+        let src = "setups = [\"6\", \"1\", \"6\"]";
+        let span = parse(src).unwrap_err()[0].span.clone().unwrap();
+        assert_eq!(span, 20..23);
     }
 
     #[test]

@@ -5,7 +5,9 @@
 use std::process::ExitCode;
 
 use srm_learn::assess::{Summary, rewards};
-use srm_learn::sim_eval::SimEvaluator;
+use srm_learn::config::setup_list;
+use srm_learn::experiment::protocol::MAX_SEEDS;
+use srm_learn::sim_eval::{SimEvaluator, setup_catalogue};
 
 use crate::cmd::check::Color;
 use crate::program_file::rulebase;
@@ -19,8 +21,9 @@ pub struct Args {
     /// The Table 1 setup: 1, 2, 3 (or 3-15 .. 3-35), 4a, 4b, 4c, 5a, 5b, 5c, 6.
     #[arg(long, default_value = "1")]
     setup: String,
-    /// Episodes per scenario, each with its own random streams (seeds 1..=N).
-    #[arg(long, default_value_t = 5)]
+    /// Episodes per scenario, each with its own random streams (seeds 1..=N),
+    /// at most 10000 (as in an experiment protocol).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=MAX_SEEDS))]
     seeds: u64,
     /// Run with the simulator's noise model (the stand-in for hardware).
     #[arg(long)]
@@ -39,6 +42,12 @@ pub fn run(args: Args) -> ExitCode {
         Ok(r) => r,
         Err(code) => return code,
     };
+    let known = setup_catalogue();
+    if !known.iter().any(|(id, _)| *id == args.setup) {
+        let ids = setup_list(known.iter().map(|(id, _)| id.as_str()));
+        eprintln!("error: no setup `{}`; choose one of {ids}", args.setup);
+        return ExitCode::from(2);
+    }
     let eval = match SimEvaluator::for_setup(&args.setup, None, args.noise, ASSESS_SEED, &vocab) {
         Ok(e) => e,
         Err(e) => {
@@ -46,10 +55,6 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    if args.seeds == 0 {
-        eprintln!("error: --seeds must be at least 1");
-        return ExitCode::from(2);
-    }
     let strengths = program.strengths().to_vec();
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let all = rewards(&eval, eval.n_scenarios(), &program, &strengths, &seeds);
