@@ -1,7 +1,57 @@
-//! File writing that never leaves half a file behind.
+//! Reading inputs with a bound on their size, and writing files that never
+//! leaves half a file behind.
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::Path;
+
+/// The largest input srmc reads (rules, programs, states, configurations,
+/// layouts, checkpoints, job files): far beyond any real one, small enough
+/// that `/dev/zero` or an endless pipe is refused instead of filling memory.
+pub const MAX_INPUT: u64 = 64 << 20;
+
+/// All of `reader`, refused once it passes [`MAX_INPUT`] bytes.
+pub fn read_all(reader: impl Read) -> std::io::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    reader.take(MAX_INPUT + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_INPUT {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::FileTooLarge,
+            format!("larger than {} MiB, no srm input is", MAX_INPUT >> 20),
+        ));
+    }
+    Ok(bytes)
+}
+
+/// The bytes of file `path`, at most [`MAX_INPUT`].
+pub fn read(path: impl AsRef<Path>) -> std::io::Result<Vec<u8>> {
+    read_all(std::fs::File::open(path)?)
+}
+
+/// The text of file `path`, at most [`MAX_INPUT`] bytes of UTF-8, without a
+/// leading byte-order mark.
+pub fn read_text(path: impl AsRef<Path>) -> std::io::Result<String> {
+    let bytes = read(path)?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "not UTF-8 (byte 0x{:02x} at offset {at}); re-save it as UTF-8",
+                e.as_bytes()[at]
+            ),
+        )
+    })?;
+    Ok(without_bom(text))
+}
+
+/// `text` without a leading UTF-8 byte-order mark, which some editors write
+/// and which no srm format allows.
+pub fn without_bom(text: String) -> String {
+    match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
+    }
+}
 
 /// Writes `bytes` to `path` atomically: into a temporary file in the same
 /// directory, flushed to disk, then renamed over `path`. A crash or an
@@ -34,6 +84,31 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_endless_input_is_refused_at_the_bound() {
+        let endless = std::io::repeat(0);
+        let e = read_all(endless).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::FileTooLarge);
+        let exact = read_all(std::io::repeat(7).take(MAX_INPUT)).unwrap();
+        assert_eq!(exact.len() as u64, MAX_INPUT);
+    }
+
+    #[test]
+    fn text_loses_its_byte_order_mark_and_must_be_utf8() {
+        let dir = std::env::temp_dir().join(format!("srmc-fsutil-text-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.toml");
+        std::fs::write(&path, "\u{feff}seed = 1\n").unwrap();
+        assert_eq!(read_text(&path).unwrap(), "seed = 1\n");
+        std::fs::write(&path, b"seed = \xff\n").unwrap();
+        let e = read_text(&path).unwrap_err();
+        assert!(
+            e.to_string().contains("not UTF-8 (byte 0xff at offset 7)"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn writes_replace_the_file_and_leave_no_temporary() {

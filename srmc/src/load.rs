@@ -3,7 +3,6 @@
 //! UTF-8 check (a diagnostic, `E004`, not a crash); and the resolution of
 //! `USE "path"` relative to the using file.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use srm_compiler::ast::File;
@@ -62,15 +61,11 @@ pub fn read(arg: &str) -> Result<Source, LoadError> {
         error,
     };
     if arg == "-" {
-        let mut bytes = Vec::new();
-        std::io::stdin()
-            .lock()
-            .read_to_end(&mut bytes)
-            .map_err(io)?;
+        let bytes = crate::fsutil::read_all(std::io::stdin().lock()).map_err(io)?;
         return decode(STDIN_NAME, PathBuf::from("."), bytes);
     }
     let path = Path::new(arg);
-    let bytes = std::fs::read(path).map_err(io)?;
+    let bytes = crate::fsutil::read(path).map_err(io)?;
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -88,7 +83,7 @@ pub fn decode(name: &str, dir: PathBuf, bytes: Vec<u8>) -> Result<Source, LoadEr
         Ok(text) => Ok(Source {
             name: name.to_string(),
             dir,
-            text,
+            text: crate::fsutil::without_bom(text),
         }),
         Err(e) => {
             let at = e.utf8_error().valid_up_to();
@@ -126,7 +121,7 @@ impl Source {
     /// is the [`check::Resolver`] for this source.
     pub fn resolve(&self, path: &str) -> Result<String, String> {
         let full = self.dir.join(path);
-        let bytes = std::fs::read(&full).map_err(|e| format!("{}: {e}", full.display()))?;
+        let bytes = crate::fsutil::read(&full).map_err(|e| format!("{}: {e}", full.display()))?;
         String::from_utf8(bytes).map_err(|e| {
             format!(
                 "{}: not UTF-8 (offset {})",

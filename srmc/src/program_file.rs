@@ -29,7 +29,7 @@ pub fn rulebase(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), 
         let (_, checked) = checked_rules(file, color)?;
         return Ok((lower(&checked.rules, &checked.vocab), checked.vocab));
     }
-    let bytes = std::fs::read(file).map_err(|e| {
+    let bytes = crate::fsutil::read(file).map_err(|e| {
         eprintln!("error: cannot read `{file}`: {e}");
         ExitCode::from(2)
     })?;

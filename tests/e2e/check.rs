@@ -2,7 +2,7 @@
 //! `--explain`, standard input, several files, and files that cannot be read
 //! or are not UTF-8.
 
-use crate::util::{code, srmc, stderr, stdout, temp_dir};
+use crate::util::{code, root, srmc, stderr, stdout, temp_dir};
 
 /// The exit code of a finished run.
 /// The JSON objects of `--format json` output.
@@ -212,7 +212,10 @@ fn unreadable_files_exit_2_and_the_others_are_still_checked() {
         err.contains(&format!("error: cannot read `{}`: ", dir.display())),
         "a directory: {err}"
     );
-    assert!(err.ends_with("0 errors, 0 warnings in 1 file\n"), "{err}");
+    assert!(
+        err.ends_with("0 errors, 0 warnings in 1 file; 2 files not read\n"),
+        "{err}"
+    );
     assert!(!err.contains("panicked"), "{err}");
 }
 
@@ -292,4 +295,22 @@ fn colour_is_on_only_when_asked_or_on_a_terminal() {
         !stderr(&o).contains('\x1b'),
         "auto: standard error is a pipe here"
     );
+}
+
+#[test]
+fn an_endless_input_is_refused_and_a_byte_order_mark_ignored() {
+    let o = srmc(&["check", "/dev/zero"], None);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("cannot read `/dev/zero`: larger than 64 MiB"),
+        "{}",
+        stderr(&o)
+    );
+
+    let dir = temp_dir("check_bom");
+    let file = dir.join("bom.srm");
+    let rules = std::fs::read_to_string(root().join("examples/paper_rule.srm")).unwrap();
+    std::fs::write(&file, format!("\u{feff}{rules}")).unwrap();
+    let o = srmc(&["check", file.to_str().unwrap()], None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
 }

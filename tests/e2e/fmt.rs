@@ -113,6 +113,15 @@ fn standard_input_goes_to_standard_output() {
         "{}",
         stdout(&o)
     );
+
+    let o = srmc(&["fmt", "-"], Some("RULE (strength = 0.5)\n"));
+    assert_eq!(code(&o), 1);
+    assert_eq!(stdout(&o), "");
+    assert!(
+        stderr(&o).ends_with("error: `<stdin>` has errors: nothing was written\n"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]

@@ -78,6 +78,8 @@ pub struct Tally {
     pub errors: usize,
     pub warnings: usize,
     pub files: usize,
+    /// Files that could not be read at all.
+    pub unread: usize,
 }
 
 impl Tally {
@@ -90,7 +92,7 @@ impl Tally {
 }
 
 impl std::fmt::Display for Tally {
-    /// `2 errors, 1 warning in 3 files`.
+    /// `2 errors, 1 warning in 3 files`, and `; 1 file not read` if any.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let n = |k: usize, what: &str| format!("{k} {what}{}", if k == 1 { "" } else { "s" });
         write!(
@@ -99,7 +101,11 @@ impl std::fmt::Display for Tally {
             n(self.errors, "error"),
             n(self.warnings, "warning"),
             n(self.files, "file")
-        )
+        )?;
+        if self.unread > 0 {
+            write!(f, "; {} not read", n(self.unread, "file"))?;
+        }
+        Ok(())
     }
 }
 
@@ -124,7 +130,6 @@ pub fn run(args: Args) -> ExitCode {
     }
     let color = args.format == Format::Text && args.color.enabled();
     let mut tally = Tally::default();
-    let mut unreadable = false;
     for arg in &args.files {
         match load::read(arg) {
             Ok(source) => {
@@ -139,14 +144,14 @@ pub fn run(args: Args) -> ExitCode {
             }
             Err(e @ LoadError::Io { .. }) => {
                 eprintln!("error: {e}");
-                unreadable = true;
+                tally.unread += 1;
             }
         }
     }
     if args.format == Format::Text {
         eprintln!("{tally}");
     }
-    if unreadable {
+    if tally.unread > 0 {
         ExitCode::from(2)
     } else if tally.errors > 0 || (args.deny == Some(Deny::Warnings) && tally.warnings > 0) {
         ExitCode::from(1)
@@ -185,13 +190,18 @@ mod tests {
             errors: 2,
             warnings: 1,
             files: 3,
+            unread: 0,
         };
         assert_eq!(t.to_string(), "2 errors, 1 warning in 3 files");
         let t = Tally {
             errors: 0,
             warnings: 0,
             files: 1,
+            unread: 2,
         };
-        assert_eq!(t.to_string(), "0 errors, 0 warnings in 1 file");
+        assert_eq!(
+            t.to_string(),
+            "0 errors, 0 warnings in 1 file; 2 files not read"
+        );
     }
 }

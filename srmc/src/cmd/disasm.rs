@@ -58,7 +58,7 @@ pub fn run(args: Args) -> ExitCode {
             }
         },
     };
-    let bytes = match std::fs::read(&args.file) {
+    let bytes = match crate::fsutil::read(&args.file) {
         Ok(b) => b,
         Err(e) => {
             eprintln!("error: cannot read `{}`: {e}", args.file.display());

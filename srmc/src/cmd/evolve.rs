@@ -47,7 +47,7 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     let (name, src) = match &args.config {
         Some(p) => (
             p.display().to_string(),
-            std::fs::read_to_string(p).map_err(|e| io("read", p, e))?,
+            crate::fsutil::read_text(p).map_err(|e| io("read", p, e))?,
         ),
         None => (
             "<default setup 1 config>".to_string(),
@@ -100,13 +100,13 @@ fn start_state(
     args: &Args,
 ) -> Result<Checkpoint, Failure> {
     if args.resume {
-        let bytes = std::fs::read(path).map_err(|e| io("resume: cannot read", path, e))?;
+        let bytes = crate::fsutil::read(path).map_err(|e| io("resume: cannot read", path, e))?;
         return Checkpoint::from_bytes(&bytes, config.fingerprint())
             .map_err(|e| checkpoint_failure(path, &bytes, &e, "resume"));
     }
     if path.exists() && !args.fresh {
         // One that cannot be resumed either says so (E707, E708).
-        let bytes = std::fs::read(path).map_err(|e| io("read", path, e))?;
+        let bytes = crate::fsutil::read(path).map_err(|e| io("read", path, e))?;
         let earlier = Checkpoint::from_bytes(&bytes, config.fingerprint())
             .map_err(|e| checkpoint_failure(path, &bytes, &e, "reuse or resume"))?;
         if !earlier.done {

@@ -100,7 +100,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
     let (name, src) = match &args.config {
         Some(p) => (
             p.display().to_string(),
-            std::fs::read_to_string(p).map_err(|e| io("read", p, e))?,
+            crate::fsutil::read_text(p).map_err(|e| io("read", p, e))?,
         ),
         None => ("<default protocol>".to_string(), PAPER_TOML.to_string()),
     };
@@ -120,7 +120,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
                 .and_then(Path::parent)
                 .unwrap_or(Path::new(""));
             let path = base.join(rel);
-            let text = std::fs::read_to_string(&path).map_err(|e| io("read", &path, e))?;
+            let text = crate::fsutil::read_text(&path).map_err(|e| io("read", &path, e))?;
             (format!("`{rel}`"), path.display().to_string(), text)
         }
     };
@@ -296,7 +296,7 @@ fn prepare_folder(out: &Path, args: &Args) -> Result<(), Failure> {
 /// The learning checkpoint in `out`, if any, checked against `config`.
 fn read_checkpoint(out: &Path, config: &Config) -> Result<Option<Checkpoint>, Failure> {
     let path = out.join(CHECKPOINT);
-    let bytes = match std::fs::read(&path) {
+    let bytes = match crate::fsutil::read(&path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(io("read", &path, e)),
@@ -371,7 +371,7 @@ fn read_job(
     info: &SetupInfo,
 ) -> Result<Option<JobResult>, Failure> {
     let path = out.join(JOBS).join(job.file_name());
-    let bytes = match std::fs::read(&path) {
+    let bytes = match crate::fsutil::read(&path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(io("read", &path, e)),

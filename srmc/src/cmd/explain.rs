@@ -53,7 +53,7 @@ pub fn run(args: Args) -> ExitCode {
         eprintln!("error: `{state_name}`: a state file is `.toml` or `.json`");
         return ExitCode::from(2);
     };
-    let text = match std::fs::read_to_string(&args.state) {
+    let text = match crate::fsutil::read_text(&args.state) {
         Ok(t) => t,
         Err(e) => {
             eprintln!("error: cannot read `{state_name}`: {e}");

@@ -83,7 +83,11 @@ fn format_one(arg: &str, check: bool, color: bool) -> Outcome {
                 "{}",
                 render::to_text(e.diagnostics(), &source.name, &source.text, color)
             );
-            eprintln!("error: `{}` was left unchanged", source.name);
+            if source.name == load::STDIN_NAME {
+                eprintln!("error: `{}` has errors: nothing was written", source.name);
+            } else {
+                eprintln!("error: `{}` was left unchanged", source.name);
+            }
             return Outcome::Rejected;
         }
     };
