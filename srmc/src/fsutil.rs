@@ -53,6 +53,12 @@ pub fn without_bom(text: String) -> String {
     }
 }
 
+/// Whether `a` and `b` name the same existing file: an output that would
+/// overwrite an input.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+}
+
 /// Writes `bytes` to `path` atomically: into a temporary file in the same
 /// directory, flushed to disk, then renamed over `path`. A crash or an
 /// interruption leaves either the old file or the new one, never a mix.

@@ -83,3 +83,20 @@ fn unreadable_input_and_stdin_without_output_are_usage_errors() {
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert!(out.exists());
 }
+
+#[test]
+fn the_output_may_not_be_the_rule_file() {
+    let dir = temp_dir("build_over_itself");
+    let rules = dir.join("r.srm");
+    let text = "RULE R (strength = 0.5)\nTHEN  Action = ConsumeTarget\n";
+    std::fs::write(&rules, text).unwrap();
+    let path = rules.to_str().unwrap();
+    let o = srmc(&["build", path, "-o", path], None);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("is the rule file itself"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read_to_string(&rules).unwrap(), text);
+}

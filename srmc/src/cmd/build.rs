@@ -69,6 +69,13 @@ pub fn run(args: Args) -> ExitCode {
         }
         (None, file) => Path::new(file).with_extension("srmb"),
     };
+    if crate::fsutil::same_file(Path::new(&args.file), &output) {
+        eprintln!(
+            "error: `{}` is the rule file itself: give another `-o FILE`",
+            output.display()
+        );
+        return ExitCode::from(2);
+    }
     let (source, checked) = match checked_rules(&args.file, args.color) {
         Ok(c) => c,
         Err(code) => return code,
