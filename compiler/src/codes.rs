@@ -64,7 +64,9 @@ codes! {
          in magnitude). Write a smaller number.";
     /// The file is not UTF-8.
     NotUtf8 = "E004", Error, "file is not UTF-8",
-        "A .srm file must be UTF-8 text. Re-save it as UTF-8.";
+        "A .srm file must be UTF-8 text. Re-save it as UTF-8. A file that starts with `SRMB` \
+         is a compiled program (`srmc build`'s output), not rules: `srmc disasm` prints it, \
+         and `srmc sim` and `srmc assess` run it.";
     /// The formatter refused: its output would not mean the same or would lose a comment.
     FormatUnsafe = "E005", Error, "formatting would change the file",
         "`srmc fmt` checks its own output before writing it: the formatted text must parse to \
@@ -347,8 +349,12 @@ codes! {
         "The plan uses `#` for a wall, `.` floor, `D` a doorway (each straight run of `D` \
          between two walls is one), `S` a start cell (floor where robots are placed) and a \
          space for outside; the floor must be enclosed by walls and there must be a start \
-         zone. `cell` is a positive number of metres. The label shows the character or value \
-         at fault.";
+         zone. `cell` is the side of a plan character in metres, from 0.05 to 5, and the plan \
+         may measure at most 1000 m a side. A layout is also refused when a scenario cannot \
+         be generated on it: a start zone too small for the robots, no floor outside the \
+         start zone and doorways, or no room for the targets 1 m apart (the robot and target \
+         counts come from the setup or from `srmc sim --robots`/`--targets`). The label shows \
+         the character, value or part of the plan at fault.";
 }
 
 impl Serialize for Code {

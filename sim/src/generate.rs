@@ -13,8 +13,9 @@ use std::sync::Arc;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::error::SimError;
 use crate::geometry::{Point, Pose};
-use crate::layout::{CellKind, Layout};
+use crate::layout::{CellKind, Layout, LayoutPlaces};
 use crate::robot::RADIUS;
 use crate::scenario::{BUILTIN_LAYOUTS, Scenario};
 
@@ -25,6 +26,61 @@ const TARGET_CLEARANCE: f64 = 0.3;
 /// The least distance between two targets, m.
 const TARGET_SPACING: f64 = 1.0;
 
+/// A layout on which a scenario cannot be generated: a fault found only
+/// when robots and targets are placed, not by the layout's loader.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GenerateError {
+    /// The start zone has fewer places than robots.
+    #[error(
+        "the start zone has room for {holds} robot{} ({START_SPACING} m apart, clear of walls), not {robots}",
+        if *holds == 1 { "" } else { "s" }
+    )]
+    StartZone { holds: usize, robots: usize },
+    /// No floor for targets is reachable from the start zone.
+    #[error("no floor outside the start zone and doorways is reachable from the start zone")]
+    NoFloor,
+    /// The reachable floor has no room for that many targets.
+    #[error(
+        "cannot place {targets} targets {TARGET_SPACING} m apart and {TARGET_CLEARANCE} m from walls \
+         on the {floor} m² of floor reachable from the start zone (placed {placed} in {TARGET_TRIES} tries)"
+    )]
+    Targets {
+        targets: usize,
+        placed: usize,
+        /// The reachable floor's area, m².
+        floor: f64,
+    },
+}
+
+impl GenerateError {
+    /// The error as a fault of the layout file `file` whose text is `text`
+    /// (`places` from [`crate::layout::parse_layout_places`] on it): labelled
+    /// on the start zone, or on the plan.
+    pub fn located(&self, file: &str, text: &str, places: &LayoutPlaces) -> SimError {
+        let message = self.to_string();
+        match self {
+            GenerateError::StartZone { .. } if !places.start.is_empty() => {
+                let start = &places.start;
+                if start.len() > MAX_START_LABELS {
+                    // One label over the whole zone rather than a label a line.
+                    let whole = start[0].start..start[start.len() - 1].end;
+                    return SimError::at(file, text, whole, message);
+                }
+                let mut e = SimError::at(file, text, start[0].clone(), message);
+                e.also = start[1..].into();
+                e
+            }
+            _ => SimError::at(file, text, places.plan.clone(), message),
+        }
+    }
+}
+
+/// The most runs of `S` labelled one by one in a start zone error.
+const MAX_START_LABELS: usize = 8;
+
+/// How many random spots are tried for the targets of one scenario.
+const TARGET_TRIES: usize = 100_000;
+
 /// Generates the robots' start poses and the target positions of one
 /// scenario. `avoid` lists positions no target may come within 1 m of.
 pub fn generate(
@@ -33,14 +89,13 @@ pub fn generate(
     targets: usize,
     avoid: &[Point],
     rng: &mut ChaCha8Rng,
-) -> Result<(Vec<Pose>, Vec<Point>), String> {
+) -> Result<(Vec<Pose>, Vec<Point>), GenerateError> {
     let starts = start_lattice(layout);
     if starts.len() < robots {
-        return Err(format!(
-            "the start zone of {:?} holds {} robots, not {robots}",
-            layout.name,
-            starts.len()
-        ));
+        return Err(GenerateError::StartZone {
+            holds: starts.len(),
+            robots,
+        });
     }
     let mut order: Vec<usize> = (0..starts.len()).collect();
     let mut poses = Vec::with_capacity(robots);
@@ -53,20 +108,18 @@ pub fn generate(
     }
     let cells: Vec<(usize, usize)> = reachable_floor(layout);
     if cells.is_empty() {
-        return Err(format!(
-            "{:?} has no floor outside the start zone and doorways",
-            layout.name
-        ));
+        return Err(GenerateError::NoFloor);
     }
     let mut spots: Vec<Point> = Vec::with_capacity(targets);
     let mut tries = 0;
     while spots.len() < targets {
         tries += 1;
-        if tries > 100_000 {
-            return Err(format!(
-                "cannot place {targets} targets 1 m apart in {:?}",
-                layout.name
-            ));
+        if tries > TARGET_TRIES {
+            return Err(GenerateError::Targets {
+                targets,
+                placed: spots.len(),
+                floor: cells.len() as f64 * layout.cell * layout.cell,
+            });
         }
         let (i, j) = cells[rng.random_range(0..cells.len())];
         let p = Point::new(
@@ -336,7 +389,10 @@ const fn spec(
 /// The text of the setup file for `spec`, generated from its seed: what
 /// `examples/setups/setup{id}.toml` holds.
 pub fn setup_file(spec: &SetupSpec) -> Result<String, String> {
-    let layout = builtin_layout_text(spec.layout)?;
+    let (layout, located) = builtin_layout_text(spec.layout)?;
+    let generate = |robots, targets, avoid: &[Point], rng: &mut ChaCha8Rng| {
+        generate(&layout, robots, targets, avoid, rng).map_err(&located)
+    };
     let setup1 = if spec.targets_from == TargetsFrom::New {
         Vec::new()
     } else {
@@ -366,16 +422,14 @@ pub fn setup_file(spec: &SetupSpec) -> Result<String, String> {
     );
     for k in 0..spec.scenarios {
         let (robots, targets) = match spec.targets_from {
-            TargetsFrom::New => generate(&layout, spec.robots, spec.targets, &[], &mut rng)?,
-            TargetsFrom::NotInSetup1 => {
-                generate(&layout, spec.robots, spec.targets, &all1, &mut rng)?
-            }
+            TargetsFrom::New => generate(spec.robots, spec.targets, &[], &mut rng)?,
+            TargetsFrom::NotInSetup1 => generate(spec.robots, spec.targets, &all1, &mut rng)?,
             TargetsFrom::Setup1 => {
                 let targets = setup1
                     .get(k)
                     .cloned()
                     .ok_or("setup 1 has fewer scenarios")?;
-                (generate(&layout, spec.robots, 0, &[], &mut rng)?.0, targets)
+                (generate(spec.robots, 0, &[], &mut rng)?.0, targets)
             }
         };
         let _ = writeln!(out, "\n[[scenario]]\nrobots = [");
@@ -397,34 +451,49 @@ pub fn setup_file(spec: &SetupSpec) -> Result<String, String> {
     Ok(out)
 }
 
-fn builtin_layout_text(file: &str) -> Result<Layout, String> {
+/// A built-in layout, and how to report a generation fault on it: located in
+/// its text, as `file:line:column: message`.
+#[allow(clippy::type_complexity)]
+fn builtin_layout_text(
+    file: &str,
+) -> Result<(Layout, impl Fn(GenerateError) -> String + use<>), String> {
     let text = BUILTIN_LAYOUTS
         .iter()
         .find(|(f, _)| *f == file)
         .map(|(_, t)| *t)
         .ok_or(format!("no layout {file}"))?;
-    crate::layout::parse_layout(file, text).map_err(|e| e.to_string())
+    let (layout, places) =
+        crate::layout::parse_layout_places(file, text).map_err(|e| e.to_string())?;
+    let file = file.to_string();
+    Ok((layout, move |e: GenerateError| {
+        e.located(&file, text, &places).to_string()
+    }))
 }
 
 /// Setup 1's targets, scenario by scenario, as generated.
 fn setup1_targets() -> Result<Vec<Vec<Point>>, String> {
     let s1 = TABLE1[0];
-    let layout = builtin_layout_text(s1.layout)?;
+    let (layout, located) = builtin_layout_text(s1.layout)?;
     let mut rng = ChaCha8Rng::seed_from_u64(s1.seed);
     (0..s1.scenarios)
-        .map(|_| generate(&layout, s1.robots, s1.targets, &[], &mut rng).map(|(_, t)| t))
+        .map(|_| {
+            generate(&layout, s1.robots, s1.targets, &[], &mut rng)
+                .map(|(_, t)| t)
+                .map_err(&located)
+        })
         .collect()
 }
 
 /// A scenario generated on any layout (for `srmc sim --layout`): robots in
-/// its start zone and targets on its floor, from `seed`.
+/// its start zone and targets on its floor, from `seed`. A fault is a fault
+/// of the layout; [`GenerateError::located`] places it in the layout's text.
 pub fn scenario(
     layout: Arc<Layout>,
     robots: usize,
     targets: usize,
     max_steps: usize,
     seed: u64,
-) -> Result<Scenario, String> {
+) -> Result<Scenario, GenerateError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (r, t) = generate(&layout, robots, targets, &[], &mut rng)?;
     Ok(Scenario {

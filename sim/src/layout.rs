@@ -23,12 +23,22 @@
 //! must be a start zone. Row 0 of the plan is the north edge; the world's
 //! origin is the plan's south-west corner, x east, y north, in metres.
 //!
+//! Sizes are bounded so that nothing derived from a layout can grow without
+//! limit: `cell` is between [`MIN_CELL`] (5 cm) and [`MAX_CELL`] (5 m), the
+//! plan has at most [`MAX_CELLS`] cells and is at most [`MAX_SIDE`] (1 km) in
+//! each direction, so the world is at most 1 km². What the simulator lays
+//! over the world grows with these: the start lattice (0.75 m apart, at most
+//! 1.8 M points to look at), the buckets of robots, targets and doorways (2 m
+//! and more a side, at most 250 000 each), and the cells a disc collision
+//! looks at (at most 16 x 16, at 5 cm a cell).
+//!
 //! Walls are the cells themselves: every wall face lies on a cell boundary, so
 //! a ray walked cell by cell through the grid (DDA) finds the exact hit, and a
 //! disc collides exactly when a wall cell's square comes closer than its
 //! radius. The cost of both depends on the distance covered, not on how many
 //! walls the building has.
 
+use std::ops::Range;
 use std::path::Path;
 
 use serde::Deserialize;
@@ -37,7 +47,15 @@ use crate::error::{SimError, char_span};
 use crate::geometry::{Point, Vec2};
 
 /// The largest plan accepted, in cells, against accidental huge allocations.
-const MAX_CELLS: usize = 4_000_000;
+pub const MAX_CELLS: usize = 4_000_000;
+/// The smallest `cell` accepted, m: a disc collision looks at every cell
+/// under the disc's bounding square, about (0.7 m / cell)² of them.
+pub const MIN_CELL: f64 = 0.05;
+/// The largest `cell` accepted, m.
+pub const MAX_CELL: f64 = 5.0;
+/// The longest side of a plan accepted, m: the grids laid over the world
+/// (the start lattice, the buckets) grow with its area.
+pub const MAX_SIDE: f64 = 1000.0;
 
 /// What one cell of the plan is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -106,22 +124,68 @@ pub fn load_layout(path: impl AsRef<Path>) -> Result<Layout, SimError> {
 
 /// Parses and checks the text of a layout file; `file` names it in errors.
 pub fn parse_layout(file: &str, text: &str) -> Result<Layout, SimError> {
+    parse_layout_places(file, text).map(|(layout, _)| layout)
+}
+
+/// Where the parts of a layout are in its file, for errors found later (for
+/// example when a scenario is generated on it): byte ranges of the text.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LayoutPlaces {
+    /// The value of `cell`.
+    pub cell: Range<usize>,
+    /// The value of `plan`, quotes included.
+    pub plan: Range<usize>,
+    /// The start zone: each run of `S` on a line of the plan, in file order
+    /// (where the plan has escapes, the start of the plan string).
+    pub start: Vec<Range<usize>>,
+}
+
+/// [`parse_layout`], and where the layout's parts are in `text`.
+pub fn parse_layout_places(file: &str, text: &str) -> Result<(Layout, LayoutPlaces), SimError> {
     let raw: LayoutFile = toml::from_str(text).map_err(|e| SimError::toml(file, text, &e))?;
     let cell = *raw.cell.get_ref();
-    if !(cell.is_finite() && cell > 0.0) {
+    if !(MIN_CELL..=MAX_CELL).contains(&cell) {
         return Err(SimError::at(
             file,
             text,
             raw.cell.span(),
-            "`cell` must be a positive number of metres",
+            format!("`cell` must be between {MIN_CELL} and {MAX_CELL} metres"),
         ));
     }
     let plan = PlanText::new(text, &raw.plan);
-    Layout::from_plan(raw.name, cell, &plan).map_err(|(at, msg)| {
+    let (layout, start) = Layout::from_plan(raw.name, cell, &plan).map_err(|(at, msg)| {
         let mut e = SimError::at_char(file, text, at[0], msg);
         e.also = at[1..].iter().map(|&a| char_span(text, a)).collect();
         e
-    })
+    })?;
+    let (w, h) = layout.size();
+    if w > MAX_SIDE || h > MAX_SIDE {
+        let mut e = SimError::at(
+            file,
+            text,
+            raw.cell.span(),
+            format!(
+                "the plan is {w} m x {h} m ({} x {} cells of {cell} m): at most {MAX_SIDE} m a side",
+                layout.cols, layout.rows
+            ),
+        );
+        e.also = Box::new([char_span(text, plan.offset(0))]);
+        return Err(e);
+    }
+    let mut runs: Vec<Range<usize>> = Vec::new();
+    for (a, b) in start {
+        let (a, b) = (plan.offset(a), plan.offset(b));
+        let span = a..char_span(text, b).end;
+        if runs.last() != Some(&span) {
+            runs.push(span);
+        }
+    }
+    let places = LayoutPlaces {
+        cell: raw.cell.span(),
+        plan: raw.plan.span(),
+        start: runs,
+    };
+    Ok((layout, places))
 }
 
 /// The plan string with a way back to byte offsets in the file, for errors.
@@ -168,9 +232,15 @@ impl<'a> PlanText<'a> {
 }
 
 impl Layout {
-    /// The layout of a plan, or the error with the plan offsets of every
-    /// character at fault (at least one).
-    fn from_plan(name: String, cell: f64, plan: &PlanText) -> Result<Layout, (Vec<usize>, String)> {
+    /// The layout of a plan and the plan offsets of the first and last `S`
+    /// of each run of them on a line, in plan order; or the error with the
+    /// plan offsets of every character at fault (at least one).
+    #[allow(clippy::type_complexity)]
+    fn from_plan(
+        name: String,
+        cell: f64,
+        plan: &PlanText,
+    ) -> Result<(Layout, Vec<(usize, usize)>), (Vec<usize>, String)> {
         // Each plan line with the plan offset of every cell's character.
         let mut lines: Vec<Vec<(char, usize)>> = Vec::new();
         let mut offset = 0;
@@ -199,9 +269,16 @@ impl Layout {
         let mut where_ = vec![at_end; rows * cols];
         // Every unknown character, and the distinct ones in order.
         let (mut unknown, mut chars) = (Vec::new(), Vec::new());
+        let mut start_runs: Vec<(usize, usize)> = Vec::new();
         for (r, line) in lines.iter().enumerate() {
             let j = rows - 1 - r;
             for (i, &(c, at)) in line.iter().enumerate() {
+                if c == 'S' {
+                    match start_runs.last_mut() {
+                        Some((_, last)) if i > 0 && line[i - 1] == ('S', *last) => *last = at,
+                        _ => start_runs.push((at, at)),
+                    }
+                }
                 let kind = match c {
                     '#' => CellKind::Wall,
                     '.' => CellKind::Floor,
@@ -279,7 +356,7 @@ impl Layout {
         let openings = find_openings(&mut cells, cols, rows, cell)
             .map_err(|(idx, msg)| (vec![where_[idx]], msg))?;
         let solid = cells.iter().map(|c| u8::from(c.is_solid())).collect();
-        Ok(Layout {
+        let layout = Layout {
             name,
             cell,
             cols,
@@ -287,7 +364,8 @@ impl Layout {
             cells,
             solid,
             openings,
-        })
+        };
+        Ok((layout, start_runs))
     }
 
     /// The kind of cell `(i, j)`; outside the plan is outside.
@@ -634,7 +712,7 @@ mod tests {
         );
         assert_eq!(
             err("name = \"x\"\ncell = -1\nplan = '''\n#\n'''\n"),
-            "bad.toml:2:8: `cell` must be a positive number of metres"
+            "bad.toml:2:8: `cell` must be between 0.05 and 5 metres"
         );
         assert!(
             err("name = \"x\"\ncell = 0.5\n").starts_with("bad.toml:1:1: missing field `plan`"),

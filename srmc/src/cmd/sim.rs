@@ -10,11 +10,22 @@ use std::sync::Arc;
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
-use srm_sim::{Layout, NoiseConfig, RuleController, Scenario, SimConfig, SimError, World};
+use srm_sim::generate::GenerateError;
+use srm_sim::layout::LayoutPlaces;
+use srm_sim::{NoiseConfig, RuleController, Scenario, SimConfig, SimError, World};
 
 use crate::cmd::check::Color;
 use crate::fsutil::write_atomic;
 use crate::program_file::rulebase;
+
+/// The most robots `--robots` takes (the paper's teams have 5 to 35).
+const MAX_ROBOTS: u64 = 1000;
+/// The most targets `--targets` takes.
+const MAX_TARGETS: u64 = 1000;
+/// The most steps `--steps` takes (a day of simulated time is 864000).
+const MAX_STEPS: u64 = 1_000_000;
+/// With `--svg`, the most robot poses kept for the drawing (24 bytes each).
+const MAX_TRACED: usize = 10_000_000;
 
 /// Run one simulated episode with a rulebase and report the reward.
 #[derive(clap::Args)]
@@ -25,8 +36,9 @@ pub struct Args {
     /// The Table 1 setup: 1, 2, 3-15 .. 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6.
     #[arg(long, default_value = "1", conflicts_with = "layout")]
     setup: String,
-    /// The scenario of the setup, from 1.
-    #[arg(long, default_value_t = 1, conflicts_with = "layout")]
+    /// The scenario of the setup, from 0 (as in configurations, `srmc assess`
+    /// and the experiment's `scenarios.csv`).
+    #[arg(long, default_value_t = 0, conflicts_with = "layout")]
     scenario: usize,
     /// The seed of the episode's random streams (and, with `--layout`, of
     /// the generated scenario).
@@ -36,14 +48,18 @@ pub struct Args {
     /// cells and targets are placed at random, from the seed.
     #[arg(long, value_name = "FILE")]
     layout: Option<PathBuf>,
-    /// With `--layout`: how many robots.
-    #[arg(long, default_value_t = 10, requires = "layout")]
+    /// With `--layout`: how many robots, 1 to 1000.
+    #[arg(long, default_value_t = 10, requires = "layout",
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_ROBOTS))]
     robots: usize,
-    /// With `--layout`: how many targets.
-    #[arg(long, default_value_t = 10, requires = "layout")]
+    /// With `--layout`: how many targets, 1 to 1000.
+    #[arg(long, default_value_t = 10, requires = "layout",
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_TARGETS))]
     targets: usize,
-    /// With `--layout`: the most steps (t_max).
-    #[arg(long, default_value_t = 1000, requires = "layout")]
+    /// With `--layout`: the most steps (t_max), 1 to 1000000; with `--svg`,
+    /// robots x steps at most 10000000 (every pose is kept for the drawing).
+    #[arg(long, default_value_t = 1000, requires = "layout",
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_STEPS))]
     steps: usize,
     /// Turn on the noise model (the stand-in for real hardware).
     #[arg(long)]
@@ -62,63 +78,94 @@ fn sim_error(e: &SimError) -> ExitCode {
     ExitCode::from(2)
 }
 
-/// The layout file at `path`; a problem in it is bad input (1), shown as a
-/// coded diagnostic, one that cannot be read an I/O error (2).
-fn layout(path: &Path, color: Color) -> Result<Layout, ExitCode> {
+/// Prints `e`, a fault of the layout file `name` whose text is `text`, as a
+/// coded diagnostic labelled in the text.
+fn report_layout_error(e: SimError, name: &str, text: &str, color: Color) {
+    let code = if e.syntax {
+        Code::LayoutSyntax
+    } else {
+        Code::LayoutInvalid
+    };
+    let clamp = |s: &std::ops::Range<usize>| s.start.min(text.len())..s.end.min(text.len());
+    let span = clamp(&e.span.clone().unwrap_or(0..0));
+    let diagnostic = e.also.iter().fold(
+        Diagnostic::new(code, e.message).primary(span, "here"),
+        |d, also| d.secondary(clamp(also), "and here"),
+    );
+    let report = render::to_text(&[diagnostic], name, text, color.enabled());
+    let _ = std::io::stderr().lock().write_all(report.as_bytes());
+}
+
+/// The scenario generated on the layout file at `path`; a problem in the
+/// layout (including one found only when placing the robots and targets the
+/// flags ask for) is bad input (1), shown as a coded diagnostic, a file that
+/// cannot be read an I/O error (2).
+fn generated(args: &Args, path: &Path) -> Result<Scenario, ExitCode> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let text = crate::fsutil::read_text(path).map_err(|e| {
         eprintln!("error: cannot read the layout {name}: {e}");
         ExitCode::from(2)
     })?;
-    srm_sim::parse_layout(&name, &text).map_err(|e| {
-        let code = if e.syntax {
-            Code::LayoutSyntax
-        } else {
-            Code::LayoutInvalid
-        };
-        let clamp = |s: &std::ops::Range<usize>| s.start.min(text.len())..s.end.min(text.len());
-        let span = clamp(&e.span.clone().unwrap_or(0..0));
-        let diagnostic = e.also.iter().fold(
-            Diagnostic::new(code, e.message).primary(span, "here"),
-            |d, also| d.secondary(clamp(also), "and here"),
+    let (layout, places) = srm_sim::layout::parse_layout_places(&name, &text).map_err(|e| {
+        report_layout_error(e, &name, &text, args.color);
+        ExitCode::from(1)
+    })?;
+    srm_sim::generate::scenario(
+        Arc::new(layout),
+        args.robots,
+        args.targets,
+        args.steps,
+        args.seed,
+    )
+    .map_err(|g| {
+        report_layout_error(
+            from_flags(&g, &name, &text, &places),
+            &name,
+            &text,
+            args.color,
         );
-        let report = render::to_text(&[diagnostic], &name, &text, color.enabled());
-        let _ = std::io::stderr().lock().write_all(report.as_bytes());
         ExitCode::from(1)
     })
 }
 
+/// A generation fault of a layout as a diagnostic located in its text,
+/// saying which flag asked for the robots or targets that do not fit.
+fn from_flags(g: &GenerateError, name: &str, text: &str, places: &LayoutPlaces) -> SimError {
+    let mut e = g.located(name, text, places);
+    match g {
+        GenerateError::StartZone { robots, .. } => {
+            e.message = format!("{} (asked for by `--robots {robots}`)", e.message);
+        }
+        GenerateError::Targets { targets, .. } => {
+            e.message = format!("{} (asked for by `--targets {targets}`)", e.message);
+        }
+        GenerateError::NoFloor => {}
+    }
+    e
+}
+
 fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
     if let Some(path) = &args.layout {
-        let layout = layout(path, args.color)?;
-        if args.robots == 0 || args.targets == 0 || args.steps == 0 {
-            eprintln!("error: --robots, --targets and --steps must be at least 1");
+        if args.svg.is_some() && args.robots.saturating_mul(args.steps) > MAX_TRACED {
+            eprintln!(
+                "error: with --svg, --robots times --steps must be at most {MAX_TRACED} \
+                 (every pose is kept for the drawing), not {} x {}",
+                args.robots, args.steps
+            );
             return Err(ExitCode::from(2));
         }
-        return srm_sim::generate::scenario(
-            Arc::new(layout),
-            args.robots,
-            args.targets,
-            args.steps,
-            args.seed,
-        )
-        .map_err(|e| {
-            eprintln!("error: {}: {e}", path.display());
-            ExitCode::from(1)
-        });
+        return generated(args, path);
     }
     let setup = srm_sim::builtin_setup(&args.setup).map_err(|e| sim_error(&e))?;
     let n = setup.scenarios.len();
-    match args
-        .scenario
-        .checked_sub(1)
-        .and_then(|k| setup.scenarios.get(k))
-    {
+    match setup.scenarios.get(args.scenario) {
         Some(s) => Ok(s.clone()),
         None => {
             eprintln!(
-                "error: setup {} has scenarios 1 to {n}, not {}",
-                setup.id, args.scenario
+                "error: setup {} has scenarios 0 to {}, not {}",
+                setup.id,
+                n.saturating_sub(1),
+                args.scenario
             );
             Err(ExitCode::from(2))
         }
@@ -126,6 +173,16 @@ fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
 }
 
 pub fn run(args: Args) -> ExitCode {
+    if let Some(svg) = &args.svg {
+        let mut inputs = std::iter::once(Path::new(&args.file)).chain(args.layout.as_deref());
+        if inputs.any(|input| crate::fsutil::same_file(input, svg)) {
+            eprintln!(
+                "error: `{}` is an input of this run: give another `--svg FILE`",
+                svg.display()
+            );
+            return ExitCode::from(2);
+        }
+    }
     let (program, _) = match rulebase(&args.file, args.color) {
         Ok(r) => r,
         Err(code) => return code,
@@ -192,4 +249,60 @@ pub fn run(args: Args) -> ExitCode {
         eprintln!("drew `{}`", path.display());
     }
     ExitCode::SUCCESS
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: Args,
+    }
+
+    fn parse(flags: &[&str]) -> Result<Args, clap::Error> {
+        let mut argv = vec!["srmc", "rules.srm", "--layout", "l.toml"];
+        argv.extend(flags);
+        Cli::try_parse_from(argv).map(|c| c.args)
+    }
+
+    #[test]
+    fn counts_beyond_their_range_are_usage_errors_of_clap() {
+        for flags in [
+            ["--robots", "0"],
+            ["--robots", "100000"],
+            ["--targets", "0"],
+            ["--targets", "1001"],
+            ["--steps", "0"],
+            ["--steps", "4294967295"],
+            ["--steps", "1000001"],
+        ] {
+            let e = parse(&flags).err().expect("refused");
+            assert_eq!(
+                e.kind(),
+                clap::error::ErrorKind::ValueValidation,
+                "{flags:?}"
+            );
+            assert_eq!(e.exit_code(), 2, "{flags:?}");
+            assert!(e.to_string().contains(flags[0]), "{e}");
+        }
+        let a = parse(&[
+            "--robots",
+            "1000",
+            "--targets",
+            "1000",
+            "--steps",
+            "1000000",
+        ])
+        .unwrap();
+        assert_eq!((a.robots, a.targets, a.steps), (1000, 1000, 1_000_000));
+    }
+
+    #[test]
+    fn a_drawing_of_too_many_poses_is_refused_before_the_run() {
+        let a = parse(&["--robots", "1000", "--steps", "1000000", "--svg", "x.svg"]).unwrap();
+        assert_eq!(scenario(&a).err(), Some(ExitCode::from(2)));
+    }
 }
