@@ -93,7 +93,7 @@ pub use build::{GroupSpec, RuleSpec, Set, TestSpec};
 pub use engine::{Decision, Scratch, decide, fire, match_rules, witness};
 pub use load::LoadError;
 pub use percept::Percept;
-pub use program::{ActionInfo, FeatureInfo, Program, Signature};
+pub use program::{ActionInfo, FeatureInfo, MAGIC, Program, Signature};
 
 /// The hash used for vocabulary fingerprints and file checksums (XXH3, 64 bits).
 pub fn hash(bytes: &[u8]) -> u64 {

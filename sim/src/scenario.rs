@@ -37,7 +37,8 @@ use crate::robot::RADIUS;
 /// the targets are.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
-    /// A readable name, e.g. `setup 1 scenario 3`.
+    /// A readable name, e.g. `setup 1 scenario 3` (scenarios count from 0, as
+    /// in configurations, `srmc sim --scenario` and reports).
     pub name: String,
     pub layout: Arc<Layout>,
     pub robots: Vec<Pose>,
@@ -290,7 +291,7 @@ pub fn parse_setup(
             targets.push(p);
         }
         scenarios.push(Scenario {
-            name: format!("setup {} scenario {}", raw.id, k + 1),
+            name: format!("setup {} scenario {k}", raw.id),
             layout: layout.clone(),
             robots,
             targets,
@@ -325,7 +326,7 @@ mod tests {
         let s = parse(&with("robots = [[1.0, 1.2, 90]]\ntargets = [[3.0, 0.8]]\n")).unwrap();
         assert_eq!(s.id, "x");
         let sc = &s.scenarios[0];
-        assert_eq!(sc.name, "setup x scenario 1");
+        assert_eq!(sc.name, "setup x scenario 0");
         assert_eq!(sc.max_steps, 100);
         assert_eq!(
             sc.robots,

@@ -170,6 +170,6 @@ mod tests {
             scenario.targets.len(),
             "all missed"
         );
-        assert!(svg.contains("setup 6 scenario 1 — 5 robots, step 3: 0 of 4 targets cleared"));
+        assert!(svg.contains("setup 6 scenario 0 — 5 robots, step 3: 0 of 4 targets cleared"));
     }
 }

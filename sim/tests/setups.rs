@@ -70,7 +70,7 @@ fn setup_2_uses_no_target_position_of_setup_1_and_setup_3_only_adds_robots() {
 }
 
 #[test]
-fn layouts_have_the_areas_of_table_1_within_5_percent() {
+fn layouts_have_the_areas_of_table_1_within_2_percent() {
     let table = [
         ("8rooms", 252.0, 8),
         ("8rooms_narrow", 252.0, 8),
@@ -84,7 +84,7 @@ fn layouts_have_the_areas_of_table_1_within_5_percent() {
     for (name, area, rooms) in table {
         let l = builtin_layout(name).unwrap();
         assert!(
-            (l.area() - area).abs() <= 0.05 * area,
+            (l.area() - area).abs() <= 0.02 * area,
             "{name}: {} m² vs {area} m²",
             l.area()
         );

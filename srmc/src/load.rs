@@ -87,22 +87,32 @@ pub fn decode(name: &str, dir: PathBuf, bytes: Vec<u8>) -> Result<Source, LoadEr
         }),
         Err(e) => {
             let at = e.utf8_error().valid_up_to();
-            let bad = e
+            let bad_len = e
                 .utf8_error()
                 .error_len()
                 .unwrap_or(e.as_bytes().len() - at);
             let text = String::from_utf8_lossy(e.as_bytes()).into_owned();
             let shown = format!("{:02x}", e.as_bytes()[at]);
             // The lossy copy replaces the bad bytes with U+FFFD (3 bytes).
-            let diagnostic = Diagnostic::new(
-                Code::NotUtf8,
-                format!("the file is not UTF-8: byte 0x{shown} at offset {at}"),
-            )
-            .primary(
-                at..at + '\u{FFFD}'.len_utf8(),
-                format!("{bad} byte(s) that are not UTF-8"),
-            )
-            .help("re-save the file as UTF-8");
+            let bad = at..at + '\u{FFFD}'.len_utf8();
+            let diagnostic = if e.as_bytes().starts_with(&srm_runtime::MAGIC) {
+                Diagnostic::new(Code::NotUtf8, "the file is a compiled program, not rules")
+                    .primary(
+                        0..srm_runtime::MAGIC.len(),
+                        "the magic of a `.srmb` program",
+                    )
+                    .help(
+                        "this reads `.srm` rule files; `srmc disasm` prints a program, and \
+                         `srmc sim` and `srmc assess` run one",
+                    )
+            } else {
+                Diagnostic::new(
+                    Code::NotUtf8,
+                    format!("the file is not UTF-8: byte 0x{shown} at offset {at}"),
+                )
+                .primary(bad, format!("{bad_len} byte(s) that are not UTF-8"))
+                .help("re-save the file as UTF-8")
+            };
             Err(LoadError::NotUtf8 {
                 source: Source {
                     name: name.to_string(),
@@ -159,6 +169,23 @@ mod tests {
         );
         let span = diagnostic.labels[0].span.clone();
         assert_eq!(&source.text[span], "\u{FFFD}");
+    }
+
+    #[test]
+    fn a_compiled_program_is_named_as_one() {
+        let mut program = srm_runtime::MAGIC.to_vec();
+        program.extend([2, 0, 0, 0, 0xff, 0xfe]);
+        let Err(LoadError::NotUtf8 { source, diagnostic }) =
+            decode("r.srmb", PathBuf::from("."), program)
+        else {
+            panic!("a program is not rules")
+        };
+        assert_eq!(
+            diagnostic.message,
+            "the file is a compiled program, not rules"
+        );
+        let span = diagnostic.labels[0].span.clone();
+        assert_eq!(&source.text[span], "SRMB");
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! `srmc sim`: one episode, its numbers consistent with equation (2),
 //! repeatable, drawn as SVG; bad layouts, setups and rules refused.
 
-use crate::util::{build, code, srmc, stderr, stdout, temp_dir};
+use crate::util::{build, code, root, srmc, stderr, stdout, temp_dir};
 
 /// The first number after `label` in the report.
 fn number(report: &str, label: &str) -> f64 {
@@ -139,7 +139,7 @@ fn bad_layouts_setups_and_rules_are_refused() {
     );
     assert_eq!(code(&o), 2);
     assert!(
-        stderr(&o).contains("setup 6 has scenarios 1 to 5, not 6"),
+        stderr(&o).contains("setup 6 has scenarios 0 to 4, not 6"),
         "{}",
         stderr(&o)
     );
@@ -183,4 +183,21 @@ fn a_compiled_program_runs_as_its_rules_do() {
         "{}",
         stderr(&o)
     );
+}
+
+#[test]
+fn the_drawing_may_not_overwrite_an_input() {
+    let dir = temp_dir("sim_svg_over_input");
+    let rules = dir.join("r.srm");
+    let text = std::fs::read_to_string(root().join("stdlib/apriori.srm")).unwrap();
+    std::fs::write(&rules, &text).unwrap();
+    let path = rules.to_str().unwrap();
+    let o = srmc(&["sim", path, "--svg", path], None);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("is an input of this run"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read_to_string(&rules).unwrap(), text);
 }
