@@ -303,43 +303,10 @@ fn any<T>(_: &T) -> Result<(), String> {
     Ok(())
 }
 
-/// Setup ids for a message, in their natural order (`3` before `3-15`,
-/// `3-15` before `3-20`, `5c` before `6`), each once, comma-separated.
+/// Setup ids for a message, comma-separated (in the catalogue's order:
+/// `1, 2, 3, 3-15, …`).
 pub fn setup_list<'a>(ids: impl IntoIterator<Item = &'a str>) -> String {
-    let mut ids: Vec<&str> = ids.into_iter().collect();
-    ids.sort_by(|a, b| natural_order(a, b));
-    ids.dedup();
-    ids.join(", ")
-}
-
-/// Compares the runs of digits of `a` and `b` by value and the rest by
-/// character: `2` < `10`, `3` < `3-15` < `3-20` < `4a`.
-fn natural_order(a: &str, b: &str) -> std::cmp::Ordering {
-    /// The first run of `s`: all digits or none, and the rest.
-    fn run(s: &str) -> (&str, &str) {
-        let digits = s.starts_with(|c: char| c.is_ascii_digit());
-        let end = s
-            .find(|c: char| c.is_ascii_digit() != digits)
-            .unwrap_or(s.len());
-        s.split_at(end)
-    }
-    let (mut a, mut b) = (a, b);
-    while !a.is_empty() && !b.is_empty() {
-        let ((ra, rest_a), (rb, rest_b)) = (run(a), run(b));
-        let both_digits = ra.starts_with(|c: char| c.is_ascii_digit())
-            && rb.starts_with(|c: char| c.is_ascii_digit());
-        let order = if both_digits {
-            let (ta, tb) = (ra.trim_start_matches('0'), rb.trim_start_matches('0'));
-            ta.len().cmp(&tb.len()).then(ta.cmp(tb)).then(ra.cmp(rb))
-        } else {
-            ra.cmp(rb)
-        };
-        if order.is_ne() {
-            return order;
-        }
-        (a, b) = (rest_a, rest_b);
-    }
-    a.len().cmp(&b.len())
+    ids.into_iter().collect::<Vec<_>>().join(", ")
 }
 
 fn unit_interval(v: &f64) -> Result<(), String> {
@@ -723,15 +690,12 @@ mod tests {
     }
 
     #[test]
-    fn setup_lists_are_in_their_natural_order() {
-        let ids = [
-            "1", "2", "3-15", "3-20", "3-35", "4a", "5c", "6", "3", "10", "3-5", "2",
-        ];
-        assert_eq!(
-            setup_list(ids),
-            "1, 2, 3, 3-5, 3-15, 3-20, 3-35, 4a, 5c, 6, 10"
-        );
-        let setups = [("1", 6), ("6", 5), ("3-15", 6), ("3", 30)];
+    fn setup_lists_follow_the_catalogue() {
+        let catalogue = crate::sim_eval::setup_catalogue();
+        let list = setup_list(catalogue.iter().map(|(id, _)| id.as_str()));
+        assert!(list.starts_with("1, 2, 3, 3-15, 3-20, "), "{list}");
+        assert!(list.ends_with(", 5c, 6"), "{list}");
+        let setups = [("1", 6), ("3", 30), ("3-15", 6), ("6", 5)];
         let e = &Config::parse("setup = \"7\"\n", &setups).unwrap_err()[0];
         assert_eq!(e.message, "no setup `7`; the setups are 1, 3, 3-15, 6");
     }

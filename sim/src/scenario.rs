@@ -114,10 +114,11 @@ pub const BUILTIN_SETUPS: &[(&str, &str)] = &[
 /// The ids [`builtin_setup`] accepts: those of [`BUILTIN_SETUPS`], and `3`
 /// for all of setup 3's robot counts together.
 pub fn builtin_setup_ids() -> impl Iterator<Item = &'static str> {
-    BUILTIN_SETUPS
-        .iter()
-        .map(|&(id, _)| id)
-        .chain(std::iter::once("3"))
+    // `3`, all five robot counts, stands before its parts.
+    BUILTIN_SETUPS.iter().flat_map(|&(id, _)| {
+        let whole = (id == "3-15").then_some("3");
+        whole.into_iter().chain(std::iter::once(id))
+    })
 }
 
 /// A built-in setup of Table 1 by id: `1`, `2`, `3-15` .. `3-35` (or `3` for
@@ -380,7 +381,7 @@ mod tests {
     fn unknown_builtin_setups_list_the_choices() {
         let e = builtin_setup("7").unwrap_err().to_string();
         assert!(
-            e.starts_with("setup 7: no such built-in setup; choose one of 1, 2, 3-15"),
+            e.starts_with("setup 7: no such built-in setup; choose one of 1, 2, 3, 3-15"),
             "{e}"
         );
     }

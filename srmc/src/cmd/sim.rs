@@ -33,7 +33,7 @@ pub struct Args {
     /// The rule file (`-` reads standard input), or a compiled `.srmb` of
     /// the standard vocabulary.
     file: String,
-    /// The Table 1 setup: 1, 2, 3-15 .. 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6.
+    /// The Table 1 setup: 1, 2, 3 (all robot counts) or 3-15 .. 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6.
     #[arg(long, default_value = "1", conflicts_with = "layout")]
     setup: String,
     /// The scenario of the setup, from 0 (as in configurations, `srmc assess`
