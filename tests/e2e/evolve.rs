@@ -250,3 +250,28 @@ fn huge_counts_are_e802_errors_not_crashes() {
     }
     assert!(!out.exists(), "nothing was written");
 }
+
+#[test]
+fn outputs_no_checkpoint_accounts_for_are_not_written_over() {
+    let dir = temp_dir("evolve-foreign-outputs");
+    let config = write_config(&dir, TINY);
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("best.srm"), "// mine\n").unwrap();
+    let o = evolve(&config, &out, &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("holds best.srm but no checkpoint: pass --fresh"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("best.srm")).unwrap(),
+        "// mine\n"
+    );
+    assert!(evolve(&config, &out, &["--fresh"]).status.success());
+    assert!(
+        evolve(&config, &out, &[]).status.success(),
+        "a finished run is reused"
+    );
+}

@@ -221,6 +221,19 @@ fn an_interrupted_run_resumes_and_foreign_state_is_refused() {
         "{}",
         stderr(&relearn)
     );
+    // A report without any state is not written over either.
+    let report_only = dir.join("report-only");
+    std::fs::create_dir_all(&report_only).unwrap();
+    std::fs::write(report_only.join("results.md"), "mine").unwrap();
+    let refused = experiment(&protocol, &report_only, &[]);
+    assert_eq!(refused.status.code(), Some(1));
+    assert!(
+        stderr(&refused).contains("holds an earlier experiment"),
+        "{}",
+        stderr(&refused)
+    );
+    assert_eq!(read(&report_only, "results.md"), b"mine");
+
     // --fresh removes the experiment's files, and only those.
     let mine = [out.join("learning/notes.txt"), out.join("fig1_mine.svg")];
     for p in &mine {

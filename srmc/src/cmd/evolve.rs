@@ -72,6 +72,9 @@ fn evolve(args: &Args) -> Result<(), Failure> {
 
     std::fs::create_dir_all(&args.out).map_err(|e| io("create", &args.out, e))?;
     let ckpt_path = args.out.join(CHECKPOINT);
+    if !(args.fresh || args.resume || ckpt_path.exists()) {
+        refuse_foreign_outputs(&args.out)?;
+    }
     let state = start_state(&learner, &config, &ckpt_path, args)?;
     let state = learning::run(&learner, state, &ckpt_path, args.quiet)?;
 
@@ -81,11 +84,32 @@ fn evolve(args: &Args) -> Result<(), Failure> {
         &format!("Evolved by srmc evolve from {name}"),
         &format!("srmc evolve: setup {}, seed {}", config.setup, config.seed),
     )?;
-    learning::write(&args.out.join("best.srm"), out.best.as_bytes())?;
-    learning::write(&args.out.join("log.csv"), out.log.as_bytes())?;
-    learning::write(&args.out.join("curve.svg"), out.curve.as_bytes())?;
+    for (file, text) in OUTPUTS.into_iter().zip([&out.best, &out.log, &out.curve]) {
+        learning::write(&args.out.join(file), text.as_bytes())?;
+    }
     print!("{}", out.best);
     Ok(())
+}
+
+/// The files a run writes besides its checkpoint.
+const OUTPUTS: [&str; 3] = ["best.srm", "log.csv", "curve.svg"];
+
+/// Refuses to write over outputs in `out` that no checkpoint accounts for:
+/// they are not a run's (or its checkpoint was removed), and may be the
+/// user's own.
+fn refuse_foreign_outputs(out: &Path) -> Result<(), Failure> {
+    let found: Vec<&str> = OUTPUTS
+        .into_iter()
+        .filter(|f| out.join(f).exists())
+        .collect();
+    if found.is_empty() {
+        return Ok(());
+    }
+    Err(Failure::Input(format!(
+        "{} holds {} but no checkpoint: pass --fresh to write over it, or choose another --out",
+        out.display(),
+        found.join(", ")
+    )))
 }
 
 /// A fresh start, or the checkpoint to resume. Without `--resume` or

@@ -278,7 +278,7 @@ fn remove_experiment(out: &Path) -> Result<(), Failure> {
 /// unless told to continue it (`--resume`, a shard, `--merge`) or remove it
 /// (`--fresh`).
 fn prepare_folder(out: &Path, args: &Args) -> Result<(), Failure> {
-    let earlier = out.join(CHECKPOINT).exists() || out.join(JOBS).exists();
+    let earlier = out.join(JOBS).exists() || state_files(out).iter().any(|p| p.exists());
     if args.fresh {
         remove_experiment(out)?;
     } else if earlier && !(args.resume || args.shard.is_some() || args.merge || args.learn_only) {
