@@ -355,6 +355,15 @@ codes! {
          start zone and doorways, or no room for the targets 1 m apart (the robot and target \
          counts come from the setup or from `srmc sim --robots`/`--targets`). The label shows \
          the character, value or part of the plan at fault.";
+    /// Rules whose vocabulary the simulator does not fill.
+    NotSimulated = "E805", Error, "rules not for the simulated robots",
+        "`srmc sim`, `srmc assess` and learning run rules on the simulated Pioneer 3-AT of the \
+         paper, which fills the sensors and track attributes of the standard vocabulary \
+         (`stdlib/pioneer3at.srm`, `USE Pioneer3AT`) and carries out its actions. These rules \
+         are checked against another vocabulary (declared in the file, or named by its `USE`): \
+         its sensors, track attributes, identities or actions differ. Such rules can be \
+         checked, built and explained, but not simulated: write them against the standard \
+         vocabulary.";
 }
 
 impl Serialize for Code {

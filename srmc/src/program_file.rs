@@ -8,6 +8,7 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Arc;
 
+use srm_compiler::ast::Item;
 use srm_compiler::check::standard_vocabulary;
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
@@ -21,13 +22,36 @@ use crate::byte_view::{Field, Shown, View};
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
 
-/// A rulebase to run: checked and compiled from a `.srm` file, or a
-/// compiled `.srmb` (the bytes a robot runs), which must be of the standard
-/// vocabulary. Diagnostics are reported here; the error is the exit code.
+/// A rulebase to run on the simulated robots: checked and compiled from a
+/// `.srm` file, whose vocabulary must be one the simulator fills (`E805`
+/// otherwise), or a compiled `.srmb` (the bytes a robot runs), which must be
+/// of the standard vocabulary. Diagnostics are reported here; the error is
+/// the exit code.
 pub fn rulebase(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
     if !file.ends_with(".srmb") {
-        let (_, checked) = checked_rules(file, color)?;
-        return Ok((lower(&checked.rules, &checked.vocab), checked.vocab));
+        let (source, checked) = checked_rules(file, color)?;
+        let program = lower(&checked.rules, &checked.vocab);
+        if let Err(why) = srm_sim::rules::check_signature(program.signature()) {
+            let (ast, _) = source.check();
+            // The vocabulary is where the file names or declares it.
+            let span = ast
+                .items
+                .iter()
+                .find(|i| !matches!(i, Item::Rule(_)))
+                .map_or(0..0, Item::span);
+            let d = Diagnostic::new(
+                Code::NotSimulated,
+                format!("these rules are not for the simulated robots: {why}"),
+            )
+            .primary(span, "the rules' vocabulary")
+            .help("the simulator fills the standard vocabulary's sensors (`USE Pioneer3AT`)");
+            eprint!(
+                "{}",
+                render::to_text(&[d], &source.name, &source.text, color.enabled())
+            );
+            return Err(ExitCode::from(1));
+        }
+        return Ok((program, checked.vocab));
     }
     let bytes = crate::fsutil::read(file).map_err(|e| {
         eprintln!("error: cannot read `{file}`: {e}");

@@ -201,3 +201,19 @@ fn the_drawing_may_not_overwrite_an_input() {
     );
     assert_eq!(std::fs::read_to_string(&rules).unwrap(), text);
 }
+
+#[test]
+fn rules_of_another_vocabulary_are_e805_on_it() {
+    let arm = "PLATFORM Arm\nSENSOR Holding : bool\nACTION Grab\n\
+               RULE G (strength = 0.5) IF Holding = false THEN Action = Grab\n";
+    for command in ["sim", "assess"] {
+        let o = srmc(&[command, "-"], Some(arm));
+        assert_eq!(code(&o), 1, "{command}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(
+            err.starts_with("[E805] Error: these rules are not for the simulated robots: ")
+                && err.contains("the rules' vocabulary"),
+            "{command}: {err}"
+        );
+    }
+}
