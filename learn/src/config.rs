@@ -110,6 +110,15 @@ pub struct ConfigError {
     pub message: String,
 }
 
+#[cfg(test)]
+impl ConfigError {
+    /// `key: text of its span in src: message`, for tests.
+    pub(crate) fn shown(&self, src: &str) -> String {
+        let at = self.span.clone().map_or("", |s| &src[s]);
+        format!("{}: {at}: {}", self.key, self.message)
+    }
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawConfig {
@@ -589,18 +598,8 @@ mod tests {
 
     /// Every error as `key: text of its span: message`.
     fn errors(src: &str) -> Vec<String> {
-        Config::parse(src, SETUPS)
-            .unwrap_err()
-            .iter()
-            .map(|e| {
-                format!(
-                    "{}: {}: {}",
-                    e.key,
-                    &src[e.span.clone().unwrap()],
-                    e.message
-                )
-            })
-            .collect()
+        let errors = Config::parse(src, SETUPS).unwrap_err();
+        errors.iter().map(|e| e.shown(src)).collect()
     }
 
     #[test]

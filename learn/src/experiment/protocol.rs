@@ -674,14 +674,7 @@ mod tests {
         parse(src)
             .unwrap_err()
             .iter()
-            .map(|e| {
-                format!(
-                    "{}: {}: {}",
-                    e.key,
-                    &src[e.span.clone().unwrap()],
-                    e.message
-                )
-            })
+            .map(|e| e.shown(src))
             .collect()
     }
 
