@@ -3,7 +3,7 @@
 //! decision is recorded into an [`ExperiencePool`] if one is attached.
 
 use rand_chacha::ChaCha8Rng;
-use srm_runtime::{Percept, Program, Scratch, Signature, decide};
+use srm_runtime::{Decision, Percept, Program, Scratch, Signature, decide};
 
 use crate::action::{ActionKind, Command};
 use crate::control::Controller;
@@ -64,6 +64,8 @@ pub struct RuleController<'a> {
     scratch: Vec<Scratch>,
     /// Each rule's action with its parameters.
     actions: Vec<ActionKind>,
+    /// Each robot's last decision.
+    last: Vec<Option<Decision>>,
     pool: Option<ExperiencePool>,
 }
 
@@ -101,6 +103,7 @@ impl<'a> RuleController<'a> {
             program,
             scratch,
             actions,
+            last: vec![None; robots],
             pool: None,
         })
     }
@@ -120,6 +123,17 @@ impl<'a> RuleController<'a> {
             32,
             capacity,
         )
+    }
+
+    /// Robot `robot`'s last decision: the rule that fired, its action and
+    /// its witness track (`None` if no rule was active).
+    pub fn last_decision(&self, robot: usize) -> Option<Decision> {
+        self.last[robot]
+    }
+
+    /// The rules active in robot `robot`'s last decision, A(s).
+    pub fn last_active(&self, robot: usize) -> impl Iterator<Item = usize> + '_ {
+        self.scratch[robot].active_rules()
     }
 
     pub fn pool(&self) -> Option<&ExperiencePool> {
@@ -146,6 +160,7 @@ impl Controller for RuleController<'_> {
     ) -> Option<Command> {
         let scratch = &mut self.scratch[robot];
         let d = decide(self.program, percept, rng, scratch);
+        self.last[robot] = d;
         if let Some(pool) = &mut self.pool {
             pool.record(robot, t, percept, scratch.active(), d.map(|d| d.rule));
         }

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 mod byte_view;
 mod cmd;
+mod decision_log;
 mod fsutil;
 mod learning;
 mod load;

@@ -217,3 +217,55 @@ fn rules_of_another_vocabulary_are_e805_on_it() {
         );
     }
 }
+
+#[test]
+fn the_decisions_file_has_a_row_per_robot_and_step_naming_the_rule_that_fired() {
+    let dir = temp_dir("sim_decisions");
+    let log = dir.join("d.csv");
+    let args = [
+        "sim",
+        "stdlib/apriori.srm",
+        "--setup",
+        "6",
+        "--decisions",
+        log.to_str().unwrap(),
+    ];
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let steps = number(&stdout(&o), "time:") as usize;
+    let text = std::fs::read_to_string(&log).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "step,robot,x,y,heading,active,rule,action,params,witness,witness_range,witness_bearing"
+        )
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 5 * steps, "5 robots in setup 6");
+    let apriori = std::fs::read_to_string(root().join("stdlib/apriori.srm")).unwrap();
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row.len(), 12, "{row:?}");
+        assert_eq!(row[0].parse::<usize>().unwrap(), k / 5, "steps in order");
+        assert_eq!(row[1].parse::<usize>().unwrap(), k % 5, "robots in order");
+        let active: usize = row[5].parse().unwrap();
+        // A rule fires exactly when one is active, and it is a rule of the file.
+        assert_eq!(active > 0, !row[6].is_empty(), "{row:?}");
+        if !row[6].is_empty() {
+            assert!(apriori.contains(&format!("RULE {} ", row[6])), "{row:?}");
+        }
+        if !row[9].is_empty() {
+            let range: f64 = row[10].parse().unwrap();
+            assert!((0.0..=4.0).contains(&range), "{row:?}");
+        }
+    }
+    assert!(
+        rows.iter().any(|r| !r[9].is_empty()),
+        "some rule steers by a track"
+    );
+    // The same run writes the same bytes, and logging does not change it.
+    assert_eq!(code(&srmc(&args, None)), 0);
+    assert_eq!(std::fs::read_to_string(&log).unwrap(), text);
+    let unlogged = srmc(&args[..4], None);
+    assert_eq!(stdout(&unlogged), stdout(&o));
+}

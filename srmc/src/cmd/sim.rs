@@ -15,6 +15,7 @@ use srm_sim::layout::LayoutPlaces;
 use srm_sim::{NoiseConfig, RuleController, Scenario, SimConfig, SimError, World};
 
 use crate::cmd::check::Color;
+use crate::decision_log::DecisionLog;
 use crate::fsutil::write_atomic;
 use crate::program_file::rulebase;
 
@@ -24,7 +25,7 @@ const MAX_ROBOTS: u64 = 1000;
 const MAX_TARGETS: u64 = 1000;
 /// The most steps `--steps` takes (a day of simulated time is 864000).
 const MAX_STEPS: u64 = 1_000_000;
-/// With `--svg`, the most robot poses kept for the drawing (24 bytes each).
+/// With `--svg` or `--decisions`, the most robot poses kept (24 bytes each).
 const MAX_TRACED: usize = 10_000_000;
 
 /// Run one simulated episode with a rulebase and report the reward.
@@ -56,8 +57,8 @@ pub struct Args {
     #[arg(long, default_value_t = 10, requires = "layout",
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_TARGETS))]
     targets: usize,
-    /// With `--layout`: the most steps (t_max), 1 to 1000000; with `--svg`,
-    /// robots x steps at most 10000000 (every pose is kept for the drawing).
+    /// With `--layout`: the most steps (t_max), 1 to 1000000; with `--svg` or `--decisions`,
+    /// robots x steps at most 10000000 (every pose is kept).
     #[arg(long, default_value_t = 1000, requires = "layout",
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_STEPS))]
     steps: usize,
@@ -67,6 +68,10 @@ pub struct Args {
     /// Draw the floor plan, start poses, trajectories and targets to FILE.
     #[arg(long, value_name = "FILE")]
     svg: Option<PathBuf>,
+    /// Write every decision to FILE as CSV: per robot and step its pose, how
+    /// many rules were active, the rule that fired, its action and witness.
+    #[arg(long, value_name = "FILE")]
+    decisions: Option<PathBuf>,
     /// Colour in diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
@@ -146,10 +151,10 @@ fn from_flags(g: &GenerateError, name: &str, text: &str, places: &LayoutPlaces) 
 
 fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
     if let Some(path) = &args.layout {
-        if args.svg.is_some() && args.robots.saturating_mul(args.steps) > MAX_TRACED {
+        if traced(args) && args.robots.saturating_mul(args.steps) > MAX_TRACED {
             eprintln!(
-                "error: with --svg, --robots times --steps must be at most {MAX_TRACED} \
-                 (every pose is kept for the drawing), not {} x {}",
+                "error: with --svg or --decisions, --robots times --steps must be at most \
+                 {MAX_TRACED} (every pose is kept), not {} x {}",
                 args.robots, args.steps
             );
             return Err(ExitCode::from(2));
@@ -173,15 +178,23 @@ fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    if let Some(svg) = &args.svg {
+    let outputs = [("--svg", &args.svg), ("--decisions", &args.decisions)];
+    for (flag, output) in outputs {
+        let Some(output) = output else { continue };
         let mut inputs = std::iter::once(Path::new(&args.file)).chain(args.layout.as_deref());
-        if inputs.any(|input| crate::fsutil::same_file(input, svg)) {
+        if inputs.any(|input| crate::fsutil::same_file(input, output)) {
             eprintln!(
-                "error: `{}` is an input of this run: give another `--svg FILE`",
-                svg.display()
+                "error: `{}` is an input of this run: give another `{flag} FILE`",
+                output.display()
             );
             return ExitCode::from(2);
         }
+    }
+    if let (Some(svg), Some(log)) = (&args.svg, &args.decisions)
+        && svg == log
+    {
+        eprintln!("error: --svg and --decisions name the same file");
+        return ExitCode::from(2);
     }
     let (program, _) = match rulebase(&args.file, args.color) {
         Ok(r) => r,
@@ -206,12 +219,20 @@ pub fn run(args: Args) -> ExitCode {
     };
     let config = SimConfig {
         noise: args.noise.then(NoiseConfig::default),
-        trace: args.svg.is_some(),
+        trace: traced(&args),
         ..SimConfig::default()
     };
     let mut world = World::new(&scenario, &config);
     world.reset(args.seed, 0);
-    let out = world.run_episode(&mut controller);
+    let steps = scenario.max_steps * scenario.robots.len();
+    let log = args
+        .decisions
+        .is_some()
+        .then(|| DecisionLog::new(&mut controller, steps));
+    let (out, log) = match log {
+        Some(mut log) => (world.run_episode(&mut log), Some(log)),
+        None => (world.run_episode(&mut controller), None),
+    };
     println!(
         "{}, seed {}{}: {} robots, {} targets",
         scenario.name,
@@ -248,7 +269,19 @@ pub fn run(args: Args) -> ExitCode {
         }
         eprintln!("drew `{}`", path.display());
     }
+    if let (Some(path), Some(log)) = (&args.decisions, log) {
+        if let Err(e) = write_atomic(path, log.csv(&world, &program).as_bytes()) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return ExitCode::from(2);
+        }
+        eprintln!("wrote the decisions to `{}`", path.display());
+    }
     ExitCode::SUCCESS
+}
+
+/// Whether the run keeps every pose (for the drawing or the decisions).
+fn traced(args: &Args) -> bool {
+    args.svg.is_some() || args.decisions.is_some()
 }
 
 #[cfg(test)]
