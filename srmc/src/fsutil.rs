@@ -2,6 +2,7 @@
 //! leaves half a file behind.
 
 use std::io::{Read, Write};
+use std::ops::Range;
 use std::path::Path;
 
 /// The largest input srmc reads (rules, programs, states, configurations,
@@ -27,19 +28,36 @@ pub fn read(path: impl AsRef<Path>) -> std::io::Result<Vec<u8>> {
     read_all(std::fs::File::open(path)?)
 }
 
+/// Why a text file could not be read.
+#[derive(Debug)]
+pub enum TextError {
+    /// Reading failed, or the file is too large.
+    Io(std::io::Error),
+    /// The file is not UTF-8: its text with the bad bytes replaced, where
+    /// the first of them stands in it, and what is wrong.
+    NotUtf8 {
+        text: String,
+        at: Range<usize>,
+        message: String,
+    },
+}
+
 /// The text of file `path`, at most [`MAX_INPUT`] bytes of UTF-8, without a
 /// leading byte-order mark.
-pub fn read_text(path: impl AsRef<Path>) -> std::io::Result<String> {
-    let bytes = read(path)?;
+pub fn read_text(path: impl AsRef<Path>) -> Result<String, TextError> {
+    let bytes = read(path).map_err(TextError::Io)?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
-        std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!(
-                "not UTF-8 (byte 0x{:02x} at offset {at}); re-save it as UTF-8",
-                e.as_bytes()[at]
-            ),
-        )
+        let message = format!(
+            "the file is not UTF-8 (byte 0x{:02x} at offset {at}); re-save it as UTF-8",
+            e.as_bytes()[at]
+        );
+        // The lossy text replaces the bad bytes with U+FFFD (3 bytes).
+        TextError::NotUtf8 {
+            text: String::from_utf8_lossy(e.as_bytes()).into_owned(),
+            at: at..at + '\u{FFFD}'.len_utf8(),
+            message,
+        }
     })?;
     Ok(without_bom(text))
 }
@@ -108,11 +126,14 @@ mod tests {
         std::fs::write(&path, "\u{feff}seed = 1\n").unwrap();
         assert_eq!(read_text(&path).unwrap(), "seed = 1\n");
         std::fs::write(&path, b"seed = \xff\n").unwrap();
-        let e = read_text(&path).unwrap_err();
+        let Err(TextError::NotUtf8 { text, at, message }) = read_text(&path) else {
+            panic!("not UTF-8 expected")
+        };
         assert!(
-            e.to_string().contains("not UTF-8 (byte 0xff at offset 7)"),
-            "{e}"
+            message.contains("not UTF-8 (byte 0xff at offset 7)"),
+            "{message}"
         );
+        assert_eq!(&text[at], "\u{FFFD}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -16,7 +16,7 @@ use srm_learn::learn_rules::{Learner, Progress};
 
 use crate::byte_view::{Field, Shown, View};
 use crate::cmd::check::Color;
-use crate::fsutil::write_atomic;
+use crate::fsutil::{TextError, write_atomic};
 
 /// Why a command stopped.
 pub enum Failure {
@@ -147,6 +147,28 @@ pub fn checkpoint_failure(path: &Path, bytes: &[u8], e: &CheckpointError, what: 
 /// An I/O failure: "cannot WHAT PATH: ERROR".
 pub fn io(what: &str, path: &Path, e: std::io::Error) -> Failure {
     Failure::Io(format!("cannot {what} {}: {e}", path.display()))
+}
+
+/// The text of configuration file `path`: one that is not UTF-8 is `E801`
+/// at its first bad byte.
+pub fn read_config(path: &Path) -> Result<String, Failure> {
+    crate::fsutil::read_text(path).map_err(|e| unreadable_config(path, e))
+}
+
+/// Why configuration file `path` could not be read, as [`read_config`]
+/// reports it.
+pub fn unreadable_config(path: &Path, e: TextError) -> Failure {
+    match e {
+        TextError::Io(e) => io("read", path, e),
+        TextError::NotUtf8 { text, at, message } => {
+            let e = ConfigError {
+                key: String::new(),
+                span: Some(at),
+                message,
+            };
+            config_failure(&[e], &path.display().to_string(), &text)
+        }
+    }
 }
 
 /// Writes `bytes` atomically, as a failure if it cannot.

@@ -301,4 +301,26 @@ fn a_bad_protocol_names_the_key_and_the_line() {
         !dir.join("out").exists(),
         "nothing is written before the protocol checks"
     );
+
+    // A learning file that does not exist is a wrong value of `learning`.
+    std::fs::write(&bad, "learning = \"missing.toml\"\n").unwrap();
+    let o = experiment(bad.to_str().unwrap(), &dir.join("out"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.starts_with("[E802] Error: `learning`: cannot read ") && err.contains("bad.toml:1:12"),
+        "{err}"
+    );
+
+    // One that is not UTF-8 is E801 at the bad byte, in that file.
+    std::fs::write(&bad, PROTOCOL).unwrap();
+    std::fs::write(dir.join("learning.toml"), b"seed = 5 # caf\xe9\n").unwrap();
+    let o = experiment(bad.to_str().unwrap(), &dir.join("out"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.starts_with("[E801] Error: the file is not UTF-8 (byte 0xe9 at offset 14)")
+            && err.contains("learning.toml:1:15"),
+        "{err}"
+    );
 }

@@ -144,3 +144,18 @@ fn unreadable_or_unknown_state_files_are_usage_errors_and_bad_rules_refused() {
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("[E201]"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_state_that_is_not_utf8_is_e601_at_the_bad_byte() {
+    let dir = temp_dir("explain_not_utf8");
+    let state = dir.join("s.toml");
+    std::fs::write(&state, b"Stall = false # caf\xe9\n").unwrap();
+    let o = srmc(&["explain", TEAM, "--state", state.to_str().unwrap()], None);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.starts_with("[E601] Error: the file is not UTF-8 (byte 0xe9 at offset 19)")
+            && err.contains("s.toml:1:20"),
+        "{err}"
+    );
+}

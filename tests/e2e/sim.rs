@@ -269,3 +269,26 @@ fn the_decisions_file_has_a_row_per_robot_and_step_naming_the_rule_that_fired() 
     let unlogged = srmc(&args[..4], None);
     assert_eq!(stdout(&unlogged), stdout(&o));
 }
+
+#[test]
+fn a_layout_that_is_not_utf8_is_e803_at_the_bad_byte() {
+    let dir = temp_dir("sim_layout_not_utf8");
+    let layout = dir.join("l.toml");
+    std::fs::write(&layout, b"name = \"caf\xe9\"\n").unwrap();
+    let o = srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--layout",
+            layout.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.starts_with("[E803] Error: the file is not UTF-8 (byte 0xe9 at offset 11)")
+            && err.contains("l.toml:1:12"),
+        "{err}"
+    );
+}

@@ -37,6 +37,10 @@ pub struct Protocol {
     /// The learning configuration's path as written (relative to the protocol
     /// file); `None` for the built-in setup 1 configuration.
     pub learning: Option<String>,
+    /// Where `learning` stands in the protocol's text, for errors about the
+    /// file it names.
+    #[serde(skip)]
+    pub learning_span: Option<Range<usize>>,
     /// The master seed of the test episodes' random streams.
     pub seed: u64,
     /// Episodes per scenario: seeds `1..=seeds`.
@@ -223,6 +227,7 @@ impl Protocol {
             tests.insert(at, Test { setup, noise: true });
         }
         errors.or_value(Protocol {
+            learning_span: raw.learning.as_ref().map(Spanned::span),
             learning: raw.learning.map(|l| l.into_inner()),
             seed: raw.seed.unwrap_or(DEFAULT_SEED),
             seeds,

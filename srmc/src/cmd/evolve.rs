@@ -45,10 +45,7 @@ pub fn run(args: Args) -> ExitCode {
 
 fn evolve(args: &Args) -> Result<(), Failure> {
     let (name, src) = match &args.config {
-        Some(p) => (
-            p.display().to_string(),
-            crate::fsutil::read_text(p).map_err(|e| io("read", p, e))?,
-        ),
+        Some(p) => (p.display().to_string(), learning::read_config(p)?),
         None => (
             "<default setup 1 config>".to_string(),
             DEFAULT_TOML.to_string(),

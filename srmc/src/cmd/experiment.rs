@@ -19,13 +19,14 @@ use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
 use srm_learn::checkpoint::Checkpoint;
-use srm_learn::config::{Config, DEFAULT_TOML};
+use srm_learn::config::{Config, ConfigError, DEFAULT_TOML};
 use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, TestedRules};
 use srm_learn::experiment::table::LearnedSummary;
 use srm_learn::experiment::{Job, JobError, JobResult, Protocol, Report, Rules, Shard, figures};
 use srm_learn::learn_rules::Learner;
 
 use crate::cmd::check::Color;
+use crate::fsutil::TextError;
 use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
 
 /// Run the paper's experiments: learn, test on every setup, report.
@@ -98,10 +99,7 @@ struct Setup {
 
 fn read_setup(args: &Args) -> Result<Setup, Failure> {
     let (name, src) = match &args.config {
-        Some(p) => (
-            p.display().to_string(),
-            crate::fsutil::read_text(p).map_err(|e| io("read", p, e))?,
-        ),
+        Some(p) => (p.display().to_string(), learning::read_config(p)?),
         None => ("<default protocol>".to_string(), PAPER_TOML.to_string()),
     };
     let setups = srm_learn::sim_eval::setup_catalogue();
@@ -120,7 +118,19 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
                 .and_then(Path::parent)
                 .unwrap_or(Path::new(""));
             let path = base.join(rel);
-            let text = crate::fsutil::read_text(&path).map_err(|e| io("read", &path, e))?;
+            let text = match crate::fsutil::read_text(&path) {
+                // The file named cannot be read: a wrong value of `learning`.
+                Err(TextError::Io(e)) => {
+                    let e = ConfigError {
+                        key: "learning".to_string(),
+                        span: protocol.learning_span.clone(),
+                        message: format!("cannot read {}: {e}", path.display()),
+                    };
+                    return Err(config_failure(&[e], &name, &src));
+                }
+                Err(e) => return Err(learning::unreadable_config(&path, e)),
+                Ok(text) => text,
+            };
             (format!("`{rel}`"), path.display().to_string(), text)
         }
     };

@@ -13,7 +13,9 @@ use std::process::ExitCode;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use srm_compiler::codes::Code;
 use srm_compiler::cond::{CheckedRule, Group, Test, ValueSet};
+use srm_compiler::diag::Diagnostic;
 use srm_compiler::lower::lower;
 use srm_compiler::render::{self, line_col};
 use srm_compiler::vocab::{Feature, Vocabulary};
@@ -21,6 +23,7 @@ use srm_runtime::{Percept, Program, Scratch, decide};
 
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
+use crate::fsutil::TextError;
 use crate::state::{self, State};
 
 /// Explain what the rules decide in one state, and why.
@@ -55,9 +58,15 @@ pub fn run(args: Args) -> ExitCode {
     };
     let text = match crate::fsutil::read_text(&args.state) {
         Ok(t) => t,
-        Err(e) => {
+        Err(TextError::Io(e)) => {
             eprintln!("error: cannot read `{state_name}`: {e}");
             return ExitCode::from(2);
+        }
+        Err(TextError::NotUtf8 { text, at, message }) => {
+            let d = Diagnostic::new(Code::StateSyntax, message).primary(at, "not UTF-8");
+            let report = render::to_text(&[d], &state_name, &text, args.color.enabled());
+            let _ = std::io::stderr().lock().write_all(report.as_bytes());
+            return ExitCode::from(1);
         }
     };
     let State { percept, notes } = match state::read(&text, format, &checked.vocab) {

@@ -16,7 +16,7 @@ use srm_sim::{NoiseConfig, RuleController, Scenario, SimConfig, SimError, World}
 
 use crate::cmd::check::Color;
 use crate::decision_log::DecisionLog;
-use crate::fsutil::write_atomic;
+use crate::fsutil::{TextError, write_atomic};
 use crate::program_file::rulebase;
 
 /// The most robots `--robots` takes (the paper's teams have 5 to 35).
@@ -107,10 +107,19 @@ fn report_layout_error(e: SimError, name: &str, text: &str, color: Color) {
 /// cannot be read an I/O error (2).
 fn generated(args: &Args, path: &Path) -> Result<Scenario, ExitCode> {
     let name = path.display().to_string();
-    let text = crate::fsutil::read_text(path).map_err(|e| {
-        eprintln!("error: cannot read the layout {name}: {e}");
-        ExitCode::from(2)
-    })?;
+    let text = match crate::fsutil::read_text(path) {
+        Ok(text) => text,
+        Err(TextError::Io(e)) => {
+            eprintln!("error: cannot read the layout {name}: {e}");
+            return Err(ExitCode::from(2));
+        }
+        Err(TextError::NotUtf8 { text, at, message }) => {
+            let d = Diagnostic::new(Code::LayoutSyntax, message).primary(at, "not UTF-8");
+            let report = render::to_text(&[d], &name, &text, args.color.enabled());
+            let _ = std::io::stderr().lock().write_all(report.as_bytes());
+            return Err(ExitCode::from(1));
+        }
+    };
     let (layout, places) = srm_sim::layout::parse_layout_places(&name, &text).map_err(|e| {
         report_layout_error(e, &name, &text, args.color);
         ExitCode::from(1)
