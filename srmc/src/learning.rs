@@ -204,6 +204,7 @@ pub fn run(
     state: Checkpoint,
     checkpoint: &Path,
     quiet: bool,
+    write_outputs: &dyn Fn(&Checkpoint) -> Result<(), Failure>,
 ) -> Result<Checkpoint, Failure> {
     let generations = learner.config.ga.generations;
     let bar = progress_bar(learner, &state, quiet);
@@ -224,7 +225,11 @@ pub fn run(
             }
         }
     };
-    let mut save = |cp: &Checkpoint| write(checkpoint, &cp.to_bytes());
+    // The checkpoint first: outputs never run ahead of what can resume.
+    let mut save = |cp: &Checkpoint| {
+        write(checkpoint, &cp.to_bytes())?;
+        write_outputs(cp)
+    };
     let state = learner.run(state, &on_progress, &mut save)?;
     bar.finish_and_clear();
     Ok(state)
@@ -250,12 +255,19 @@ pub fn outputs(
         return Err(Failure::Input("no generation was completed".to_string()));
     };
     let n = config.scenarios.len();
+    let of = if state.done {
+        format!("{} generations", state.generation)
+    } else {
+        format!(
+            "the first {} of {} generations (the run is not finished)",
+            state.generation, config.ga.generations
+        )
+    };
     let mut header = vec![
         format!("{by}: setup {}, seed {}.", config.setup, config.seed),
         format!(
-            "Best of {} generations: generation {generation}, fitness {:.4} \
+            "Best of {of}: generation {generation}, fitness {:.4} \
              (mean reward of equation (2) over {n} scenario{}).",
-            state.generation,
             best.fitness.unwrap_or(0.0),
             if n == 1 { "" } else { "s" }
         ),

@@ -110,19 +110,19 @@ fn a_killed_run_resumes_to_the_uninterrupted_result() {
         .spawn()
         .unwrap();
     let started = Instant::now();
-    while !cut.join("checkpoint.srmck").exists() {
+    // The outputs follow each checkpoint: the best so far, marked unfinished.
+    while !cut.join("best.srm").exists() {
         assert!(
             started.elapsed() < Duration::from_secs(60),
-            "no checkpoint appeared"
+            "no outputs appeared"
         );
         std::thread::sleep(Duration::from_millis(5));
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    assert!(
-        !cut.join("best.srm").exists(),
-        "the run was killed before it finished"
-    );
+    let best = std::fs::read_to_string(cut.join("best.srm")).unwrap();
+    assert!(best.contains("(the run is not finished)"), "{best}");
+    assert!(cut.join("checkpoint.srmck").exists());
 
     let again = evolve(&config, &cut, &[]);
     assert_eq!(

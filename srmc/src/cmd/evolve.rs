@@ -73,18 +73,25 @@ fn evolve(args: &Args) -> Result<(), Failure> {
         refuse_foreign_outputs(&args.out)?;
     }
     let state = start_state(&learner, &config, &ckpt_path, args)?;
-    let state = learning::run(&learner, state, &ckpt_path, args.quiet)?;
-
-    let out = learning::outputs(
-        &state,
-        &config,
-        &format!("Evolved by srmc evolve from {name}"),
-        &format!("srmc evolve: setup {}, seed {}", config.setup, config.seed),
-    )?;
-    for (file, text) in OUTPUTS.into_iter().zip([&out.best, &out.log, &out.curve]) {
-        learning::write(&args.out.join(file), text.as_bytes())?;
-    }
-    print!("{}", out.best);
+    let outputs = |state: &Checkpoint| {
+        learning::outputs(
+            state,
+            &config,
+            &format!("Evolved by srmc evolve from {name}"),
+            &format!("srmc evolve: setup {}, seed {}", config.setup, config.seed),
+        )
+    };
+    // After every generation, so that an interrupted run leaves its best so far.
+    let write_outputs = |state: &Checkpoint| {
+        let out = outputs(state)?;
+        for (file, text) in OUTPUTS.into_iter().zip([&out.best, &out.log, &out.curve]) {
+            learning::write(&args.out.join(file), text.as_bytes())?;
+        }
+        Ok(())
+    };
+    let state = learning::run(&learner, state, &ckpt_path, args.quiet, &write_outputs)?;
+    write_outputs(&state)?;
+    print!("{}", outputs(&state)?.best);
     Ok(())
 }
 

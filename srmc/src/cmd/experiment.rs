@@ -349,7 +349,15 @@ fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> 
     if state.done {
         return Ok(state);
     }
-    learning::run(&learner, state, &out.join(CHECKPOINT), args.quiet)
+    // After every generation, so that an interrupted run leaves its best so far.
+    let write_outputs = |state: &Checkpoint| write_learning_outputs(out, state, setup);
+    learning::run(
+        &learner,
+        state,
+        &out.join(CHECKPOINT),
+        args.quiet,
+        &write_outputs,
+    )
 }
 
 /// `learned.srm`, and the learning log and curve in `learning/`.
