@@ -108,15 +108,7 @@ fn bad_layouts_setups_and_rules_are_refused() {
         "name = \"bad\"\ncell = 0.5\nplan = '''\n#####\n#S.?#\n#####\n'''\n",
     )
     .unwrap();
-    let o = srmc(
-        &[
-            "sim",
-            "stdlib/apriori.srm",
-            "--layout",
-            layout.to_str().unwrap(),
-        ],
-        None,
-    );
+    let o = on_layout(&layout);
     assert_eq!(code(&o), 1);
     insta::assert_snapshot!(stderr(&o).replace(dir.to_str().unwrap(), "<dir>"));
     let o = srmc(&["sim", "stdlib/apriori.srm", "--setup", "9"], None);
@@ -275,15 +267,7 @@ fn a_layout_that_is_not_utf8_is_e803_at_the_bad_byte() {
     let dir = temp_dir("sim_layout_not_utf8");
     let layout = dir.join("l.toml");
     std::fs::write(&layout, b"name = \"caf\xe9\"\n").unwrap();
-    let o = srmc(
-        &[
-            "sim",
-            "stdlib/apriori.srm",
-            "--layout",
-            layout.to_str().unwrap(),
-        ],
-        None,
-    );
+    let o = on_layout(&layout);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     let err = stderr(&o);
     assert!(
@@ -291,4 +275,17 @@ fn a_layout_that_is_not_utf8_is_e803_at_the_bad_byte() {
             && err.contains("l.toml:1:12"),
         "{err}"
     );
+}
+
+/// `srmc sim` of the a priori rules on the layout file `layout`.
+fn on_layout(layout: &std::path::Path) -> std::process::Output {
+    srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--layout",
+            layout.to_str().unwrap(),
+        ],
+        None,
+    )
 }
