@@ -198,6 +198,17 @@ pub fn run(args: Args) -> ExitCode {
             );
             return ExitCode::from(2);
         }
+        // Checked before the episode, not after it.
+        if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
+            && !dir.is_dir()
+        {
+            eprintln!(
+                "error: `{flag} {}`: no folder `{}`",
+                output.display(),
+                dir.display()
+            );
+            return ExitCode::from(2);
+        }
     }
     if let (Some(svg), Some(log)) = (&args.svg, &args.decisions)
         && svg == log
