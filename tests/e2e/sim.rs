@@ -192,6 +192,14 @@ fn the_drawing_may_not_overwrite_an_input() {
         stderr(&o)
     );
     assert_eq!(std::fs::read_to_string(&rules).unwrap(), text);
+    let nowhere = dir.join("no/such/folder/run.csv");
+    let o = srmc(
+        &["sim", path, "--decisions", nowhere.to_str().unwrap()],
+        None,
+    );
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains(": no folder `"), "{}", stderr(&o));
+    assert_eq!(stdout(&o), "", "refused before the episode");
 }
 
 #[test]
