@@ -97,6 +97,20 @@ pub struct RlConfig {
     pub learning_rate: f64,
     /// The strength of a rule created without a parent (random or covering).
     pub default_strength: f64,
+    /// Which rules equation (1) pays after an episode.
+    pub payoff: Payoff,
+}
+
+/// Which rules receive an episode's reward as the payoff of equation (1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Payoff {
+    /// Every rule that was active (in A(s)) in some step: the paper's
+    /// reading of "the rules that were active".
+    Active,
+    /// Only the rules that fired in some step: a rule that was active but
+    /// always overridden did not act, so it is neither credited nor blamed.
+    Fired,
 }
 
 /// A configuration error: the key, where it is, and what is wrong.
@@ -201,6 +215,7 @@ struct RawRl {
     max_episodes: Option<Spanned<usize>>,
     learning_rate: Option<Spanned<f64>>,
     default_strength: Option<Spanned<f64>>,
+    payoff: Option<Spanned<Payoff>>,
 }
 
 impl Default for Config {
@@ -227,6 +242,7 @@ impl Default for Config {
                 max_episodes: 4,
                 learning_rate: 0.2,
                 default_strength: 0.5,
+                payoff: Payoff::Active,
             },
             operators: OperatorRates::default(),
             noise: false,
@@ -477,6 +493,7 @@ impl Config {
             "rl.default_strength",
             unit_interval,
         );
+        errors.take(&mut r.payoff, &rr.payoff, "rl.payoff", any);
 
         if let Some(ops) = &raw.operators {
             let mut all_ok = true;
@@ -706,5 +723,22 @@ mod tests {
         b.rl.learning_rate = 0.21;
         assert_ne!(a.fingerprint(), b.fingerprint());
         assert_eq!(a.fingerprint(), a.clone().fingerprint());
+        let mut c = a.clone();
+        c.rl.payoff = Payoff::Fired;
+        assert_ne!(a.fingerprint(), c.fingerprint());
+    }
+
+    #[test]
+    fn the_payoff_is_the_active_rules_unless_told_the_fired_ones() {
+        assert_eq!(Config::parse("", SETUPS).unwrap().rl.payoff, Payoff::Active);
+        let fired = Config::parse("[rl]\npayoff = \"fired\"\n", SETUPS).unwrap();
+        assert_eq!(fired.rl.payoff, Payoff::Fired);
+        let e = &Config::parse("[rl]\npayoff = \"all\"\n", SETUPS).unwrap_err()[0];
+        assert!(e.message.contains("unknown variant `all`"), "{}", e.message);
+        assert!(
+            e.message.contains("expected `active` or `fired`"),
+            "{}",
+            e.message
+        );
     }
 }

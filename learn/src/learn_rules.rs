@@ -32,7 +32,7 @@ use srm_compiler::ast;
 use srm_compiler::vocab::Vocabulary;
 
 use crate::checkpoint::Checkpoint;
-use crate::config::Config;
+use crate::config::{Config, Payoff};
 use crate::create::{self, Operator};
 use crate::delete::{DeletePolicy, delete_rules};
 use crate::evaluate::{Episode, Evaluate, Evaluation};
@@ -275,7 +275,11 @@ impl Learner<'_> {
         // Lines 7–10.
         for k in 1..=c.rl.max_episodes {
             let e = run(&rb, explore(k));
-            distribute_reward(&mut rb, &e.active, e.reward, c.rl.learning_rate);
+            let paid = match c.rl.payoff {
+                Payoff::Active => &e.active,
+                Payoff::Fired => &e.fired,
+            };
+            distribute_reward(&mut rb, paid, e.reward, c.rl.learning_rate);
         }
 
         let (rb, fitness_episodes) = self.rescore(rb, g, progress);
