@@ -16,7 +16,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
-use crate::create::{Operator, OperatorRates};
+use crate::create::{Operator, OperatorRates, PerMutation};
 
 /// The paper's setup 1 configuration, `examples/evolve/setup1.toml`.
 pub const DEFAULT_TOML: &str = include_str!("../../examples/evolve/setup1.toml");
@@ -148,50 +148,7 @@ struct RawConfig {
 }
 
 /// `[operators]`, each rate with its span.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawOperators {
-    widen_interval: Option<Spanned<f64>>,
-    narrow_interval: Option<Spanned<f64>>,
-    add_predicate: Option<Spanned<f64>>,
-    drop_predicate: Option<Spanned<f64>>,
-    add_exist: Option<Spanned<f64>>,
-    drop_exist: Option<Spanned<f64>>,
-    change_action: Option<Spanned<f64>>,
-    mutate_params: Option<Spanned<f64>>,
-}
-
-impl RawOperators {
-    /// The rate of mutation `op` as written, if it is.
-    fn get(&self, op: Operator) -> Option<&Spanned<f64>> {
-        match op {
-            Operator::Apriori | Operator::Random | Operator::Cover => None,
-            Operator::WidenInterval => self.widen_interval.as_ref(),
-            Operator::NarrowInterval => self.narrow_interval.as_ref(),
-            Operator::AddPredicate => self.add_predicate.as_ref(),
-            Operator::DropPredicate => self.drop_predicate.as_ref(),
-            Operator::AddExist => self.add_exist.as_ref(),
-            Operator::DropExist => self.drop_exist.as_ref(),
-            Operator::ChangeAction => self.change_action.as_ref(),
-            Operator::MutateParams => self.mutate_params.as_ref(),
-        }
-    }
-}
-
-/// The rate of mutation `op` in `rates`.
-fn rate_mut(rates: &mut OperatorRates, op: Operator) -> Option<&mut f64> {
-    match op {
-        Operator::Apriori | Operator::Random | Operator::Cover => None,
-        Operator::WidenInterval => Some(&mut rates.widen_interval),
-        Operator::NarrowInterval => Some(&mut rates.narrow_interval),
-        Operator::AddPredicate => Some(&mut rates.add_predicate),
-        Operator::DropPredicate => Some(&mut rates.drop_predicate),
-        Operator::AddExist => Some(&mut rates.add_exist),
-        Operator::DropExist => Some(&mut rates.drop_exist),
-        Operator::ChangeAction => Some(&mut rates.change_action),
-        Operator::MutateParams => Some(&mut rates.mutate_params),
-    }
-}
+type RawOperators = PerMutation<Option<Spanned<f64>>>;
 
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
@@ -498,10 +455,10 @@ impl Config {
         if let Some(ops) = &raw.operators {
             let mut all_ok = true;
             for op in Operator::MUTATIONS {
-                let slot = rate_mut(&mut c.operators, op).expect("a mutation has a rate");
+                let slot = c.operators.get_mut(op).expect("a mutation has a rate");
                 all_ok &= errors.take(
                     slot,
-                    &ops.get_ref().get(op).cloned(),
+                    &ops.get_ref().get(op).cloned().flatten(),
                     &format!("operators.{}", op.name()),
                     |v: &f64| {
                         if v.is_finite() && *v >= 0.0 {

@@ -239,17 +239,7 @@ fn only(op: Operator) -> OperatorRates {
          add_exist = 0\ndrop_exist = 0\nchange_action = 0\nmutate_params = 0",
     )
     .expect("rates parse");
-    let r = match op {
-        Operator::WidenInterval => &mut rates.widen_interval,
-        Operator::NarrowInterval => &mut rates.narrow_interval,
-        Operator::AddPredicate => &mut rates.add_predicate,
-        Operator::DropPredicate => &mut rates.drop_predicate,
-        Operator::AddExist => &mut rates.add_exist,
-        Operator::DropExist => &mut rates.drop_exist,
-        Operator::ChangeAction => &mut rates.change_action,
-        Operator::MutateParams => &mut rates.mutate_params,
-        Operator::Apriori | Operator::Random | Operator::Cover => unreachable!("not a mutation"),
-    };
+    let r = rates.get_mut(op).expect("a mutation");
     *r = 1.0;
     rates
 }

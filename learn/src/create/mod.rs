@@ -135,26 +135,82 @@ impl std::fmt::Display for Operator {
     }
 }
 
+/// One value per mutation operator, named as in `[operators]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(
+    default,
+    deny_unknown_fields,
+    bound(deserialize = "T: Deserialize<'de>, PerMutation<T>: Default")
+)]
+pub struct PerMutation<T> {
+    pub widen_interval: T,
+    pub narrow_interval: T,
+    pub add_predicate: T,
+    pub drop_predicate: T,
+    pub add_exist: T,
+    pub drop_exist: T,
+    pub change_action: T,
+    pub mutate_params: T,
+}
+
+impl<T> PerMutation<T> {
+    /// The value of `op`; `None` for the operators that are not mutations.
+    pub fn get(&self, op: Operator) -> Option<&T> {
+        match op {
+            Operator::Apriori | Operator::Random | Operator::Cover => None,
+            Operator::WidenInterval => Some(&self.widen_interval),
+            Operator::NarrowInterval => Some(&self.narrow_interval),
+            Operator::AddPredicate => Some(&self.add_predicate),
+            Operator::DropPredicate => Some(&self.drop_predicate),
+            Operator::AddExist => Some(&self.add_exist),
+            Operator::DropExist => Some(&self.drop_exist),
+            Operator::ChangeAction => Some(&self.change_action),
+            Operator::MutateParams => Some(&self.mutate_params),
+        }
+    }
+
+    /// The value of `op`, to change; `None` for the operators that are not
+    /// mutations.
+    pub fn get_mut(&mut self, op: Operator) -> Option<&mut T> {
+        match op {
+            Operator::Apriori | Operator::Random | Operator::Cover => None,
+            Operator::WidenInterval => Some(&mut self.widen_interval),
+            Operator::NarrowInterval => Some(&mut self.narrow_interval),
+            Operator::AddPredicate => Some(&mut self.add_predicate),
+            Operator::DropPredicate => Some(&mut self.drop_predicate),
+            Operator::AddExist => Some(&mut self.add_exist),
+            Operator::DropExist => Some(&mut self.drop_exist),
+            Operator::ChangeAction => Some(&mut self.change_action),
+            Operator::MutateParams => Some(&mut self.mutate_params),
+        }
+    }
+}
+
+impl<T> Default for PerMutation<Option<T>> {
+    /// Nothing given.
+    fn default() -> Self {
+        PerMutation {
+            widen_interval: None,
+            narrow_interval: None,
+            add_predicate: None,
+            drop_predicate: None,
+            add_exist: None,
+            drop_exist: None,
+            change_action: None,
+            mutate_params: None,
+        }
+    }
+}
+
 /// The relative rates at which [`mutate_with`] picks each operator; an
 /// operator that cannot change a given parent is skipped. A rate of 0 turns
 /// an operator off.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct OperatorRates {
-    pub widen_interval: f64,
-    pub narrow_interval: f64,
-    pub add_predicate: f64,
-    pub drop_predicate: f64,
-    pub add_exist: f64,
-    pub drop_exist: f64,
-    pub change_action: f64,
-    pub mutate_params: f64,
-}
+pub type OperatorRates = PerMutation<f64>;
 
 impl Default for OperatorRates {
     /// Every mutation equally likely.
     fn default() -> Self {
-        OperatorRates {
+        PerMutation {
             widen_interval: 1.0,
             narrow_interval: 1.0,
             add_predicate: 1.0,
@@ -171,17 +227,7 @@ impl OperatorRates {
     /// The rate of `op` as written: 0 for the operators that are not
     /// mutations.
     pub fn written(&self, op: Operator) -> f64 {
-        match op {
-            Operator::Apriori | Operator::Random | Operator::Cover => 0.0,
-            Operator::WidenInterval => self.widen_interval,
-            Operator::NarrowInterval => self.narrow_interval,
-            Operator::AddPredicate => self.add_predicate,
-            Operator::DropPredicate => self.drop_predicate,
-            Operator::AddExist => self.add_exist,
-            Operator::DropExist => self.drop_exist,
-            Operator::ChangeAction => self.change_action,
-            Operator::MutateParams => self.mutate_params,
-        }
+        self.get(op).copied().unwrap_or(0.0)
     }
 
     /// The rate of `op`: 0 for the operators that are not mutations, and for
