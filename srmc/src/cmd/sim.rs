@@ -244,11 +244,12 @@ pub fn run(args: Args) -> ExitCode {
     };
     let mut world = World::new(&scenario, &config);
     world.reset(args.seed, 0);
-    let steps = scenario.max_steps * scenario.robots.len();
+    // Room for a whole episode of the paper's size; a longer one grows.
+    let decisions = (scenario.max_steps * scenario.robots.len()).min(1 << 16);
     let log = args
         .decisions
         .is_some()
-        .then(|| DecisionLog::new(&mut controller, steps));
+        .then(|| DecisionLog::new(&mut controller, decisions));
     let (out, log) = match log {
         Some(mut log) => (world.run_episode(&mut log), Some(log)),
         None => (world.run_episode(&mut controller), None),
