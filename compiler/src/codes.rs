@@ -74,6 +74,13 @@ codes! {
          time it would not, so the file was left untouched. This is a bug in the formatter; \
          please report it with the file. Until it is fixed, move the comment the label points \
          at to a line of its own.";
+    /// A file named on the command line could not be read at all.
+    Unreadable = "E006", Error, "file cannot be read",
+        "The file named on the command line could not be read: it does not exist, is a \
+         folder, is not readable by you, or is larger than 64 MiB (the message says which). \
+         Nothing in it was checked, and the command exits with code 2 once the other files are \
+         done. `srmc check --format json` reports it as a line with this code and no labels, \
+         since there is no text to point into.";
 
     /// A name declared twice in one namespace.
     DuplicateDecl = "E101", Error, "name declared twice",

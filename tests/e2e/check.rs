@@ -205,11 +205,11 @@ fn unreadable_files_exit_2_and_the_others_are_still_checked() {
     assert_eq!(code(&o), 2);
     let err = stderr(&o);
     assert!(
-        err.contains("error: cannot read `no/such/file.srm`: "),
+        err.contains("[E006] Error: cannot read `no/such/file.srm`: "),
         "{err}"
     );
     assert!(
-        err.contains(&format!("error: cannot read `{}`: ", dir.display())),
+        err.contains(&format!("[E006] Error: cannot read `{}`: ", dir.display())),
         "a directory: {err}"
     );
     assert!(
@@ -217,6 +217,29 @@ fn unreadable_files_exit_2_and_the_others_are_still_checked() {
         "{err}"
     );
     assert!(!err.contains("panicked"), "{err}");
+
+    // In JSON, an unreadable file is a line of its own, in file order.
+    let o = srmc(
+        &["check", "--format", "json", "no/such/file.srm", "-"],
+        Some(THREE_ERRORS),
+    );
+    assert_eq!(code(&o), 2);
+    assert_eq!(stderr(&o), "", "JSON mode keeps standard error quiet");
+    let lines = json_lines(&o);
+    assert_eq!(lines.len(), 4);
+    let first = &lines[0];
+    assert_eq!(
+        (&first["file"], &first["code"], &first["severity"]),
+        (&"no/such/file.srm".into(), &"E006".into(), &"error".into())
+    );
+    assert!(
+        first["message"]
+            .as_str()
+            .is_some_and(|m| m.starts_with("cannot read `no/such/file.srm`: ")),
+        "{first}"
+    );
+    assert_eq!(first["labels"], serde_json::json!([]));
+    assert_eq!(lines[1]["file"], "<stdin>");
 }
 
 #[test]

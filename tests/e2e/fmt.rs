@@ -167,7 +167,11 @@ fn a_missing_file_is_an_io_error() {
     let messy = write(&dir, "messy.srm", MESSY);
     let o = srmc(&["fmt", missing.to_str().unwrap(), &messy], None);
     assert_eq!(code(&o), 2);
-    assert!(stderr(&o).contains("cannot read"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("[E006] Error: cannot read `"),
+        "{}",
+        stderr(&o)
+    );
     assert_eq!(String::from_utf8(read(&messy)).unwrap(), TIDY);
 }
 

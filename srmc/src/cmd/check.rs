@@ -124,6 +124,23 @@ pub fn report(diags: &[Diagnostic], source: &Source, format: Format, color: bool
     }
 }
 
+/// Reports a file that could not be read at all: `E006`, with no label
+/// since there is no text to point into.
+pub fn report_unreadable(e: &LoadError, format: Format) {
+    let LoadError::Io { name, .. } = e else {
+        return;
+    };
+    let code = Code::Unreadable;
+    match format {
+        Format::Text => eprintln!("[{}] Error: {e}", code.as_str()),
+        Format::Json => {
+            let diag = Diagnostic::new(code, e.to_string());
+            let json = render::to_json_lines(&[diag], name, "");
+            let _ = std::io::stdout().lock().write_all(json.as_bytes());
+        }
+    }
+}
+
 pub fn run(args: Args) -> ExitCode {
     if let Some(code) = &args.explain {
         return explain(code);
@@ -143,7 +160,7 @@ pub fn run(args: Args) -> ExitCode {
                 tally.add(&diags);
             }
             Err(e @ LoadError::Io { .. }) => {
-                eprintln!("error: {e}");
+                report_unreadable(&e, args.format);
                 tally.unread += 1;
             }
         }

@@ -64,8 +64,8 @@ pub fn run(args: Args) -> ExitCode {
 fn format_one(arg: &str, check: bool, color: bool) -> Outcome {
     let source = match load::read(arg) {
         Ok(source) => source,
-        Err(LoadError::Io { name, error }) => {
-            eprintln!("error: cannot read `{name}`: {error}");
+        Err(e @ LoadError::Io { .. }) => {
+            super::check::report_unreadable(&e, super::check::Format::Text);
             return Outcome::Io;
         }
         Err(LoadError::NotUtf8 { source, diagnostic }) => {
