@@ -40,6 +40,14 @@ pub const MAX_CROSSOVER_RULES: usize = MAX_RULE_CAP;
 /// The most `rl.max_episodes` (the paper's MAX_EPISODES: 4), simulated per
 /// rulebase per generation.
 pub const MAX_RL_EPISODES: usize = 1_000;
+/// The most rules the whole population may hold: `ga.population` times the
+/// most one rulebase holds (`max(ga.max_rules, ga.initial_random_rules) +
+/// ga.create_per_generation`; the default 10 × 36). The counts' own bounds
+/// would allow 10^7 rules, more memory than a machine has.
+pub const MAX_RULES_IN_ALL: usize = 1_000_000;
+/// The largest `[operators]` rate. Rates are relative, so this allows any
+/// ratio that matters, and their sum stays a finite number.
+pub const MAX_OPERATOR_RATE: f64 = 1e6;
 
 /// A validated configuration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -402,6 +410,24 @@ impl Config {
             "ga.crossover_rules",
             within(0, MAX_CROSSOVER_RULES),
         );
+        // What the population may hold, once its counts are each valid. The
+        // default population holds the largest rulebases, so a population
+        // too large is one that is written.
+        let held = g.max_rules.max(g.initial_random_rules) + g.create_per_generation;
+        if population_ok && g.population * held > MAX_RULES_IN_ALL {
+            let span = rg.population.as_ref().map_or(0..0, Spanned::span);
+            errors.push(
+                "ga.population",
+                span,
+                format!(
+                    "{} rulebases of up to {held} rules (max(ga.max_rules, \
+                     ga.initial_random_rules) + ga.create_per_generation) are more than the \
+                     {MAX_RULES_IN_ALL} rules a population may hold: use fewer rulebases or \
+                     fewer rules",
+                    g.population
+                ),
+            );
+        }
         // Elitism is checked against the population in effect; not at all
         // when the population is itself in error.
         if population_ok {
@@ -461,10 +487,12 @@ impl Config {
                     &ops.get_ref().get(op).cloned().flatten(),
                     &format!("operators.{}", op.name()),
                     |v: &f64| {
-                        if v.is_finite() && *v >= 0.0 {
+                        if (0.0..=MAX_OPERATOR_RATE).contains(v) {
                             Ok(())
                         } else {
-                            Err(format!("must be a non-negative number (got {v})"))
+                            Err(format!(
+                                "must be a number from 0 to {MAX_OPERATOR_RATE} (got {v})"
+                            ))
                         }
                     },
                 );
@@ -599,16 +627,46 @@ mod tests {
                 "rl.learning_rate: 0: must be in (0, 1] (got 0)".to_string(),
             ]
         );
-        // The bounds themselves are allowed.
+        // The bounds themselves are allowed, within the population's total.
         let src = format!(
             "[ga]\npopulation = {MAX_POPULATION}\ngenerations = {MAX_GENERATIONS}\n\
-             initial_random_rules = {MAX_INITIAL_RANDOM_RULES}\n\
-             create_per_generation = {MAX_CREATE_PER_GENERATION}\nmax_rules = {MAX_RULE_CAP}\n\
-             crossover_rules = {MAX_CROSSOVER_RULES}\n[rl]\nmax_episodes = {MAX_RL_EPISODES}\n"
+             [rl]\nmax_episodes = {MAX_RL_EPISODES}\n[operators]\nadd_exist = {MAX_OPERATOR_RATE}\n"
         );
         let c = Config::parse(&src, SETUPS).unwrap();
         assert_eq!(c.ga.population, MAX_POPULATION);
         assert_eq!(c.rl.max_episodes, MAX_RL_EPISODES);
+        assert_eq!(c.operators.add_exist, MAX_OPERATOR_RATE);
+        let src = format!(
+            "[ga]\ninitial_random_rules = {MAX_INITIAL_RANDOM_RULES}\n\
+             create_per_generation = {MAX_CREATE_PER_GENERATION}\nmax_rules = {MAX_RULE_CAP}\n\
+             crossover_rules = {MAX_CROSSOVER_RULES}\n"
+        );
+        assert_eq!(
+            Config::parse(&src, SETUPS).unwrap().ga.max_rules,
+            MAX_RULE_CAP
+        );
+    }
+
+    #[test]
+    fn the_population_may_hold_a_million_rules() {
+        // 501 rulebases of up to 2000 rules; a million is allowed.
+        let src = "[ga]\npopulation = 501\nmax_rules = 1000\ncreate_per_generation = 1000\n";
+        let [e] = &errors(src)[..] else {
+            panic!("{:?}", errors(src))
+        };
+        assert!(
+            e.starts_with("ga.population: 501: 501 rulebases of up to 2000 rules"),
+            "{e}"
+        );
+        assert!(Config::parse(&src.replace("501", "500"), SETUPS).is_ok());
+        // The default population of 10 holds even the largest rulebases, so
+        // the error always has a written population to label.
+        let defaults = "[ga]\ninitial_random_rules = 1000\ncreate_per_generation = 1000\n\
+                        max_rules = 1000\n";
+        assert!(Config::parse(defaults, SETUPS).is_ok());
+        let big = "[ga]\npopulation = 10000\nmax_rules = 97\n";
+        assert!(errors(big)[0].contains("10000 rulebases of up to 101 rules"));
+        assert!(Config::parse(&big.replace("97", "96"), SETUPS).is_ok());
     }
 
     #[test]
@@ -616,8 +674,8 @@ mod tests {
         assert_eq!(
             errors("[operators]\nadd_exist = 2\nwiden_interval = -1.0\ndrop_exist = nan\n"),
             [
-                "operators.widen_interval: -1.0: must be a non-negative number (got -1)",
-                "operators.drop_exist: nan: must be a non-negative number (got NaN)",
+                "operators.widen_interval: -1.0: must be a number from 0 to 1000000 (got -1)",
+                "operators.drop_exist: nan: must be a number from 0 to 1000000 (got NaN)",
             ]
         );
         // All rates zero is the table's error, but not while a rate is
@@ -630,7 +688,7 @@ mod tests {
         );
         assert_eq!(
             errors(&format!("[operators]\n{zeros}mutate_params = -2\n")),
-            ["operators.mutate_params: -2: must be a non-negative number (got -2)"]
+            ["operators.mutate_params: -2: must be a number from 0 to 1000000 (got -2)"]
         );
     }
 
