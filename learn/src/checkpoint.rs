@@ -1,7 +1,7 @@
 //! Checkpoints: the whole learning state after a generation, so that an
 //! interrupted run resumes to exactly the result of an uninterrupted one.
 //!
-//! Layout: magic `SRMCKPT1`, then little-endian u64 fields — configuration
+//! Layout: magic `SRMCKPT2`, then little-endian u64 fields — configuration
 //! fingerprint, payload length, payload checksum — then the postcard
 //! payload. A file that is truncated, corrupted (checksum), of another
 //! format version, or written under another configuration is refused.
@@ -10,10 +10,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::choose::Choice;
 use crate::report::GenerationRecord;
 use crate::rulebase::Rulebase;
 
-const MAGIC: &[u8; 8] = b"SRMCKPT1";
+const MAGIC: &[u8; 8] = b"SRMCKPT2";
 const HEADER: usize = 8 + 3 * 8;
 
 /// The learning state between two generations.
@@ -30,6 +31,11 @@ pub struct Checkpoint {
     pub elites: usize,
     /// The best rulebase seen so far and the generation it was scored in.
     pub best: Option<(Rulebase, usize)>,
+    /// The best rulebase of each generation so far, each distinct one once,
+    /// with its generation: what the final choice chooses from.
+    pub candidates: Vec<(Rulebase, usize)>,
+    /// The final choice, once made.
+    pub choice: Option<Choice>,
     /// One record per completed generation.
     pub log: Vec<GenerationRecord>,
     /// Whether the stopping condition held.
@@ -87,6 +93,15 @@ impl CheckpointError {
 }
 
 impl Checkpoint {
+    /// The rulebase the run returns, and the generation it is from: the
+    /// final choice once made, else the best fitness ever scored.
+    pub fn result(&self) -> Option<(&Rulebase, usize)> {
+        match &self.choice {
+            Some(c) => Some((&c.rulebase, c.generation)),
+            None => self.best.as_ref().map(|(b, g)| (b, *g)),
+        }
+    }
+
     /// The checkpoint as bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
         let payload = postcard::to_allocvec(self).expect("a checkpoint serializes");
@@ -162,6 +177,8 @@ mod tests {
             ],
             elites: 1,
             best: None,
+            candidates: Vec::new(),
+            choice: None,
             log: Vec::new(),
             done: false,
         }

@@ -40,6 +40,9 @@ pub const MAX_CROSSOVER_RULES: usize = MAX_RULE_CAP;
 /// The most `rl.max_episodes` (the paper's MAX_EPISODES: 4), simulated per
 /// rulebase per generation.
 pub const MAX_RL_EPISODES: usize = 1_000;
+/// The most `ga.final_episodes` (the default: 5) per scenario, for each of up
+/// to `ga.generations` candidates.
+pub const MAX_FINAL_EPISODES: usize = 1_000;
 /// The most rules the whole population may hold: `ga.population` times the
 /// most one rulebase holds (`max(ga.max_rules, ga.initial_random_rules) +
 /// ga.create_per_generation`; the default 10 × 36). The counts' own bounds
@@ -94,6 +97,10 @@ pub struct GaConfig {
     pub elitism: usize,
     /// Stop early once a rulebase's fitness reaches this.
     pub stop_at_fitness: f64,
+    /// Episodes per scenario on which, after the last generation, the best
+    /// rulebase of each generation is scored again to choose the result
+    /// (`learn/src/choose.rs`); 0 returns the best fitness ever scored.
+    pub final_episodes: usize,
 }
 
 /// Reinforcement learning of strengths (the RL loop of LearnRules).
@@ -172,6 +179,7 @@ struct RawGa {
     crossover_rules: Option<Spanned<usize>>,
     elitism: Option<Spanned<usize>>,
     stop_at_fitness: Option<Spanned<f64>>,
+    final_episodes: Option<Spanned<usize>>,
 }
 
 #[derive(Deserialize, Default)]
@@ -202,6 +210,7 @@ impl Default for Config {
                 crossover_rules: 2,
                 elitism: 1,
                 stop_at_fitness: 1.0,
+                final_episodes: 5,
             },
             rl: RlConfig {
                 max_episodes: 4,
@@ -449,6 +458,12 @@ impl Config {
             &rg.stop_at_fitness,
             "ga.stop_at_fitness",
             unit_interval,
+        );
+        errors.take(
+            &mut g.final_episodes,
+            &rg.final_episodes,
+            "ga.final_episodes",
+            within(0, MAX_FINAL_EPISODES),
         );
 
         let (r, rr) = (&mut c.rl, &raw.rl);

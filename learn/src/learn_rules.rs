@@ -44,16 +44,18 @@ use crate::select::{crossover, roulette, select};
 /// What a stream of random numbers is for; part of every derived seed.
 #[derive(Clone, Copy)]
 #[repr(u64)]
-enum Purpose {
+pub(crate) enum Purpose {
     Initial = 1,
     Create = 2,
     Explore = 3,
     Fitness = 4,
     Select = 5,
+    /// The final choice's episodes (`choose.rs`).
+    Final = 6,
 }
 
 /// A seed for one purpose and position, from the master seed.
-fn derive(master: u64, purpose: Purpose, parts: &[u64]) -> u64 {
+pub(crate) fn derive(master: u64, purpose: Purpose, parts: &[u64]) -> u64 {
     let mut bytes = Vec::with_capacity(8 * (parts.len() + 2));
     bytes.extend_from_slice(&master.to_le_bytes());
     bytes.extend_from_slice(&(purpose as u64).to_le_bytes());
@@ -78,6 +80,9 @@ pub enum Progress {
         best: f64,
         mean: f64,
     },
+    /// The final choice starts: `episodes` more episodes, over
+    /// `candidates` rulebases.
+    Choosing { candidates: usize, episodes: usize },
 }
 
 /// Everything a run needs besides its state.
@@ -104,11 +109,15 @@ impl Learner<'_> {
             + (c.population - elites) * self.episodes_per_rulebase()
     }
 
-    /// Episodes simulated by a whole run that goes to the last generation.
+    /// Episodes simulated by a whole run that goes to the last generation,
+    /// at most: the final choice scores at most one candidate per
+    /// generation.
     pub fn total_episodes(&self) -> usize {
-        (1..=self.config.ga.generations)
+        let generations = self.config.ga.generations;
+        (1..=generations)
             .map(|g| self.episodes_in_generation(g))
-            .sum()
+            .sum::<usize>()
+            + generations * self.final_episodes()
     }
 
     /// The state before generation 1: each rulebase holds the a priori rules
@@ -148,23 +157,34 @@ impl Learner<'_> {
             population,
             elites: 0,
             best: None,
+            candidates: Vec::new(),
+            choice: None,
             log: Vec::new(),
             done: false,
         })
     }
 
-    /// Runs generations from `state` until the stopping condition, calling
-    /// `after_generation` with the state after each one (to checkpoint it);
-    /// an error from it stops the run.
+    /// Runs generations from `state` until the stopping condition, then the
+    /// final choice (`choose.rs`), calling `after_step` with the state after
+    /// each generation and after the choice (to checkpoint it); an error
+    /// from it stops the run.
     pub fn run<E>(
         &self,
         mut state: Checkpoint,
         progress: &(dyn Fn(Progress) + Sync),
-        after_generation: &mut dyn FnMut(&Checkpoint) -> Result<(), E>,
+        after_step: &mut dyn FnMut(&Checkpoint) -> Result<(), E>,
     ) -> Result<Checkpoint, E> {
         while !state.done {
             self.generation(&mut state, progress);
-            after_generation(&state)?;
+            after_step(&state)?;
+        }
+        if state.choice.is_none() && self.final_episodes() > 0 {
+            progress(Progress::Choosing {
+                candidates: state.candidates.len(),
+                episodes: state.candidates.len() * self.final_episodes(),
+            });
+            state.choice = self.choose(&state.candidates, progress);
+            after_step(&state)?;
         }
         Ok(state)
     }
@@ -197,6 +217,7 @@ impl Learner<'_> {
             .iter()
             .map(|r| r.fitness.unwrap_or(0.0))
             .collect();
+        let mut generation_best: Option<&Rulebase> = None;
         for rb in &population {
             let f = rb.fitness.unwrap_or(0.0);
             if state
@@ -206,6 +227,14 @@ impl Learner<'_> {
             {
                 state.best = Some((rb.clone(), g));
             }
+            if generation_best.is_none_or(|b| f > b.fitness.unwrap_or(0.0)) {
+                generation_best = Some(rb);
+            }
+        }
+        if let Some(rb) = generation_best
+            && !state.candidates.iter().any(|(c, _)| c.same_rules(rb))
+        {
+            state.candidates.push((rb.clone(), g));
         }
         let sizes: Vec<usize> = population.iter().map(|r| r.rules.len()).collect();
         let best = fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -321,7 +350,7 @@ impl Learner<'_> {
     }
 
     /// Compiles and runs one episode.
-    fn evaluate(&self, rb: &Rulebase, episode: Episode) -> Evaluation {
+    pub(crate) fn evaluate(&self, rb: &Rulebase, episode: Episode) -> Evaluation {
         let program = srm_compiler::lower::lower(&rb.checked(), &self.vocab);
         self.evaluator.evaluate(&program, &rb.strengths(), episode)
     }

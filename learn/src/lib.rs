@@ -8,6 +8,7 @@
 
 pub mod assess;
 pub mod checkpoint;
+pub mod choose;
 pub mod config;
 pub mod create;
 pub mod delete;

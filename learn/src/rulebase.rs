@@ -115,6 +115,18 @@ impl Rulebase {
         self.rules.iter().map(|r| r.strength).collect()
     }
 
+    /// Whether both hold the same rules (by name, as rules are never
+    /// renamed) with the same strengths, in the same order; records and
+    /// fitness aside.
+    pub fn same_rules(&self, other: &Rulebase) -> bool {
+        self.rules.len() == other.rules.len()
+            && self
+                .rules
+                .iter()
+                .zip(&other.rules)
+                .all(|(a, b)| a.name() == b.name() && a.strength.to_bits() == b.strength.to_bits())
+    }
+
     /// Whether a rule of this name is present.
     pub fn has(&self, name: &str) -> bool {
         self.rules.iter().any(|r| r.name() == name)

@@ -198,7 +198,7 @@ pub fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> Progr
 
 /// Runs LearnRules from `state` to the end, showing progress (a line per
 /// generation unless `quiet`) and writing the checkpoint to `checkpoint`
-/// after every generation.
+/// after every generation and after the final choice.
 pub fn run(
     learner: &Learner,
     state: Checkpoint,
@@ -223,6 +223,13 @@ pub fn run(
                     "generation {generation}/{generations}: best {best:.4}, mean {mean:.4}"
                 ));
             }
+        }
+        Progress::Choosing {
+            candidates,
+            episodes,
+        } => {
+            bar.set_length(bar.position() + episodes as u64);
+            bar.set_message(format!("choosing among {candidates} rulebases"));
         }
     };
     // The checkpoint first: outputs never run ahead of what can resume.
@@ -251,28 +258,55 @@ pub fn outputs(
     by: &str,
     title: &str,
 ) -> Result<Outputs, Failure> {
-    let Some((best, generation)) = &state.best else {
+    let Some((best, generation)) = state.result() else {
         return Err(Failure::Input("no generation was completed".to_string()));
     };
     let n = config.scenarios.len();
-    let of = if state.done {
-        format!("{} generations", state.generation)
-    } else {
-        format!(
-            "the first {} of {} generations (the run is not finished)",
-            state.generation, config.ga.generations
-        )
-    };
-    let mut header = vec![
-        format!("{by}: setup {}, seed {}.", config.setup, config.seed),
-        format!(
-            "Best of {of}: generation {generation}, fitness {:.4} \
-             (mean reward of equation (2) over {n} scenario{}).",
-            best.fitness.unwrap_or(0.0),
-            if n == 1 { "" } else { "s" }
-        ),
-        "Rules by strength; counts are from that fitness evaluation.".to_string(),
-    ];
+    let scenarios = format!("{n} scenario{}", if n == 1 { "" } else { "s" });
+    let fitness = best.fitness.unwrap_or(0.0);
+    let mut header = vec![format!(
+        "{by}: setup {}, seed {}.",
+        config.setup, config.seed
+    )];
+    match &state.choice {
+        Some(choice) => {
+            let s = &choice.scored;
+            header.extend([
+                format!(
+                    "The best of {} generations by {} more episodes ({} per scenario), among \
+                     each generation's best ({} distinct): generation {generation}, \
+                     mean reward {:.4} ± {:.4} in them (its fitness during learning {fitness:.4}).",
+                    state.generation,
+                    s.episodes,
+                    config.ga.final_episodes,
+                    s.candidates,
+                    s.mean,
+                    s.std,
+                ),
+                format!(
+                    "Rules by strength; counts are from those {} episodes.",
+                    s.episodes
+                ),
+            ]);
+        }
+        None => {
+            let of = if !state.done {
+                format!(
+                    "the first {} of {} generations (the run is not finished)",
+                    state.generation, config.ga.generations
+                )
+            } else {
+                format!("{} generations", state.generation)
+            };
+            header.extend([
+                format!(
+                    "Best of {of}: generation {generation}, fitness {fitness:.4} \
+                     (mean reward of equation (2) over {scenarios})."
+                ),
+                "Rules by strength; counts are from that fitness evaluation.".to_string(),
+            ]);
+        }
+    }
     let idle = best.rules.iter().filter(|r| r.stats.fired == 0).count();
     if idle > 0 {
         header.push(format!(

@@ -57,6 +57,40 @@ fn a_run_writes_a_checked_rulebase_a_log_and_a_plot() {
 }
 
 #[test]
+fn the_result_is_chosen_on_more_episodes_unless_turned_off() {
+    let dir = temp_dir("evolve-choice");
+    let chosen = dir.join("chosen");
+    let o = evolve(&write_config(&dir, TINY), &chosen, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let best = stdout(&o);
+    let second = best.lines().nth(1).unwrap();
+    assert!(
+        second.starts_with("// The best of 3 generations by 5 more episodes (5 per scenario)")
+            && second.contains("its fitness during learning"),
+        "{best}"
+    );
+    assert!(
+        best.contains("// Rules by strength; counts are from those 5 episodes."),
+        "{best}"
+    );
+
+    let off = dir.join("off");
+    let config = write_config(&dir, &TINY.replace("[ga]\n", "[ga]\nfinal_episodes = 0\n"));
+    let o = evolve(&config, &off, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let best = stdout(&o);
+    assert!(
+        best.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("// Best of 3 generations: generation "),
+        "{best}"
+    );
+    // The same learning either way: the log is the same.
+    assert_eq!(log_without_times(&off), log_without_times(&chosen));
+}
+
+#[test]
 fn a_finished_run_is_reused_and_a_different_one_refused() {
     let dir = temp_dir("evolve-rerun");
     let config = write_config(&dir, TINY);
@@ -240,7 +274,7 @@ fn huge_counts_are_e802_errors_not_crashes() {
         ("config.toml:4:13", "`ga.max_rules`: must be at most 1000"),
         (
             "config.toml:6:18",
-            "`operators.widen_interval`: must be a non-negative number (got -1)",
+            "`operators.widen_interval`: must be a number from 0 to 1000000 (got -1)",
         ),
     ] {
         assert!(

@@ -4,6 +4,7 @@
 use std::fmt::Write;
 
 use crate::assess::Summary;
+use crate::choose::Scored;
 use crate::experiment::claims;
 use crate::experiment::protocol::{JobResult, Protocol, Rules, SetupInfo, Test};
 use crate::experiment::stats::{self, Alternative, TTest};
@@ -18,7 +19,34 @@ pub struct LearnedSummary {
     pub generations: usize,
     /// Its fitness: the mean reward over the learning scenarios.
     pub fitness: f64,
+    /// How it did in the final choice's episodes, if it was chosen by them.
+    pub scored: Option<Scored>,
     pub rules: usize,
+}
+
+impl LearnedSummary {
+    /// Which rulebase was learned, and how it was chosen, in a sentence.
+    fn sentence(&self) -> String {
+        let generations = format!(
+            "{} generation{}",
+            self.generations,
+            if self.generations == 1 { "" } else { "s" }
+        );
+        let (g, fitness, rules) = (self.generation, self.fitness, self.rules);
+        match &self.scored {
+            Some(s) => format!(
+                "Of the best rulebases of the {generations} run ({} distinct), scored again on \
+                 {} more episodes each, the best is generation {g}'s: mean reward {:.4} in \
+                 them (fitness {fitness:.4} during learning), {rules} rules (`learned.srm`).",
+                s.candidates, s.episodes, s.mean
+            ),
+            None => format!(
+                "The best rulebase of the {generations} run is generation {g} (fitness \
+                 {fitness:.4}, the mean reward over the learning scenarios), {rules} rules \
+                 (`learned.srm`)."
+            ),
+        }
+    }
 }
 
 /// The rewards of one rulebase on one test: `rewards[scenario][seed]`.
@@ -179,18 +207,7 @@ impl Report {
         let l = &self.learned;
         let rules = p.rules();
         let _ = writeln!(md, "# Results of `srmc experiment`\n");
-        let _ = writeln!(
-            md,
-            "Learning: {}. The best rulebase of the {} generation{} run is generation {} \
-             (fitness {:.4}, the mean reward over the learning scenarios), {} rules \
-             (`learned.srm`).\n",
-            l.config,
-            l.generations,
-            if l.generations == 1 { "" } else { "s" },
-            l.generation,
-            l.fitness,
-            l.rules
-        );
+        let _ = writeln!(md, "Learning: {}. {}\n", l.config, l.sentence());
         let _ = writeln!(
             md,
             "Testing: each scenario of each setup is run with seeds 1 to {} (master seed \
@@ -503,9 +520,39 @@ pub(crate) mod tests {
             generation: 3,
             generations: 5,
             fitness: 0.6,
+            scored: None,
             rules: 12,
         };
         Report::new(&p, learned, &results).unwrap()
+    }
+
+    #[test]
+    fn the_learning_sentence_says_how_the_rulebase_was_chosen() {
+        let mut l = LearnedSummary {
+            config: "c.toml".into(),
+            generation: 3,
+            generations: 5,
+            fitness: 0.6,
+            scored: None,
+            rules: 12,
+        };
+        assert_eq!(
+            l.sentence(),
+            "The best rulebase of the 5 generations run is generation 3 (fitness 0.6000, the \
+             mean reward over the learning scenarios), 12 rules (`learned.srm`)."
+        );
+        l.scored = Some(Scored {
+            mean: 0.55,
+            std: 0.1,
+            candidates: 4,
+            episodes: 30,
+        });
+        assert_eq!(
+            l.sentence(),
+            "Of the best rulebases of the 5 generations run (4 distinct), scored again on 30 \
+             more episodes each, the best is generation 3's: mean reward 0.5500 in them \
+             (fitness 0.6000 during learning), 12 rules (`learned.srm`)."
+        );
     }
 
     #[test]

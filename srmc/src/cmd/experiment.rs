@@ -158,7 +158,7 @@ fn experiment(args: &Args) -> Result<(), Failure> {
     } else {
         learn(out, &setup, args)?
     };
-    let Some((best, generation)) = &state.best else {
+    let Some((best, generation)) = state.result() else {
         return Err(Failure::Input(
             "learning completed no generation".to_string(),
         ));
@@ -227,9 +227,10 @@ fn experiment(args: &Args) -> Result<(), Failure> {
     }
     let summary = LearnedSummary {
         config: setup.learning_name.clone(),
-        generation: *generation,
+        generation,
         generations: state.generation,
         fitness: best.fitness.unwrap_or(0.0),
+        scored: state.choice.as_ref().map(|c| c.scored),
         rules: best.rules.len(),
     };
     let report = Report::new(protocol, summary, &results).map_err(Failure::Input)?;
@@ -362,7 +363,7 @@ fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> 
 
 /// `learned.srm`, and the learning log and curve in `learning/`.
 fn write_learning_outputs(out: &Path, state: &Checkpoint, setup: &Setup) -> Result<(), Failure> {
-    if state.best.is_none() {
+    if state.result().is_none() {
         return Ok(());
     }
     let config = &setup.learning;

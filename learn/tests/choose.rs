@@ -1,0 +1,160 @@
+//! The final choice (`choose.rs`): each candidate is scored on the same
+//! fresh episodes, the best mean wins (the earliest on a tie), its rule
+//! counts come from those episodes, and the thread count changes nothing.
+
+use std::sync::Mutex;
+
+use srm_compiler::ast::Item;
+use srm_compiler::check::standard_vocabulary;
+use srm_learn::config::Config;
+use srm_learn::create::Operator;
+use srm_learn::evaluate::{Episode, Evaluate, Evaluation};
+use srm_learn::learn_rules::{Learner, Progress};
+use srm_learn::rulebase::{LearnedRule, Lineage, Rulebase};
+use srm_runtime::Program;
+
+/// Rewards the first rule's strength plus a share of the episode key that
+/// is the same for every rulebase; records the episodes it was asked for.
+struct ByStrength {
+    episodes: Mutex<Vec<Episode>>,
+}
+
+impl Evaluate for ByStrength {
+    fn evaluate(&self, program: &Program, strengths: &[f64], episode: Episode) -> Evaluation {
+        self.episodes.lock().unwrap().push(episode);
+        let n = program.n_rules();
+        Evaluation {
+            reward: strengths[0] + (episode.key % 1000) as f64 / 10_000.0,
+            active: vec![3; n],
+            fired: vec![1; n],
+            states: Vec::new(),
+        }
+    }
+}
+
+/// A rulebase of one rule `name` of strength `strength`.
+fn rulebase(name: &str, strength: f64) -> Rulebase {
+    let src =
+        format!("RULE {name} (strength = {strength}) THEN Action = MoveStraight (Speed = 0.5)");
+    let (file, diags) = srm_compiler::parse(&src);
+    assert!(diags.is_empty(), "{diags:?}");
+    let Some(Item::Rule(rule)) = file.items.into_iter().next() else {
+        panic!("one rule")
+    };
+    let lineage = Lineage {
+        operator: Operator::Apriori,
+        parent: None,
+        born: 0,
+    };
+    let rule = LearnedRule::new(rule, &standard_vocabulary(), lineage).unwrap();
+    Rulebase {
+        rules: vec![rule],
+        fitness: Some(0.9),
+    }
+}
+
+fn config(final_episodes: usize) -> Config {
+    let mut c = Config {
+        scenarios: vec![0, 1, 2],
+        ..Config::default()
+    };
+    c.ga.final_episodes = final_episodes;
+    c
+}
+
+/// Runs the choice among `candidates` in a pool of `threads` threads.
+fn choose(
+    config: &Config,
+    candidates: &[(Rulebase, usize)],
+    threads: usize,
+) -> (Option<srm_learn::choose::Choice>, Vec<Episode>) {
+    let evaluator = ByStrength {
+        episodes: Mutex::new(Vec::new()),
+    };
+    let learner = Learner {
+        config,
+        vocab: standard_vocabulary(),
+        apriori: &[],
+        evaluator: &evaluator,
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let choice = pool.install(|| learner.choose(candidates, &|_: Progress| {}));
+    let mut episodes = evaluator.episodes.into_inner().unwrap();
+    episodes.sort_by_key(|e| (e.scenario, e.key));
+    (choice, episodes)
+}
+
+#[test]
+fn the_best_mean_wins_and_the_earliest_on_a_tie() {
+    let c = config(4);
+    let candidates = vec![
+        (rulebase("Weak", 0.3), 2),
+        (rulebase("Strong", 0.7), 5),
+        (rulebase("AsStrong", 0.7), 9),
+    ];
+    let (choice, episodes) = choose(&c, &candidates, 2);
+    let choice = choice.expect("a choice");
+    assert_eq!(choice.generation, 5, "the earliest of the two best");
+    assert_eq!(choice.rulebase.rules[0].name(), "Strong");
+    assert_eq!(
+        choice.rulebase.fitness,
+        Some(0.9),
+        "the learning fitness is kept"
+    );
+    let s = choice.scored;
+    assert_eq!((s.candidates, s.episodes), (3, 12));
+    // 4 episodes per scenario, each candidate on the same ones.
+    assert_eq!(episodes.len(), 3 * 12);
+    for scenario in 0..3 {
+        let keys: Vec<u64> = episodes
+            .iter()
+            .filter(|e| e.scenario == scenario)
+            .map(|e| e.key)
+            .collect();
+        assert_eq!(keys.len(), 12);
+        for k in keys.chunks(3) {
+            assert!(k.iter().all(|&x| x == k[0]), "{keys:?}");
+        }
+        assert_ne!(keys[0], keys[3], "different episodes within a scenario");
+    }
+    let noise: f64 = episodes
+        .iter()
+        .step_by(3)
+        .map(|e| (e.key % 1000) as f64 / 10_000.0)
+        .sum::<f64>()
+        / 12.0;
+    assert!((s.mean - (0.7 + noise)).abs() < 1e-12, "{s:?}");
+    assert!(s.std > 0.0);
+    let stats = choice.rulebase.rules[0].stats;
+    assert_eq!((stats.active, stats.fired), (36, 12));
+}
+
+#[test]
+fn the_thread_count_changes_nothing() {
+    let c = config(3);
+    let candidates: Vec<(Rulebase, usize)> = (0..6)
+        .map(|i| {
+            (
+                rulebase(&format!("R{i}"), f64::from(i % 4) / 4.0),
+                i as usize + 1,
+            )
+        })
+        .collect();
+    let (one, _) = choose(&c, &candidates, 1);
+    let (two, _) = choose(&c, &candidates, 2);
+    assert_eq!(one, two);
+    assert_eq!(one.map(|c| c.generation), Some(4));
+}
+
+#[test]
+fn no_choice_without_episodes_or_candidates() {
+    let candidates = vec![(rulebase("Only", 0.5), 1)];
+    assert_eq!(choose(&config(0), &candidates, 1).0, None);
+    assert_eq!(choose(&config(2), &[], 1).0, None);
+    let (one, episodes) = choose(&config(2), &candidates, 1);
+    assert_eq!(one.map(|c| c.generation), Some(1));
+    assert_eq!(episodes.len(), 6);
+}
