@@ -119,7 +119,7 @@ pub fn checkpoint_failure(path: &Path, bytes: &[u8], e: &CheckpointError, what: 
             here,
             format!("written under configuration {found:016x}; this one is {expected:016x}"),
         ),
-        CheckpointError::NotACheckpoint => d.primary(here, "a checkpoint starts with \"SRMCKPT1\""),
+        CheckpointError::NotACheckpoint => d.primary(here, "a checkpoint starts with \"SRMCKPT2\""),
         CheckpointError::Truncated { got, .. } if *got < header => d.primary(
             here,
             format!("the file ends after {got} bytes, inside the {header}-byte header"),
