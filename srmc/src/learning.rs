@@ -273,15 +273,14 @@ pub fn outputs(
             let s = &choice.scored;
             header.extend([
                 format!(
-                    "The best of {} generations by {} more episodes ({} per scenario), among \
-                     each generation's best ({} distinct): generation {generation}, \
-                     mean reward {:.4} ± {:.4} in them (its fitness during learning {fitness:.4}).",
-                    state.generation,
-                    s.episodes,
-                    config.ga.final_episodes,
-                    s.candidates,
-                    s.mean,
-                    s.std,
+                    "Chosen among the best rulebases of {} generations ({} distinct), each \
+                     scored again on {} fresh episodes ({} per scenario):",
+                    state.generation, s.candidates, s.episodes, config.ga.final_episodes,
+                ),
+                format!(
+                    "generation {generation}, mean reward {:.4} ± {:.4} in them (its fitness \
+                     during learning, {fitness:.4}, was partly luck).",
+                    s.mean, s.std,
                 ),
                 format!(
                     "Rules by strength; counts are from those {} episodes.",

@@ -63,10 +63,14 @@ fn the_result_is_chosen_on_more_episodes_unless_turned_off() {
     let o = evolve(&write_config(&dir, TINY), &chosen, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let best = stdout(&o);
-    let second = best.lines().nth(1).unwrap();
+    let lines: Vec<&str> = best.lines().collect();
     assert!(
-        second.starts_with("// The best of 3 generations by 5 more episodes (5 per scenario)")
-            && second.contains("its fitness during learning"),
+        lines[1].starts_with("// Chosen among the best rulebases of 3 generations (")
+            && lines[1].ends_with("each scored again on 5 fresh episodes (5 per scenario):"),
+        "{best}"
+    );
+    assert!(
+        lines[2].starts_with("// generation ") && lines[2].contains("its fitness during learning"),
         "{best}"
     );
     assert!(
