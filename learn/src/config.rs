@@ -67,6 +67,13 @@ pub struct Config {
     pub operators: OperatorRates,
     /// Whether the simulator's noise model is on while learning.
     pub noise: bool,
+    /// The rule file every initial rulebase starts from, as written
+    /// (relative to the configuration's folder); `None`: the built-in
+    /// `stdlib/apriori.srm`. `srmc` reads it; the learner gets its rules.
+    pub apriori: Option<String>,
+    /// Where `apriori` is written in the configuration, to label errors.
+    #[serde(skip)]
+    pub apriori_span: Option<Range<usize>>,
 }
 
 /// The genetic algorithm's parameters (the GA loop of LearnRules).
@@ -155,6 +162,7 @@ struct RawConfig {
     setup: Option<Spanned<String>>,
     scenarios: Option<Spanned<Vec<usize>>>,
     noise: Option<bool>,
+    apriori: Option<Spanned<String>>,
     #[serde(default)]
     ga: RawGa,
     #[serde(default)]
@@ -220,6 +228,8 @@ impl Default for Config {
             },
             operators: OperatorRates::default(),
             noise: false,
+            apriori: None,
+            apriori_span: None,
         }
     }
 }
@@ -363,6 +373,15 @@ impl Config {
             );
         }
         c.noise = raw.noise.unwrap_or(c.noise);
+        c.apriori_span = raw.apriori.as_ref().map(Spanned::span);
+        if let Some(a) = &raw.apriori {
+            if a.get_ref().trim().is_empty() {
+                let message = "must name a rule file, such as \"my_rules.srm\"".to_string();
+                errors.push("apriori", a.span(), message);
+            } else {
+                c.apriori = Some(a.get_ref().clone());
+            }
+        }
 
         let (g, rg) = (&mut c.ga, &raw.ga);
         let population_ok = errors.take(
@@ -659,6 +678,19 @@ mod tests {
         assert_eq!(
             Config::parse(&src, SETUPS).unwrap().ga.max_rules,
             MAX_RULE_CAP
+        );
+    }
+
+    #[test]
+    fn the_a_priori_file_is_named_with_its_place() {
+        assert_eq!(Config::parse("", SETUPS).unwrap().apriori, None);
+        let src = "apriori = \"rules/mine.srm\"\n";
+        let c = Config::parse(src, SETUPS).unwrap();
+        assert_eq!(c.apriori.as_deref(), Some("rules/mine.srm"));
+        assert_eq!(c.apriori_span.map(|s| &src[s]), Some("\"rules/mine.srm\""));
+        assert_eq!(
+            errors("apriori = \"\"\n"),
+            ["apriori: \"\": must name a rule file, such as \"my_rules.srm\""]
         );
     }
 

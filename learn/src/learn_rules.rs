@@ -69,6 +69,17 @@ fn rng(master: u64, purpose: Purpose, parts: &[u64]) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(derive(master, purpose, parts))
 }
 
+/// What a checkpoint of a run is stored under: its configuration and its a
+/// priori rules (as printed, so reformatting their file changes nothing), so
+/// that a run is never resumed with other ones.
+pub fn fingerprint(config: &Config, apriori: &[ast::Rule]) -> u64 {
+    let mut bytes = config.fingerprint().to_le_bytes().to_vec();
+    for rule in apriori {
+        bytes.extend_from_slice(srm_compiler::print::print_rule(rule).as_bytes());
+    }
+    srm_runtime::hash(&bytes)
+}
+
 /// Progress reports, sent from worker threads.
 #[derive(Clone, Copy, Debug)]
 pub enum Progress {
@@ -120,6 +131,11 @@ impl Learner<'_> {
             + generations * self.final_episodes()
     }
 
+    /// What a checkpoint of this run is stored under ([`fingerprint`]).
+    pub fn fingerprint(&self) -> u64 {
+        fingerprint(self.config, self.apriori)
+    }
+
     /// The state before generation 1: each rulebase holds the a priori rules
     /// and its own random rules (line 2).
     pub fn initial(&self) -> Result<Checkpoint, String> {
@@ -152,7 +168,7 @@ impl Learner<'_> {
             });
         }
         Ok(Checkpoint {
-            config_fingerprint: c.fingerprint(),
+            config_fingerprint: self.fingerprint(),
             generation: 0,
             population,
             elites: 0,

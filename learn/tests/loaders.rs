@@ -5,9 +5,11 @@
 
 use proptest::prelude::*;
 use srm_learn::config::{
-    Config, ConfigError, MAX_CREATE_PER_GENERATION, MAX_CROSSOVER_RULES, MAX_GENERATIONS,
-    MAX_INITIAL_RANDOM_RULES, MAX_POPULATION, MAX_RL_EPISODES, MAX_RULE_CAP,
+    Config, ConfigError, MAX_CREATE_PER_GENERATION, MAX_CROSSOVER_RULES, MAX_FINAL_EPISODES,
+    MAX_GENERATIONS, MAX_INITIAL_RANDOM_RULES, MAX_OPERATOR_RATE, MAX_POPULATION, MAX_RL_EPISODES,
+    MAX_RULE_CAP, MAX_RULES_IN_ALL,
 };
+use srm_learn::create::Operator;
 use srm_learn::experiment::Protocol;
 use srm_learn::experiment::protocol::MAX_SEEDS;
 
@@ -56,6 +58,11 @@ const PIECES: &[&str] = &[
     "setups = [\"nope\"]\n",
     "noisy = [\"5c\"]\n",
     "apriori = false\n",
+    "apriori = \"mine.srm\"\n",
+    "apriori = \"\"\n",
+    "final_episodes = 5\n",
+    "final_episodes = 100000000000\n",
+    "add_exist = 1e300\n",
     "alpha = 0.05\n",
     "alpha = 1\n",
     "learning = \"best.srm\"\n",
@@ -99,6 +106,13 @@ proptest! {
                 prop_assert!(g.create_per_generation <= MAX_CREATE_PER_GENERATION);
                 prop_assert!(g.max_rules <= MAX_RULE_CAP && g.crossover_rules <= MAX_CROSSOVER_RULES);
                 prop_assert!(c.rl.max_episodes <= MAX_RL_EPISODES);
+                prop_assert!(g.final_episodes <= MAX_FINAL_EPISODES);
+                let held = g.max_rules.max(g.initial_random_rules) + g.create_per_generation;
+                prop_assert!(g.population * held <= MAX_RULES_IN_ALL);
+                let rates = Operator::MUTATIONS.iter().map(|&op| c.operators.rate(op));
+                prop_assert!(rates.clone().all(|r| (0.0..=MAX_OPERATOR_RATE).contains(&r)));
+                prop_assert!(rates.sum::<f64>() > 0.0);
+                prop_assert!(c.apriori.as_ref().is_none_or(|a| !a.trim().is_empty()));
                 prop_assert!(!c.scenarios.is_empty());
             }
             Err(e) => prop_assert!(located(&e, &src), "{e:?} in\n{src}"),

@@ -21,6 +21,8 @@ use srm_runtime::{LoadError, Program};
 use crate::byte_view::{Field, Shown, View};
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
+use crate::load::Source;
+use srm_compiler::check::Checked;
 
 /// A rulebase to run on the simulated robots: checked and compiled from a
 /// `.srm` file, whose vocabulary must be one the simulator fills (`E805`
@@ -30,27 +32,7 @@ use crate::cmd::check::Color;
 pub fn rulebase(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
     if !file.ends_with(".srmb") {
         let (source, checked) = checked_rules(file, color)?;
-        let program = lower(&checked.rules, &checked.vocab);
-        if let Err(why) = srm_sim::rules::check_signature(program.signature()) {
-            let (ast, _) = source.check();
-            // The vocabulary is where the file names or declares it.
-            let span = ast
-                .items
-                .iter()
-                .find(|i| !matches!(i, Item::Rule(_)))
-                .map_or(0..0, Item::span);
-            let d = Diagnostic::new(
-                Code::NotSimulated,
-                format!("these rules are not for the simulated robots: {why}"),
-            )
-            .primary(span, "the rules' vocabulary")
-            .help("the simulator fills the standard vocabulary's sensors (`USE Pioneer3AT`)");
-            eprint!(
-                "{}",
-                render::to_text(&[d], &source.name, &source.text, color.enabled())
-            );
-            return Err(ExitCode::from(1));
-        }
+        let program = simulated(&source, &checked, color)?;
         return Ok((program, checked.vocab));
     }
     let bytes = crate::fsutil::read(file).map_err(|e| {
@@ -61,6 +43,33 @@ pub fn rulebase(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), 
     Program::from_bytes(&bytes, Some(vocab.hash()))
         .map(|program| (program, vocab))
         .map_err(|e| report(Path::new(file), &bytes, &e, color))
+}
+
+/// The program of rules `checked` from `source`, if the simulator fills
+/// their vocabulary; else `E805`, reported (exit code 1).
+pub fn simulated(source: &Source, checked: &Checked, color: Color) -> Result<Program, ExitCode> {
+    let program = lower(&checked.rules, &checked.vocab);
+    let Err(why) = srm_sim::rules::check_signature(program.signature()) else {
+        return Ok(program);
+    };
+    let (ast, _) = source.check();
+    // The vocabulary is where the file names or declares it.
+    let span = ast
+        .items
+        .iter()
+        .find(|i| !matches!(i, Item::Rule(_)))
+        .map_or(0..0, Item::span);
+    let d = Diagnostic::new(
+        Code::NotSimulated,
+        format!("these rules are not for the simulated robots: {why}"),
+    )
+    .primary(span, "the rules' vocabulary")
+    .help("the simulator fills the standard vocabulary's sensors (`USE Pioneer3AT`)");
+    eprint!(
+        "{}",
+        render::to_text(&[d], &source.name, &source.text, color.enabled())
+    );
+    Err(ExitCode::from(1))
 }
 
 /// Reports `e`, the error loading program file `path` of `bytes`, on

@@ -313,3 +313,91 @@ fn outputs_no_checkpoint_accounts_for_are_not_written_over() {
         "a finished run is reused"
     );
 }
+
+/// Two rules of one's own, to start learning from.
+const MINE: &str = "RULE MyConsume (strength = 0.9)\nIF Target_in_gripper = true\n\
+                    THEN Action = ConsumeTarget\n\n\
+                    RULE MyWander (strength = 0.2)\nTHEN Action = MoveStraight (Speed = 0.5)\n";
+
+#[test]
+fn learning_starts_from_the_a_priori_rules_the_config_names() {
+    let dir = temp_dir("evolve-apriori");
+    std::fs::create_dir_all(dir.join("rules")).unwrap();
+    std::fs::write(dir.join("rules/mine.srm"), MINE).unwrap();
+    // The path is relative to the configuration's folder.
+    let config = write_config(&dir, &format!("apriori = \"rules/mine.srm\"\n{TINY}"));
+    let out = dir.join("out");
+    let o = evolve(&config, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let best = stdout(&o);
+    assert!(
+        best.contains("MyConsume") || best.contains("MyWander"),
+        "{best}"
+    );
+    for stdlib in [
+        "ConsumeInGripper",
+        "UnstallTurn",
+        "AvoidNearWall",
+        " Wander ",
+    ] {
+        assert!(!best.contains(stdlib), "{stdlib} in {best}");
+    }
+
+    // Reformatted, the rules are the same: the finished run is reused.
+    let spaced = format!("// my rules\n\n{}", MINE.replace("\n\n", "\n\n\n"));
+    std::fs::write(dir.join("rules/mine.srm"), spaced).unwrap();
+    let again = evolve(&config, &out, &[]);
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert_eq!(stdout(&again), best);
+    // Other rules are another run, never resumed.
+    let weaker = MINE.replace("strength = 0.9", "strength = 0.8");
+    std::fs::write(dir.join("rules/mine.srm"), weaker).unwrap();
+    let o = evolve(&config, &out, &["--resume"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("[E708]") && stderr(&o).contains("another configuration"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_priori_rules_that_cannot_be_learned_from_are_reported() {
+    let dir = temp_dir("evolve-apriori-bad");
+    let out = dir.join("out");
+    let run = |rules: Option<&str>| {
+        if let Some(text) = rules {
+            std::fs::write(dir.join("mine.srm"), text).unwrap();
+        }
+        let config = write_config(&dir, &format!("apriori = \"mine.srm\"\n{TINY}"));
+        let o = evolve(&config, &out, &[]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(!out.join("best.srm").exists());
+        stderr(&o)
+    };
+    // A file that does not exist is the configuration's error, on its value.
+    let err = run(None);
+    assert!(
+        err.contains("[E802]")
+            && err.contains("`apriori`: cannot read the a priori rules ")
+            && err.contains("config.toml:1:11"),
+        "{err}"
+    );
+    // Errors in the rules, all of them, in the rules' file.
+    let err = run(Some(
+        "RULE A (strength = 2) THEN Action = ConsumeTarget\nRULE B (strength = 0.5) IF Stal = true THEN Action = ConsumeTarget\n",
+    ));
+    assert!(
+        err.contains("[E306]") && err.contains("[E201]") && err.contains("has 2 errors"),
+        "{err}"
+    );
+    // Rules of a vocabulary the simulator does not fill.
+    let err = run(Some(
+        "SENSOR Sonar : real [0, 5] m\nRULE A (strength = 0.5) IF Sonar < 1 THEN Action = Stop\nACTION Stop\n",
+    ));
+    assert!(err.contains("[E805]"), "{err}");
+    // An empty name.
+    let config = write_config(&dir, &format!("apriori = \" \"\n{TINY}"));
+    let err = stderr(&evolve(&config, &out, &[]));
+    assert!(err.contains("`apriori`: must name a rule file"), "{err}");
+}

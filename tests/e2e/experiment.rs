@@ -286,6 +286,54 @@ fn srmc_assess_reproduces_a_row() {
 }
 
 #[test]
+fn the_a_priori_column_is_the_rules_learning_started_from() {
+    let (dir, protocol) = setup("experiment-apriori");
+    std::fs::create_dir_all(dir.join("rules")).unwrap();
+    let mine = dir.join("rules/mine.srm");
+    std::fs::write(
+        &mine,
+        "RULE MyWander (strength = 0.2)\nTHEN Action = MoveStraight (Speed = 0.5)\n",
+    )
+    .unwrap();
+    let learning = format!("apriori = \"rules/mine.srm\"\n{LEARNING}");
+    std::fs::write(dir.join("learning.toml"), learning).unwrap();
+    let out = dir.join("out");
+    ok(&experiment(&protocol, &out, &[]));
+    let md = String::from_utf8(read(&out, "results.md")).unwrap();
+    assert!(
+        md.contains("by the learned rules and by the a priori rules of `rules/mine.srm`"),
+        "{md}"
+    );
+    let csv = String::from_utf8(read(&out, "results.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let column = header.iter().position(|h| *h == "apriori_mean").unwrap();
+    let row: Vec<&str> = csv
+        .lines()
+        .find(|l| l.starts_with("6,true,"))
+        .unwrap()
+        .split(',')
+        .collect();
+    let mean: f64 = row[column].parse().unwrap();
+    let args = [
+        "assess",
+        mine.to_str().unwrap(),
+        "--setup",
+        "6",
+        "--seeds",
+        "1",
+        "--noise",
+    ];
+    let o = srmc(&args, None);
+    ok(&o);
+    let expected = format!("reward {mean:.3} ± ");
+    assert!(
+        stdout(&o).contains(&expected),
+        "{expected} not in\n{}",
+        stdout(&o)
+    );
+}
+
+#[test]
 fn a_bad_protocol_names_the_key_and_the_line() {
     let (dir, _) = setup("experiment-bad");
     let bad = dir.join("bad.toml");

@@ -75,9 +75,10 @@ impl Test {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Rules {
-    /// The best rulebase of all generations of the learning run.
+    /// The rulebase the learning run returned.
     Learned,
-    /// The hand-written rules of `stdlib/apriori.srm`.
+    /// The a priori rules learning started from (`stdlib/apriori.srm`
+    /// unless the learning configuration names others).
     Apriori,
 }
 
@@ -378,9 +379,9 @@ impl TestedRules {
         TestedRules::compile(Rules::Learned, best.to_srm(&[]))
     }
 
-    /// The a priori rules of `stdlib/apriori.srm`.
-    pub fn apriori() -> Result<TestedRules, String> {
-        TestedRules::compile(Rules::Apriori, crate::APRIORI_SOURCE.to_string())
+    /// The a priori rules learning started from, as `.srm` text.
+    pub fn apriori(source: String) -> Result<TestedRules, String> {
+        TestedRules::compile(Rules::Apriori, source)
     }
 }
 
@@ -900,7 +901,7 @@ mod tests {
 
     #[test]
     fn the_a_priori_rules_compile_for_testing() {
-        let a = TestedRules::apriori().unwrap();
+        let a = TestedRules::apriori(crate::APRIORI_SOURCE.to_string()).unwrap();
         assert_eq!(a.strengths.len(), a.program.n_rules());
         let spaced = crate::APRIORI_SOURCE.replace("\nRULE", "\n\nRULE");
         let b = TestedRules::compile(Rules::Apriori, spaced).unwrap();

@@ -19,6 +19,9 @@ pub struct LearnedSummary {
     pub generations: usize,
     /// Its fitness: the mean reward over the learning scenarios.
     pub fitness: f64,
+    /// The a priori rules it started from, as the report names them, such
+    /// as `` `stdlib/apriori.srm` ``.
+    pub apriori: String,
     /// How it did in the final choice's episodes, if it was chosen by them.
     pub scored: Option<Scored>,
     pub rules: usize,
@@ -215,9 +218,12 @@ impl Report {
             p.seeds,
             p.seed,
             if p.apriori {
-                ", by the learned rules and by the a priori rules of `stdlib/apriori.srm`"
+                format!(
+                    ", by the learned rules and by the a priori rules of {}",
+                    l.apriori
+                )
             } else {
-                ""
+                String::new()
             },
             self.baseline
         );
@@ -520,6 +526,7 @@ pub(crate) mod tests {
             generation: 3,
             generations: 5,
             fitness: 0.6,
+            apriori: "`stdlib/apriori.srm`".into(),
             scored: None,
             rules: 12,
         };
@@ -533,6 +540,7 @@ pub(crate) mod tests {
             generation: 3,
             generations: 5,
             fitness: 0.6,
+            apriori: "`stdlib/apriori.srm`".into(),
             scored: None,
             rules: 12,
         };

@@ -33,31 +33,36 @@ pub struct Args {
 /// standard error. The exit code to stop with if it cannot be read (2) or
 /// has errors (1).
 pub fn checked_rules(arg: &str, color: Color) -> Result<(Source, Checked), ExitCode> {
-    let color = color.enabled();
-    match load::read(arg) {
-        Ok(source) => {
-            let (_, checked) = source.check();
-            report(&checked.diagnostics, &source, Format::Text, color);
-            if checked.has_errors() {
-                let n = checked.diagnostics.iter().filter(|d| d.is_error()).count();
-                eprintln!(
-                    "error: `{}` has {n} error{}",
-                    source.name,
-                    if n == 1 { "" } else { "s" }
-                );
-                return Err(ExitCode::from(1));
-            }
-            Ok((source, checked))
-        }
+    let source = match load::read(arg) {
+        Ok(source) => source,
         Err(LoadError::NotUtf8 { source, diagnostic }) => {
-            report(&[diagnostic], &source, Format::Text, color);
-            Err(ExitCode::from(1))
+            report(&[diagnostic], &source, Format::Text, color.enabled());
+            return Err(ExitCode::from(1));
         }
         Err(e @ LoadError::Io { .. }) => {
             eprintln!("error: {e}");
-            Err(ExitCode::from(2))
+            return Err(ExitCode::from(2));
         }
+    };
+    let checked = check_reported(&source, color)?;
+    Ok((source, checked))
+}
+
+/// Checks `source`, reporting its diagnostics on standard error; exit code 1
+/// if it has errors.
+pub fn check_reported(source: &Source, color: Color) -> Result<Checked, ExitCode> {
+    let (_, checked) = source.check();
+    report(&checked.diagnostics, source, Format::Text, color.enabled());
+    if checked.has_errors() {
+        let n = checked.diagnostics.iter().filter(|d| d.is_error()).count();
+        eprintln!(
+            "error: `{}` has {n} error{}",
+            source.name,
+            if n == 1 { "" } else { "s" }
+        );
+        return Err(ExitCode::from(1));
     }
+    Ok(checked)
 }
 
 pub fn run(args: Args) -> ExitCode {

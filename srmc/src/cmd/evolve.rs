@@ -56,14 +56,15 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     let config = Config::parse(&src, &known).map_err(|e| config_failure(&e, &name, &src))?;
     learning::start_threads(args.threads)?;
 
+    let dir = args.config.as_deref().and_then(Path::parent);
+    let apriori = learning::apriori(&config, dir.unwrap_or(Path::new("")), &name, &src)?;
     let vocab = srm_compiler::check::standard_vocabulary();
-    let apriori = srm_learn::apriori_rules().map_err(Failure::Input)?;
     let evaluator =
         srm_learn::sim_eval::SimEvaluator::new(&config, &vocab).map_err(Failure::Input)?;
     let learner = Learner {
         config: &config,
         vocab: vocab.clone(),
-        apriori: &apriori,
+        apriori: &apriori.rules,
         evaluator: &evaluator,
     };
 
@@ -72,7 +73,7 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     if !(args.fresh || args.resume || ckpt_path.exists()) {
         refuse_foreign_outputs(&args.out)?;
     }
-    let state = start_state(&learner, &config, &ckpt_path, args)?;
+    let state = start_state(&learner, &ckpt_path, args)?;
     let outputs = |state: &Checkpoint| {
         learning::outputs(
             state,
@@ -121,21 +122,16 @@ fn refuse_foreign_outputs(out: &Path) -> Result<(), Failure> {
 /// again would give the same bytes), and any other checkpoint is refused
 /// rather than overwritten: an unfinished one with a hint to resume it, a
 /// damaged or foreign one with its diagnostic.
-fn start_state(
-    learner: &Learner,
-    config: &Config,
-    path: &Path,
-    args: &Args,
-) -> Result<Checkpoint, Failure> {
+fn start_state(learner: &Learner, path: &Path, args: &Args) -> Result<Checkpoint, Failure> {
     if args.resume {
         let bytes = crate::fsutil::read(path).map_err(|e| io("resume: cannot read", path, e))?;
-        return Checkpoint::from_bytes(&bytes, config.fingerprint())
+        return Checkpoint::from_bytes(&bytes, learner.fingerprint())
             .map_err(|e| checkpoint_failure(path, &bytes, &e, "resume"));
     }
     if path.exists() && !args.fresh {
         // One that cannot be resumed either says so (E707, E708).
         let bytes = crate::fsutil::read(path).map_err(|e| io("read", path, e))?;
-        let earlier = Checkpoint::from_bytes(&bytes, config.fingerprint())
+        let earlier = Checkpoint::from_bytes(&bytes, learner.fingerprint())
             .map_err(|e| checkpoint_failure(path, &bytes, &e, "reuse or resume"))?;
         if !earlier.done {
             return Err(Failure::Input(format!(

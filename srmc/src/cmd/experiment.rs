@@ -27,7 +27,7 @@ use srm_learn::learn_rules::Learner;
 
 use crate::cmd::check::Color;
 use crate::fsutil::TextError;
-use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
+use crate::learning::{self, Apriori, Failure, checkpoint_failure, config_failure, io};
 
 /// Run the paper's experiments: learn, test on every setup, report.
 #[derive(clap::Args)]
@@ -95,6 +95,15 @@ struct Setup {
     /// Where the learning configuration comes from, for the rulebase's header
     /// (which adds setup and seed itself).
     learning_source: String,
+    /// The rules learning starts from, tested beside the learned ones.
+    apriori: Apriori,
+}
+
+impl Setup {
+    /// What the learning checkpoint is stored under.
+    fn fingerprint(&self) -> u64 {
+        srm_learn::learn_rules::fingerprint(&self.learning, &self.apriori.rules)
+    }
 }
 
 fn read_setup(args: &Args) -> Result<Setup, Failure> {
@@ -105,11 +114,12 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
     let setups = srm_learn::sim_eval::setup_catalogue();
     let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
     let protocol = Protocol::parse(&src, &known).map_err(|e| config_failure(&e, &name, &src))?;
-    let (learning_name, file, learning_src) = match &protocol.learning {
+    let (learning_name, file, learning_src, dir) = match &protocol.learning {
         None => (
             "the built-in setup 1 configuration (examples/evolve/setup1.toml)".to_string(),
             "<default setup 1 config>".to_string(),
             DEFAULT_TOML.to_string(),
+            PathBuf::new(),
         ),
         Some(rel) => {
             let base = args
@@ -131,11 +141,13 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
                 Err(e) => return Err(learning::unreadable_config(&path, e)),
                 Ok(text) => text,
             };
-            (format!("`{rel}`"), path.display().to_string(), text)
+            let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+            (format!("`{rel}`"), path.display().to_string(), text, dir)
         }
     };
     let learning = Config::parse(&learning_src, &known)
         .map_err(|e| config_failure(&e, &file, &learning_src))?;
+    let apriori = learning::apriori(&learning, &dir, &file, &learning_src)?;
     Ok(Setup {
         learning_name: format!(
             "{learning_name}: setup {}, seed {}, population {}, {} generations",
@@ -144,6 +156,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
         learning_source: learning_name,
         protocol,
         learning,
+        apriori,
     })
 }
 
@@ -154,7 +167,7 @@ fn experiment(args: &Args) -> Result<(), Failure> {
     prepare_folder(out, args)?;
 
     let state = if args.merge {
-        finished_learning(out, &setup.learning)?
+        finished_learning(out, &setup)?
     } else {
         learn(out, &setup, args)?
     };
@@ -170,7 +183,7 @@ fn experiment(args: &Args) -> Result<(), Failure> {
 
     let tested = Tested {
         learned: TestedRules::learned(best).map_err(Failure::Input)?,
-        apriori: TestedRules::apriori().map_err(Failure::Input)?,
+        apriori: TestedRules::apriori(setup.apriori.source()).map_err(Failure::Input)?,
     };
     let protocol = &setup.protocol;
     let jobs = protocol.jobs();
@@ -230,6 +243,7 @@ fn experiment(args: &Args) -> Result<(), Failure> {
         generation,
         generations: state.generation,
         fitness: best.fitness.unwrap_or(0.0),
+        apriori: setup.apriori.name.clone(),
         scored: state.choice.as_ref().map(|c| c.scored),
         rules: best.rules.len(),
     };
@@ -304,22 +318,22 @@ fn prepare_folder(out: &Path, args: &Args) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The learning checkpoint in `out`, if any, checked against `config`.
-fn read_checkpoint(out: &Path, config: &Config) -> Result<Option<Checkpoint>, Failure> {
+/// The learning checkpoint in `out`, if any, checked against `setup`.
+fn read_checkpoint(out: &Path, setup: &Setup) -> Result<Option<Checkpoint>, Failure> {
     let path = out.join(CHECKPOINT);
     let bytes = match crate::fsutil::read(&path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(io("read", &path, e)),
     };
-    Checkpoint::from_bytes(&bytes, config.fingerprint())
+    Checkpoint::from_bytes(&bytes, setup.fingerprint())
         .map(Some)
         .map_err(|e| checkpoint_failure(&path, &bytes, &e, "continue"))
 }
 
 /// For `--merge`: the finished learning run.
-fn finished_learning(out: &Path, config: &Config) -> Result<Checkpoint, Failure> {
-    match read_checkpoint(out, config)? {
+fn finished_learning(out: &Path, setup: &Setup) -> Result<Checkpoint, Failure> {
+    match read_checkpoint(out, setup)? {
         Some(cp) if cp.done => Ok(cp),
         _ => Err(Failure::Input(format!(
             "cannot merge: learning has not finished in {}; run `srmc experiment` (or one shard) first",
@@ -332,16 +346,15 @@ fn finished_learning(out: &Path, config: &Config) -> Result<Checkpoint, Failure>
 fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> {
     let config = &setup.learning;
     let vocab = srm_compiler::check::standard_vocabulary();
-    let apriori = srm_learn::apriori_rules().map_err(Failure::Input)?;
     let evaluator =
         srm_learn::sim_eval::SimEvaluator::new(config, &vocab).map_err(Failure::Input)?;
     let learner = Learner {
         config,
         vocab: vocab.clone(),
-        apriori: &apriori,
+        apriori: &setup.apriori.rules,
         evaluator: &evaluator,
     };
-    let state = match read_checkpoint(out, config)? {
+    let state = match read_checkpoint(out, setup)? {
         Some(cp) => cp,
         None => learner
             .initial()
