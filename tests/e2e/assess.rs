@@ -1,7 +1,8 @@
 //! `srmc assess`: counts beyond their bounds and unknown setups are refused
-//! as usage errors, before any work.
+//! as usage errors, before any work; several rulebases are compared on the
+//! same episodes.
 
-use crate::util::{code, srmc, stderr};
+use crate::util::{code, srmc, stderr, stdout, temp_dir};
 
 #[test]
 fn assess_refuses_seed_counts_beyond_its_bound() {
@@ -28,4 +29,63 @@ fn assess_lists_the_setups_in_order() {
         "error: no setup `7`; choose one of \
          1, 2, 3, 3-15, 3-20, 3-25, 3-30, 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6\n"
     );
+}
+
+#[test]
+fn several_rulebases_are_compared_on_the_same_episodes() {
+    let dir = temp_dir("assess-compare");
+    let wander = dir.join("wander.srm");
+    std::fs::write(
+        &wander,
+        "RULE Go (strength = 0.5) THEN Action = MoveStraight (Speed = 0.5)\n",
+    )
+    .unwrap();
+    let setup = ["--setup", "6", "--seeds", "1"];
+    let alone = |file: &str| {
+        let o = srmc(&[&["assess", file][..], &setup].concat(), None);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        let last = stdout(&o).lines().last().unwrap().to_string();
+        // "setup 6: reward 0.138 ± 0.084 (n = 5) over ...": the summary.
+        let at = last.find("reward ").unwrap() + "reward ".len();
+        last[at..last.find(" over").unwrap()].to_string()
+    };
+    let w = wander.to_str().unwrap();
+    let o = srmc(
+        &[&["assess", "stdlib/apriori.srm", w][..], &setup].concat(),
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(
+        lines[0].starts_with("rules ") && lines[0].contains("scenario 4"),
+        "{out}"
+    );
+    // Each rulebase scores as it does alone.
+    assert!(
+        lines[1].starts_with("stdlib/apriori.srm")
+            && lines[1].contains(&alone("stdlib/apriori.srm")),
+        "{out}"
+    );
+    assert!(
+        lines[2].starts_with(w) && lines[2].contains(&alone(w)),
+        "{out}"
+    );
+    assert!(
+        lines[3].starts_with(&format!("{w} - stdlib/apriori.srm: "))
+            && lines[3].contains("paired t test on the 5 scenario means: t(4) = "),
+        "{out}"
+    );
+    assert_eq!(
+        lines[4],
+        "setup 6, every rulebase on the same episodes, over 5 scenarios x 1 seed"
+    );
+
+    // A bad file among them is reported, and nothing is run.
+    let o = srmc(&["assess", "stdlib/apriori.srm", "no/such.srm"], None);
+    assert_eq!(code(&o), 2);
+    assert_eq!(stdout(&o), "");
+    let o = srmc(&["assess", "-", "-"], Some(""));
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("only once"), "{}", stderr(&o));
 }

@@ -1,23 +1,30 @@
-//! `srmc assess RULES.srm --setup ID`: the paper's performance metric for a
-//! fixed rulebase: the reward of equation (2) over every scenario of a setup
-//! and several seeds, as mean ± standard deviation.
+//! `srmc assess RULES.srm... --setup ID`: the paper's performance metric for
+//! fixed rulebases: the reward of equation (2) over every scenario of a setup
+//! and several seeds, as mean ± standard deviation. Several rulebases are
+//! run on the same episodes and compared with the first by a paired t test
+//! on scenario means (the unit of EXPERIMENTS.md: in the noiseless
+//! simulator, seeds only redraw tie breaks).
 
 use std::process::ExitCode;
 
 use srm_learn::assess::{Summary, rewards};
 use srm_learn::config::setup_list;
 use srm_learn::experiment::protocol::MAX_SEEDS;
+use srm_learn::experiment::stats::{Alternative, paired};
 use srm_learn::sim_eval::{SimEvaluator, setup_catalogue};
+use srm_runtime::Program;
 
 use crate::cmd::check::Color;
 use crate::program_file::rulebase;
 
-/// Score a rulebase on a Table 1 setup: mean ± std of equation (2).
+/// Score rulebases on a Table 1 setup: mean ± std of equation (2), and
+/// each against the first on the same episodes.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The rule file (`-` reads standard input), or a compiled `.srmb` of
-    /// the standard vocabulary.
-    file: String,
+    /// The rule files (`-` reads standard input), or compiled `.srmb`s of the
+    /// standard vocabulary; several are compared with the first.
+    #[arg(required = true)]
+    files: Vec<String>,
     /// The Table 1 setup: 1, 2, 3 (or 3-15 .. 3-35), 4a, 4b, 4c, 5a, 5b, 5c, 6.
     #[arg(long, default_value = "1")]
     setup: String,
@@ -38,9 +45,23 @@ pub struct Args {
 pub const ASSESS_SEED: u64 = 0xA55E55;
 
 pub fn run(args: Args) -> ExitCode {
-    let (program, vocab) = match rulebase(&args.file, args.color) {
-        Ok(r) => r,
-        Err(code) => return code,
+    if args.files.iter().filter(|f| *f == "-").count() > 1 {
+        eprintln!("error: standard input (`-`) can be read only once");
+        return ExitCode::from(2);
+    }
+    let mut programs: Vec<Program> = Vec::with_capacity(args.files.len());
+    let mut vocab = None;
+    for file in &args.files {
+        match rulebase(file, args.color) {
+            Ok((program, v)) => {
+                programs.push(program);
+                vocab.get_or_insert(v);
+            }
+            Err(code) => return code,
+        }
+    }
+    let Some(vocab) = vocab else {
+        return ExitCode::from(2);
     };
     let known = setup_catalogue();
     if !known.iter().any(|(id, _)| *id == args.setup) {
@@ -55,19 +76,82 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let strengths = program.strengths().to_vec();
     let seeds: Vec<u64> = (1..=args.seeds).collect();
-    let all = rewards(&eval, eval.n_scenarios(), &program, &strengths, &seeds);
-    for (k, chunk) in all.chunks(seeds.len()).enumerate() {
-        println!("scenario {k}: {}", Summary::of(chunk));
-    }
-    println!(
-        "setup {}{}: reward {} over {} scenarios x {} seeds",
+    let n = eval.n_scenarios();
+    let all: Vec<Vec<f64>> = programs
+        .iter()
+        .map(|p| rewards(&eval, n, p, p.strengths(), &seeds))
+        .collect();
+    let setup = format!(
+        "setup {}{}",
         args.setup,
-        if args.noise { " with noise" } else { "" },
-        Summary::of(&all),
-        eval.n_scenarios(),
-        seeds.len()
+        if args.noise { " with noise" } else { "" }
     );
+    let plural = |k: usize| if k == 1 { "" } else { "s" };
+    let over = format!(
+        "over {n} scenario{} x {} seed{}",
+        plural(n),
+        seeds.len(),
+        plural(seeds.len())
+    );
+    if let [one] = &all[..] {
+        for (k, chunk) in one.chunks(seeds.len()).enumerate() {
+            println!("scenario {k}: {}", Summary::of(chunk));
+        }
+        println!("{setup}: reward {} {over}", Summary::of(one));
+    } else {
+        print!("{}", comparison(&args.files, &all, seeds.len()));
+        println!("{setup}, every rulebase on the same episodes, {over}");
+    }
     ExitCode::SUCCESS
+}
+
+/// The rewards of several rulebases (`all[i]`, scenario-major, `per`
+/// seeds per scenario) side by side: per scenario, then in all, then each
+/// against the first.
+fn comparison(files: &[String], all: &[Vec<f64>], per: usize) -> String {
+    let means: Vec<Vec<f64>> = all
+        .iter()
+        .map(|r| r.chunks(per).map(|c| Summary::of(c).mean).collect())
+        .collect();
+    let summaries: Vec<String> = all.iter().map(|r| Summary::of(r).to_string()).collect();
+    let width = files
+        .iter()
+        .map(|f| f.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(5);
+    let reward = summaries
+        .iter()
+        .map(|s| s.chars().count())
+        .max()
+        .unwrap_or(0);
+    let mut out = format!("{:<width$}  {:<reward$}", "rules", "reward");
+    for k in 0..means[0].len() {
+        out.push_str(&format!("  {:>10}", format!("scenario {k}")));
+    }
+    out.push('\n');
+    for ((file, summary), m) in files.iter().zip(&summaries).zip(&means) {
+        out.push_str(&format!("{file:<width$}  {summary:<reward$}"));
+        for x in m {
+            out.push_str(&format!("  {x:>10.3}"));
+        }
+        out.push('\n');
+    }
+    for (file, m) in files.iter().zip(&means).skip(1) {
+        let diff = Summary::of(m).mean - Summary::of(&means[0]).mean;
+        out.push_str(&format!("{file} - {}: {diff:+.3}", files[0]));
+        match paired(m, &means[0], Alternative::TwoSided) {
+            Some(t) => out.push_str(&format!(
+                " (paired t test on the {} scenario means: t({}) = {:.2}, p = {:.3}, 95% CI ±{:.3})\n",
+                m.len(),
+                t.df,
+                t.t,
+                t.p,
+                t.ci95
+            )),
+            None => out.push_str(" (one scenario: no test)\n"),
+        }
+    }
+    out
 }
