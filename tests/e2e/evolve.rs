@@ -116,6 +116,32 @@ fn a_finished_run_is_reused_and_a_different_one_refused() {
 }
 
 #[test]
+fn the_seed_flag_is_the_configs_seed() {
+    let dir = temp_dir("evolve-seed");
+    let (flag, written) = (dir.join("flag"), dir.join("written"));
+    let o = evolve(&write_config(&dir, TINY), &flag, &["--seed", "7"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let seven = write_config(&dir, &TINY.replace("seed = 5", "seed = 7"));
+    assert!(evolve(&seven, &written, &[]).status.success());
+    let best = |d: &Path| std::fs::read_to_string(d.join("best.srm")).unwrap();
+    // The same run, but for the configuration's name in the header.
+    let body = |text: String| text.lines().skip(1).collect::<Vec<_>>().join("\n");
+    assert!(
+        best(&flag)
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with("setup 1, seed 7.")
+    );
+    assert_eq!(body(best(&flag)), body(best(&written)));
+    assert_eq!(log_without_times(&flag), log_without_times(&written));
+    // Another seed is another run: its checkpoint is not reused.
+    let o = evolve(&seven, &flag, &["--seed", "8"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("[E708]"), "{}", stderr(&o));
+}
+
+#[test]
 fn results_do_not_depend_on_the_thread_count() {
     let dir = temp_dir("evolve-threads");
     let config = write_config(&dir, TINY);

@@ -17,6 +17,10 @@ use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
 pub struct Args {
     /// The learning configuration (TOML); the paper's setup 1 defaults when omitted.
     config: Option<PathBuf>,
+    /// The master seed, instead of the configuration's `seed`: one
+    /// configuration, several independent runs (`--seed 2 --out run2`).
+    #[arg(long)]
+    seed: Option<u64>,
     /// Where the checkpoint, best.srm, log.csv and curve.svg go.
     #[arg(long, default_value = "srm-out")]
     out: PathBuf,
@@ -53,7 +57,10 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     };
     let setups = srm_learn::sim_eval::setup_catalogue();
     let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
-    let config = Config::parse(&src, &known).map_err(|e| config_failure(&e, &name, &src))?;
+    let mut config = Config::parse(&src, &known).map_err(|e| config_failure(&e, &name, &src))?;
+    if let Some(seed) = args.seed {
+        config.seed = seed;
+    }
     learning::start_threads(args.threads)?;
 
     let dir = args.config.as_deref().and_then(Path::parent);
