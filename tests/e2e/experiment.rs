@@ -255,29 +255,34 @@ fn srmc_assess_reproduces_a_row() {
     let (dir, protocol) = setup("experiment-assess");
     let out = dir.join("out");
     ok(&experiment(&protocol, &out, &[]));
-    let csv = String::from_utf8(read(&out, "results.csv")).unwrap();
+    assess_reproduces(&out, "learned_mean", &out.join("learned.srm"));
+}
+
+/// `srmc assess RULES --setup 6 --seeds 1 --noise` prints the mean of
+/// `column` in the noisy setup 6 row of the report's `results.csv`.
+fn assess_reproduces(out: &Path, column: &str, rules: &Path) {
+    let csv = String::from_utf8(read(out, "results.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|h| *h == column).unwrap();
     let row: Vec<&str> = csv
         .lines()
         .find(|l| l.starts_with("6,true,"))
         .unwrap()
         .split(',')
         .collect();
-    let learned_mean: f64 = row[10].parse().unwrap();
-    let rules = out.join("learned.srm");
-    let o = srmc(
-        &[
-            "assess",
-            rules.to_str().unwrap(),
-            "--setup",
-            "6",
-            "--seeds",
-            "1",
-            "--noise",
-        ],
-        None,
-    );
+    let mean: f64 = row[at].parse().unwrap();
+    let args = [
+        "assess",
+        rules.to_str().unwrap(),
+        "--setup",
+        "6",
+        "--seeds",
+        "1",
+        "--noise",
+    ];
+    let o = srmc(&args, None);
     ok(&o);
-    let expected = format!("reward {learned_mean:.3} ± ");
+    let expected = format!("reward {mean:.3} ± ");
     assert!(
         stdout(&o).contains(&expected),
         "{expected} not in\n{}",
@@ -304,33 +309,7 @@ fn the_a_priori_column_is_the_rules_learning_started_from() {
         md.contains("by the learned rules and by the a priori rules of `rules/mine.srm`"),
         "{md}"
     );
-    let csv = String::from_utf8(read(&out, "results.csv")).unwrap();
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let column = header.iter().position(|h| *h == "apriori_mean").unwrap();
-    let row: Vec<&str> = csv
-        .lines()
-        .find(|l| l.starts_with("6,true,"))
-        .unwrap()
-        .split(',')
-        .collect();
-    let mean: f64 = row[column].parse().unwrap();
-    let args = [
-        "assess",
-        mine.to_str().unwrap(),
-        "--setup",
-        "6",
-        "--seeds",
-        "1",
-        "--noise",
-    ];
-    let o = srmc(&args, None);
-    ok(&o);
-    let expected = format!("reward {mean:.3} ± ");
-    assert!(
-        stdout(&o).contains(&expected),
-        "{expected} not in\n{}",
-        stdout(&o)
-    );
+    assess_reproduces(&out, "apriori_mean", &mine);
 }
 
 #[test]

@@ -521,7 +521,12 @@ pub(crate) mod tests {
                 }
             })
             .collect();
-        let learned = LearnedSummary {
+        Report::new(&p, learned(), &results).unwrap()
+    }
+
+    /// Generation 3 of 5, not chosen by the final episodes.
+    fn learned() -> LearnedSummary {
+        LearnedSummary {
             config: "test".to_string(),
             generation: 3,
             generations: 5,
@@ -529,21 +534,12 @@ pub(crate) mod tests {
             apriori: "`stdlib/apriori.srm`".into(),
             scored: None,
             rules: 12,
-        };
-        Report::new(&p, learned, &results).unwrap()
+        }
     }
 
     #[test]
     fn the_learning_sentence_says_how_the_rulebase_was_chosen() {
-        let mut l = LearnedSummary {
-            config: "c.toml".into(),
-            generation: 3,
-            generations: 5,
-            fitness: 0.6,
-            apriori: "`stdlib/apriori.srm`".into(),
-            scored: None,
-            rules: 12,
-        };
+        let mut l = learned();
         assert_eq!(
             l.sentence(),
             "The best rulebase of the 5 generations run is generation 3 (fitness 0.6000, the \
