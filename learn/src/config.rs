@@ -57,9 +57,11 @@ pub const MAX_OPERATOR_RATE: f64 = 1e6;
 pub struct Config {
     /// The master seed: every random stream derives from it.
     pub seed: u64,
-    /// The Table 1 setup learned on (`"1"` in the paper).
-    pub setup: String,
-    /// Indices of the setup's scenarios used, in order.
+    /// The Table 1 setups learned on (`["1"]` in the paper): `setup` in the
+    /// file, or `setups` for a learning set of several.
+    pub setups: Vec<String>,
+    /// Indices of the scenarios used, in order, counted over the setups'
+    /// scenarios one setup after another.
     pub scenarios: Vec<usize>,
     pub ga: GaConfig,
     pub rl: RlConfig,
@@ -160,6 +162,7 @@ impl ConfigError {
 struct RawConfig {
     seed: Option<Spanned<u64>>,
     setup: Option<Spanned<String>>,
+    setups: Option<Spanned<Vec<Spanned<String>>>>,
     scenarios: Option<Spanned<Vec<usize>>>,
     noise: Option<bool>,
     apriori: Option<Spanned<String>>,
@@ -204,7 +207,7 @@ impl Default for Config {
     fn default() -> Self {
         Config {
             seed: 1,
-            setup: "1".to_string(),
+            setups: vec!["1".to_string()],
             scenarios: Vec::new(),
             ga: GaConfig {
                 population: 10,
@@ -335,24 +338,16 @@ impl Config {
         let mut c = Config::default();
         let mut errors = Errors::default();
         errors.take(&mut c.seed, &raw.seed, "seed", any);
-        let setup_known = errors.take(&mut c.setup, &raw.setup, "setup", |s: &String| {
-            if known_setups.iter().any(|(id, _)| id == s) {
-                Ok(())
-            } else {
-                let ids = setup_list(known_setups.iter().map(|(id, _)| *id));
-                Err(format!("no setup `{s}`; the setups are {ids}"))
-            }
-        });
-        let n_scenarios = known_setups
-            .iter()
-            .find(|(id, _)| *id == c.setup)
-            .map_or(0, |(_, n)| *n);
+        let (setups_known, n_scenarios) = c.take_setups(&raw, known_setups, &mut errors);
         c.scenarios = (0..n_scenarios).collect();
-        // Scenarios are checked against a setup that exists.
-        if setup_known {
-            let setup = match raw.setup {
-                Some(_) => c.setup.clone(),
-                None => format!("{} (the default)", c.setup),
+        // Scenarios are checked against setups that exist.
+        if setups_known {
+            let setup = match (&raw.setup, &raw.setups) {
+                (None, None) => format!("{} (the default) has", c.setup_label()),
+                (_, Some(_)) if c.setups.len() > 1 => {
+                    format!("setups {} have, in all,", c.setups.join(", "))
+                }
+                _ => format!("{} has", c.setup_label()),
             };
             errors.take(
                 &mut c.scenarios,
@@ -364,7 +359,7 @@ impl Config {
                     }
                     match v.iter().find(|&&k| k >= n_scenarios) {
                         Some(k) => Err(format!(
-                            "setup {setup} has scenarios 0 to {} (got {k})",
+                            "{setup} scenarios 0 to {} (got {k})",
                             n_scenarios.saturating_sub(1)
                         )),
                         None => Ok(()),
@@ -548,6 +543,69 @@ impl Config {
         errors.or_value(c)
     }
 
+    /// The setups learned on, for headers: `setup 1`, or `setups 1 + 4b`.
+    pub fn setup_label(&self) -> String {
+        let s = if self.setups.len() == 1 { "" } else { "s" };
+        format!("setup{s} {}", self.setups.join(" + "))
+    }
+
+    /// Takes `setup` or `setups`, each setup known and listed once; whether
+    /// they are all known, and their scenarios in all.
+    fn take_setups(
+        &mut self,
+        raw: &RawConfig,
+        known: &[(&str, usize)],
+        errors: &mut Errors,
+    ) -> (bool, usize) {
+        let scenarios_of = |id: &str| known.iter().find(|(k, _)| *k == id).map(|(_, n)| *n);
+        let unknown = |id: &str| {
+            let ids = setup_list(known.iter().map(|(k, _)| *k));
+            format!("no setup `{id}`; the setups are {ids}")
+        };
+        let listed: Vec<Spanned<String>> = match (&raw.setup, &raw.setups) {
+            (Some(_), Some(list)) => {
+                let message = "give `setup` or `setups`, not both".to_string();
+                errors.push("setups", list.span(), message);
+                return (false, 0);
+            }
+            (Some(one), None) => vec![one.clone()],
+            (None, Some(list)) if list.get_ref().is_empty() => {
+                errors.push("setups", list.span(), "must list a setup".to_string());
+                return (false, 0);
+            }
+            (None, Some(list)) => list.get_ref().clone(),
+            (None, None) => {
+                let n = self.setups.iter().filter_map(|id| scenarios_of(id)).sum();
+                return (true, n);
+            }
+        };
+        let key = if raw.setup.is_some() {
+            "setup"
+        } else {
+            "setups"
+        };
+        let mut ok = true;
+        let mut setups: Vec<String> = Vec::new();
+        for id in &listed {
+            let name = id.get_ref();
+            if scenarios_of(name).is_none() {
+                errors.push(key, id.span(), unknown(name));
+                ok = false;
+            } else if setups.contains(name) {
+                errors.push(key, id.span(), format!("setup `{name}` is listed twice"));
+                ok = false;
+            } else {
+                setups.push(name.clone());
+            }
+        }
+        if !ok {
+            return (false, 0);
+        }
+        let n = setups.iter().filter_map(|id| scenarios_of(id)).sum();
+        self.setups = setups;
+        (true, n)
+    }
+
     /// A fingerprint of the configuration, stored in checkpoints so that a
     /// run is never resumed under another configuration.
     pub fn fingerprint(&self) -> u64 {
@@ -679,6 +737,34 @@ mod tests {
             Config::parse(&src, SETUPS).unwrap().ga.max_rules,
             MAX_RULE_CAP
         );
+    }
+
+    #[test]
+    fn a_learning_set_of_several_setups_counts_their_scenarios_in_order() {
+        let c = Config::parse("setups = [\"1\", \"5c\"]\n", SETUPS).unwrap();
+        assert_eq!(c.setups, ["1", "5c"]);
+        assert_eq!(c.scenarios, (0..8).collect::<Vec<_>>());
+        assert_eq!(c.setup_label(), "setups 1 + 5c");
+        let c = Config::parse("setups = [\"5c\"]\nscenarios = [1]\n", SETUPS).unwrap();
+        assert_eq!((c.setups, c.scenarios), (vec!["5c".to_string()], vec![1]));
+        assert_eq!(Config::default().setup_label(), "setup 1");
+        assert_eq!(
+            errors("setups = [\"1\", \"5c\"]\nscenarios = [8]\n"),
+            ["scenarios: [8]: setups 1, 5c have, in all, scenarios 0 to 7 (got 8)"]
+        );
+        let ids = "1, 5c";
+        assert_eq!(
+            errors("setups = [\"1\", \"9\", \"1\"]\n"),
+            [
+                format!("setups: \"9\": no setup `9`; the setups are {ids}"),
+                "setups: \"1\": setup `1` is listed twice".to_string(),
+            ]
+        );
+        assert_eq!(
+            errors("setup = \"1\"\nsetups = [\"5c\"]\n"),
+            ["setups: [\"5c\"]: give `setup` or `setups`, not both"]
+        );
+        assert_eq!(errors("setups = []\n"), ["setups: []: must list a setup"]);
     }
 
     #[test]

@@ -32,11 +32,11 @@ pub struct SimEvaluator {
 }
 
 impl SimEvaluator {
-    /// The evaluator for a learning configuration: its setup's selected
+    /// The evaluator for a learning configuration: its setups' selected
     /// scenarios, noise on or off.
     pub fn new(config: &Config, vocab: &Vocabulary) -> Result<Self, String> {
-        Self::for_setup(
-            &config.setup,
+        Self::for_setups(
+            &config.setups,
             Some(&config.scenarios),
             config.noise,
             config.seed,
@@ -55,17 +55,31 @@ impl SimEvaluator {
         seed: u64,
         vocab: &Vocabulary,
     ) -> Result<Self, String> {
-        let loaded = srm_sim::builtin_setup(setup).map_err(|e| e.to_string())?;
+        Self::for_setups(&[setup.to_string()], scenarios, noise, seed, vocab)
+    }
+
+    /// [`SimEvaluator::for_setup`] over several setups: their scenarios one
+    /// setup after another, `scenarios` indexing that list.
+    pub fn for_setups(
+        setups: &[String],
+        scenarios: Option<&[usize]>,
+        noise: bool,
+        seed: u64,
+        vocab: &Vocabulary,
+    ) -> Result<Self, String> {
+        let mut all = Vec::new();
+        for setup in setups {
+            let loaded = srm_sim::builtin_setup(setup).map_err(|e| e.to_string())?;
+            all.extend(loaded.scenarios);
+        }
         let scenarios = match scenarios {
-            None => loaded.scenarios,
+            None => all,
             Some(list) => list
                 .iter()
                 .map(|&k| {
-                    loaded
-                        .scenarios
-                        .get(k)
+                    all.get(k)
                         .cloned()
-                        .ok_or_else(|| format!("setup {setup} has no scenario {k}"))
+                        .ok_or_else(|| format!("setups {} have no scenario {k}", setups.join(", ")))
                 })
                 .collect::<Result<_, _>>()?,
         };

@@ -334,8 +334,9 @@ pub fn outputs(
     let scenarios = format!("{n} scenario{}", if n == 1 { "" } else { "s" });
     let fitness = best.fitness.unwrap_or(0.0);
     let mut header = vec![format!(
-        "{by}: setup {}, seed {}.",
-        config.setup, config.seed
+        "{by}: {}, seed {}.",
+        config.setup_label(),
+        config.seed
     )];
     match &state.choice {
         Some(choice) => {

@@ -86,7 +86,11 @@ fn evolve(args: &Args) -> Result<(), Failure> {
             state,
             &config,
             &format!("Evolved by srmc evolve from {name}"),
-            &format!("srmc evolve: setup {}, seed {}", config.setup, config.seed),
+            &format!(
+                "srmc evolve: {}, seed {}",
+                config.setup_label(),
+                config.seed
+            ),
         )
     };
     // After every generation, so that an interrupted run leaves its best so far.

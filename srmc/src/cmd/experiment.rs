@@ -150,8 +150,11 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
     let apriori = learning::apriori(&learning, &dir, &file, &learning_src)?;
     Ok(Setup {
         learning_name: format!(
-            "{learning_name}: setup {}, seed {}, population {}, {} generations",
-            learning.setup, learning.seed, learning.ga.population, learning.ga.generations
+            "{learning_name}: {}, seed {}, population {}, {} generations",
+            learning.setup_label(),
+            learning.seed,
+            learning.ga.population,
+            learning.ga.generations
         ),
         learning_source: learning_name,
         protocol,
@@ -385,8 +388,9 @@ fn write_learning_outputs(out: &Path, state: &Checkpoint, setup: &Setup) -> Resu
         config,
         &format!("Learned by srmc experiment from {}", setup.learning_source),
         &format!(
-            "srmc experiment: learning on setup {}, seed {}",
-            config.setup, config.seed
+            "srmc experiment: learning on {}, seed {}",
+            config.setup_label(),
+            config.seed
         ),
     )?;
     learning::write(&out.join(LEARNED), outputs.best.as_bytes())?;
