@@ -116,6 +116,43 @@ fn a_finished_run_is_reused_and_a_different_one_refused() {
 }
 
 #[test]
+fn a_learning_set_may_span_setups() {
+    let dir = temp_dir("evolve-setups");
+    // Scenario 0 of setup 1, then scenario 0 of setup 6 (after setup 1's six).
+    let both = TINY.replace(
+        "scenarios = [0]",
+        "setups = [\"1\", \"6\"]\nscenarios = [0, 6]",
+    );
+    let out = dir.join("out");
+    let o = evolve(&write_config(&dir, &both), &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let best = stdout(&o);
+    assert!(
+        best.lines()
+            .next()
+            .unwrap()
+            .ends_with(": setups 1 + 6, seed 5."),
+        "{best}"
+    );
+    assert!(
+        best.contains("(5 per scenario)") && best.contains("10 fresh episodes"),
+        "{best}"
+    );
+    // Other scenarios, another run.
+    let one = both.replace("scenarios = [0, 6]", "scenarios = [0, 7]");
+    let o = evolve(&write_config(&dir, &one), &out, &[]);
+    assert!(stderr(&o).contains("[E708]"), "{}", stderr(&o));
+    let wrong = both.replace("scenarios = [0, 6]", "scenarios = [11]");
+    let o = evolve(&write_config(&dir, &wrong), &dir.join("wrong"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("setups 1, 6 have, in all, scenarios 0 to 10 (got 11)"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
 fn the_seed_flag_is_the_configs_seed() {
     let dir = temp_dir("evolve-seed");
     let (flag, written) = (dir.join("flag"), dir.join("written"));
