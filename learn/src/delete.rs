@@ -6,7 +6,7 @@
 
 use srm_compiler::cond::subsumes;
 
-use crate::rulebase::Rulebase;
+use crate::rulebase::{LearnedRule, Rulebase};
 
 /// Limits on what deletion keeps.
 #[derive(Clone, Copy, Debug)]
@@ -52,7 +52,7 @@ pub fn delete_rules(rb: &mut Rulebase, fired: &[u64], policy: DeletePolicy) -> u
             if a == b || !keep[a] || !subsumes(&ra.checked.condition, &rb_b.checked.condition) {
                 return false;
             }
-            // Shadowed: a stronger rule holds wherever b does, so b never fires.
+            // Shadowed (see `shadows`): b never fires.
             let shadowed = ra.strength > rb_b.strength;
             let same_action = ra.checked.action == rb_b.checked.action
                 && ra.checked.params == rb_b.checked.params;
@@ -89,6 +89,36 @@ pub fn delete_rules(rb: &mut Rulebase, fired: &[u64], policy: DeletePolicy) -> u
         retain_marked(&mut rb.rules, &keep);
     }
     before - rb.rules.len()
+}
+
+/// Whether `a` shadows `b`: it is stronger and holds wherever `b` does, so
+/// `b` never fires (the checker's W404).
+fn shadows(a: &LearnedRule, b: &LearnedRule) -> bool {
+    a.strength > b.strength && subsumes(&a.checked.condition, &b.checked.condition)
+}
+
+/// `rb` without the rules that can never fire because another rule shadows
+/// them, and their names. RL can leave such rules behind (a strength that
+/// rose after the round's deletion); dropping them changes no decision:
+/// they never fire, so they never take part in a tie either, and the other
+/// rules keep their order.
+pub fn drop_shadowed(rb: &Rulebase) -> (Rulebase, Vec<String>) {
+    let mut out = rb.clone();
+    let shadowed: Vec<bool> = rb
+        .rules
+        .iter()
+        .map(|b| rb.rules.iter().any(|a| shadows(a, b)))
+        .collect();
+    let names = rb
+        .rules
+        .iter()
+        .zip(&shadowed)
+        .filter(|(_, s)| **s)
+        .map(|(r, _)| r.name().to_string())
+        .collect();
+    let keep: Vec<bool> = shadowed.iter().map(|s| !s).collect();
+    retain_marked(&mut out.rules, &keep);
+    (out, names)
 }
 
 /// Keeps the elements whose flag is set.

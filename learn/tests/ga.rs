@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use srm_compiler::ast::Item;
 use srm_compiler::check::standard_vocabulary;
 use srm_learn::create::Operator;
-use srm_learn::delete::{DeletePolicy, delete_rules};
+use srm_learn::delete::{DeletePolicy, delete_rules, drop_shadowed};
 use srm_learn::rl::distribute_reward;
 use srm_learn::rulebase::{LearnedRule, Lineage, Rulebase};
 use srm_learn::select::{crossover, roulette, select};
@@ -46,6 +46,28 @@ const POLICY: DeletePolicy = DeletePolicy {
     subsumed_within: 0.05,
     max_rules: 10,
 };
+
+#[test]
+fn shadowed_rules_are_left_out_of_the_result_and_nothing_else() {
+    // C is shadowed by A (and by B, itself shadowed by A); D is narrower
+    // than A but stronger, so it can fire; E has a condition A lacks.
+    let rb = rulebase(
+        "RULE A (strength = 0.6) THEN Action = MoveStraight (Speed = 0.5)
+         RULE B (strength = 0.5) IF Stall = false THEN Action = ConsumeTarget
+         RULE C (strength = 0.4) IF Stall = false AND Target_in_gripper = true THEN Action = ConsumeTarget
+         RULE D (strength = 0.9) IF Stall = true THEN Action = ConsumeTarget
+         RULE E (strength = 0.6) IF Stall = true THEN Action = ConsumeTarget",
+    );
+    let (kept, dropped) = drop_shadowed(&rb);
+    assert_eq!(names(&kept), ["A", "D"]);
+    assert_eq!(dropped, ["B", "C", "E"]);
+    // Equal strengths tie, and a tie can fire either rule: nothing goes.
+    let ties = rulebase(
+        "RULE A (strength = 0.6) THEN Action = MoveStraight (Speed = 0.5)
+         RULE B (strength = 0.6) IF Stall = false THEN Action = ConsumeTarget",
+    );
+    assert_eq!(drop_shadowed(&ties).0, ties);
+}
 
 #[test]
 fn weak_rules_are_deleted_but_never_the_last_one() {

@@ -330,6 +330,7 @@ pub fn outputs(
     let Some((best, generation)) = state.result() else {
         return Err(Failure::Input("no generation was completed".to_string()));
     };
+    let (best, dropped) = srm_learn::delete::drop_shadowed(best);
     let n = config.scenarios.len();
     let scenarios = format!("{n} scenario{}", if n == 1 { "" } else { "s" });
     let fitness = best.fitness.unwrap_or(0.0);
@@ -375,6 +376,12 @@ pub fn outputs(
                 "Rules by strength; counts are from that fitness evaluation.".to_string(),
             ]);
         }
+    }
+    if !dropped.is_empty() {
+        header.push(format!(
+            "Left out: {}, which could never fire (a stronger rule holds wherever it does).",
+            dropped.join(", ")
+        ));
     }
     let idle = best.rules.iter().filter(|r| r.stats.fired == 0).count();
     if idle > 0 {

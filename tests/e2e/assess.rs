@@ -2,7 +2,7 @@
 //! as usage errors, before any work; several rulebases are compared on the
 //! same episodes.
 
-use crate::util::{code, srmc, stderr, stdout, temp_dir};
+use crate::util::{code, root, srmc, stderr, stdout, temp_dir};
 
 #[test]
 fn assess_refuses_seed_counts_beyond_its_bound() {
@@ -88,4 +88,42 @@ fn several_rulebases_are_compared_on_the_same_episodes() {
     let o = srmc(&["assess", "-", "-"], Some(""));
     assert_eq!(code(&o), 2);
     assert!(stderr(&o).contains("only once"), "{}", stderr(&o));
+}
+
+/// What leaving shadowed rules out of a learned rulebase relies on: a rule
+/// that `srmc check` says can never fire (W404) changes no reward.
+#[test]
+fn a_rule_that_can_never_fire_changes_no_reward() {
+    let dir = temp_dir("assess-shadowed");
+    let apriori = std::fs::read_to_string(root().join("stdlib/apriori.srm")).unwrap();
+    let shadowed = format!(
+        "{apriori}\nRULE Never (strength = 0.05)\nIF    Stall = true\nTHEN  Action = ConsumeTarget\n"
+    );
+    let with = dir.join("with.srm");
+    std::fs::write(&with, shadowed).unwrap();
+    let o = srmc(&["check", with.to_str().unwrap()], None);
+    assert!(
+        stderr(&o).contains("[W404] Warning: rule `Never` can never fire"),
+        "{}",
+        stderr(&o)
+    );
+    let args = [
+        "assess",
+        "stdlib/apriori.srm",
+        with.to_str().unwrap(),
+        "--setup",
+        "6",
+        "--seeds",
+        "2",
+    ];
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    let rows: Vec<&str> = out.lines().skip(1).take(2).collect();
+    assert_eq!(
+        rows[0].trim_start_matches("stdlib/apriori.srm").trim(),
+        rows[1].trim_start_matches(with.to_str().unwrap()).trim(),
+        "{out}"
+    );
+    assert!(out.contains(": +0.000 ("), "{out}");
 }

@@ -179,13 +179,15 @@ fn experiment(args: &Args) -> Result<(), Failure> {
             "learning completed no generation".to_string(),
         ));
     };
+    // As `learned.srm` prints it.
+    let (best, _) = srm_learn::delete::drop_shadowed(best);
     write_learning_outputs(out, &state, &setup)?;
     if args.learn_only {
         return Ok(());
     }
 
     let tested = Tested {
-        learned: TestedRules::learned(best).map_err(Failure::Input)?,
+        learned: TestedRules::learned(&best).map_err(Failure::Input)?,
         apriori: TestedRules::apriori(setup.apriori.source()).map_err(Failure::Input)?,
     };
     let protocol = &setup.protocol;
