@@ -24,7 +24,14 @@ fn main() {
         .collect();
     let program = srm_compiler::lower::lower(&checked, &vocab);
     let strengths: Vec<f64> = checked.iter().map(|r| r.strength).collect();
-    let r = rewards(&eval, eval.n_scenarios(), &program, &strengths, &seeds);
+    let r = rewards(
+        &eval,
+        eval.n_scenarios(),
+        &program,
+        &strengths,
+        &seeds,
+        &|| {},
+    );
     println!("apriori on setup {setup}: {}", Summary::of(&r));
 
     let mut all = Vec::new();
@@ -44,6 +51,7 @@ fn main() {
             &program,
             &strengths,
             &seeds,
+            &|| {},
         ));
     }
     println!(

@@ -48,20 +48,26 @@ impl std::fmt::Display for Summary {
 }
 
 /// The reward of each (scenario, seed) pair, scenario-major, simulated in
-/// parallel. The result does not depend on the number of threads.
+/// parallel, calling `progress` after each episode. The result does not
+/// depend on the number of threads.
 pub fn rewards(
     evaluator: &(dyn Evaluate + Sync),
     n_scenarios: usize,
     program: &Program,
     strengths: &[f64],
     seeds: &[u64],
+    progress: &(dyn Fn() + Sync),
 ) -> Vec<f64> {
     let episodes: Vec<Episode> = (0..n_scenarios)
         .flat_map(|scenario| seeds.iter().map(move |&key| Episode { scenario, key }))
         .collect();
     episodes
         .par_iter()
-        .map(|&e| evaluator.evaluate(program, strengths, e).reward)
+        .map(|&e| {
+            let reward = evaluator.evaluate(program, strengths, e).reward;
+            progress();
+            reward
+        })
         .collect()
 }
 

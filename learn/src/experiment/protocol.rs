@@ -504,6 +504,7 @@ impl JobResult {
             &rules.program,
             &rules.strengths,
             &seeds,
+            &|| {},
         );
         let key = job.key(protocol, rules.hash);
         let rewards: Vec<Vec<f64>> = all.chunks(seeds.len()).map(<[f64]>::to_vec).collect();
