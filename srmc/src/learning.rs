@@ -7,7 +7,6 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use srm_compiler::ast;
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
@@ -16,10 +15,8 @@ use srm_learn::config::{Config, ConfigError};
 use srm_learn::learn_rules::{Learner, Progress};
 
 use crate::byte_view::{Field, Shown, View};
-use crate::cmd::build::check_reported;
 use crate::cmd::check::Color;
 use crate::fsutil::{TextError, write_atomic};
-use crate::load::LoadError;
 
 /// Why a command stopped.
 pub enum Failure {
@@ -153,69 +150,6 @@ pub fn checkpoint_failure(path: &Path, bytes: &[u8], e: &CheckpointError, what: 
 /// An I/O failure: "cannot WHAT PATH: ERROR".
 pub fn io(what: &str, path: &Path, e: std::io::Error) -> Failure {
     Failure::Io(format!("cannot {what} {}: {e}", path.display()))
-}
-
-/// The rules every initial rulebase starts from.
-pub struct Apriori {
-    pub rules: Vec<ast::Rule>,
-    /// How reports name them: `` `stdlib/apriori.srm` ``, or the file as the
-    /// configuration names it.
-    pub name: String,
-}
-
-impl Apriori {
-    /// The rules as `.srm` text, to test them beside the learned ones.
-    pub fn source(&self) -> String {
-        let items = self.rules.iter().cloned().map(ast::Item::Rule).collect();
-        srm_compiler::print::print_file(&ast::File { items })
-    }
-}
-
-/// The a priori rules of `config`: the file its `apriori` names, relative to
-/// `dir` (the configuration's folder), checked for the simulated robots
-/// with every diagnostic reported; or the built-in `stdlib/apriori.srm`. A
-/// file that cannot be read is an error of the configuration's value
-/// (`name` and `src` are the configuration's).
-pub fn apriori(config: &Config, dir: &Path, name: &str, src: &str) -> Result<Apriori, Failure> {
-    let Some(rel) = &config.apriori else {
-        return Ok(Apriori {
-            rules: srm_learn::apriori_rules().map_err(Failure::Input)?,
-            name: "`stdlib/apriori.srm`".to_string(),
-        });
-    };
-    let path = dir.join(rel).display().to_string();
-    let color = Color::Auto;
-    let source = match crate::load::read(&path) {
-        Ok(source) => source,
-        Err(LoadError::NotUtf8 { source, diagnostic }) => {
-            let text = render::to_text(&[diagnostic], &source.name, &source.text, color.enabled());
-            return Err(Failure::Report(text));
-        }
-        Err(LoadError::Io { error, .. }) => {
-            let e = ConfigError {
-                key: "apriori".to_string(),
-                span: config.apriori_span.clone(),
-                message: format!("cannot read the a priori rules {path}: {error}"),
-            };
-            return Err(config_failure(&[e], name, src));
-        }
-    };
-    let checked = check_reported(&source, color).map_err(Failure::Reported)?;
-    crate::program_file::simulated(&source, &checked, color).map_err(Failure::Reported)?;
-    let rules = source
-        .check()
-        .0
-        .items
-        .into_iter()
-        .filter_map(|item| match item {
-            ast::Item::Rule(rule) => Some(rule),
-            _ => None,
-        })
-        .collect();
-    Ok(Apriori {
-        rules,
-        name: format!("`{rel}`"),
-    })
 }
 
 /// The text of configuration file `path`: one that is not UTF-8 is `E801`

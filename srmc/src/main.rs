@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod apriori;
 mod byte_view;
 mod cmd;
 mod decision_log;

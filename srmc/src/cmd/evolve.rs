@@ -64,7 +64,7 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     learning::start_threads(args.threads)?;
 
     let dir = args.config.as_deref().and_then(Path::parent);
-    let apriori = learning::apriori(&config, dir.unwrap_or(Path::new("")), &name, &src)?;
+    let apriori = crate::apriori::read(&config, dir.unwrap_or(Path::new("")), &name, &src)?;
     let vocab = srm_compiler::check::standard_vocabulary();
     let evaluator =
         srm_learn::sim_eval::SimEvaluator::new(&config, &vocab).map_err(Failure::Input)?;

@@ -25,9 +25,10 @@ use srm_learn::experiment::table::LearnedSummary;
 use srm_learn::experiment::{Job, JobError, JobResult, Protocol, Report, Rules, Shard, figures};
 use srm_learn::learn_rules::Learner;
 
+use crate::apriori::Apriori;
 use crate::cmd::check::Color;
 use crate::fsutil::TextError;
-use crate::learning::{self, Apriori, Failure, checkpoint_failure, config_failure, io};
+use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
 
 /// Run the paper's experiments: learn, test on every setup, report.
 #[derive(clap::Args)]
@@ -147,7 +148,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
     };
     let learning = Config::parse(&learning_src, &known)
         .map_err(|e| config_failure(&e, &file, &learning_src))?;
-    let apriori = learning::apriori(&learning, &dir, &file, &learning_src)?;
+    let apriori = crate::apriori::read(&learning, &dir, &file, &learning_src)?;
     Ok(Setup {
         learning_name: format!(
             "{learning_name}: {}, seed {}, population {}, {} generations",

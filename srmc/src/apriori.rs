@@ -1,0 +1,77 @@
+//! The a priori rules a learning run starts from: the built-in
+//! `stdlib/apriori.srm`, or the rule file a learning configuration names in
+//! `apriori`, read and checked as `srmc check` would.
+
+use std::path::Path;
+
+use srm_compiler::ast;
+use srm_compiler::render;
+use srm_learn::config::{Config, ConfigError};
+
+use crate::cmd::build::check_reported;
+use crate::cmd::check::Color;
+use crate::learning::{Failure, config_failure};
+use crate::load::LoadError;
+
+/// The rules every initial rulebase starts from.
+pub struct Apriori {
+    pub rules: Vec<ast::Rule>,
+    /// How reports name them: `` `stdlib/apriori.srm` ``, or the file as the
+    /// configuration names it.
+    pub name: String,
+}
+
+impl Apriori {
+    /// The rules as `.srm` text, to test them beside the learned ones.
+    pub fn source(&self) -> String {
+        let items = self.rules.iter().cloned().map(ast::Item::Rule).collect();
+        srm_compiler::print::print_file(&ast::File { items })
+    }
+}
+
+/// The a priori rules of `config`: the file its `apriori` names, relative to
+/// `dir` (the configuration's folder), checked for the simulated robots
+/// with every diagnostic reported; or the built-in `stdlib/apriori.srm`. A
+/// file that cannot be read is an error of the configuration's value
+/// (`name` and `src` are the configuration's).
+pub fn read(config: &Config, dir: &Path, name: &str, src: &str) -> Result<Apriori, Failure> {
+    let Some(rel) = &config.apriori else {
+        return Ok(Apriori {
+            rules: srm_learn::apriori_rules().map_err(Failure::Input)?,
+            name: "`stdlib/apriori.srm`".to_string(),
+        });
+    };
+    let path = dir.join(rel).display().to_string();
+    let color = Color::Auto;
+    let source = match crate::load::read(&path) {
+        Ok(source) => source,
+        Err(LoadError::NotUtf8 { source, diagnostic }) => {
+            let text = render::to_text(&[diagnostic], &source.name, &source.text, color.enabled());
+            return Err(Failure::Report(text));
+        }
+        Err(LoadError::Io { error, .. }) => {
+            let e = ConfigError {
+                key: "apriori".to_string(),
+                span: config.apriori_span.clone(),
+                message: format!("cannot read the a priori rules {path}: {error}"),
+            };
+            return Err(config_failure(&[e], name, src));
+        }
+    };
+    let checked = check_reported(&source, color).map_err(Failure::Reported)?;
+    crate::program_file::simulated(&source, &checked, color).map_err(Failure::Reported)?;
+    let rules = source
+        .check()
+        .0
+        .items
+        .into_iter()
+        .filter_map(|item| match item {
+            ast::Item::Rule(rule) => Some(rule),
+            _ => None,
+        })
+        .collect();
+    Ok(Apriori {
+        rules,
+        name: format!("`{rel}`"),
+    })
+}
