@@ -22,6 +22,8 @@ pub struct LearnedSummary {
     /// The a priori rules it started from, as the report names them, such
     /// as `` `stdlib/apriori.srm` ``.
     pub apriori: String,
+    /// The setups it learned on (the paper: `["1"]`).
+    pub setups: Vec<String>,
     /// How it did in the final choice's episodes, if it was chosen by them.
     pub scored: Option<Scored>,
     pub rules: usize,
@@ -211,6 +213,15 @@ impl Report {
         let rules = p.rules();
         let _ = writeln!(md, "# Results of `srmc experiment`\n");
         let _ = writeln!(md, "Learning: {}. {}\n", l.config, l.sentence());
+        if l.setups != ["1"] {
+            let _ = writeln!(
+                md,
+                "Learning used setups {}: the purposes and the claims below are the paper's, \
+                 whose learning set is setup 1 alone, so a row of another learning setup \
+                 measures learning, not generalization.\n",
+                l.setups.join(", ")
+            );
+        }
         let _ = writeln!(
             md,
             "Testing: each scenario of each setup is run with seeds 1 to {} (master seed \
@@ -532,9 +543,21 @@ pub(crate) mod tests {
             generations: 5,
             fitness: 0.6,
             apriori: "`stdlib/apriori.srm`".into(),
+            setups: vec!["1".into()],
             scored: None,
             rules: 12,
         }
+    }
+
+    #[test]
+    fn a_learning_set_beyond_setup_1_is_noted() {
+        let mut r = report("setups = [\"1\", \"4b\"]", |_, _| 0.5);
+        r.learned.setups = vec!["1".into(), "4b".into()];
+        let md = r.markdown();
+        assert!(
+            md.contains("Learning used setups 1, 4b: the purposes and the claims below"),
+            "{md}"
+        );
     }
 
     #[test]
@@ -583,6 +606,7 @@ pub(crate) mod tests {
         );
         assert!(md.contains("| 6 (noise model) |"), "{md}");
         assert!(md.contains("+0.100 (p = < 0.001)"), "{md}");
+        assert!(!md.contains("Learning used setups"), "{md}");
         let csv = r.csv();
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(lines.len(), 1 + 3);

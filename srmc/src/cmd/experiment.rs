@@ -250,6 +250,7 @@ fn experiment(args: &Args) -> Result<(), Failure> {
         generations: state.generation,
         fitness: best.fitness.unwrap_or(0.0),
         apriori: setup.apriori.name.clone(),
+        setups: setup.learning.setups.clone(),
         scored: state.choice.as_ref().map(|c| c.scored),
         rules: best.rules.len(),
     };
