@@ -32,7 +32,8 @@ pub struct Checkpoint {
     /// The best rulebase seen so far and the generation it was scored in.
     pub best: Option<(Rulebase, usize)>,
     /// The best rulebase of each generation so far, each distinct one once,
-    /// with its generation: what the final choice chooses from.
+    /// with its generation: what the final choice chooses from (at most
+    /// [`crate::learn_rules::MAX_CANDIDATES`], the fittest).
     pub candidates: Vec<(Rulebase, usize)>,
     /// The final choice, once made.
     pub choice: Option<Choice>,

@@ -69,6 +69,10 @@ fn rng(master: u64, purpose: Purpose, parts: &[u64]) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(derive(master, purpose, parts))
 }
 
+/// The most candidates the final choice keeps (`choose.rs`): one per
+/// generation up to this many, then the fittest.
+pub const MAX_CANDIDATES: usize = 32;
+
 /// What a checkpoint of a run is stored under: its configuration and its a
 /// priori rules (as printed, so reformatting their file changes nothing), so
 /// that a run is never resumed with other ones.
@@ -122,13 +126,13 @@ impl Learner<'_> {
 
     /// Episodes simulated by a whole run that goes to the last generation,
     /// at most: the final choice scores at most one candidate per
-    /// generation.
+    /// generation, and at most [`MAX_CANDIDATES`].
     pub fn total_episodes(&self) -> usize {
         let generations = self.config.ga.generations;
         (1..=generations)
             .map(|g| self.episodes_in_generation(g))
             .sum::<usize>()
-            + generations * self.final_episodes()
+            + generations.min(MAX_CANDIDATES) * self.final_episodes()
     }
 
     /// What a checkpoint of this run is stored under ([`fingerprint`]).
@@ -247,10 +251,8 @@ impl Learner<'_> {
                 generation_best = Some(rb);
             }
         }
-        if let Some(rb) = generation_best
-            && !state.candidates.iter().any(|(c, _)| c.same_rules(rb))
-        {
-            state.candidates.push((rb.clone(), g));
+        if let Some(rb) = generation_best {
+            self.add_candidate(state, rb, g);
         }
         let sizes: Vec<usize> = population.iter().map(|r| r.rules.len()).collect();
         let best = fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -286,6 +288,30 @@ impl Learner<'_> {
             best,
             mean,
         });
+    }
+
+    /// Keeps `rb`, the best of generation `g`, as a candidate of the final
+    /// choice: once per distinct rulebase (with the generation it was first
+    /// the best of, and the best fitness it was ever scored), and at most
+    /// [`MAX_CANDIDATES`], the least fit going first (the earliest of
+    /// equals).
+    fn add_candidate(&self, state: &mut Checkpoint, rb: &Rulebase, g: usize) {
+        let fitness = |rb: &Rulebase| rb.fitness.unwrap_or(0.0);
+        if let Some((seen, _)) = state.candidates.iter_mut().find(|(c, _)| c.same_rules(rb)) {
+            if fitness(rb) > fitness(seen) {
+                seen.fitness = rb.fitness;
+            }
+            return;
+        }
+        state.candidates.push((rb.clone(), g));
+        if state.candidates.len() > MAX_CANDIDATES {
+            let worst = (0..state.candidates.len())
+                .min_by(|&a, &b| {
+                    fitness(&state.candidates[a].0).total_cmp(&fitness(&state.candidates[b].0))
+                })
+                .expect("candidates");
+            state.candidates.remove(worst);
+        }
     }
 
     /// Lines 5–11 for rulebase `i` of generation `g`.

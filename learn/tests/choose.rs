@@ -9,7 +9,7 @@ use srm_compiler::check::standard_vocabulary;
 use srm_learn::config::Config;
 use srm_learn::create::Operator;
 use srm_learn::evaluate::{Episode, Evaluate, Evaluation};
-use srm_learn::learn_rules::{Learner, Progress};
+use srm_learn::learn_rules::{Learner, MAX_CANDIDATES, Progress};
 use srm_learn::rulebase::{LearnedRule, Lineage, Rulebase};
 use srm_runtime::Program;
 
@@ -157,4 +157,43 @@ fn no_choice_without_episodes_or_candidates() {
     let (one, episodes) = choose(&config(2), &candidates, 1);
     assert_eq!(one.map(|c| c.generation), Some(1));
     assert_eq!(episodes.len(), 6);
+}
+
+#[test]
+fn a_long_run_keeps_the_fittest_candidates_only() {
+    let mut c = config(1);
+    c.ga.population = 2;
+    c.ga.generations = MAX_CANDIDATES + 8;
+    c.rl.max_episodes = 1;
+    let evaluator = ByStrength {
+        episodes: Mutex::new(Vec::new()),
+    };
+    let apriori: Vec<_> = rulebase("Start", 0.5)
+        .rules
+        .into_iter()
+        .map(|r| r.rule)
+        .collect();
+    let learner = Learner {
+        config: &c,
+        vocab: standard_vocabulary(),
+        apriori: &apriori,
+        evaluator: &evaluator,
+    };
+    let state = learner
+        .run(learner.initial().unwrap(), &|_| {}, &mut |_| {
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+    assert_eq!(state.generation, MAX_CANDIDATES + 8);
+    assert_eq!(
+        state.candidates.len(),
+        MAX_CANDIDATES,
+        "the cap was reached"
+    );
+    // In generation order, and none less fit than one left out: the best
+    // fitness ever scored is among them.
+    assert!(state.candidates.windows(2).all(|w| w[0].1 < w[1].1));
+    let best = state.best.as_ref().unwrap().0.fitness;
+    assert!(state.candidates.iter().any(|(rb, _)| rb.fitness == best));
+    assert!(state.choice.is_some());
 }
