@@ -185,10 +185,14 @@ impl Report {
         })
     }
 
-    /// The purpose of a row's test: the setup's, and for a setup tested with
-    /// and without noise, which of the two the row is.
+    /// The purpose of a row's test: the setup's (marked when the setup was
+    /// learned on without being the paper's learning set), and for a setup
+    /// tested with and without noise, which of the two the row is.
     pub fn purpose(&self, row: &Row) -> String {
-        let base = row.info.purpose.replace(" (noise model on)", "");
+        let mut base = row.info.purpose.replace(" (noise model on)", "");
+        if row.test.setup != "1" && self.learned.setups.contains(&row.test.setup) {
+            base = format!("{base} (learned on)");
+        }
         if row.test.noise {
             format!("{base}: noise model (hardware stand-in)")
         } else if self.row(&row.test.setup, true).is_some() {
@@ -217,7 +221,7 @@ impl Report {
             let _ = writeln!(
                 md,
                 "Learning used setups {}: the purposes and the claims below are the paper's, \
-                 whose learning set is setup 1 alone, so a row of another learning setup \
+                 whose learning set is setup 1 alone, so a row marked \"learned on\" \
                  measures learning, not generalization.\n",
                 l.setups.join(", ")
             );
@@ -558,6 +562,11 @@ pub(crate) mod tests {
             md.contains("Learning used setups 1, 4b: the purposes and the claims below"),
             "{md}"
         );
+        assert!(
+            md.contains("| 4b | generalization: 8 rooms, narrower doors (learned on) |"),
+            "{md}"
+        );
+        assert!(md.contains("| 1 | learning |"), "{md}");
     }
 
     #[test]
