@@ -157,7 +157,7 @@ impl Learner<'_> {
             }
             let mut rng = rng(c.seed, Purpose::Initial, &[i as u64]);
             for k in 0..c.ga.initial_random_rules {
-                let name = format!("Random_0_{i}_{k}");
+                let name = fresh_name(&rules, format!("Random_0_{i}_{k}"));
                 let rule = create::random_rule(&self.vocab, &name, c.rl.default_strength, &mut rng);
                 let lineage = Lineage {
                     operator: Operator::Random,
@@ -428,7 +428,7 @@ impl Learner<'_> {
         for k in 0..c.ga.create_per_generation {
             let made = if k < n_cover {
                 let state = &e.states[unmatched[rng.random_range(0..unmatched.len())]];
-                let name = format!("Cover_{g}_{i}_{k}");
+                let name = fresh_name(&rb.rules, format!("Cover_{g}_{i}_{k}"));
                 let rule = create::cover(&self.vocab, &state.sample(), &name, cover_strength, rng);
                 (
                     rule,
@@ -447,7 +447,7 @@ impl Learner<'_> {
                     .collect();
                 let guide = (!guides.is_empty())
                     .then(|| e.states[guides[rng.random_range(0..guides.len())]].sample());
-                let name = format!("Mutant_{g}_{i}_{k}");
+                let name = fresh_name(&rb.rules, format!("Mutant_{g}_{i}_{k}"));
                 let parent_rule = &rb.rules[parent];
                 let (rule, operator) = create::mutate_with(
                     &self.vocab,
@@ -497,6 +497,20 @@ impl Learner<'_> {
         rb.fitness = None;
         (created, deleted)
     }
+}
+
+/// `base`, or if a rule of `rules` has that name (a priori rules may come
+/// from an earlier run, named as this one names its rules), `base_2`,
+/// `base_3`, …: rule names stay unique within a rulebase.
+fn fresh_name(rules: &[LearnedRule], base: String) -> String {
+    let taken = |name: &str| rules.iter().any(|r| r.name() == name);
+    if !taken(&base) {
+        return base;
+    }
+    (2..)
+        .map(|n| format!("{base}_{n}"))
+        .find(|name| !taken(name))
+        .expect("a free name")
 }
 
 /// A parent for mutation: drawn in proportion to strength among the rules

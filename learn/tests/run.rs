@@ -1,11 +1,14 @@
-//! The final choice (`choose.rs`): each candidate is scored on the same
-//! fresh episodes, the best mean wins (the earliest on a tie), its rule
-//! counts come from those episodes, and the thread count changes nothing.
+//! Learning runs with a stand-in evaluator. The final choice (`choose.rs`):
+//! each candidate is scored on the same fresh episodes, the best mean wins
+//! (the earliest on a tie), its rule counts come from those episodes, the
+//! thread count changes nothing, and a long run keeps a bounded number of
+//! candidates. Rule names stay unique whatever the a priori rules are named.
 
 use std::sync::Mutex;
 
 use srm_compiler::ast::Item;
 use srm_compiler::check::standard_vocabulary;
+use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::Config;
 use srm_learn::create::Operator;
 use srm_learn::evaluate::{Episode, Evaluate, Evaluation};
@@ -159,31 +162,91 @@ fn no_choice_without_episodes_or_candidates() {
     assert_eq!(episodes.len(), 6);
 }
 
-#[test]
-fn a_long_run_keeps_the_fittest_candidates_only() {
-    let mut c = config(1);
-    c.ga.population = 2;
-    c.ga.generations = MAX_CANDIDATES + 8;
-    c.rl.max_episodes = 1;
+/// A learner over `c` starting from `apriori`, run to the end.
+fn run_to_the_end(c: &Config, apriori: &[srm_compiler::ast::Rule]) -> Checkpoint {
     let evaluator = ByStrength {
         episodes: Mutex::new(Vec::new()),
     };
-    let apriori: Vec<_> = rulebase("Start", 0.5)
-        .rules
-        .into_iter()
-        .map(|r| r.rule)
+    let learner = Learner {
+        config: c,
+        vocab: standard_vocabulary(),
+        apriori,
+        evaluator: &evaluator,
+    };
+    learner
+        .run(learner.initial().unwrap(), &|_| {}, &mut |_| {
+            Ok::<(), ()>(())
+        })
+        .unwrap()
+}
+
+#[test]
+fn rule_names_stay_unique_when_a_priori_rules_have_the_learners_names() {
+    let mut c = config(1);
+    c.ga.population = 3;
+    c.ga.generations = 4;
+    c.ga.create_per_generation = 3;
+    c.ga.initial_random_rules = 2;
+    // Names this run gives its own rules, as an earlier run's best.srm has.
+    let names = [
+        "Random_0_0_0",
+        "Random_0_0_0_2",
+        "Random_0_1_1",
+        "Mutant_1_0_0",
+        "Cover_1_1_0",
+    ];
+    let apriori: Vec<_> = names
+        .iter()
+        .enumerate()
+        .map(|(k, n)| rulebase(n, 0.9 - 0.1 * k as f64).rules.remove(0).rule)
         .collect();
+    let evaluator = ByStrength {
+        episodes: Mutex::new(Vec::new()),
+    };
     let learner = Learner {
         config: &c,
         vocab: standard_vocabulary(),
         apriori: &apriori,
         evaluator: &evaluator,
     };
-    let state = learner
-        .run(learner.initial().unwrap(), &|_| {}, &mut |_| {
-            Ok::<(), ()>(())
-        })
-        .unwrap();
+    let initial = learner.initial().unwrap();
+    let first: Vec<&str> = initial.population[0]
+        .rules
+        .iter()
+        .map(|r| r.name())
+        .collect();
+    assert_eq!(
+        first,
+        [
+            "Random_0_0_0",
+            "Random_0_0_0_2",
+            "Random_0_1_1",
+            "Mutant_1_0_0",
+            "Cover_1_1_0"
+        ]
+        .into_iter()
+        .chain(["Random_0_0_0_3", "Random_0_0_1"])
+        .collect::<Vec<_>>()
+    );
+    let state = run_to_the_end(&c, &apriori);
+    let rulebases = initial.population.iter().chain(&state.population);
+    for rb in rulebases.chain(state.candidates.iter().map(|(rb, _)| rb)) {
+        let mut seen: Vec<&str> = rb.rules.iter().map(|r| r.name()).collect();
+        seen.sort_unstable();
+        let n = seen.len();
+        seen.dedup();
+        assert_eq!(seen.len(), n, "a name twice in {seen:?}");
+    }
+}
+
+#[test]
+fn a_long_run_keeps_the_fittest_candidates_only() {
+    let mut c = config(1);
+    c.ga.population = 2;
+    c.ga.generations = MAX_CANDIDATES + 8;
+    c.rl.max_episodes = 1;
+    let apriori = vec![rulebase("Start", 0.5).rules.remove(0).rule];
+    let state = run_to_the_end(&c, &apriori);
     assert_eq!(state.generation, MAX_CANDIDATES + 8);
     assert_eq!(
         state.candidates.len(),
