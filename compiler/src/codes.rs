@@ -76,8 +76,9 @@ codes! {
          at to a line of its own.";
     /// A file named on the command line could not be read at all.
     Unreadable = "E006", Error, "file cannot be read",
-        "The file named on the command line could not be read: it does not exist, is a \
-         folder, is not readable by you, or is larger than 64 MiB (the message says which). \
+        "A file named on the command line of `srmc check` or `srmc fmt` could not be read: it \
+         does not exist, is a folder, is not readable by you, or is larger than 64 MiB (the \
+         message says which). \
          Nothing in it was checked, and the command exits with code 2 once the other files are \
          done. `srmc check --format json` reports it as a line with this code and no labels, \
          since there is no text to point into.";
@@ -305,17 +306,19 @@ codes! {
     /// A learning checkpoint that cannot be read.
     CheckpointDamaged = "E707", Error, "checkpoint not readable",
         "`srmc evolve --resume` and `srmc experiment` continue a learning run from its \
-         checkpoint (`checkpoint.srmck`, written atomically after every generation). This one \
+         checkpoint (`checkpoint.srmck`, written atomically after every generation and after \
+         the final choice). This one \
          is not a checkpoint of this version of srm, is cut short, or its bytes changed (its \
          checksum, bytes 24..32, does not match). The run cannot continue from it: start over \
          with `--fresh`.";
     /// A checkpoint written under another learning configuration.
     CheckpointForeign = "E708", Error, "checkpoint of another configuration",
         "A checkpoint holds the fingerprint of the configuration it was written under (bytes \
-         8..16), and a run only continues under that same configuration, so that a resumed \
-         run ends exactly like an uninterrupted one. The configuration (or srm's defaults) \
-         changed since: resume with the configuration the run started with, or start over with \
-         `--fresh`.";
+         8..16): its values, with any `srmc evolve --seed`, and the a priori rules it starts \
+         from (as printed, so reformatting their file does not matter). A run only continues \
+         under that same fingerprint, so that a resumed run ends exactly like an uninterrupted \
+         one. One of them (or srm's defaults) changed since: resume with the configuration, \
+         `--seed` and a priori rules the run started with, or start over with `--fresh`.";
     /// An experiment's job result that cannot be read.
     JobDamaged = "E709", Error, "job result not readable",
         "`srmc experiment` writes each test job's rewards to `jobs/<job>.json` as soon as the \
@@ -342,9 +345,12 @@ codes! {
     /// A configuration value of the right type that is not allowed.
     ConfigValue = "E802", Error, "configuration value not allowed",
         "The value has the right type but not an allowed value: a count below its least (a \
-         population of at least 2, at least one generation), a fraction outside 0 to 1, a \
-         setup or scenario that does not exist, a setup listed twice. The message says what \
-         the key allows; every such value of the file is reported at once.";
+         population of at least 2, at least one generation) or above its most (so that no run \
+         exhausts memory: a population of at most 10000, and at most a million rules in all), \
+         a fraction outside 0 to 1, an operator rate outside 0 to 1e6, a setup or scenario that \
+         does not exist, a setup listed twice, `setup` and `setups` both given, an `apriori` \
+         rule file that is empty or cannot be read. The message says what the key allows; \
+         every such value of the file is reported at once.";
     /// A layout file that is not TOML of a layout's shape.
     LayoutSyntax = "E803", Error, "layout file not readable",
         "A layout (`srmc sim --layout FILE`; the built-in ones are in `examples/layouts/`) is \

@@ -11,6 +11,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::choose::Choice;
+use crate::config::Config;
 use crate::report::GenerationRecord;
 use crate::rulebase::Rulebase;
 
@@ -94,6 +95,15 @@ impl CheckpointError {
 }
 
 impl Checkpoint {
+    /// Whether the run under `config` is over: its generations are done,
+    /// and so is the final choice if it makes one.
+    pub fn finished(&self, config: &Config) -> bool {
+        self.done
+            && (self.choice.is_some()
+                || config.ga.final_episodes == 0
+                || self.candidates.is_empty())
+    }
+
     /// The rulebase the run returns, and the generation it is from: the
     /// final choice once made, else the best fitness ever scored.
     pub fn result(&self) -> Option<(&Rulebase, usize)> {
@@ -183,6 +193,20 @@ mod tests {
             log: Vec::new(),
             done: false,
         }
+    }
+
+    #[test]
+    fn a_run_is_finished_once_its_final_choice_is_made() {
+        let mut config = Config::default();
+        let mut cp = sample();
+        assert!(!cp.finished(&config));
+        cp.done = true;
+        // No candidate: nothing to choose from.
+        assert!(cp.finished(&config));
+        cp.candidates.push((Rulebase::default(), 3));
+        assert!(!cp.finished(&config), "the choice is still to make");
+        config.ga.final_episodes = 0;
+        assert!(cp.finished(&config), "no choice to make");
     }
 
     #[test]

@@ -5,7 +5,8 @@
 //! scenario, so the highest fitness ever scored is partly luck: the rulebase
 //! that had it usually scores less on fresh episodes. With
 //! `ga.final_episodes = k > 0`, the best rulebase of each generation (each
-//! distinct one once) is scored again on `k` fresh episodes per scenario,
+//! distinct one once, at most [`crate::learn_rules::MAX_CANDIDATES`], the
+//! fittest) is scored again on `k` fresh episodes per scenario,
 //! the same episodes for every candidate, and the one with the highest mean
 //! is the result (the earliest on a tie); with `k = 0` the result is the
 //! best fitness ever scored.
@@ -21,7 +22,7 @@ use crate::rulebase::{RuleStats, Rulebase};
 /// The result of the final choice.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Choice {
-    /// The chosen rulebase: its fitness is still the one it had during
+    /// The chosen rulebase: its fitness is the best it was scored during
     /// learning, its rules' counts are from the final episodes.
     pub rulebase: Rulebase,
     /// The generation it was the best of.

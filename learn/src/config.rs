@@ -41,12 +41,12 @@ pub const MAX_CROSSOVER_RULES: usize = MAX_RULE_CAP;
 /// rulebase per generation.
 pub const MAX_RL_EPISODES: usize = 1_000;
 /// The most `ga.final_episodes` (the default: 5) per scenario, for each of up
-/// to `ga.generations` candidates.
+/// to `min(ga.generations, learn_rules::MAX_CANDIDATES)` candidates.
 pub const MAX_FINAL_EPISODES: usize = 1_000;
 /// The most rules the whole population may hold: `ga.population` times the
 /// most one rulebase holds (`max(ga.max_rules, ga.initial_random_rules) +
 /// ga.create_per_generation`; the default 10 × 36). The counts' own bounds
-/// would allow 10^7 rules, more memory than a machine has.
+/// would allow 2 × 10^7 rules, more memory than a machine has.
 pub const MAX_RULES_IN_ALL: usize = 1_000_000;
 /// The largest `[operators]` rate. Rates are relative, so this allows any
 /// ratio that matters, and their sum stays a finite number.
@@ -294,6 +294,12 @@ pub(crate) fn toml_error(e: toml::de::Error) -> Vec<ConfigError> {
     }]
 }
 
+/// Whether setups `a` and `b` share scenarios: `3` holds every `3-…`.
+fn overlap(a: &str, b: &str) -> bool {
+    let part_of_3 = |whole: &str, part: &str| whole == "3" && part.starts_with("3-");
+    part_of_3(a, b) || part_of_3(b, a)
+}
+
 /// Accepts the values from `min` to `max`.
 pub(crate) fn within<T: PartialOrd + std::fmt::Display>(
     min: T,
@@ -391,13 +397,13 @@ impl Config {
             "ga.generations",
             within(1, MAX_GENERATIONS),
         );
-        errors.take(
+        let initial_random_rules_ok = errors.take(
             &mut g.initial_random_rules,
             &rg.initial_random_rules,
             "ga.initial_random_rules",
             within(0, MAX_INITIAL_RANDOM_RULES),
         );
-        errors.take(
+        let create_per_generation_ok = errors.take(
             &mut g.create_per_generation,
             &rg.create_per_generation,
             "ga.create_per_generation",
@@ -409,7 +415,7 @@ impl Config {
             "ga.cover_fraction",
             unit_interval,
         );
-        errors.take(
+        let max_rules_ok = errors.take(
             &mut g.max_rules,
             &rg.max_rules,
             "ga.max_rules",
@@ -437,7 +443,9 @@ impl Config {
         // default population holds the largest rulebases, so a population
         // too large is one that is written.
         let held = g.max_rules.max(g.initial_random_rules) + g.create_per_generation;
-        if population_ok && g.population * held > MAX_RULES_IN_ALL {
+        let counts_ok =
+            population_ok && initial_random_rules_ok && create_per_generation_ok && max_rules_ok;
+        if counts_ok && g.population * held > MAX_RULES_IN_ALL {
             let span = rg.population.as_ref().map_or(0..0, Spanned::span);
             errors.push(
                 "ga.population",
@@ -593,6 +601,10 @@ impl Config {
                 ok = false;
             } else if setups.contains(name) {
                 errors.push(key, id.span(), format!("setup `{name}` is listed twice"));
+                ok = false;
+            } else if let Some(whole) = setups.iter().find(|s| overlap(s, name)) {
+                let message = format!("setup `{name}` overlaps `{whole}`, listed before");
+                errors.push(key, id.span(), message);
                 ok = false;
             } else {
                 setups.push(name.clone());
@@ -765,6 +777,9 @@ mod tests {
             ["setups: [\"5c\"]: give `setup` or `setups`, not both"]
         );
         assert_eq!(errors("setups = []\n"), ["setups: []: must list a setup"]);
+        let three = [("1", 6), ("3", 30), ("3-15", 6)];
+        let e = Config::parse("setups = [\"3\", \"3-15\"]\n", &three).unwrap_err();
+        assert_eq!(e[0].message, "setup `3-15` overlaps `3`, listed before");
     }
 
     #[test]
@@ -800,6 +815,12 @@ mod tests {
         let big = "[ga]\npopulation = 10000\nmax_rules = 97\n";
         assert!(errors(big)[0].contains("10000 rulebases of up to 101 rules"));
         assert!(Config::parse(&big.replace("97", "96"), SETUPS).is_ok());
+        // Not checked while one of its counts is itself in error.
+        let wrong = "[ga]\npopulation = 10000\ncreate_per_generation = 97\nmax_rules = 5000\n";
+        let [e] = &errors(wrong)[..] else {
+            panic!("{:?}", errors(wrong))
+        };
+        assert!(e.starts_with("ga.max_rules: 5000: must be at most"), "{e}");
     }
 
     #[test]

@@ -15,9 +15,10 @@
 //! Choices where the paper is silent: fitness (line 11) is the mean reward
 //! over all configured scenarios, from episode keys shared by every
 //! rulebase of a generation, so rulebases are compared from identical
-//! starts; the other episodes rotate through the scenarios; the best
-//! rulebase ever scored is the result; selection keeps `elitism` best
-//! rulebases unchanged. Every random stream is derived from the master seed
+//! starts; the other episodes rotate through the scenarios; the result is
+//! the final choice (`choose.rs`: each generation's best scored again on
+//! fresh episodes; with `ga.final_episodes = 0`, the best rulebase ever
+//! scored); selection keeps `elitism` best rulebases unchanged. Every random stream is derived from the master seed
 //! and (purpose, generation, rulebase, episode), so results do not depend
 //! on the number of threads, and a run resumed from a checkpoint ends
 //! exactly as an uninterrupted one.

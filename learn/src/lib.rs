@@ -24,7 +24,8 @@ pub mod sim_eval;
 use srm_compiler::ast;
 
 /// The a priori rules of `stdlib/apriori.srm`, which every initial rulebase
-/// starts from (section 5 of the paper).
+/// starts from (section 5 of the paper) unless the learning configuration
+/// names another file in `apriori`.
 pub const APRIORI_SOURCE: &str = include_str!("../../stdlib/apriori.srm");
 
 /// The rules of [`APRIORI_SOURCE`], checked; an error names the first problem.

@@ -24,7 +24,7 @@ pub fn setup_catalogue() -> Vec<(String, usize)> {
         .collect()
 }
 
-/// Runs episodes of the configured setup's scenarios.
+/// Runs episodes of the configured setups' scenarios.
 pub struct SimEvaluator {
     scenarios: Vec<Scenario>,
     sim: SimConfig,

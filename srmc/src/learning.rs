@@ -299,6 +299,11 @@ pub fn outputs(
                     "the first {} of {} generations (the run is not finished)",
                     state.generation, config.ga.generations
                 )
+            } else if !state.finished(config) {
+                format!(
+                    "{} generations (the run is not finished: the final choice is still to make)",
+                    state.generation
+                )
             } else {
                 format!("{} generations", state.generation)
             };

@@ -32,7 +32,7 @@ enum Command {
     Check(cmd::check::Args),
     /// Print a compiled program (`.srmb`) as a table, after validating it.
     Disasm(cmd::disasm::Args),
-    /// Score a rulebase on a Table 1 setup: mean ± std of equation (2).
+    /// Score rulebases on a Table 1 setup: mean ± std of equation (2); several are compared with the first on the same episodes.
     Assess(cmd::assess::Args),
     /// Evolve a rulebase with the GA + RL of the paper and print the best one.
     Evolve(cmd::evolve::Args),

@@ -190,7 +190,9 @@ impl Report {
     /// tested with and without noise, which of the two the row is.
     pub fn purpose(&self, row: &Row) -> String {
         let mut base = row.info.purpose.replace(" (noise model on)", "");
-        if row.test.setup != "1" && self.learned.setups.contains(&row.test.setup) {
+        let learned_on =
+            |s: &String| *s == row.test.setup || (s == "3" && row.test.setup.starts_with("3-"));
+        if row.test.setup != "1" && self.learned.setups.iter().any(learned_on) {
             base = format!("{base} (learned on)");
         }
         if row.test.noise {
@@ -567,6 +569,9 @@ pub(crate) mod tests {
             "{md}"
         );
         assert!(md.contains("| 1 | learning |"), "{md}");
+        let mut r = report("setups = [\"3-20\"]", |_, _| 0.5);
+        r.learned.setups = vec!["1".into(), "3".into()];
+        assert!(r.markdown().contains("(learned on) |"), "{}", r.markdown());
     }
 
     #[test]

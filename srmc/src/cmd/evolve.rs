@@ -18,7 +18,8 @@ pub struct Args {
     /// The learning configuration (TOML); the paper's setup 1 defaults when omitted.
     config: Option<PathBuf>,
     /// The master seed, instead of the configuration's `seed`: one
-    /// configuration, several independent runs (`--seed 2 --out run2`).
+    /// configuration, several independent runs (`--seed 2 --out run2`); a
+    /// run resumes only with the same `--seed`.
     #[arg(long)]
     seed: Option<u64>,
     /// Where the checkpoint, best.srm, log.csv and curve.svg go.
@@ -144,7 +145,7 @@ fn start_state(learner: &Learner, path: &Path, args: &Args) -> Result<Checkpoint
         let bytes = crate::fsutil::read(path).map_err(|e| io("read", path, e))?;
         let earlier = Checkpoint::from_bytes(&bytes, learner.fingerprint())
             .map_err(|e| checkpoint_failure(path, &bytes, &e, "reuse or resume"))?;
-        if !earlier.done {
+        if !earlier.finished(learner.config) {
             return Err(Failure::Input(format!(
                 "{} holds this configuration's unfinished run: pass --resume to continue it, \
                  or --fresh to start over",

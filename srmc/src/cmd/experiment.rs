@@ -1,5 +1,5 @@
 //! `srmc experiment [CONFIG]`: the paper's experiments in one command. Learn
-//! on setup 1 (resumable, as `srmc evolve`), keep the rulebase it returns
+//! (on setup 1 by default; resumable, as `srmc evolve`), keep the rulebase it returns
 //! (`learn/src/choose.rs`), test it and the a priori rules on the setups of
 //! Table 1 with several seeds, and write Table 1 with the results, the
 //! statistics and Figures 6–10.
@@ -341,7 +341,7 @@ fn read_checkpoint(out: &Path, setup: &Setup) -> Result<Option<Checkpoint>, Fail
 /// For `--merge`: the finished learning run.
 fn finished_learning(out: &Path, setup: &Setup) -> Result<Checkpoint, Failure> {
     match read_checkpoint(out, setup)? {
-        Some(cp) if cp.done => Ok(cp),
+        Some(cp) if cp.finished(&setup.learning) => Ok(cp),
         _ => Err(Failure::Input(format!(
             "cannot merge: learning has not finished in {}; run `srmc experiment` (or one shard) first",
             out.display()
@@ -367,7 +367,7 @@ fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> 
             .initial()
             .map_err(|e| Failure::Input(format!("the a priori rules do not check: {e}")))?,
     };
-    if state.done {
+    if state.finished(config) {
         return Ok(state);
     }
     // After every generation, so that an interrupted run leaves its best so far.
