@@ -18,10 +18,10 @@
 //! starts; the other episodes rotate through the scenarios; the result is
 //! the final choice (`choose.rs`: each generation's best scored again on
 //! fresh episodes; with `ga.final_episodes = 0`, the best rulebase ever
-//! scored); selection keeps `elitism` best rulebases unchanged. Every random stream is derived from the master seed
-//! and (purpose, generation, rulebase, episode), so results do not depend
-//! on the number of threads, and a run resumed from a checkpoint ends
-//! exactly as an uninterrupted one.
+//! scored); selection keeps `elitism` best rulebases unchanged. Every
+//! random stream is derived from the master seed and (purpose, generation,
+//! rulebase, episode), so results do not depend on the number of threads,
+//! and a run resumed from a checkpoint ends exactly as an uninterrupted one.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -253,7 +253,7 @@ impl Learner<'_> {
             }
         }
         if let Some(rb) = generation_best {
-            self.add_candidate(state, rb, g);
+            add_candidate(state, rb, g);
         }
         let sizes: Vec<usize> = population.iter().map(|r| r.rules.len()).collect();
         let best = fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -289,30 +289,6 @@ impl Learner<'_> {
             best,
             mean,
         });
-    }
-
-    /// Keeps `rb`, the best of generation `g`, as a candidate of the final
-    /// choice: once per distinct rulebase (with the generation it was first
-    /// the best of, and the best fitness it was ever scored), and at most
-    /// [`MAX_CANDIDATES`], the least fit going first (the earliest of
-    /// equals).
-    fn add_candidate(&self, state: &mut Checkpoint, rb: &Rulebase, g: usize) {
-        let fitness = |rb: &Rulebase| rb.fitness.unwrap_or(0.0);
-        if let Some((seen, _)) = state.candidates.iter_mut().find(|(c, _)| c.same_rules(rb)) {
-            if fitness(rb) > fitness(seen) {
-                seen.fitness = rb.fitness;
-            }
-            return;
-        }
-        state.candidates.push((rb.clone(), g));
-        if state.candidates.len() > MAX_CANDIDATES {
-            let worst = (0..state.candidates.len())
-                .min_by(|&a, &b| {
-                    fitness(&state.candidates[a].0).total_cmp(&fitness(&state.candidates[b].0))
-                })
-                .expect("candidates");
-            state.candidates.remove(worst);
-        }
     }
 
     /// Lines 5–11 for rulebase `i` of generation `g`.
@@ -497,6 +473,30 @@ impl Learner<'_> {
         let deleted = delete_rules(rb, &fired, policy);
         rb.fitness = None;
         (created, deleted)
+    }
+}
+
+/// Keeps `rb`, the best of generation `g`, as a candidate of the final
+/// choice: once per distinct rulebase (with the generation it was first
+/// the best of, and the best fitness it was ever scored), and at most
+/// [`MAX_CANDIDATES`], the least fit going first (the earliest of
+/// equals).
+fn add_candidate(state: &mut Checkpoint, rb: &Rulebase, g: usize) {
+    let fitness = |rb: &Rulebase| rb.fitness.unwrap_or(0.0);
+    if let Some((seen, _)) = state.candidates.iter_mut().find(|(c, _)| c.same_rules(rb)) {
+        if fitness(rb) > fitness(seen) {
+            seen.fitness = rb.fitness;
+        }
+        return;
+    }
+    state.candidates.push((rb.clone(), g));
+    if state.candidates.len() > MAX_CANDIDATES {
+        let worst = (0..state.candidates.len())
+            .min_by(|&a, &b| {
+                fitness(&state.candidates[a].0).total_cmp(&fitness(&state.candidates[b].0))
+            })
+            .expect("candidates");
+        state.candidates.remove(worst);
     }
 }
 
