@@ -1,8 +1,8 @@
 //! `srmc experiment [CONFIG]`: the paper's experiments in one command. Learn
-//! (on setup 1 by default; resumable, as `srmc evolve`), keep the rulebase it returns
-//! (`learn/src/choose.rs`), test it and the a priori rules on the setups of
-//! Table 1 with several seeds, and write Table 1 with the results, the
-//! statistics and Figures 6–10.
+//! (on setup 1 by default; resumable, as `srmc evolve`), keep the rulebase
+//! learning returns (`learn/src/choose.rs`), test it and the a priori rules
+//! on the setups of Table 1 with several seeds, and write Table 1 with the
+//! results, the statistics and Figures 6–10.
 //!
 //! The output folder holds the whole state: `learning/checkpoint.srmck`, one
 //! small file per finished test job in `jobs/`, then the report. A run
