@@ -4,6 +4,7 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use srm_compiler::check::{check_rule, standard_vocabulary};
+use srm_compiler::cond::CheckedRule;
 use srm_learn::assess::{Summary, rewards};
 use srm_learn::sim_eval::SimEvaluator;
 
@@ -16,22 +17,26 @@ fn main() {
     let seeds: Vec<u64> = (1..=n_seeds).collect();
     let vocab = standard_vocabulary();
     let eval = SimEvaluator::for_setup(&setup, None, false, 0xA55E55, &vocab).expect("setup");
+    // The rewards of checked rules over every scenario and seed.
+    let score = |rules: &[CheckedRule]| {
+        let program = srm_compiler::lower::lower(rules, &vocab);
+        let strengths: Vec<f64> = rules.iter().map(|r| r.strength).collect();
+        rewards(
+            &eval,
+            eval.n_scenarios(),
+            &program,
+            &strengths,
+            &seeds,
+            &|| {},
+        )
+    };
 
     let apriori = srm_learn::apriori_rules().expect("apriori checks");
     let checked: Vec<_> = apriori
         .iter()
         .map(|r| check_rule(r, &vocab).unwrap())
         .collect();
-    let program = srm_compiler::lower::lower(&checked, &vocab);
-    let strengths: Vec<f64> = checked.iter().map(|r| r.strength).collect();
-    let r = rewards(
-        &eval,
-        eval.n_scenarios(),
-        &program,
-        &strengths,
-        &seeds,
-        &|| {},
-    );
+    let r = score(&checked);
     println!("apriori on setup {setup}: {}", Summary::of(&r));
 
     let mut all = Vec::new();
@@ -43,16 +48,7 @@ fn main() {
                 check_rule(&rule, &vocab).unwrap()
             })
             .collect();
-        let program = srm_compiler::lower::lower(&rules, &vocab);
-        let strengths: Vec<f64> = rules.iter().map(|r| r.strength).collect();
-        all.extend(rewards(
-            &eval,
-            eval.n_scenarios(),
-            &program,
-            &strengths,
-            &seeds,
-            &|| {},
-        ));
+        all.extend(score(&rules));
     }
     println!(
         "20 random rulebases of 8 rules on setup {setup}: {}",
