@@ -57,16 +57,29 @@ impl Learner<'_> {
         candidates: &[(Rulebase, usize)],
         progress: &(dyn Fn(Progress) + Sync),
     ) -> Option<Choice> {
+        let scores = self.score(candidates, Purpose::Final, progress);
+        best_of(candidates, &scores, self.final_episodes()).map(|(_, choice)| choice)
+    }
+
+    /// Each candidate's rewards on the `purpose` episodes (the final choice's
+    /// count per scenario, keyed by the master seed), with its rules'
+    /// counts over them, in the order of `candidates`.
+    pub(crate) fn score(
+        &self,
+        candidates: &[(Rulebase, usize)],
+        purpose: Purpose,
+        progress: &(dyn Fn(Progress) + Sync),
+    ) -> Vec<Scoring> {
         let c = self.config;
         let per = self.final_episodes();
-        if per == 0 || candidates.is_empty() {
-            return None;
+        if per == 0 {
+            return Vec::new();
         }
         let episode = |j: usize| {
             let (scenario, k) = (j / c.ga.final_episodes, j % c.ga.final_episodes);
             Episode {
                 scenario,
-                key: derive(c.seed, Purpose::Final, &[scenario as u64, k as u64]),
+                key: derive(c.seed, purpose, &[scenario as u64, k as u64]),
             }
         };
         let results: Vec<(f64, Vec<u64>, Vec<u64>)> = (0..candidates.len() * per)
@@ -77,36 +90,63 @@ impl Learner<'_> {
                 (e.reward, e.active, e.fired)
             })
             .collect();
-        let mut best: Option<(usize, Summary)> = None;
-        for (i, runs) in results.chunks(per).enumerate() {
-            let rewards: Vec<f64> = runs.iter().map(|r| r.0).collect();
-            let summary = Summary::of(&rewards);
-            if best.as_ref().is_none_or(|(_, b)| summary.mean > b.mean) {
-                best = Some((i, summary));
-            }
-        }
-        let (i, summary) = best?;
-        let (rulebase, generation) = &candidates[i];
-        let mut rulebase = rulebase.clone();
-        let mut stats = vec![RuleStats::default(); rulebase.rules.len()];
-        for (_, active, fired) in &results[i * per..(i + 1) * per] {
-            for (st, (a, f)) in stats.iter_mut().zip(active.iter().zip(fired)) {
-                st.active += a;
-                st.fired += f;
-            }
-        }
-        for (rule, st) in rulebase.rules.iter_mut().zip(stats) {
-            rule.stats = st;
-        }
-        Some(Choice {
-            rulebase,
-            generation: *generation,
-            scored: Scored {
-                mean: summary.mean,
-                std: summary.std,
-                candidates: candidates.len(),
-                episodes: per,
-            },
-        })
+        results
+            .chunks(per)
+            .zip(candidates)
+            .map(|(runs, (rb, _))| {
+                let rewards: Vec<f64> = runs.iter().map(|r| r.0).collect();
+                let mut stats = vec![RuleStats::default(); rb.rules.len()];
+                for (_, active, fired) in runs {
+                    for (st, (a, f)) in stats.iter_mut().zip(active.iter().zip(fired)) {
+                        st.active += a;
+                        st.fired += f;
+                    }
+                }
+                Scoring {
+                    summary: Summary::of(&rewards),
+                    stats,
+                }
+            })
+            .collect()
     }
+}
+
+/// How one candidate did on a choice's episodes.
+pub(crate) struct Scoring {
+    pub summary: Summary,
+    /// Each rule's counts over those episodes.
+    pub stats: Vec<RuleStats>,
+}
+
+/// The candidate of highest mean in `scores` (the earliest on a tie), and
+/// which it is, with its rules' counts from those episodes (`episodes` per
+/// candidate).
+pub(crate) fn best_of(
+    candidates: &[(Rulebase, usize)],
+    scores: &[Scoring],
+    episodes: usize,
+) -> Option<(usize, Choice)> {
+    let mut best: Option<usize> = None;
+    for (i, s) in scores.iter().enumerate() {
+        if best.is_none_or(|b| s.summary.mean > scores[b].summary.mean) {
+            best = Some(i);
+        }
+    }
+    let i = best?;
+    let (rulebase, generation) = &candidates[i];
+    let mut rulebase = rulebase.clone();
+    for (rule, st) in rulebase.rules.iter_mut().zip(&scores[i].stats) {
+        rule.stats = *st;
+    }
+    let choice = Choice {
+        rulebase,
+        generation: *generation,
+        scored: Scored {
+            mean: scores[i].summary.mean,
+            std: scores[i].summary.std,
+            candidates: candidates.len(),
+            episodes,
+        },
+    };
+    Some((i, choice))
 }

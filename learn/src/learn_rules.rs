@@ -53,6 +53,8 @@ pub(crate) enum Purpose {
     Select = 5,
     /// The final choice's episodes (`choose.rs`).
     Final = 6,
+    /// The pick among independent runs' results (`runs.rs`).
+    Pick = 7,
 }
 
 /// A seed for one purpose and position, from the master seed.

@@ -18,6 +18,7 @@ pub mod learn_rules;
 pub mod report;
 pub mod rl;
 pub mod rulebase;
+pub mod runs;
 pub mod select;
 pub mod sim_eval;
 

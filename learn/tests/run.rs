@@ -2,7 +2,9 @@
 //! each candidate is scored on the same fresh episodes, the best mean wins
 //! (the earliest on a tie), its rule counts come from those episodes, the
 //! thread count changes nothing, and a long run keeps a bounded number of
-//! candidates. Rule names stay unique whatever the a priori rules are named.
+//! candidates. The pick among independent runs (`runs.rs`) scores each
+//! run's result on episodes no run chose on. Rule names stay unique whatever
+//! the a priori rules are named.
 
 use std::sync::Mutex;
 
@@ -65,12 +67,13 @@ fn config(final_episodes: usize) -> Config {
     c
 }
 
-/// Runs the choice among `candidates` in a pool of `threads` threads.
-fn choose(
+/// Runs `job` with a learner over `config` in a pool of `threads` threads;
+/// its result and the episodes it asked for, sorted.
+fn with_learner<T: Send>(
     config: &Config,
-    candidates: &[(Rulebase, usize)],
     threads: usize,
-) -> (Option<srm_learn::choose::Choice>, Vec<Episode>) {
+    job: impl FnOnce(&Learner) -> T + Send,
+) -> (T, Vec<Episode>) {
     let evaluator = ByStrength {
         episodes: Mutex::new(Vec::new()),
     };
@@ -84,10 +87,19 @@ fn choose(
         .num_threads(threads)
         .build()
         .unwrap();
-    let choice = pool.install(|| learner.choose(candidates, &|_: Progress| {}));
+    let result = pool.install(|| job(&learner));
     let mut episodes = evaluator.episodes.into_inner().unwrap();
     episodes.sort_by_key(|e| (e.scenario, e.key));
-    (choice, episodes)
+    (result, episodes)
+}
+
+/// Runs the choice among `candidates` in a pool of `threads` threads.
+fn choose(
+    config: &Config,
+    candidates: &[(Rulebase, usize)],
+    threads: usize,
+) -> (Option<srm_learn::choose::Choice>, Vec<Episode>) {
+    with_learner(config, threads, |l| l.choose(candidates, &|_: Progress| {}))
 }
 
 #[test]
@@ -160,6 +172,58 @@ fn no_choice_without_episodes_or_candidates() {
     let (one, episodes) = choose(&config(2), &candidates, 1);
     assert_eq!(one.map(|c| c.generation), Some(1));
     assert_eq!(episodes.len(), 6);
+}
+
+#[test]
+fn the_pick_among_runs_scores_each_result_on_episodes_of_its_own() {
+    let c = config(2);
+    let results = vec![
+        (rulebase("RunA", 0.4), 7),
+        (rulebase("RunB", 0.8), 3),
+        (rulebase("RunC", 0.6), 15),
+    ];
+    let pick = |threads| with_learner(&c, threads, |l| l.pick(&results, &|_: Progress| {}));
+    let (one, episodes) = pick(1);
+    assert_eq!(pick(2).0, one, "the thread count changes nothing");
+    let p = one.expect("a pick");
+    assert_eq!((p.run, p.choice.generation), (1, 3));
+    assert_eq!(p.choice.rulebase.rules[0].name(), "RunB");
+    assert_eq!(p.scores.len(), 3);
+    assert_eq!(p.scores[1].mean, p.choice.scored.mean);
+    assert_eq!(p.scores[1].n, 6);
+    // The same noise for every run: the means differ by the strengths.
+    assert!((p.scores[1].mean - p.scores[0].mean - 0.4).abs() < 1e-12);
+    assert_eq!(episodes.len(), 3 * 6);
+    // Not the episodes the final choice of run 0 (the same seed) ran.
+    let (_, chosen_on) = choose(&c, &results[..1], 1);
+    let keys = |es: &[Episode]| es.iter().map(|e| e.key).collect::<Vec<_>>();
+    assert!(
+        keys(&episodes)
+            .iter()
+            .all(|k| !keys(&chosen_on).contains(k))
+    );
+
+    assert_eq!(
+        with_learner(&config(0), 1, |l| l.pick(&results, &|_: Progress| {})).0,
+        None,
+        "nothing to compare the runs on"
+    );
+}
+
+#[test]
+fn run_k_is_the_configuration_k_seeds_on() {
+    let mut c = config(2);
+    assert_eq!(srm_learn::runs::run_config(&c, 0), c);
+    c.seed = u64::MAX;
+    let third = srm_learn::runs::run_config(&c, 2);
+    assert_eq!(third.seed, 1);
+    assert_eq!(
+        Config {
+            seed: c.seed,
+            ..third
+        },
+        c
+    );
 }
 
 /// A learner over `c` starting from `apriori`, run to the end.
