@@ -13,6 +13,7 @@ use srm_compiler::render;
 use srm_learn::checkpoint::{Checkpoint, CheckpointError};
 use srm_learn::config::{Config, ConfigError};
 use srm_learn::learn_rules::{Learner, Progress};
+use srm_learn::rulebase::Rulebase;
 
 use crate::byte_view::{Field, Shown, View};
 use crate::cmd::check::Color;
@@ -179,34 +180,44 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     write_atomic(path, bytes).map_err(|e| io("write", path, e))
 }
 
-/// A progress bar over the episodes of a whole run, positioned after the
-/// generations `state` has done; hidden when `quiet`.
-pub fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> ProgressBar {
+/// A progress bar over `len` episodes (called `what`, e.g. "test
+/// episodes"), with a message and the time left; hidden when `quiet`. On
+/// standard error, drawn only when that is a terminal.
+pub fn episode_bar(len: u64, what: &str, quiet: bool) -> ProgressBar {
     if quiet {
         return ProgressBar::hidden();
     }
-    let done: usize = (1..=state.generation)
-        .map(|g| learner.episodes_in_generation(g))
-        .sum();
-    let bar = ProgressBar::new(learner.total_episodes() as u64);
-    bar.set_position(done as u64);
+    let bar = ProgressBar::new(len);
     bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} episodes  {msg}  ETA {eta}",
-        )
+        ProgressStyle::with_template(&format!(
+            "{{spinner}} [{{elapsed_precise}}] {{bar:30}} {{pos}}/{{len}} {what}  {{msg}}  ETA {{eta}}"
+        ))
         .expect("a valid template"),
     );
     bar
 }
 
+/// A progress bar over the episodes of a whole run, positioned after the
+/// generations `state` has done; hidden when `quiet`.
+pub fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> ProgressBar {
+    let done: usize = (1..=state.generation)
+        .map(|g| learner.episodes_in_generation(g))
+        .sum();
+    let bar = episode_bar(learner.total_episodes() as u64, "episodes", quiet);
+    bar.set_position(done as u64);
+    bar
+}
+
 /// Runs LearnRules from `state` to the end, showing progress (a line per
-/// generation unless `quiet`) and writing the checkpoint to `checkpoint`
-/// after every generation and after the final choice.
+/// generation unless `quiet`, each after `label`, e.g. "seed 2: ") and
+/// writing the checkpoint to `checkpoint` after every generation and after
+/// the final choice.
 pub fn run(
     learner: &Learner,
     state: Checkpoint,
     checkpoint: &Path,
     quiet: bool,
+    label: &str,
     write_outputs: &dyn Fn(&Checkpoint) -> Result<(), Failure>,
 ) -> Result<Checkpoint, Failure> {
     let generations = learner.config.ga.generations;
@@ -219,11 +230,11 @@ pub fn run(
             mean,
         } => {
             bar.set_message(format!(
-                "generation {generation}/{generations} best {best:.3}"
+                "{label}generation {generation}/{generations} best {best:.3}"
             ));
             if !quiet {
                 bar.println(format!(
-                    "generation {generation}/{generations}: best {best:.4}, mean {mean:.4}"
+                    "{label}generation {generation}/{generations}: best {best:.4}, mean {mean:.4}"
                 ));
             }
         }
@@ -232,7 +243,7 @@ pub fn run(
             episodes,
         } => {
             bar.set_length(bar.position() + episodes as u64);
-            bar.set_message(format!("choosing among {candidates} rulebases"));
+            bar.set_message(format!("{label}choosing among {candidates} rulebases"));
         }
     };
     // The checkpoint first: outputs never run ahead of what can resume.
@@ -264,7 +275,6 @@ pub fn outputs(
     let Some((best, generation)) = state.result() else {
         return Err(Failure::Input("no generation was completed".to_string()));
     };
-    let (best, dropped) = srm_learn::delete::drop_shadowed(best);
     let n = config.scenarios.len();
     let scenarios = format!("{n} scenario{}", if n == 1 { "" } else { "s" });
     let fitness = best.fitness.unwrap_or(0.0);
@@ -316,6 +326,18 @@ pub fn outputs(
             ]);
         }
     }
+    Ok(Outputs {
+        best: result_text(best, header),
+        log: srm_learn::report::to_csv(&state.log),
+        curve: srm_learn::report::learning_curve_svg(&state.log, srm_sim::BASELINE, title),
+    })
+}
+
+/// A learned rulebase as formatted `.srm` under `header` (lines, without
+/// `//`), leaving out the rules that can never fire; the header goes on to
+/// name them and to count the rules that never fired.
+pub fn result_text(best: &Rulebase, mut header: Vec<String>) -> String {
+    let (best, dropped) = srm_learn::delete::drop_shadowed(best);
     if !dropped.is_empty() {
         header.push(format!(
             "Left out: {}, which could never fire (a stronger rule holds wherever it does).",
@@ -329,9 +351,5 @@ pub fn outputs(
             best.rules.len()
         ));
     }
-    Ok(Outputs {
-        best: best.to_srm(&header),
-        log: srm_learn::report::to_csv(&state.log),
-        curve: srm_learn::report::learning_curve_svg(&state.log, srm_sim::BASELINE, title),
-    })
+    best.to_srm(&header)
 }

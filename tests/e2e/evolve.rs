@@ -8,23 +8,23 @@ use std::time::{Duration, Instant};
 use crate::util::{srmc, stderr, stdout, temp_dir};
 
 /// A learning run small enough for a debug build.
-const TINY: &str = "seed = 5\nscenarios = [0]\n[ga]\npopulation = 2\ngenerations = 3\n\
+pub const TINY: &str = "seed = 5\nscenarios = [0]\n[ga]\npopulation = 2\ngenerations = 3\n\
                     create_per_generation = 2\n[rl]\nmax_episodes = 1\n";
 
-fn write_config(dir: &Path, text: &str) -> String {
+pub fn write_config(dir: &Path, text: &str) -> String {
     let path = dir.join("config.toml");
     std::fs::write(&path, text).unwrap();
     path.to_str().unwrap().to_string()
 }
 
-fn evolve(config: &str, out: &Path, extra: &[&str]) -> std::process::Output {
+pub fn evolve(config: &str, out: &Path, extra: &[&str]) -> std::process::Output {
     let mut args = vec!["evolve", config, "--out", out.to_str().unwrap(), "-q"];
     args.extend_from_slice(extra);
     srmc(&args, None)
 }
 
 /// log.csv without its last column, the wall time.
-fn log_without_times(out: &Path) -> String {
+pub fn log_without_times(out: &Path) -> String {
     let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
     log.lines()
         .map(|l| l.rsplit_once(',').unwrap().0.to_string())

@@ -6,6 +6,7 @@ mod build;
 mod check;
 mod disasm;
 mod evolve;
+mod evolve_runs;
 mod experiment;
 mod explain;
 mod fmt;

@@ -7,8 +7,6 @@
 
 use std::process::ExitCode;
 
-use indicatif::{ProgressBar, ProgressStyle};
-
 use srm_learn::assess::{Summary, rewards};
 use srm_learn::config::setup_list;
 use srm_learn::experiment::protocol::MAX_SEEDS;
@@ -80,12 +78,8 @@ pub fn run(args: Args) -> ExitCode {
     };
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let n = eval.n_scenarios();
-    // On standard error, drawn only when it is a terminal.
-    let bar = ProgressBar::new((programs.len() * n * seeds.len()) as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} episodes")
-            .expect("a valid template"),
-    );
+    let total = (programs.len() * n * seeds.len()) as u64;
+    let bar = crate::learning::episode_bar(total, "episodes", false);
     let all: Vec<Vec<f64>> = programs
         .iter()
         .map(|p| rewards(&eval, n, p, p.strengths(), &seeds, &|| bar.inc(1)))

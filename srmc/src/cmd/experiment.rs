@@ -14,7 +14,6 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
@@ -377,6 +376,7 @@ fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> 
         state,
         &out.join(CHECKPOINT),
         args.quiet,
+        "",
         &write_outputs,
     )
 }
@@ -476,18 +476,8 @@ fn run_jobs(
     quiet: bool,
 ) -> Result<(), Failure> {
     let episodes = |j: usize| infos[j].scenarios as u64 * protocol.seeds;
-    let bar = if quiet {
-        ProgressBar::hidden()
-    } else {
-        let bar = ProgressBar::new(pending.iter().map(|&j| episodes(j)).sum());
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} test episodes  {msg}  ETA {eta}",
-            )
-            .expect("a valid template"),
-        );
-        bar
-    };
+    let total = pending.iter().map(|&j| episodes(j)).sum();
+    let bar = learning::episode_bar(total, "test episodes", quiet);
     for (done, &j) in pending.iter().enumerate() {
         let job = &jobs[j];
         bar.set_message(format!("job {}/{}: {}", done + 1, pending.len(), job.id()));

@@ -1,15 +1,21 @@
 //! `srmc evolve [CONFIG]`: Algorithm LearnRules on a setup, with a progress
 //! bar, a checkpoint after every generation, `--resume`, and the outputs: the
 //! best rulebase as formatted `.srm`, a per-generation CSV log and a
-//! learning-curve SVG.
+//! learning-curve SVG. With `--runs N`, N independent runs, each in its own
+//! folder, and the best of their results (`runs.rs`).
+
+mod runs;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use srm_compiler::vocab::Vocabulary;
 use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, DEFAULT_TOML};
 use srm_learn::learn_rules::Learner;
+use srm_learn::sim_eval::SimEvaluator;
 
+use crate::apriori::Apriori;
 use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
 
 /// Evolve a rulebase (the paper's GA + RL) and print the best one.
@@ -22,6 +28,12 @@ pub struct Args {
     /// run resumes only with the same `--seed`.
     #[arg(long)]
     seed: Option<u64>,
+    /// Independent runs, 1 to 64, of seeds SEED, SEED + 1, ..., one after
+    /// another, each in its own folder `seed-S` of the output folder (as
+    /// `--seed S` would make it); the result is the best of theirs on fresh
+    /// episodes. Finished runs are reused, so a larger count adds runs.
+    #[arg(long, default_value_t = 1, value_parser = runs::runs_arg())]
+    runs: u16,
     /// Where the checkpoint, best.srm, log.csv and curve.svg go.
     #[arg(long, default_value = "srm-out")]
     out: PathBuf,
@@ -48,6 +60,17 @@ pub fn run(args: Args) -> ExitCode {
     }
 }
 
+/// What every run of one `srmc evolve` shares.
+struct Context<'a> {
+    args: &'a Args,
+    /// How the configuration is named in the outputs.
+    name: String,
+    /// The configuration, with `--seed` applied: run 0's.
+    config: Config,
+    apriori: Apriori,
+    vocab: std::sync::Arc<Vocabulary>,
+}
+
 fn evolve(args: &Args) -> Result<(), Failure> {
     let (name, src) = match &args.config {
         Some(p) => (p.display().to_string(), learning::read_config(p)?),
@@ -66,46 +89,84 @@ fn evolve(args: &Args) -> Result<(), Failure> {
 
     let dir = args.config.as_deref().and_then(Path::parent);
     let apriori = crate::apriori::read(&config, dir.unwrap_or(Path::new("")), &name, &src)?;
-    let vocab = srm_compiler::check::standard_vocabulary();
-    let evaluator =
-        srm_learn::sim_eval::SimEvaluator::new(&config, &vocab).map_err(Failure::Input)?;
-    let learner = Learner {
-        config: &config,
-        vocab: vocab.clone(),
-        apriori: &apriori.rules,
-        evaluator: &evaluator,
+    let cx = Context {
+        args,
+        name,
+        config,
+        apriori,
+        vocab: srm_compiler::check::standard_vocabulary(),
     };
+    if args.runs > 1 {
+        return runs::evolve(&cx, args.runs.into());
+    }
+    let state = one_run(&cx, &cx.config, &args.out, "")?;
+    print!("{}", outputs(&cx, &cx.config, &state)?.best);
+    Ok(())
+}
 
-    std::fs::create_dir_all(&args.out).map_err(|e| io("create", &args.out, e))?;
-    let ckpt_path = args.out.join(CHECKPOINT);
+/// The learner of `config` (its evaluator made by the caller).
+fn learner<'a>(cx: &'a Context, config: &'a Config, evaluator: &'a SimEvaluator) -> Learner<'a> {
+    Learner {
+        config,
+        vocab: cx.vocab.clone(),
+        apriori: &cx.apriori.rules,
+        evaluator,
+    }
+}
+
+/// One run of LearnRules under `config` in folder `out`: started, resumed
+/// or reused as the flags say, its outputs written after every generation;
+/// its last state. `label` heads its progress lines.
+fn one_run(cx: &Context, config: &Config, out: &Path, label: &str) -> Result<Checkpoint, Failure> {
+    let evaluator = SimEvaluator::new(config, &cx.vocab).map_err(Failure::Input)?;
+    let learner = learner(cx, config, &evaluator);
+    std::fs::create_dir_all(out).map_err(|e| io("create", out, e))?;
+    let ckpt_path = out.join(CHECKPOINT);
+    let args = cx.args;
     if !(args.fresh || args.resume || ckpt_path.exists()) {
-        refuse_foreign_outputs(&args.out)?;
+        refuse_foreign_outputs(out)?;
     }
     let state = start_state(&learner, &ckpt_path, args)?;
-    let outputs = |state: &Checkpoint| {
-        learning::outputs(
-            state,
-            &config,
-            &format!("Evolved by srmc evolve from {name}"),
-            &format!(
-                "srmc evolve: {}, seed {}",
-                config.setup_label(),
-                config.seed
-            ),
-        )
-    };
     // After every generation, so that an interrupted run leaves its best so far.
     let write_outputs = |state: &Checkpoint| {
-        let out = outputs(state)?;
-        for (file, text) in OUTPUTS.into_iter().zip([&out.best, &out.log, &out.curve]) {
-            learning::write(&args.out.join(file), text.as_bytes())?;
+        let out_files = outputs(cx, config, state)?;
+        for (file, text) in
+            OUTPUTS
+                .into_iter()
+                .zip([&out_files.best, &out_files.log, &out_files.curve])
+        {
+            learning::write(&out.join(file), text.as_bytes())?;
         }
         Ok(())
     };
-    let state = learning::run(&learner, state, &ckpt_path, args.quiet, &write_outputs)?;
+    let state = learning::run(
+        &learner,
+        state,
+        &ckpt_path,
+        args.quiet,
+        label,
+        &write_outputs,
+    )?;
     write_outputs(&state)?;
-    print!("{}", outputs(&state)?.best);
-    Ok(())
+    Ok(state)
+}
+
+/// The outputs of a run of `config` at `state`.
+fn outputs(
+    cx: &Context,
+    config: &Config,
+    state: &Checkpoint,
+) -> Result<learning::Outputs, Failure> {
+    learning::outputs(
+        state,
+        config,
+        &format!("Evolved by srmc evolve from {}", cx.name),
+        &format!(
+            "srmc evolve: {}, seed {}",
+            config.setup_label(),
+            config.seed
+        ),
+    )
 }
 
 /// The files a run writes besides its checkpoint.
@@ -154,7 +215,7 @@ fn start_state(learner: &Learner, path: &Path, args: &Args) -> Result<Checkpoint
         }
         if !args.quiet {
             eprintln!(
-                "{} holds this configuration's finished run: its result follows \
+                "{} holds this configuration's finished run: its result is reused \
                  (--fresh runs it again)",
                 path.display()
             );

@@ -1,0 +1,178 @@
+//! `srmc evolve --runs N`: N independent runs of the configuration, of seeds
+//! S, S + 1, …, one after another, each in folder `seed-S` of the output
+//! folder exactly as `srmc evolve --seed S --out OUT/seed-S` makes it (and
+//! started, resumed or reused as such). Then the pick (`srm_learn::runs`):
+//! each run's result scored again on the same fresh episodes, the best
+//! printed and written to `best.srm`, every run's figures to `runs.csv`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use srm_learn::assess::Summary;
+use srm_learn::learn_rules::Progress;
+use srm_learn::rulebase::Rulebase;
+use srm_learn::runs::{MAX_RUNS, Pick, run_config};
+use srm_learn::sim_eval::SimEvaluator;
+
+use super::{CHECKPOINT, Context, learner, one_run};
+use crate::learning::{self, Failure, io};
+
+/// The table of the runs, written beside the best rulebase.
+const RUNS_CSV: &str = "runs.csv";
+
+/// `--runs`: 1 to [`MAX_RUNS`].
+pub fn runs_arg() -> clap::builder::RangedI64ValueParser<u16> {
+    clap::value_parser!(u16).range(1..=MAX_RUNS as i64)
+}
+
+/// One finished run, for the table.
+struct Run {
+    seed: u64,
+    generations: usize,
+    /// Its result, and the generation it is from.
+    result: (Rulebase, usize),
+    /// Its result's mean on its own final choice's episodes.
+    chosen: Option<f64>,
+}
+
+/// Runs `n` runs (at least 2) and picks the best result.
+pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
+    let base = &cx.config;
+    if base.ga.final_episodes == 0 {
+        return Err(Failure::Input(
+            "--runs compares the runs' results on fresh episodes: it needs \
+             `ga.final_episodes` of at least 1 in the configuration"
+                .to_string(),
+        ));
+    }
+    let out = &cx.args.out;
+    check_folder(out, cx.args.fresh)?;
+
+    let mut runs = Vec::with_capacity(n);
+    for k in 0..n {
+        let config = run_config(base, k);
+        let label = format!("seed {} (run {}/{n}): ", config.seed, k + 1);
+        let dir = out.join(format!("seed-{}", config.seed));
+        let state = one_run(cx, &config, &dir, &label)?;
+        let Some((rb, generation)) = state.result() else {
+            return Err(Failure::Input(format!(
+                "the run in {} completed no generation",
+                dir.display()
+            )));
+        };
+        runs.push(Run {
+            seed: config.seed,
+            generations: state.generation,
+            result: (rb.clone(), generation),
+            chosen: state.choice.as_ref().map(|c| c.scored.mean),
+        });
+    }
+
+    let evaluator = SimEvaluator::new(base, &cx.vocab).map_err(Failure::Input)?;
+    let learner = learner(cx, base, &evaluator);
+    let bar = learning::episode_bar(
+        (n * learner.final_episodes()) as u64,
+        "episodes",
+        cx.args.quiet,
+    );
+    bar.set_message(format!("comparing the results of {n} runs"));
+    let results: Vec<(Rulebase, usize)> = runs.iter().map(|r| r.result.clone()).collect();
+    let count = |p: Progress| {
+        if let Progress::Episode = p {
+            bar.inc(1);
+        }
+    };
+    let pick = learner
+        .pick(&results, &count)
+        .expect("runs, and episodes to compare them on");
+    bar.finish_and_clear();
+
+    let best = learning::result_text(&pick.choice.rulebase, header(cx, &runs, &pick));
+    learning::write(&out.join(RUNS_CSV), table(&runs, &pick).as_bytes())?;
+    learning::write(&out.join("best.srm"), best.as_bytes())?;
+    print!("{best}");
+    Ok(())
+}
+
+/// Refuses an output folder that holds a single run, or a `best.srm` that
+/// no runs account for (unless `fresh`).
+fn check_folder(out: &Path, fresh: bool) -> Result<(), Failure> {
+    std::fs::create_dir_all(out).map_err(|e| io("create", out, e))?;
+    if out.join(CHECKPOINT).exists() {
+        return Err(Failure::Input(format!(
+            "{} holds a single run ({CHECKPOINT}): choose another --out for --runs",
+            out.display()
+        )));
+    }
+    if !fresh && !out.join(RUNS_CSV).exists() && out.join("best.srm").exists() {
+        return Err(Failure::Input(format!(
+            "{} holds best.srm but no {RUNS_CSV}: pass --fresh to write over it, or choose \
+             another --out",
+            out.display()
+        )));
+    }
+    Ok(())
+}
+
+/// The picked rulebase's header: where it comes from, how it was picked, and
+/// how the other runs did.
+fn header(cx: &Context, runs: &[Run], pick: &Pick) -> Vec<String> {
+    let c = &cx.config;
+    let s = &pick.choice.scored;
+    let winner = &runs[pick.run];
+    let fitness = pick.choice.rulebase.fitness.unwrap_or(0.0);
+    let others: Vec<String> = runs
+        .iter()
+        .zip(&pick.scores)
+        .filter(|(r, _)| r.seed != winner.seed)
+        .map(|(r, score)| format!("seed {} {:.4}", r.seed, score.mean))
+        .collect();
+    vec![
+        format!(
+            "Evolved by srmc evolve --runs {} from {}: {}, seeds {} to {} (a folder each).",
+            runs.len(),
+            cx.name,
+            c.setup_label(),
+            runs[0].seed,
+            runs[runs.len() - 1].seed,
+        ),
+        format!(
+            "The best of the runs' results, each scored again on {} fresh episodes ({} per \
+             scenario):",
+            s.episodes, c.ga.final_episodes
+        ),
+        format!(
+            "seed {} (generation {}), mean reward {:.4} ± {:.4} in them (fitness during \
+             learning {fitness:.4}).",
+            winner.seed, pick.choice.generation, s.mean, s.std
+        ),
+        format!("The other runs: {}.", others.join(", ")),
+        format!(
+            "Rules by strength; counts are from those {} episodes.",
+            s.episodes
+        ),
+    ]
+}
+
+/// `runs.csv`: a row per run.
+fn table(runs: &[Run], pick: &Pick) -> String {
+    let mut csv = String::from(
+        "run,seed,generations,generation,fitness,chosen_mean,pick_mean,pick_std,picked\n",
+    );
+    let figure = |x: Option<f64>| x.map(|x| format!("{x:.6}")).unwrap_or_default();
+    for (k, (r, score)) in runs.iter().zip(&pick.scores).enumerate() {
+        let Summary { mean, std, .. } = score;
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{mean:.6},{std:.6},{}",
+            k + 1,
+            r.seed,
+            r.generations,
+            r.result.1,
+            figure(r.result.0.fitness),
+            figure(r.chosen),
+            k == pick.run
+        );
+    }
+    csv
+}

@@ -1,0 +1,149 @@
+//! `srmc evolve --runs N`: each run is the single run of its seed, finished
+//! runs are reused (a larger count adds runs), the pick is the same in any
+//! thread count, and folders it must not write into are refused.
+
+use std::path::Path;
+
+use crate::evolve::{TINY, evolve, log_without_times, write_config};
+use crate::util::{srmc, stderr, stdout, temp_dir};
+
+fn read(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn each_run_is_the_single_run_of_its_seed_and_the_best_is_picked() {
+    let dir = temp_dir("runs-pick");
+    let config = write_config(&dir, TINY);
+    let out = dir.join("out");
+    let o = evolve(&config, &out, &["--runs", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let best = std::fs::read_to_string(out.join("best.srm")).unwrap();
+    assert_eq!(stdout(&o), best, "the picked rulebase is printed");
+    assert!(
+        best.starts_with("// Evolved by srmc evolve --runs 3 from ")
+            && best.contains(": setup 1, seeds 5 to 7 (a folder each).\n"),
+        "{best}"
+    );
+    let check = srmc(&["check", out.join("best.srm").to_str().unwrap()], None);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+
+    // Run k is `--seed 5+k`, byte for byte.
+    for seed in ["5", "6", "7"] {
+        let single = dir.join(format!("single-{seed}"));
+        assert!(evolve(&config, &single, &["--seed", seed]).status.success());
+        let run = out.join(format!("seed-{seed}"));
+        // (The checkpoints differ in the wall times they log.)
+        for file in ["best.srm", "curve.svg"] {
+            assert_eq!(read(&run.join(file)), read(&single.join(file)), "{file}");
+        }
+        assert_eq!(log_without_times(&run), log_without_times(&single));
+    }
+
+    // The table: a row per run, the picked one named in the header.
+    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    let picked: Vec<&Vec<&str>> = rows.iter().filter(|r| r[8] == "true").collect();
+    assert_eq!(picked.len(), 1, "{csv}");
+    let means: Vec<f64> = rows.iter().map(|r| r[6].parse().unwrap()).collect();
+    let top = means.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(picked[0][6].parse::<f64>().unwrap(), top, "{csv}");
+    let line = format!(
+        "// seed {} (generation {}), mean reward ",
+        picked[0][1], picked[0][3]
+    );
+    assert!(best.contains(&line), "{line}\n{best}");
+    assert!(best.contains("// The other runs: seed "), "{best}");
+}
+
+#[test]
+fn finished_runs_are_reused_and_more_runs_add_to_them() {
+    let dir = temp_dir("runs-reuse");
+    let config = write_config(&dir, TINY);
+    let out = dir.join("out");
+    // A run made apart is taken as the run of its seed.
+    assert!(
+        evolve(&config, &out.join("seed-6"), &["--seed", "6"])
+            .status
+            .success()
+    );
+    let six = read(&out.join("seed-6/checkpoint.srmck"));
+    let two = evolve(&config, &out, &["--runs", "2"]);
+    assert!(two.status.success(), "{}", stderr(&two));
+    assert_eq!(read(&out.join("seed-6/checkpoint.srmck")), six);
+    let again = evolve(&config, &out, &["--runs", "2"]);
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert_eq!(stdout(&again), stdout(&two), "the same pick");
+
+    let five = read(&out.join("seed-5/checkpoint.srmck"));
+    let three = evolve(&config, &out, &["--runs", "3"]);
+    assert!(three.status.success(), "{}", stderr(&three));
+    assert_eq!(read(&out.join("seed-5/checkpoint.srmck")), five);
+    assert!(out.join("seed-7/checkpoint.srmck").exists());
+    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3, "{csv}");
+}
+
+#[test]
+fn the_pick_does_not_depend_on_the_thread_count() {
+    let dir = temp_dir("runs-threads");
+    let config = write_config(&dir, TINY);
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    assert!(
+        evolve(&config, &one, &["--runs", "2", "--threads", "1"])
+            .status
+            .success()
+    );
+    assert!(
+        evolve(&config, &two, &["--runs", "2", "--threads", "2"])
+            .status
+            .success()
+    );
+    for file in ["best.srm", "runs.csv"] {
+        assert_eq!(read(&one.join(file)), read(&two.join(file)), "{file}");
+    }
+}
+
+#[test]
+fn folders_and_counts_it_cannot_use_are_refused() {
+    let dir = temp_dir("runs-refuse");
+    let config = write_config(&dir, TINY);
+    let single = dir.join("single");
+    assert!(evolve(&config, &single, &[]).status.success());
+    let o = evolve(&config, &single, &["--runs", "2"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("holds a single run (checkpoint.srmck)"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!single.join("seed-5").exists(), "nothing was run");
+
+    let mine = dir.join("mine");
+    std::fs::create_dir_all(&mine).unwrap();
+    std::fs::write(mine.join("best.srm"), "// my rules\n").unwrap();
+    let o = evolve(&config, &mine, &["--runs", "2"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--fresh"), "{}", stderr(&o));
+    assert_eq!(read(&mine.join("best.srm")), b"// my rules\n");
+
+    let off = write_config(&dir, &TINY.replace("[ga]\n", "[ga]\nfinal_episodes = 0\n"));
+    let o = evolve(&off, &dir.join("off"), &["--runs", "2"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("`ga.final_episodes` of at least 1"),
+        "{}",
+        stderr(&o)
+    );
+
+    for bad in ["0", "65"] {
+        let o = evolve(&config, &dir.join("bad"), &["--runs", bad]);
+        assert_eq!(o.status.code(), Some(2), "--runs {bad}");
+        assert!(stderr(&o).contains("1..=64"), "{}", stderr(&o));
+    }
+}
