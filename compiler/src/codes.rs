@@ -368,6 +368,22 @@ codes! {
          start zone and doorways, or no room for the targets 1 m apart (the robot and target \
          counts come from the setup or from `srmc sim --robots`/`--targets`). The label shows \
          the character, value or part of the plan at fault.";
+    /// A setup file that is not TOML of a setup's shape.
+    SetupSyntax = "E806", Error, "setup file not readable",
+        "A setup file (`srmc setup` writes one; the built-in ones are in `examples/setups/`) is \
+         TOML with the keys `id`, `purpose` (optional), `layout` (the layout file, relative to \
+         the setup file), `max_steps`, `seed` (optional) and one `[[scenario]]` table per \
+         scenario, with `robots`, a list of `[x, y, heading]` (metres, metres, degrees), and \
+         `targets`, a list of `[x, y]`. The label shows where the file is not TOML, a key that \
+         is none of these, or a value of the wrong type.";
+    /// A setup whose values or scenarios are not valid.
+    SetupInvalid = "E807", Error, "setup not valid",
+        "Every scenario needs at least one robot and one target; every robot must start on the \
+         floor, clear of walls (a Pioneer 3-AT is a disc of radius 0.25 m) and of the other \
+         robots, and every target must lie on the floor; `max_steps` is from 1 to 10000000; \
+         the layout file must be readable and valid (its own faults are E803 and E804, \
+         labelled in it). `srmc setup LAYOUT -o FILE` writes a valid setup for any valid \
+         layout. The label shows the value at fault.";
     /// Rules whose vocabulary the simulator does not fill.
     NotSimulated = "E805", Error, "rules not for the simulated robots",
         "`srmc sim`, `srmc assess` and learning run rules on the simulated Pioneer 3-AT of the \

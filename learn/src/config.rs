@@ -335,16 +335,45 @@ fn unit_interval(v: &f64) -> Result<(), String> {
     }
 }
 
+/// What the setups a configuration names hold, so that a missing setup or
+/// scenario is reported when it is read, before any work starts.
+pub trait SetupCounts {
+    /// The scenario count of setup `name`, or why it cannot be used (the
+    /// message of an `E802` on the name).
+    fn scenarios(&self, name: &str) -> Result<usize, String>;
+}
+
+/// The setups listed, by id and scenario count; any other is unknown.
+impl SetupCounts for [(&str, usize)] {
+    fn scenarios(&self, name: &str) -> Result<usize, String> {
+        match self.iter().find(|(k, _)| *k == name) {
+            Some((_, n)) => Ok(*n),
+            None => Err(format!(
+                "no setup `{name}`; the setups are {}",
+                setup_list(self.iter().map(|(k, _)| *k))
+            )),
+        }
+    }
+}
+
+impl<F: Fn(&str) -> Result<usize, String>> SetupCounts for F {
+    fn scenarios(&self, name: &str) -> Result<usize, String> {
+        self(name)
+    }
+}
+
 impl Config {
-    /// Parses and validates a configuration. `known_setups` lists the setup
-    /// ids that exist, with their scenario counts, so that a missing setup or
-    /// scenario is reported here, before any work starts.
-    pub fn parse(src: &str, known_setups: &[(&str, usize)]) -> Result<Config, Vec<ConfigError>> {
+    /// Parses and validates a configuration; `setups` says what the setups
+    /// it names hold.
+    pub fn parse(
+        src: &str,
+        setups: &(impl SetupCounts + ?Sized),
+    ) -> Result<Config, Vec<ConfigError>> {
         let raw: RawConfig = toml::from_str(src).map_err(toml_error)?;
         let mut c = Config::default();
         let mut errors = Errors::default();
         errors.take(&mut c.seed, &raw.seed, "seed", any);
-        let (setups_known, n_scenarios) = c.take_setups(&raw, known_setups, &mut errors);
+        let (setups_known, n_scenarios) = c.take_setups(&raw, setups, &mut errors);
         c.scenarios = (0..n_scenarios).collect();
         // Scenarios are checked against setups that exist.
         if setups_known {
@@ -562,14 +591,9 @@ impl Config {
     fn take_setups(
         &mut self,
         raw: &RawConfig,
-        known: &[(&str, usize)],
+        known: &(impl SetupCounts + ?Sized),
         errors: &mut Errors,
     ) -> (bool, usize) {
-        let scenarios_of = |id: &str| known.iter().find(|(k, _)| *k == id).map(|(_, n)| *n);
-        let unknown = |id: &str| {
-            let ids = setup_list(known.iter().map(|(k, _)| *k));
-            format!("no setup `{id}`; the setups are {ids}")
-        };
         let listed: Vec<Spanned<String>> = match (&raw.setup, &raw.setups) {
             (Some(_), Some(list)) => {
                 let message = "give `setup` or `setups`, not both".to_string();
@@ -583,7 +607,11 @@ impl Config {
             }
             (None, Some(list)) => list.get_ref().clone(),
             (None, None) => {
-                let n = self.setups.iter().filter_map(|id| scenarios_of(id)).sum();
+                let n = self
+                    .setups
+                    .iter()
+                    .filter_map(|id| known.scenarios(id).ok())
+                    .sum();
                 return (true, n);
             }
         };
@@ -594,12 +622,18 @@ impl Config {
         };
         let mut ok = true;
         let mut setups: Vec<String> = Vec::new();
+        let mut n = 0;
         for id in &listed {
             let name = id.get_ref();
-            if scenarios_of(name).is_none() {
-                errors.push(key, id.span(), unknown(name));
-                ok = false;
-            } else if setups.contains(name) {
+            let count = match known.scenarios(name) {
+                Ok(count) => count,
+                Err(message) => {
+                    errors.push(key, id.span(), message);
+                    ok = false;
+                    continue;
+                }
+            };
+            if setups.contains(name) {
                 errors.push(key, id.span(), format!("setup `{name}` is listed twice"));
                 ok = false;
             } else if let Some(whole) = setups.iter().find(|s| overlap(s, name)) {
@@ -608,12 +642,12 @@ impl Config {
                 ok = false;
             } else {
                 setups.push(name.clone());
+                n += count;
             }
         }
         if !ok {
             return (false, 0);
         }
-        let n = setups.iter().filter_map(|id| scenarios_of(id)).sum();
         self.setups = setups;
         (true, n)
     }
@@ -778,7 +812,7 @@ mod tests {
         );
         assert_eq!(errors("setups = []\n"), ["setups: []: must list a setup"]);
         let three = [("1", 6), ("3", 30), ("3-15", 6)];
-        let e = Config::parse("setups = [\"3\", \"3-15\"]\n", &three).unwrap_err();
+        let e = Config::parse("setups = [\"3\", \"3-15\"]\n", &three[..]).unwrap_err();
         assert_eq!(e[0].message, "setup `3-15` overlaps `3`, listed before");
     }
 
@@ -881,7 +915,7 @@ mod tests {
         assert!(list.starts_with("1, 2, 3, 3-15, 3-20, "), "{list}");
         assert!(list.ends_with(", 5c, 6"), "{list}");
         let setups = [("1", 6), ("3", 30), ("3-15", 6), ("6", 5)];
-        let e = &Config::parse("setup = \"7\"\n", &setups).unwrap_err()[0];
+        let e = &Config::parse("setup = \"7\"\n", &setups[..]).unwrap_err()[0];
         assert_eq!(e.message, "no setup `7`; the setups are 1, 3, 3-15, 6");
     }
 

@@ -68,4 +68,10 @@ pub struct Evaluation {
 pub trait Evaluate: Sync {
     /// Runs one episode of the rulebase compiled into `program`.
     fn evaluate(&self, program: &Program, strengths: &[f64], episode: Episode) -> Evaluation;
+
+    /// A hash of what the episodes run on (the simulator's scenarios), part
+    /// of a learning checkpoint's key; a stand-in evaluator may leave it 0.
+    fn fingerprint(&self) -> u64 {
+        0
+    }
 }

@@ -76,11 +76,14 @@ fn rng(master: u64, purpose: Purpose, parts: &[u64]) -> ChaCha8Rng {
 /// generation up to this many, then the fittest.
 pub const MAX_CANDIDATES: usize = 32;
 
-/// What a checkpoint of a run is stored under: its configuration and its a
-/// priori rules (as printed, so reformatting their file changes nothing), so
-/// that a run is never resumed with other ones.
-pub fn fingerprint(config: &Config, apriori: &[ast::Rule]) -> u64 {
+/// What a checkpoint of a run is stored under: its configuration, its a
+/// priori rules (as printed, so reformatting their file changes nothing) and
+/// what its episodes run on (`Evaluate::fingerprint`: the scenarios, so that
+/// an edited setup file is another run too), so that a run is never resumed
+/// with other ones.
+pub fn fingerprint(config: &Config, apriori: &[ast::Rule], episodes: u64) -> u64 {
     let mut bytes = config.fingerprint().to_le_bytes().to_vec();
+    bytes.extend_from_slice(&episodes.to_le_bytes());
     for rule in apriori {
         bytes.extend_from_slice(srm_compiler::print::print_rule(rule).as_bytes());
     }
@@ -140,7 +143,7 @@ impl Learner<'_> {
 
     /// What a checkpoint of this run is stored under ([`fingerprint`]).
     pub fn fingerprint(&self) -> u64 {
-        fingerprint(self.config, self.apriori)
+        fingerprint(self.config, self.apriori, self.evaluator.fingerprint())
     }
 
     /// The state before generation 1: each rulebase holds the a priori rules

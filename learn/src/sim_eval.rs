@@ -6,7 +6,7 @@ use srm_compiler::vocab::Vocabulary;
 use srm_runtime::Program;
 use srm_sim::experience::Record;
 use srm_sim::rules::RuleController;
-use srm_sim::{NoiseConfig, Scenario, SimConfig, World};
+use srm_sim::{NoiseConfig, Scenario, Setup, SimConfig, World};
 
 use crate::config::Config;
 use crate::evaluate::{Episode, Evaluate, Evaluation, State};
@@ -33,10 +33,20 @@ pub struct SimEvaluator {
 
 impl SimEvaluator {
     /// The evaluator for a learning configuration: its setups' selected
-    /// scenarios, noise on or off.
-    pub fn new(config: &Config, vocab: &Vocabulary) -> Result<Self, String> {
-        Self::for_setups(
-            &config.setups,
+    /// scenarios, noise on or off; `load` gives each setup it names
+    /// ([`builtin`] for the built-in ones only).
+    pub fn new(
+        config: &Config,
+        load: &dyn Fn(&str) -> Result<Setup, String>,
+        vocab: &Vocabulary,
+    ) -> Result<Self, String> {
+        let setups = config
+            .setups
+            .iter()
+            .map(|name| load(name))
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::from_setups(
+            &setups,
             Some(&config.scenarios),
             config.noise,
             config.seed,
@@ -55,23 +65,24 @@ impl SimEvaluator {
         seed: u64,
         vocab: &Vocabulary,
     ) -> Result<Self, String> {
-        Self::for_setups(&[setup.to_string()], scenarios, noise, seed, vocab)
+        Self::from_setups(&[builtin(setup)?], scenarios, noise, seed, vocab)
     }
 
-    /// [`SimEvaluator::for_setup`] over several setups: their scenarios one
-    /// setup after another, `scenarios` indexing that list.
-    pub fn for_setups(
-        setups: &[String],
+    /// The evaluator over `setups`: their scenarios one setup after another,
+    /// `scenarios` indexing that list (all when `None`), as
+    /// [`SimEvaluator::for_setup`].
+    pub fn from_setups(
+        setups: &[Setup],
         scenarios: Option<&[usize]>,
         noise: bool,
         seed: u64,
         vocab: &Vocabulary,
     ) -> Result<Self, String> {
-        let mut all = Vec::new();
-        for setup in setups {
-            let loaded = srm_sim::builtin_setup(setup).map_err(|e| e.to_string())?;
-            all.extend(loaded.scenarios);
-        }
+        let all: Vec<Scenario> = setups.iter().flat_map(|s| s.scenarios.clone()).collect();
+        let names = || {
+            let ids: Vec<&str> = setups.iter().map(|s| s.id.as_str()).collect();
+            ids.join(", ")
+        };
         let scenarios = match scenarios {
             None => all,
             Some(list) => list
@@ -79,7 +90,7 @@ impl SimEvaluator {
                 .map(|&k| {
                     all.get(k)
                         .cloned()
-                        .ok_or_else(|| format!("setups {} have no scenario {k}", setups.join(", ")))
+                        .ok_or_else(|| format!("setups {} have no scenario {k}", names()))
                 })
                 .collect::<Result<_, _>>()?,
         };
@@ -102,7 +113,22 @@ impl SimEvaluator {
     }
 }
 
+/// Built-in setup `id` (Table 1), or why there is none.
+pub fn builtin(id: &str) -> Result<Setup, String> {
+    srm_sim::builtin_setup(id).map_err(|e| e.to_string())
+}
+
 impl Evaluate for SimEvaluator {
+    /// The scenarios' digests, in order (`Scenario::digest`).
+    fn fingerprint(&self) -> u64 {
+        let bytes: Vec<u8> = self
+            .scenarios
+            .iter()
+            .flat_map(|s| s.digest().to_le_bytes())
+            .collect();
+        srm_runtime::hash(&bytes)
+    }
+
     fn evaluate(&self, program: &Program, strengths: &[f64], episode: Episode) -> Evaluation {
         let scenario = &self.scenarios[episode.scenario];
         let mut world = World::new(scenario, &self.sim);

@@ -400,28 +400,9 @@ pub fn setup_file(spec: &SetupSpec) -> Result<String, String> {
     };
     let all1: Vec<Point> = setup1.iter().flatten().copied().collect();
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
-    let mut out = String::new();
-    let _ = writeln!(out, "# Setup {} of Table 1: {}.", spec.id, spec.purpose);
-    let _ = writeln!(
-        out,
-        "# Generated from the seed below by `srm_sim::generate` (see sim/tests/setups.rs);"
-    );
-    let _ = writeln!(
-        out,
-        "# regenerate with `SRM_WRITE_SETUPS=1 cargo test -p srm-sim --test setups`."
-    );
-    let _ = writeln!(
-        out,
-        "# Robots: [x m, y m, heading deg]; targets: [x m, y m]."
-    );
-    let _ = writeln!(out, "id = {:?}\npurpose = {:?}", spec.id, spec.purpose);
-    let _ = writeln!(
-        out,
-        "layout = \"../layouts/{}\"\nmax_steps = {}\nseed = {}",
-        spec.layout, spec.max_steps, spec.seed
-    );
+    let mut scenarios = Vec::with_capacity(spec.scenarios);
     for k in 0..spec.scenarios {
-        let (robots, targets) = match spec.targets_from {
+        scenarios.push(match spec.targets_from {
             TargetsFrom::New => generate(spec.robots, spec.targets, &[], &mut rng)?,
             TargetsFrom::NotInSetup1 => generate(spec.robots, spec.targets, &all1, &mut rng)?,
             TargetsFrom::Setup1 => {
@@ -431,9 +412,74 @@ pub fn setup_file(spec: &SetupSpec) -> Result<String, String> {
                     .ok_or("setup 1 has fewer scenarios")?;
                 (generate(spec.robots, 0, &[], &mut rng)?.0, targets)
             }
-        };
+        });
+    }
+    let comment = [
+        format!("Setup {} of Table 1: {}.", spec.id, spec.purpose),
+        "Generated from the seed below by `srm_sim::generate` (see sim/tests/setups.rs);"
+            .to_string(),
+        "regenerate with `SRM_WRITE_SETUPS=1 cargo test -p srm-sim --test setups`.".to_string(),
+    ];
+    let keys = SetupKeys {
+        id: spec.id,
+        purpose: spec.purpose,
+        layout: &format!("../layouts/{}", spec.layout),
+        max_steps: spec.max_steps,
+        seed: spec.seed,
+    };
+    Ok(setup_text(&comment, &keys, &scenarios))
+}
+
+/// The robots' start poses and the target positions of one scenario.
+pub type Placement = (Vec<Pose>, Vec<Point>);
+
+/// `count` scenarios of `robots` robots and `targets` targets on `layout`,
+/// one after another from one stream seeded by `seed` (as the built-in
+/// setups with fresh targets are made).
+pub fn scenarios(
+    layout: &Layout,
+    robots: usize,
+    targets: usize,
+    count: usize,
+    seed: u64,
+) -> Result<Vec<Placement>, GenerateError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..count)
+        .map(|_| generate(layout, robots, targets, &[], &mut rng))
+        .collect()
+}
+
+/// The keys of a setup file besides its scenarios.
+pub struct SetupKeys<'a> {
+    pub id: &'a str,
+    pub purpose: &'a str,
+    /// The layout file, relative to the setup file.
+    pub layout: &'a str,
+    pub max_steps: usize,
+    /// The seed the scenarios were generated from.
+    pub seed: u64,
+}
+
+/// The text of a setup file (the format of `crate::scenario`): the
+/// `comment` lines, the keys, then the scenarios.
+pub fn setup_text(comment: &[String], keys: &SetupKeys, scenarios: &[Placement]) -> String {
+    let mut out = String::new();
+    for line in comment {
+        let _ = writeln!(out, "# {line}");
+    }
+    let _ = writeln!(
+        out,
+        "# Robots: [x m, y m, heading deg]; targets: [x m, y m]."
+    );
+    let _ = writeln!(out, "id = {:?}\npurpose = {:?}", keys.id, keys.purpose);
+    let _ = writeln!(
+        out,
+        "layout = {:?}\nmax_steps = {}\nseed = {}",
+        keys.layout, keys.max_steps, keys.seed
+    );
+    for (robots, targets) in scenarios {
         let _ = writeln!(out, "\n[[scenario]]\nrobots = [");
-        for r in &robots {
+        for r in robots {
             let _ = writeln!(
                 out,
                 "  [{:?}, {:?}, {:?}],",
@@ -443,12 +489,12 @@ pub fn setup_file(spec: &SetupSpec) -> Result<String, String> {
             );
         }
         let _ = writeln!(out, "]\ntargets = [");
-        for t in &targets {
+        for t in targets {
             let _ = writeln!(out, "  [{:?}, {:?}],", t.x, t.y);
         }
         let _ = writeln!(out, "]");
     }
-    Ok(out)
+    out
 }
 
 /// A built-in layout, and how to report a generation fault on it: located in

@@ -232,6 +232,24 @@ impl<'a> PlanText<'a> {
 }
 
 impl Layout {
+    /// The bytes that decide how the layout simulates (cell size and every
+    /// cell's kind; not the name), appended to `out`: for fingerprints.
+    pub fn digest_into(&self, out: &mut Vec<u8>) {
+        out.extend_from_slice(&self.cell.to_bits().to_le_bytes());
+        out.extend_from_slice(&(self.cols as u64).to_le_bytes());
+        out.extend_from_slice(&(self.rows as u64).to_le_bytes());
+        for c in &self.cells {
+            let code: u32 = match c {
+                CellKind::Outside => 0,
+                CellKind::Wall => 1,
+                CellKind::Floor => 2,
+                CellKind::Start => 3,
+                CellKind::Door(k) => 4 + u32::from(*k),
+            };
+            out.extend_from_slice(&code.to_le_bytes());
+        }
+    }
+
     /// The layout of a plan and the plan offsets of the first and last `S`
     /// of each run of them on a line, in plan order; or the error with the
     /// plan offsets of every character at fault (at least one).

@@ -47,6 +47,30 @@ pub struct Scenario {
     pub max_steps: usize,
 }
 
+impl Scenario {
+    /// A hash of everything that decides how the scenario simulates (its
+    /// layout, start poses, targets and step limit; not its name): what a
+    /// learning checkpoint is keyed by, so that it never resumes on other
+    /// scenarios.
+    pub fn digest(&self) -> u64 {
+        let mut bytes = Vec::new();
+        self.layout.digest_into(&mut bytes);
+        let counts = [self.robots.len(), self.targets.len(), self.max_steps];
+        let numbers = self
+            .robots
+            .iter()
+            .flat_map(|r| [r.position.x, r.position.y, r.heading])
+            .chain(self.targets.iter().flat_map(|t| [t.x, t.y]));
+        for c in counts {
+            bytes.extend_from_slice(&(c as u64).to_le_bytes());
+        }
+        for x in numbers {
+            bytes.extend_from_slice(&x.to_bits().to_le_bytes());
+        }
+        srm_runtime::hash(&bytes)
+    }
+}
+
 /// A setup of Table 1: its scenarios share a purpose and usually a layout.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Setup {

@@ -10,14 +10,17 @@ use indicatif::{ProgressBar, ProgressStyle};
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
+use srm_compiler::vocab::Vocabulary;
 use srm_learn::checkpoint::{Checkpoint, CheckpointError};
-use srm_learn::config::{Config, ConfigError};
+use srm_learn::config::{Config, ConfigError, SetupCounts};
 use srm_learn::learn_rules::{Learner, Progress};
 use srm_learn::rulebase::Rulebase;
+use srm_learn::sim_eval::SimEvaluator;
 
 use crate::byte_view::{Field, Shown, View};
 use crate::cmd::check::Color;
 use crate::fsutil::{TextError, write_atomic};
+use crate::world_files;
 
 /// Why a command stopped.
 pub enum Failure {
@@ -94,6 +97,31 @@ pub fn config_failure(errors: &[ConfigError], name: &str, src: &str) -> Failure 
         src,
         Color::Auto.enabled(),
     ))
+}
+
+/// Reads learning configuration `src` (named `name` in messages): every
+/// error at once, as [`config_failure`]. Setup files it names are relative
+/// to `dir`; one that cannot be used is an `E802` on its name.
+pub fn parse_config(src: &str, name: &str, dir: &Path) -> Result<Config, Failure> {
+    let builtin = srm_learn::sim_eval::setup_catalogue();
+    let builtin: Vec<(&str, usize)> = builtin.iter().map(|(id, n)| (id.as_str(), *n)).collect();
+    let counts = |setup: &str| {
+        if world_files::is_file(setup) {
+            world_files::setup(setup, dir)
+                .map(|s| s.scenarios.len())
+                .map_err(|f| format!("cannot use this setup file: {}", f.summary()))
+        } else {
+            builtin[..].scenarios(setup)
+        }
+    };
+    Config::parse(src, &counts).map_err(|e| config_failure(&e, name, src))
+}
+
+/// The simulator's evaluator for `config`, read by [`parse_config`] from a
+/// file in `dir`.
+pub fn evaluator(config: &Config, dir: &Path, vocab: &Vocabulary) -> Result<SimEvaluator, Failure> {
+    let load = |setup: &str| world_files::setup(setup, dir).map_err(|f| f.summary());
+    SimEvaluator::new(config, &load, vocab).map_err(Failure::Input)
 }
 
 /// A checkpoint's header fields (`srm_learn::checkpoint`).

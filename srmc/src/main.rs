@@ -15,6 +15,7 @@ mod learning;
 mod load;
 mod program_file;
 mod state;
+mod world_files;
 
 /// Simulation-based Rules Mining: check, format, compile, run and evolve robot
 /// control rules.
@@ -41,6 +42,8 @@ enum Command {
     /// Explain what the rules decide in one state, and why.
     Explain(cmd::explain::Args),
     Fmt(cmd::fmt::Args),
+    /// Write a setup file of scenarios generated on a layout file, to simulate, assess and learn on.
+    Setup(cmd::setup::Args),
     /// Run one simulated episode with a rulebase and report the reward.
     Sim(cmd::sim::Args),
 }
@@ -56,6 +59,7 @@ fn main() -> ExitCode {
         Command::Experiment(args) => cmd::experiment::run(args),
         Command::Explain(args) => cmd::explain::run(args),
         Command::Fmt(args) => cmd::fmt::run(args),
+        Command::Setup(args) => cmd::setup::run(args),
         Command::Sim(args) => cmd::sim::run(args),
     }
 }

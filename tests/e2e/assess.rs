@@ -27,7 +27,8 @@ fn assess_lists_the_setups_in_order() {
     assert_eq!(
         stderr(&o),
         "error: no setup `7`; choose one of \
-         1, 2, 3, 3-15, 3-20, 3-25, 3-30, 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6\n"
+         1, 2, 3, 3-15, 3-20, 3-25, 3-30, 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6, \
+         or a setup file (a name ending in .toml)\n"
     );
 }
 

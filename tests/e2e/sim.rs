@@ -114,7 +114,7 @@ fn bad_layouts_setups_and_rules_are_refused() {
     let o = srmc(&["sim", "stdlib/apriori.srm", "--setup", "9"], None);
     assert_eq!(code(&o), 2);
     assert!(
-        stderr(&o).contains("no such built-in setup; choose one of 1, 2, 3, 3-15"),
+        stderr(&o).contains("no setup `9`; choose one of 1, 2, 3, 3-15"),
         "{}",
         stderr(&o)
     );

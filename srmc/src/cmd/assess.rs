@@ -5,17 +5,18 @@
 //! on scenario means (the unit of EXPERIMENTS.md: in the noiseless
 //! simulator, seeds only redraw tie breaks).
 
+use std::path::Path;
 use std::process::ExitCode;
 
 use srm_learn::assess::{Summary, rewards};
-use srm_learn::config::setup_list;
 use srm_learn::experiment::protocol::MAX_SEEDS;
 use srm_learn::experiment::stats::{Alternative, paired};
-use srm_learn::sim_eval::{SimEvaluator, setup_catalogue};
+use srm_learn::sim_eval::SimEvaluator;
 use srm_runtime::Program;
 
 use crate::cmd::check::Color;
 use crate::program_file::rulebase;
+use crate::world_files;
 
 /// Score rulebases on a Table 1 setup: mean ± std of equation (2), and
 /// each against the first on the same episodes.
@@ -25,7 +26,8 @@ pub struct Args {
     /// standard vocabulary; several are compared with the first.
     #[arg(required = true)]
     files: Vec<String>,
-    /// The Table 1 setup: 1, 2, 3 (or 3-15 .. 3-35), 4a, 4b, 4c, 5a, 5b, 5c, 6.
+    /// The Table 1 setup: 1, 2, 3 (or 3-15 .. 3-35), 4a, 4b, 4c, 5a, 5b, 5c, 6;
+    /// or a setup file (FILE.toml, as `srmc setup` writes).
     #[arg(long, default_value = "1")]
     setup: String,
     /// Episodes per scenario, each with its own random streams (seeds 1..=N),
@@ -63,13 +65,11 @@ pub fn run(args: Args) -> ExitCode {
     let Some(vocab) = vocab else {
         return ExitCode::from(2);
     };
-    let known = setup_catalogue();
-    if !known.iter().any(|(id, _)| *id == args.setup) {
-        let ids = setup_list(known.iter().map(|(id, _)| id.as_str()));
-        eprintln!("error: no setup `{}`; choose one of {ids}", args.setup);
-        return ExitCode::from(2);
-    }
-    let eval = match SimEvaluator::for_setup(&args.setup, None, args.noise, ASSESS_SEED, &vocab) {
+    let setup = match world_files::setup(&args.setup, Path::new("")) {
+        Ok(s) => s,
+        Err(f) => return f.report(args.color),
+    };
+    let eval = match SimEvaluator::from_setups(&[setup], None, args.noise, ASSESS_SEED, &vocab) {
         Ok(e) => e,
         Err(e) => {
             eprintln!("error: {e}");

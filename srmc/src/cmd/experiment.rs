@@ -19,10 +19,12 @@ use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
 use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, ConfigError, DEFAULT_TOML};
+use srm_learn::evaluate::Evaluate;
 use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, TestedRules};
 use srm_learn::experiment::table::LearnedSummary;
 use srm_learn::experiment::{Job, JobError, JobResult, Protocol, Report, Rules, Shard, figures};
 use srm_learn::learn_rules::Learner;
+use srm_learn::sim_eval::SimEvaluator;
 
 use crate::apriori::Apriori;
 use crate::cmd::check::Color;
@@ -97,12 +99,18 @@ struct Setup {
     learning_source: String,
     /// The rules learning starts from, tested beside the learned ones.
     apriori: Apriori,
+    /// What learning runs its episodes on.
+    evaluator: SimEvaluator,
 }
 
 impl Setup {
     /// What the learning checkpoint is stored under.
     fn fingerprint(&self) -> u64 {
-        srm_learn::learn_rules::fingerprint(&self.learning, &self.apriori.rules)
+        srm_learn::learn_rules::fingerprint(
+            &self.learning,
+            &self.apriori.rules,
+            self.evaluator.fingerprint(),
+        )
     }
 }
 
@@ -113,7 +121,8 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
     };
     let setups = srm_learn::sim_eval::setup_catalogue();
     let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
-    let protocol = Protocol::parse(&src, &known).map_err(|e| config_failure(&e, &name, &src))?;
+    let protocol =
+        Protocol::parse(&src, &known[..]).map_err(|e| config_failure(&e, &name, &src))?;
     let (learning_name, file, learning_src, dir) = match &protocol.learning {
         None => (
             "the built-in setup 1 configuration (examples/evolve/setup1.toml)".to_string(),
@@ -145,9 +154,10 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
             (format!("`{rel}`"), path.display().to_string(), text, dir)
         }
     };
-    let learning = Config::parse(&learning_src, &known)
-        .map_err(|e| config_failure(&e, &file, &learning_src))?;
+    let learning = learning::parse_config(&learning_src, &file, &dir)?;
     let apriori = crate::apriori::read(&learning, &dir, &file, &learning_src)?;
+    let vocab = srm_compiler::check::standard_vocabulary();
+    let evaluator = learning::evaluator(&learning, &dir, &vocab)?;
     Ok(Setup {
         learning_name: format!(
             "{learning_name}: {}, seed {}, population {}, {} generations",
@@ -160,6 +170,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
         protocol,
         learning,
         apriori,
+        evaluator,
     })
 }
 
@@ -351,14 +362,11 @@ fn finished_learning(out: &Path, setup: &Setup) -> Result<Checkpoint, Failure> {
 /// Learns, or finishes learning, with a checkpoint after each generation.
 fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> {
     let config = &setup.learning;
-    let vocab = srm_compiler::check::standard_vocabulary();
-    let evaluator =
-        srm_learn::sim_eval::SimEvaluator::new(config, &vocab).map_err(Failure::Input)?;
     let learner = Learner {
         config,
-        vocab: vocab.clone(),
+        vocab: srm_compiler::check::standard_vocabulary(),
         apriori: &setup.apriori.rules,
-        evaluator: &evaluator,
+        evaluator: &setup.evaluator,
     };
     let state = match read_checkpoint(out, setup)? {
         Some(cp) => cp,

@@ -11,4 +11,5 @@ pub mod evolve;
 pub mod experiment;
 pub mod explain;
 pub mod fmt;
+pub mod setup;
 pub mod sim;

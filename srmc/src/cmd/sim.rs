@@ -2,22 +2,17 @@
 //! a Table 1 scenario (or of a scenario generated on any layout file) with a
 //! rulebase, print what the team achieved, and optionally draw it as SVG.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use srm_compiler::codes::Code;
-use srm_compiler::diag::Diagnostic;
-use srm_compiler::render;
-use srm_sim::generate::GenerateError;
-use srm_sim::layout::LayoutPlaces;
-use srm_sim::{NoiseConfig, RuleController, Scenario, SimConfig, SimError, World};
+use srm_sim::{NoiseConfig, RuleController, Scenario, SimConfig, World};
 
 use crate::cmd::check::Color;
 use crate::decision_log::DecisionLog;
-use crate::fsutil::{TextError, write_atomic};
+use crate::fsutil::write_atomic;
 use crate::program_file::rulebase;
+use crate::world_files::{self, Fault};
 
 /// The most robots `--robots` takes (the paper's teams have 5 to 35).
 const MAX_ROBOTS: u64 = 1000;
@@ -34,7 +29,8 @@ pub struct Args {
     /// The rule file (`-` reads standard input), or a compiled `.srmb` of
     /// the standard vocabulary.
     file: String,
-    /// The Table 1 setup: 1, 2, 3 (all robot counts) or 3-15 .. 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6.
+    /// The Table 1 setup: 1, 2, 3 (all robot counts) or 3-15 .. 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6;
+    /// or a setup file (FILE.toml, as `srmc setup` writes).
     #[arg(long, default_value = "1", conflicts_with = "layout")]
     setup: String,
     /// The scenario of the setup, from 0 (as in configurations, `srmc assess`
@@ -77,53 +73,13 @@ pub struct Args {
     color: Color,
 }
 
-/// An unknown setup is a usage error (2).
-fn sim_error(e: &SimError) -> ExitCode {
-    eprintln!("error: {e}");
-    ExitCode::from(2)
-}
-
-/// Prints `e`, a fault of the layout file `name` whose text is `text`, as a
-/// coded diagnostic labelled in the text.
-fn report_layout_error(e: SimError, name: &str, text: &str, color: Color) {
-    let code = if e.syntax {
-        Code::LayoutSyntax
-    } else {
-        Code::LayoutInvalid
-    };
-    let clamp = |s: &std::ops::Range<usize>| s.start.min(text.len())..s.end.min(text.len());
-    let span = clamp(&e.span.clone().unwrap_or(0..0));
-    let diagnostic = e.also.iter().fold(
-        Diagnostic::new(code, e.message).primary(span, "here"),
-        |d, also| d.secondary(clamp(also), "and here"),
-    );
-    let report = render::to_text(&[diagnostic], name, text, color.enabled());
-    let _ = std::io::stderr().lock().write_all(report.as_bytes());
-}
-
 /// The scenario generated on the layout file at `path`; a problem in the
 /// layout (including one found only when placing the robots and targets the
 /// flags ask for) is bad input (1), shown as a coded diagnostic, a file that
 /// cannot be read an I/O error (2).
 fn generated(args: &Args, path: &Path) -> Result<Scenario, ExitCode> {
-    let name = path.display().to_string();
-    let text = match crate::fsutil::read_text(path) {
-        Ok(text) => text,
-        Err(TextError::Io(e)) => {
-            eprintln!("error: cannot read the layout {name}: {e}");
-            return Err(ExitCode::from(2));
-        }
-        Err(TextError::NotUtf8 { text, at, message }) => {
-            let d = Diagnostic::new(Code::LayoutSyntax, message).primary(at, "not UTF-8");
-            let report = render::to_text(&[d], &name, &text, args.color.enabled());
-            let _ = std::io::stderr().lock().write_all(report.as_bytes());
-            return Err(ExitCode::from(1));
-        }
-    };
-    let (layout, places) = srm_sim::layout::parse_layout_places(&name, &text).map_err(|e| {
-        report_layout_error(e, &name, &text, args.color);
-        ExitCode::from(1)
-    })?;
+    let (layout, places, text) =
+        world_files::read_layout(path).map_err(|f| f.report(args.color))?;
     srm_sim::generate::scenario(
         Arc::new(layout),
         args.robots,
@@ -132,30 +88,9 @@ fn generated(args: &Args, path: &Path) -> Result<Scenario, ExitCode> {
         args.seed,
     )
     .map_err(|g| {
-        report_layout_error(
-            from_flags(&g, &name, &text, &places),
-            &name,
-            &text,
-            args.color,
-        );
-        ExitCode::from(1)
+        let name = path.display().to_string();
+        Fault::generating(&g, &name, &text, &places).report(args.color)
     })
-}
-
-/// A generation fault of a layout as a diagnostic located in its text,
-/// saying which flag asked for the robots or targets that do not fit.
-fn from_flags(g: &GenerateError, name: &str, text: &str, places: &LayoutPlaces) -> SimError {
-    let mut e = g.located(name, text, places);
-    match g {
-        GenerateError::StartZone { robots, .. } => {
-            e.message = format!("{} (asked for by `--robots {robots}`)", e.message);
-        }
-        GenerateError::Targets { targets, .. } => {
-            e.message = format!("{} (asked for by `--targets {targets}`)", e.message);
-        }
-        GenerateError::NoFloor => {}
-    }
-    e
 }
 
 fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
@@ -170,7 +105,7 @@ fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
         }
         return generated(args, path);
     }
-    let setup = srm_sim::builtin_setup(&args.setup).map_err(|e| sim_error(&e))?;
+    let setup = world_files::setup(&args.setup, Path::new("")).map_err(|f| f.report(args.color))?;
     let n = setup.scenarios.len();
     match setup.scenarios.get(args.scenario) {
         Some(s) => Ok(s.clone()),

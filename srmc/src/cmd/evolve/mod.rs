@@ -16,7 +16,7 @@ use srm_learn::learn_rules::Learner;
 use srm_learn::sim_eval::SimEvaluator;
 
 use crate::apriori::Apriori;
-use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
+use crate::learning::{self, Failure, checkpoint_failure, io};
 
 /// Evolve a rulebase (the paper's GA + RL) and print the best one.
 #[derive(clap::Args)]
@@ -65,6 +65,8 @@ struct Context<'a> {
     args: &'a Args,
     /// How the configuration is named in the outputs.
     name: String,
+    /// Its folder, which the files it names are relative to.
+    dir: PathBuf,
     /// The configuration, with `--seed` applied: run 0's.
     config: Config,
     apriori: Apriori,
@@ -79,19 +81,23 @@ fn evolve(args: &Args) -> Result<(), Failure> {
             DEFAULT_TOML.to_string(),
         ),
     };
-    let setups = srm_learn::sim_eval::setup_catalogue();
-    let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
-    let mut config = Config::parse(&src, &known).map_err(|e| config_failure(&e, &name, &src))?;
+    let dir = args
+        .config
+        .as_deref()
+        .and_then(Path::parent)
+        .unwrap_or(Path::new(""))
+        .to_path_buf();
+    let mut config = learning::parse_config(&src, &name, &dir)?;
     if let Some(seed) = args.seed {
         config.seed = seed;
     }
     learning::start_threads(args.threads)?;
 
-    let dir = args.config.as_deref().and_then(Path::parent);
-    let apriori = crate::apriori::read(&config, dir.unwrap_or(Path::new("")), &name, &src)?;
+    let apriori = crate::apriori::read(&config, &dir, &name, &src)?;
     let cx = Context {
         args,
         name,
+        dir,
         config,
         apriori,
         vocab: srm_compiler::check::standard_vocabulary(),
@@ -118,7 +124,7 @@ fn learner<'a>(cx: &'a Context, config: &'a Config, evaluator: &'a SimEvaluator)
 /// or reused as the flags say, its outputs written after every generation;
 /// its last state. `label` heads its progress lines.
 fn one_run(cx: &Context, config: &Config, out: &Path, label: &str) -> Result<Checkpoint, Failure> {
-    let evaluator = SimEvaluator::new(config, &cx.vocab).map_err(Failure::Input)?;
+    let evaluator = learning::evaluator(config, &cx.dir, &cx.vocab)?;
     let learner = learner(cx, config, &evaluator);
     std::fs::create_dir_all(out).map_err(|e| io("create", out, e))?;
     let ckpt_path = out.join(CHECKPOINT);

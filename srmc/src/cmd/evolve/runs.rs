@@ -12,7 +12,6 @@ use srm_learn::assess::Summary;
 use srm_learn::learn_rules::Progress;
 use srm_learn::rulebase::Rulebase;
 use srm_learn::runs::{MAX_RUNS, Pick, run_config};
-use srm_learn::sim_eval::SimEvaluator;
 
 use super::{CHECKPOINT, Context, learner, one_run};
 use crate::learning::{self, Failure, io};
@@ -68,7 +67,7 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
         });
     }
 
-    let evaluator = SimEvaluator::new(base, &cx.vocab).map_err(Failure::Input)?;
+    let evaluator = learning::evaluator(base, &cx.dir, &cx.vocab)?;
     let learner = learner(cx, base, &evaluator);
     let bar = learning::episode_bar(
         (n * learner.final_episodes()) as u64,
