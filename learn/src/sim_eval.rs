@@ -158,3 +158,27 @@ fn owned(r: Record) -> State {
         fired: r.fired,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fingerprint(setup: &str, scenarios: Option<&[usize]>) -> u64 {
+        let vocab = srm_compiler::check::standard_vocabulary();
+        SimEvaluator::for_setup(setup, scenarios, false, 1, &vocab)
+            .unwrap()
+            .fingerprint()
+    }
+
+    #[test]
+    fn the_fingerprint_is_of_the_scenarios_run() {
+        assert_eq!(fingerprint("1", None), fingerprint("1", None));
+        assert_ne!(fingerprint("1", None), fingerprint("2", None));
+        assert_ne!(fingerprint("1", None), fingerprint("1", Some(&[0, 1])));
+        assert_ne!(
+            fingerprint("1", Some(&[1, 0])),
+            fingerprint("1", Some(&[0, 1])),
+            "in order"
+        );
+    }
+}

@@ -347,6 +347,34 @@ mod tests {
     }
 
     #[test]
+    fn a_digest_is_what_simulates_not_the_name() {
+        let setup = builtin_setup("1").unwrap();
+        let a = &setup.scenarios[0];
+        assert_eq!(
+            a.digest(),
+            builtin_setup("1").unwrap().scenarios[0].digest()
+        );
+        let renamed = Scenario {
+            name: "mine".into(),
+            ..a.clone()
+        };
+        assert_eq!(renamed.digest(), a.digest());
+        assert_ne!(setup.scenarios[1].digest(), a.digest());
+        let mut moved = a.clone();
+        moved.targets[0].x += 0.01;
+        assert_ne!(moved.digest(), a.digest());
+        let mut shorter = a.clone();
+        shorter.max_steps -= 1;
+        assert_ne!(shorter.digest(), a.digest());
+        let narrow = builtin_setup("4b").unwrap().scenarios[0].clone();
+        let other_layout = Scenario {
+            layout: narrow.layout,
+            ..a.clone()
+        };
+        assert_ne!(other_layout.digest(), a.digest());
+    }
+
+    #[test]
     fn a_setup_file_gives_scenarios_in_world_units() {
         let s = parse(&with("robots = [[1.0, 1.2, 90]]\ntargets = [[3.0, 0.8]]\n")).unwrap();
         assert_eq!(s.id, "x");

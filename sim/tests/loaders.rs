@@ -79,3 +79,39 @@ proptest! {
         let _ = parse_setup("s.toml", &text, &|_| parse_layout("l.toml", LAYOUT));
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+
+    /// What `srmc setup` writes reads back as the scenarios generated.
+    #[test]
+    fn generated_setup_files_read_back_as_generated(
+        robots in 1usize..12,
+        targets in 1usize..12,
+        count in 1usize..4,
+        seed in any::<u64>(),
+    ) {
+        let layout = srm_sim::builtin_layout("6rooms.toml").unwrap();
+        let placed = srm_sim::generate::scenarios(&layout, robots, targets, count, seed).unwrap();
+        let keys = srm_sim::generate::SetupKeys {
+            id: "mine",
+            purpose: "learning",
+            layout: "6rooms.toml",
+            max_steps: 700,
+            seed,
+        };
+        let text = srm_sim::generate::setup_text(&["a comment".to_string()], &keys, &placed);
+        let setup = parse_setup("mine.toml", &text, &|_| Ok(layout.clone())).unwrap();
+        prop_assert_eq!(setup.seed, Some(seed));
+        prop_assert_eq!(setup.scenarios.len(), count);
+        for (s, (poses, spots)) in setup.scenarios.iter().zip(&placed) {
+            prop_assert_eq!(s.max_steps, 700);
+            prop_assert_eq!(&s.targets, spots);
+            prop_assert_eq!(s.robots.len(), poses.len());
+            for (a, b) in s.robots.iter().zip(poses) {
+                prop_assert_eq!(a.position, b.position);
+                prop_assert!((a.heading - b.heading).abs() < 1e-12, "{} {}", a.heading, b.heading);
+            }
+        }
+    }
+}

@@ -206,3 +206,55 @@ pub fn read_setup(path: &Path) -> Result<Setup, Fault> {
         None => Fault::of(e, &text, Code::SetupSyntax, Code::SetupInvalid),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    const PIECES: &[&str] = &[
+        "id = \"x\"\n",
+        "layout = \"l.toml\"\n",
+        "layout = \"gone.toml\"\n",
+        "max_steps = 10\n",
+        "[[scenario]]\n",
+        "robots = [[1.0, 1.2, 0]]\n",
+        "robots = [[0.1, 0.1, 0]]\n",
+        "targets = [[1.6, 1.2]]\n",
+        "targets = [[99, 1]]\n",
+        "name = \"l\"\ncell = 0.5\nplan = '''\n######\n#S...#\n######\n'''\n",
+        "plan = '''\n#?#\n'''\n",
+        "é",
+        "\n",
+    ];
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
+        /// A setup file and its layout, whatever their text, give a setup
+        /// or a fault located inside the file it names.
+        #[test]
+        fn setup_files_read_or_fail_located(
+            setup in prop::collection::vec(prop::sample::select(PIECES), 0..12),
+            layout in prop::collection::vec(prop::sample::select(PIECES), 0..8),
+            k in any::<u32>(),
+        ) {
+            let dir = std::env::temp_dir().join(format!("srmc-world-files-{}-{k}", std::process::id()));
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(dir.join("s.toml"), setup.concat()).unwrap();
+            std::fs::write(dir.join("l.toml"), layout.concat()).unwrap();
+            let result = read_setup(&dir.join("s.toml"));
+            std::fs::remove_dir_all(&dir).unwrap();
+            match result {
+                Ok(s) => prop_assert!(!s.scenarios.is_empty()),
+                Err(Fault::Located(l)) => {
+                    prop_assert!(l.span.start <= l.span.end && l.span.end <= l.text.len());
+                    prop_assert!(l.text.is_char_boundary(l.span.start) && l.text.is_char_boundary(l.span.end));
+                    let summary = Fault::Located(l).summary();
+                    prop_assert!(summary.contains(".toml:"), "{summary}");
+                }
+                Err(f) => prop_assert!(false, "{}", f.summary()),
+            }
+        }
+    }
+}

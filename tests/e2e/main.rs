@@ -11,5 +11,6 @@ mod experiment;
 mod explain;
 mod fmt;
 mod readme;
+mod setup;
 mod sim;
 mod util;
