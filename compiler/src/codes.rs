@@ -314,11 +314,13 @@ codes! {
     /// A checkpoint written under another learning configuration.
     CheckpointForeign = "E708", Error, "checkpoint of another configuration",
         "A checkpoint holds the fingerprint of the configuration it was written under (bytes \
-         8..16): its values, with any `srmc evolve --seed`, and the a priori rules it starts \
-         from (as printed, so reformatting their file does not matter). A run only continues \
-         under that same fingerprint, so that a resumed run ends exactly like an uninterrupted \
-         one. One of them (or srm's defaults) changed since: resume with the configuration, \
-         `--seed` and a priori rules the run started with, or start over with `--fresh`.";
+         8..16): its values, with any `srmc evolve --seed`, the a priori rules it starts from \
+         (as printed, so reformatting their file does not matter) and the scenarios it learns \
+         on (an edited setup file is another run). A run only continues under that same \
+         fingerprint, so that a resumed run ends exactly like an uninterrupted one. One of them \
+         (or srm's defaults, in another version of srm) changed since: resume with the \
+         configuration, `--seed`, a priori rules and setups the run started with, or start over \
+         with `--fresh`.";
     /// An experiment's job result that cannot be read.
     JobDamaged = "E709", Error, "job result not readable",
         "`srmc experiment` writes each test job's rewards to `jobs/<job>.json` as soon as the \
