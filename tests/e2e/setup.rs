@@ -91,51 +91,25 @@ fn a_generated_setup_runs_wherever_a_setup_is_named() {
     assert_ne!(body(&text(&other)), body(&written));
 
     let rules = "stdlib/apriori.srm";
-    let o = srmc(
-        &[
-            "sim",
-            rules,
-            "--setup",
-            out.to_str().unwrap(),
-            "--scenario",
-            "2",
-        ],
-        None,
-    );
+    let on_setup = |command: &str, flag: &str, value: &str| {
+        let setup = out.to_str().unwrap();
+        srmc(&[command, rules, "--setup", setup, flag, value], None)
+    };
+    let o = on_setup("sim", "--scenario", "2");
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert!(
         stdout(&o).starts_with("setup home scenario 2, seed 0: 6 robots, 5 targets\n"),
         "{}",
         stdout(&o)
     );
-    let o = srmc(
-        &[
-            "sim",
-            rules,
-            "--setup",
-            out.to_str().unwrap(),
-            "--scenario",
-            "3",
-        ],
-        None,
-    );
+    let o = on_setup("sim", "--scenario", "3");
     assert_eq!(code(&o), 2);
     assert!(
         stderr(&o).contains("setup home has scenarios 0 to 2, not 3"),
         "{}",
         stderr(&o)
     );
-    let o = srmc(
-        &[
-            "assess",
-            rules,
-            "--setup",
-            out.to_str().unwrap(),
-            "--seeds",
-            "2",
-        ],
-        None,
-    );
+    let o = on_setup("assess", "--seeds", "2");
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert!(
         stdout(&o).contains("over 3 scenarios x 2 seeds"),

@@ -220,9 +220,10 @@ impl Report {
         let _ = writeln!(md, "# Results of `srmc experiment`\n");
         let _ = writeln!(md, "Learning: {}. {}\n", l.config, l.sentence());
         if l.setups != ["1"] {
+            let s = if l.setups.len() == 1 { "" } else { "s" };
             let _ = writeln!(
                 md,
-                "Learning used setups {}: the purposes and the claims below are the paper's, \
+                "Learning used setup{s} {}: the purposes and the claims below are the paper's, \
                  whose learning set is setup 1 alone, so a row marked \"learned on\" \
                  measures learning, not generalization.\n",
                 l.setups.join(", ")
