@@ -147,3 +147,49 @@ fn folders_and_counts_it_cannot_use_are_refused() {
         assert!(stderr(&o).contains("1..=64"), "{}", stderr(&o));
     }
 }
+
+#[test]
+fn killed_runs_resume_to_the_uninterrupted_result() {
+    let dir = temp_dir("runs-resume");
+    let long = TINY.replace("generations = 3", "generations = 12");
+    let config = write_config(&dir, &long);
+    let whole = dir.join("whole");
+    assert!(evolve(&config, &whole, &["--runs", "2"]).status.success());
+
+    let cut = dir.join("cut");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_srmc"))
+        .args([
+            "evolve",
+            &config,
+            "--runs",
+            "2",
+            "--out",
+            cut.to_str().unwrap(),
+            "-q",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    // Killed in the first run, once it has a checkpoint.
+    while !cut.join("seed-5/best.srm").exists() {
+        assert!(started.elapsed().as_secs() < 60, "no outputs appeared");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let again = evolve(&config, &cut, &["--runs", "2"]);
+    assert_eq!(again.status.code(), Some(1), "{}", stderr(&again));
+    assert!(
+        stderr(&again).contains("pass --resume"),
+        "{}",
+        stderr(&again)
+    );
+
+    let resumed = evolve(&config, &cut, &["--runs", "2", "--resume"]);
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    for file in ["best.srm", "runs.csv", "seed-5/best.srm", "seed-6/best.srm"] {
+        assert_eq!(read(&cut.join(file)), read(&whole.join(file)), "{file}");
+    }
+}

@@ -202,7 +202,9 @@ fn refuse_foreign_outputs(out: &Path) -> Result<(), Failure> {
 /// rather than overwritten: an unfinished one with a hint to resume it, a
 /// damaged or foreign one with its diagnostic.
 fn start_state(learner: &Learner, path: &Path, args: &Args) -> Result<Checkpoint, Failure> {
-    if args.resume {
+    // Of several runs, those not started yet start with `--resume` too.
+    let not_started = args.runs > 1 && !path.exists();
+    if args.resume && !not_started {
         let bytes = crate::fsutil::read(path).map_err(|e| io("resume: cannot read", path, e))?;
         return Checkpoint::from_bytes(&bytes, learner.fingerprint())
             .map_err(|e| checkpoint_failure(path, &bytes, &e, "resume"));
