@@ -6,7 +6,6 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-mod apriori;
 mod byte_view;
 mod cmd;
 mod decision_log;
@@ -14,6 +13,7 @@ mod fsutil;
 mod learning;
 mod load;
 mod program_file;
+mod rule_file;
 mod state;
 mod world_files;
 

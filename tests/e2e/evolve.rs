@@ -442,7 +442,7 @@ fn a_priori_rules_that_cannot_be_learned_from_are_reported() {
     let err = run(None);
     assert!(
         err.contains("[E802]")
-            && err.contains("`apriori`: cannot read the a priori rules ")
+            && err.contains("`apriori`: cannot read the rule file ")
             && err.contains("config.toml:1:11"),
         "{err}"
     );

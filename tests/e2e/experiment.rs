@@ -313,6 +313,49 @@ fn the_a_priori_column_is_the_rules_learning_started_from() {
 }
 
 #[test]
+fn a_protocol_may_name_the_rules_to_test_instead_of_learning() {
+    let (dir, _) = setup("experiment-given");
+    let mine = dir.join("mine.srm");
+    std::fs::write(
+        &mine,
+        "RULE Go (strength = 0.4)\nTHEN Action = MoveStraight (Speed = 0.6)\n\n\
+         RULE Take (strength = 0.9)\nIF Target_in_gripper = true\nTHEN Action = ConsumeTarget\n",
+    )
+    .unwrap();
+    let protocol = dir.join("given.toml");
+    std::fs::write(&protocol, format!("rules = \"mine.srm\"\n{PROTOCOL}")).unwrap();
+    let protocol = protocol.to_str().unwrap();
+    let out = dir.join("out");
+    ok(&experiment(protocol, &out, &[]));
+    let md = String::from_utf8(read(&out, "results.md")).unwrap();
+    assert!(
+        md.starts_with(
+            "# Results of `srmc experiment`\n\nNothing was learned: the rules tested as the \
+             learned ones are `mine.srm`, which the protocol names (`rules`), 2 rules.\n"
+        ),
+        "{md}"
+    );
+    assert!(!out.join("learning").exists() && !out.join("learned.srm").exists());
+    assess_reproduces(&out, "learned_mean", &mine);
+
+    let o = experiment(protocol, &dir.join("only"), &["--learn-only"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("there is nothing to learn"),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::write(dir.join("given.toml"), "rules = \"gone.srm\"\n").unwrap();
+    let o = experiment(protocol, &dir.join("gone"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).starts_with("[E802] Error: `rules`: cannot read the rule file "),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
 fn a_bad_protocol_names_the_key_and_the_line() {
     let (dir, _) = setup("experiment-bad");
     let bad = dir.join("bad.toml");

@@ -41,6 +41,12 @@ pub struct Protocol {
     /// file it names.
     #[serde(skip)]
     pub learning_span: Option<Range<usize>>,
+    /// A rule file to test in the learned rules' place (relative to the
+    /// protocol file), such as an evolved `best.srm`: nothing is learned.
+    pub rules: Option<String>,
+    /// Where `rules` stands in the protocol's text.
+    #[serde(skip)]
+    pub rules_span: Option<Range<usize>>,
     /// The master seed of the test episodes' random streams.
     pub seed: u64,
     /// Episodes per scenario: seeds `1..=seeds`.
@@ -138,6 +144,7 @@ impl Job {
 #[serde(deny_unknown_fields)]
 struct RawProtocol {
     learning: Option<Spanned<String>>,
+    rules: Option<Spanned<String>>,
     seed: Option<u64>,
     seeds: Option<Spanned<u64>>,
     setups: Option<Spanned<Vec<Spanned<String>>>>,
@@ -227,9 +234,15 @@ impl Protocol {
                 .map_or(tests.len(), |i| i + 1);
             tests.insert(at, Test { setup, noise: true });
         }
+        if let Some(r) = raw.rules.as_ref().filter(|r| r.get_ref().trim().is_empty()) {
+            let message = "must name a rule file, such as \"best.srm\"".to_string();
+            errors.push("rules", r.span(), message);
+        }
         errors.or_value(Protocol {
             learning_span: raw.learning.as_ref().map(Spanned::span),
             learning: raw.learning.map(|l| l.into_inner()),
+            rules_span: raw.rules.as_ref().map(Spanned::span),
+            rules: raw.rules.map(|r| r.into_inner()),
             seed: raw.seed.unwrap_or(DEFAULT_SEED),
             seeds,
             tests,

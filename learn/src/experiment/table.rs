@@ -9,48 +9,76 @@ use crate::experiment::claims;
 use crate::experiment::protocol::{JobResult, Protocol, Rules, SetupInfo, Test};
 use crate::experiment::stats::{self, Alternative, TTest};
 
-/// What the report says about the learning run.
+/// What the report says about the rules in the learned column.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LearnedSummary {
-    /// Where the learning configuration came from, as the user named it.
-    pub config: String,
-    /// The generation the best rulebase was scored in, of `generations` run.
-    pub generation: usize,
-    pub generations: usize,
-    /// Its fitness: the mean reward over the learning scenarios.
-    pub fitness: f64,
-    /// The a priori rules it started from, as the report names them, such
-    /// as `` `stdlib/apriori.srm` ``.
+    /// Learned by the experiment, or given by the protocol.
+    pub origin: Origin,
+    /// The a priori rules, as the report names them, such as
+    /// `` `stdlib/apriori.srm` ``.
     pub apriori: String,
-    /// The setups it learned on (the paper: `["1"]`).
+    /// The setups learned on (the paper: `["1"]`; none for given rules).
     pub setups: Vec<String>,
-    /// How it did in the final choice's episodes, if it was chosen by them.
-    pub scored: Option<Scored>,
     pub rules: usize,
 }
 
+/// Where the rules of the learned column come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Origin {
+    /// The experiment's learning run.
+    Learned {
+        /// The learning configuration, as the user named it.
+        config: String,
+        /// The generation the best rulebase was scored in, of `generations` run.
+        generation: usize,
+        generations: usize,
+        /// Its fitness: the mean reward over the learning scenarios.
+        fitness: f64,
+        /// How it did in the final choice's episodes, if it was chosen by them.
+        scored: Option<Scored>,
+    },
+    /// The rule file the protocol's `rules` names, as the report names it.
+    Given { file: String },
+}
+
 impl LearnedSummary {
-    /// Which rulebase was learned, and how it was chosen, in a sentence.
+    /// Where the rules come from, and how they were chosen: the report's
+    /// first paragraph.
     fn sentence(&self) -> String {
+        let rules = self.rules;
+        let (config, generation, generations, fitness, scored) = match &self.origin {
+            Origin::Given { file } => {
+                return format!(
+                    "Nothing was learned: the rules tested as the learned ones are {file}, which \
+                     the protocol names (`rules`), {rules} rules."
+                );
+            }
+            Origin::Learned {
+                config,
+                generation,
+                generations,
+                fitness,
+                scored,
+            } => (config, generation, generations, fitness, scored),
+        };
         let generations = format!(
-            "{} generation{}",
-            self.generations,
-            if self.generations == 1 { "" } else { "s" }
+            "{generations} generation{}",
+            if *generations == 1 { "" } else { "s" }
         );
-        let (g, fitness, rules) = (self.generation, self.fitness, self.rules);
-        match &self.scored {
+        let chosen = match scored {
             Some(s) => format!(
                 "Of the best rulebases of the {generations} run ({} distinct), scored again on \
-                 {} more episodes each, the best is generation {g}'s: mean reward {:.4} in \
-                 them (fitness {fitness:.4} during learning), {rules} rules (`learned.srm`).",
+                 {} more episodes each, the best is generation {generation}'s: mean reward {:.4} \
+                 in them (fitness {fitness:.4} during learning), {rules} rules (`learned.srm`).",
                 s.candidates, s.episodes, s.mean
             ),
             None => format!(
-                "The best rulebase of the {generations} run is generation {g} (fitness \
+                "The best rulebase of the {generations} run is generation {generation} (fitness \
                  {fitness:.4}, the mean reward over the learning scenarios), {rules} rules \
                  (`learned.srm`)."
             ),
-        }
+        };
+        format!("Learning: {config}. {chosen}")
     }
 }
 
@@ -218,8 +246,8 @@ impl Report {
         let l = &self.learned;
         let rules = p.rules();
         let _ = writeln!(md, "# Results of `srmc experiment`\n");
-        let _ = writeln!(md, "Learning: {}. {}\n", l.config, l.sentence());
-        if l.setups != ["1"] {
+        let _ = writeln!(md, "{}\n", l.sentence());
+        if !l.setups.is_empty() && l.setups != ["1"] {
             let s = if l.setups.len() == 1 { "" } else { "s" };
             let _ = writeln!(
                 md,
@@ -545,13 +573,15 @@ pub(crate) mod tests {
     /// Generation 3 of 5, not chosen by the final episodes.
     fn learned() -> LearnedSummary {
         LearnedSummary {
-            config: "test".to_string(),
-            generation: 3,
-            generations: 5,
-            fitness: 0.6,
+            origin: Origin::Learned {
+                config: "test".to_string(),
+                generation: 3,
+                generations: 5,
+                fitness: 0.6,
+                scored: None,
+            },
             apriori: "`stdlib/apriori.srm`".into(),
             setups: vec!["1".into()],
-            scored: None,
             rules: 12,
         }
     }
@@ -580,20 +610,42 @@ pub(crate) mod tests {
         let mut l = learned();
         assert_eq!(
             l.sentence(),
-            "The best rulebase of the 5 generations run is generation 3 (fitness 0.6000, the \
-             mean reward over the learning scenarios), 12 rules (`learned.srm`)."
+            "Learning: test. The best rulebase of the 5 generations run is generation 3 \
+             (fitness 0.6000, the mean reward over the learning scenarios), 12 rules \
+             (`learned.srm`)."
         );
-        l.scored = Some(Scored {
-            mean: 0.55,
-            std: 0.1,
-            candidates: 4,
-            episodes: 30,
-        });
+        if let Origin::Learned { scored, .. } = &mut l.origin {
+            *scored = Some(Scored {
+                mean: 0.55,
+                std: 0.1,
+                candidates: 4,
+                episodes: 30,
+            });
+        }
         assert_eq!(
             l.sentence(),
-            "Of the best rulebases of the 5 generations run (4 distinct), scored again on 30 \
-             more episodes each, the best is generation 3's: mean reward 0.5500 in them \
-             (fitness 0.6000 during learning), 12 rules (`learned.srm`)."
+            "Learning: test. Of the best rulebases of the 5 generations run (4 distinct), scored \
+             again on 30 more episodes each, the best is generation 3's: mean reward 0.5500 in \
+             them (fitness 0.6000 during learning), 12 rules (`learned.srm`)."
+        );
+        let given = LearnedSummary {
+            origin: Origin::Given {
+                file: "`best.srm`".into(),
+            },
+            setups: Vec::new(),
+            ..learned()
+        };
+        assert_eq!(
+            given.sentence(),
+            "Nothing was learned: the rules tested as the learned ones are `best.srm`, which the \
+             protocol names (`rules`), 12 rules."
+        );
+        let mut r = report("setups = [\"4b\"]", |_, _| 0.5);
+        r.learned = given;
+        let md = r.markdown();
+        assert!(
+            !md.contains("Learning used") && !md.contains("(learned on)"),
+            "{md}"
         );
     }
 

@@ -21,15 +21,15 @@ use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, ConfigError, DEFAULT_TOML};
 use srm_learn::evaluate::Evaluate;
 use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, TestedRules};
-use srm_learn::experiment::table::LearnedSummary;
+use srm_learn::experiment::table::{LearnedSummary, Origin};
 use srm_learn::experiment::{Job, JobError, JobResult, Protocol, Report, Rules, Shard, figures};
 use srm_learn::learn_rules::Learner;
 use srm_learn::sim_eval::SimEvaluator;
 
-use crate::apriori::Apriori;
 use crate::cmd::check::Color;
 use crate::fsutil::TextError;
 use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
+use crate::rule_file::RuleFile;
 
 /// Run the paper's experiments: learn, test on every setup, report.
 #[derive(clap::Args)]
@@ -98,9 +98,11 @@ struct Setup {
     /// (which adds setup and seed itself).
     learning_source: String,
     /// The rules learning starts from, tested beside the learned ones.
-    apriori: Apriori,
+    apriori: RuleFile,
     /// What learning runs its episodes on.
     evaluator: SimEvaluator,
+    /// The rules the protocol names to test instead of learning (`rules`).
+    given: Option<RuleFile>,
 }
 
 impl Setup {
@@ -123,6 +125,12 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
     let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
     let protocol =
         Protocol::parse(&src, &known[..]).map_err(|e| config_failure(&e, &name, &src))?;
+    // The files the protocol names are relative to it.
+    let base = args
+        .config
+        .as_deref()
+        .and_then(Path::parent)
+        .unwrap_or(Path::new(""));
     let (learning_name, file, learning_src, dir) = match &protocol.learning {
         None => (
             "the built-in setup 1 configuration (examples/evolve/setup1.toml)".to_string(),
@@ -131,11 +139,6 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
             PathBuf::new(),
         ),
         Some(rel) => {
-            let base = args
-                .config
-                .as_deref()
-                .and_then(Path::parent)
-                .unwrap_or(Path::new(""));
             let path = base.join(rel);
             let text = match crate::fsutil::read_text(&path) {
                 // The file named cannot be read: a wrong value of `learning`.
@@ -154,8 +157,19 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
             (format!("`{rel}`"), path.display().to_string(), text, dir)
         }
     };
+    let given = match &protocol.rules {
+        Some(rel) => Some(crate::rule_file::read(
+            rel,
+            base,
+            "rules",
+            protocol.rules_span.clone(),
+            &name,
+            &src,
+        )?),
+        None => None,
+    };
     let learning = learning::parse_config(&learning_src, &file, &dir)?;
-    let apriori = crate::apriori::read(&learning, &dir, &file, &learning_src)?;
+    let apriori = crate::rule_file::apriori(&learning, &dir, &file, &learning_src)?;
     let vocab = srm_compiler::check::standard_vocabulary();
     let evaluator = learning::evaluator(&learning, &dir, &vocab)?;
     Ok(Setup {
@@ -171,6 +185,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
         learning,
         apriori,
         evaluator,
+        given,
     })
 }
 
@@ -180,26 +195,12 @@ fn experiment(args: &Args) -> Result<(), Failure> {
     let out = &args.out;
     prepare_folder(out, args)?;
 
-    let state = if args.merge {
-        finished_learning(out, &setup)?
-    } else {
-        learn(out, &setup, args)?
-    };
-    let Some((best, generation)) = state.result() else {
-        return Err(Failure::Input(
-            "learning completed no generation".to_string(),
-        ));
-    };
-    // As `learned.srm` prints it.
-    let (best, _) = srm_learn::delete::drop_shadowed(best);
-    write_learning_outputs(out, &state, &setup)?;
-    if args.learn_only {
+    let Some((learned, origin, state)) = learned_rules(out, &setup, args)? else {
         return Ok(());
-    }
-
+    };
     let tested = Tested {
-        learned: TestedRules::learned(&best).map_err(Failure::Input)?,
         apriori: TestedRules::apriori(setup.apriori.source()).map_err(Failure::Input)?,
+        learned,
     };
     let protocol = &setup.protocol;
     let jobs = protocol.jobs();
@@ -255,17 +256,66 @@ fn experiment(args: &Args) -> Result<(), Failure> {
         return Ok(());
     }
     let summary = LearnedSummary {
+        setups: match origin {
+            Origin::Learned { .. } => setup.learning.setups.clone(),
+            Origin::Given { .. } => Vec::new(),
+        },
+        origin,
+        apriori: setup.apriori.name.clone(),
+        rules: tested.learned.strengths.len(),
+    };
+    let report = Report::new(protocol, summary, &results).map_err(Failure::Input)?;
+    write_report(out, &report, &results, state.as_ref())
+}
+
+/// The rules of the learned column, where they come from, and the learning
+/// run that made them: learned (or finished learning) with its outputs
+/// written, or the rule file the protocol names. `None` once `--learn-only`
+/// has learned.
+fn learned_rules(
+    out: &Path,
+    setup: &Setup,
+    args: &Args,
+) -> Result<Option<(TestedRules, Origin, Option<Checkpoint>)>, Failure> {
+    if let Some(given) = &setup.given {
+        if args.learn_only {
+            return Err(Failure::Input(
+                "the protocol names the rules to test (`rules`): there is nothing to learn"
+                    .to_string(),
+            ));
+        }
+        let tested =
+            TestedRules::compile(Rules::Learned, given.source()).map_err(Failure::Input)?;
+        let origin = Origin::Given {
+            file: given.name.clone(),
+        };
+        return Ok(Some((tested, origin, None)));
+    }
+    let state = if args.merge {
+        finished_learning(out, setup)?
+    } else {
+        learn(out, setup, args)?
+    };
+    let Some((best, generation)) = state.result() else {
+        return Err(Failure::Input(
+            "learning completed no generation".to_string(),
+        ));
+    };
+    // As `learned.srm` prints it.
+    let (best, _) = srm_learn::delete::drop_shadowed(best);
+    write_learning_outputs(out, &state, setup)?;
+    if args.learn_only {
+        return Ok(None);
+    }
+    let origin = Origin::Learned {
         config: setup.learning_name.clone(),
         generation,
         generations: state.generation,
         fitness: best.fitness.unwrap_or(0.0),
-        apriori: setup.apriori.name.clone(),
-        setups: setup.learning.setups.clone(),
         scored: state.choice.as_ref().map(|c| c.scored),
-        rules: best.rules.len(),
     };
-    let report = Report::new(protocol, summary, &results).map_err(Failure::Input)?;
-    write_report(out, &report, &results, &state)
+    let tested = TestedRules::learned(&best).map_err(Failure::Input)?;
+    Ok(Some((tested, origin, Some(state))))
 }
 
 fn plural(n: usize) -> &'static str {
@@ -329,10 +379,8 @@ fn prepare_folder(out: &Path, args: &Args) -> Result<(), Failure> {
             out.display()
         )));
     }
-    for dir in [out.join(LEARNING), out.join(JOBS)] {
-        std::fs::create_dir_all(&dir).map_err(|e| io("create", &dir, e))?;
-    }
-    Ok(())
+    let jobs = out.join(JOBS);
+    std::fs::create_dir_all(&jobs).map_err(|e| io("create", &jobs, e))
 }
 
 /// The learning checkpoint in `out`, if any, checked against `setup`.
@@ -361,6 +409,8 @@ fn finished_learning(out: &Path, setup: &Setup) -> Result<Checkpoint, Failure> {
 
 /// Learns, or finishes learning, with a checkpoint after each generation.
 fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> {
+    let folder = out.join(LEARNING);
+    std::fs::create_dir_all(&folder).map_err(|e| io("create", &folder, e))?;
     let config = &setup.learning;
     let learner = Learner {
         config,
@@ -505,10 +555,10 @@ fn write_report(
     out: &Path,
     report: &Report,
     results: &[JobResult],
-    state: &Checkpoint,
+    state: Option<&Checkpoint>,
 ) -> Result<(), Failure> {
     let mut timings = String::from("part,seconds\n");
-    let learning: f64 = state.log.iter().map(|g| g.seconds).sum();
+    let learning: f64 = state.map_or(0.0, |s| s.log.iter().map(|g| g.seconds).sum());
     timings.push_str(&format!("learning,{learning:.3}\n"));
     for r in results {
         let job = Job {

@@ -15,8 +15,8 @@ use srm_learn::config::{Config, DEFAULT_TOML};
 use srm_learn::learn_rules::Learner;
 use srm_learn::sim_eval::SimEvaluator;
 
-use crate::apriori::Apriori;
 use crate::learning::{self, Failure, checkpoint_failure, io};
+use crate::rule_file::RuleFile;
 
 /// Evolve a rulebase (the paper's GA + RL) and print the best one.
 #[derive(clap::Args)]
@@ -69,7 +69,7 @@ struct Context<'a> {
     dir: PathBuf,
     /// The configuration, with `--seed` applied: run 0's.
     config: Config,
-    apriori: Apriori,
+    apriori: RuleFile,
     vocab: std::sync::Arc<Vocabulary>,
 }
 
@@ -93,7 +93,7 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     }
     learning::start_threads(args.threads)?;
 
-    let apriori = crate::apriori::read(&config, &dir, &name, &src)?;
+    let apriori = crate::rule_file::apriori(&config, &dir, &name, &src)?;
     let cx = Context {
         args,
         name,

@@ -1,7 +1,10 @@
-//! The a priori rules a learning run starts from: the built-in
-//! `stdlib/apriori.srm`, or the rule file a learning configuration names in
-//! `apriori`, read and checked as `srmc check` would.
+//! Rule files a configuration names: the a priori rules a learning run
+//! starts from (the built-in `stdlib/apriori.srm`, or the file a learning
+//! configuration names in `apriori`), and the rules an experiment protocol
+//! tests instead of learning (`rules`); read and checked as `srmc check`
+//! would.
 
+use std::ops::Range;
 use std::path::Path;
 
 use srm_compiler::ast;
@@ -13,16 +16,16 @@ use crate::cmd::check::Color;
 use crate::learning::{Failure, config_failure};
 use crate::load::LoadError;
 
-/// The rules every initial rulebase starts from.
-pub struct Apriori {
+/// The rules of a rule file.
+pub struct RuleFile {
     pub rules: Vec<ast::Rule>,
     /// How reports name them: `` `stdlib/apriori.srm` ``, or the file as the
     /// configuration names it.
     pub name: String,
 }
 
-impl Apriori {
-    /// The rules as `.srm` text, to test them beside the learned ones.
+impl RuleFile {
+    /// The rules as `.srm` text, to test them.
     pub fn source(&self) -> String {
         let items = self.rules.iter().cloned().map(ast::Item::Rule).collect();
         srm_compiler::print::print_file(&ast::File { items })
@@ -30,17 +33,30 @@ impl Apriori {
 }
 
 /// The a priori rules of `config`: the file its `apriori` names, relative to
-/// `dir` (the configuration's folder), checked for the simulated robots
-/// with every diagnostic reported; or the built-in `stdlib/apriori.srm`. A
-/// file that cannot be read is an error of the configuration's value
-/// (`name` and `src` are the configuration's).
-pub fn read(config: &Config, dir: &Path, name: &str, src: &str) -> Result<Apriori, Failure> {
-    let Some(rel) = &config.apriori else {
-        return Ok(Apriori {
+/// `dir` (the configuration's folder), as [`read`]; or the built-in
+/// `stdlib/apriori.srm`. `name` and `src` are the configuration's.
+pub fn apriori(config: &Config, dir: &Path, name: &str, src: &str) -> Result<RuleFile, Failure> {
+    match &config.apriori {
+        Some(rel) => read(rel, dir, "apriori", config.apriori_span.clone(), name, src),
+        None => Ok(RuleFile {
             rules: srm_learn::apriori_rules().map_err(Failure::Input)?,
             name: "`stdlib/apriori.srm`".to_string(),
-        });
-    };
+        }),
+    }
+}
+
+/// The rule file `rel`, relative to `dir`, that configuration `name` (text
+/// `src`) names in `key` (at `span`): checked for the simulated robots with
+/// every diagnostic reported. A file that cannot be read is an error of the
+/// configuration's value.
+pub fn read(
+    rel: &str,
+    dir: &Path,
+    key: &str,
+    span: Option<Range<usize>>,
+    name: &str,
+    src: &str,
+) -> Result<RuleFile, Failure> {
     let path = dir.join(rel).display().to_string();
     let color = Color::Auto;
     let source = match crate::load::read(&path) {
@@ -51,9 +67,9 @@ pub fn read(config: &Config, dir: &Path, name: &str, src: &str) -> Result<Aprior
         }
         Err(LoadError::Io { error, .. }) => {
             let e = ConfigError {
-                key: "apriori".to_string(),
-                span: config.apriori_span.clone(),
-                message: format!("cannot read the a priori rules {path}: {error}"),
+                key: key.to_string(),
+                span,
+                message: format!("cannot read the rule file {path}: {error}"),
             };
             return Err(config_failure(&[e], name, src));
         }
@@ -70,7 +86,7 @@ pub fn read(config: &Config, dir: &Path, name: &str, src: &str) -> Result<Aprior
             _ => None,
         })
         .collect();
-    Ok(Apriori {
+    Ok(RuleFile {
         rules,
         name: format!("`{rel}`"),
     })
