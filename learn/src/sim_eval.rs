@@ -121,12 +121,7 @@ pub fn builtin(id: &str) -> Result<Setup, String> {
 impl Evaluate for SimEvaluator {
     /// The scenarios' digests, in order (`Scenario::digest`).
     fn fingerprint(&self) -> u64 {
-        let bytes: Vec<u8> = self
-            .scenarios
-            .iter()
-            .flat_map(|s| s.digest().to_le_bytes())
-            .collect();
-        srm_runtime::hash(&bytes)
+        srm_sim::scenario::digest_of(&self.scenarios)
     }
 
     fn evaluate(&self, program: &Program, strengths: &[f64], episode: Episode) -> Evaluation {

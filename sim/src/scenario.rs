@@ -71,6 +71,15 @@ impl Scenario {
     }
 }
 
+/// A hash of the [`Scenario::digest`]s of `scenarios`, in order.
+pub fn digest_of(scenarios: &[Scenario]) -> u64 {
+    let bytes: Vec<u8> = scenarios
+        .iter()
+        .flat_map(|s| s.digest().to_le_bytes())
+        .collect();
+    srm_runtime::hash(&bytes)
+}
+
 /// A setup of Table 1: its scenarios share a purpose and usually a layout.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Setup {

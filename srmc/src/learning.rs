@@ -103,18 +103,25 @@ pub fn config_failure(errors: &[ConfigError], name: &str, src: &str) -> Failure 
 /// error at once, as [`config_failure`]. Setup files it names are relative
 /// to `dir`; one that cannot be used is an `E802` on its name.
 pub fn parse_config(src: &str, name: &str, dir: &Path) -> Result<Config, Failure> {
+    Config::parse(src, &setup_counts(dir)).map_err(|e| config_failure(&e, name, src))
+}
+
+/// What the setups a configuration in `dir` names hold: the built-in ones,
+/// and setup files relative to `dir`, read (a file that cannot be used is
+/// the message of an `E802` on its name).
+pub fn setup_counts(dir: &Path) -> impl Fn(&str) -> Result<usize, String> + '_ {
     let builtin = srm_learn::sim_eval::setup_catalogue();
-    let builtin: Vec<(&str, usize)> = builtin.iter().map(|(id, n)| (id.as_str(), *n)).collect();
-    let counts = |setup: &str| {
+    move |setup: &str| {
         if world_files::is_file(setup) {
             world_files::setup(setup, dir)
                 .map(|s| s.scenarios.len())
                 .map_err(|f| format!("cannot use this setup file: {}", f.summary()))
         } else {
-            builtin[..].scenarios(setup)
+            let known: Vec<(&str, usize)> =
+                builtin.iter().map(|(id, n)| (id.as_str(), *n)).collect();
+            known[..].scenarios(setup)
         }
-    };
-    Config::parse(src, &counts).map_err(|e| config_failure(&e, name, src))
+    }
 }
 
 /// The simulator's evaluator for `config`, read by [`parse_config`] from a

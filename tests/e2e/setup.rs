@@ -283,3 +283,66 @@ fn learning_on_a_setup_file_is_keyed_by_its_scenarios() {
         stderr(&o)
     );
 }
+
+#[test]
+fn an_experiment_tests_setup_files_beside_the_papers() {
+    let dir = temp_dir("setup-experiment");
+    let layout = layout(&dir);
+    std::fs::create_dir_all(dir.join("setups")).unwrap();
+    let home = dir.join("setups/home.toml");
+    let flags = ["--robots", "4", "--targets", "3", "--scenarios", "2"];
+    assert_eq!(code(&setup(&layout, &home, &flags)), 0);
+    let rules = root().join("stdlib/apriori.srm");
+    let protocol = dir.join("protocol.toml");
+    let text_of_protocol = format!(
+        "rules = {:?}\nseeds = 1\nsetups = [\"6\", \"setups/home.toml\"]\n\
+         noisy = [\"setups/home.toml\"]\n",
+        rules.to_str().unwrap()
+    );
+    std::fs::write(&protocol, text_of_protocol).unwrap();
+    let out = dir.join("out");
+    let run = |extra: &[&str]| {
+        let (p, o) = (protocol.to_str().unwrap(), out.to_str().unwrap());
+        srmc(
+            &[&["experiment", p, "--out", o, "-q"][..], extra].concat(),
+            None,
+        )
+    };
+    let o = run(&[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let md = text(&out.join("results.md"));
+    let row = "| setups/home.toml (noise model) | learning: noise model (hardware stand-in) \
+               | 6 rooms (209 m²) | 4 | 3 | 1000 | 2 |";
+    assert!(md.contains(row), "{md}");
+    let jobs = std::fs::read_dir(out.join("jobs")).unwrap().count();
+    assert_eq!(jobs, 6, "one file a job, in the jobs folder");
+
+    // The row is what `srmc assess` gives on the same setup file.
+    let csv = text(&out.join("results.csv"));
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|h| *h == "learned_mean").unwrap();
+    let cells: Vec<&str> = csv
+        .lines()
+        .find(|l| l.starts_with("setups/home.toml,true,"))
+        .unwrap()
+        .split(',')
+        .collect();
+    let mean: f64 = cells[at].parse().unwrap();
+    let args = [
+        "assess",
+        rules.to_str().unwrap(),
+        "--setup",
+        home.to_str().unwrap(),
+    ];
+    let o = srmc(&[&args[..], &["--seeds", "1", "--noise"]].concat(), None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let expected = format!("reward {mean:.3} ± ");
+    assert!(stdout(&o).contains(&expected), "{expected}\n{}", stdout(&o));
+
+    // Other scenarios under the same name: their jobs are refused, not reused.
+    let edited = text(&home).replace("max_steps = 1000", "max_steps = 800");
+    std::fs::write(&home, edited).unwrap();
+    let o = run(&["--resume"]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).starts_with("[E710] Error: "), "{}", stderr(&o));
+}

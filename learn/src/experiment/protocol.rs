@@ -7,10 +7,11 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 use srm_compiler::vocab::Vocabulary;
 use srm_runtime::Program;
+use srm_sim::Setup;
 use toml::Spanned;
 
 use crate::assess::rewards;
-use crate::config::{ConfigError, Errors, setup_list, toml_error, within};
+use crate::config::{ConfigError, Errors, SetupCounts, toml_error, within};
 use crate::rulebase::Rulebase;
 use crate::sim_eval::SimEvaluator;
 
@@ -119,14 +120,25 @@ impl Job {
         format!("{}-{}", self.rules.name(), self.test.id())
     }
 
-    /// The name of the job's result file.
+    /// The name of the job's result file: its id, where a setup file's
+    /// name holds characters other than letters, digits, `.`, `-` and `_`
+    /// (a folder, `setups/home.toml`), those as `_` and a hash of the id, so
+    /// that it stays one file of the jobs folder and distinct.
     pub fn file_name(&self) -> String {
-        format!("{}.json", self.id())
+        let id = self.id();
+        let plain = |c: char| c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_');
+        if id.chars().all(plain) {
+            return format!("{id}.json");
+        }
+        let safe: String = id.chars().map(|c| if plain(c) { c } else { '_' }).collect();
+        let hash = srm_runtime::hash(id.as_bytes()) as u32;
+        format!("{safe}-{hash:08x}.json")
     }
 
     /// The key a valid result of this job carries: it changes with anything
-    /// that changes the rewards (the rules, the setup, noise, the seeds).
-    pub fn key(&self, protocol: &Protocol, rules_hash: u64) -> u64 {
+    /// that changes the rewards (the rules, the setup and its scenarios,
+    /// noise, the seeds).
+    pub fn key(&self, protocol: &Protocol, rules_hash: u64, scenarios: u64) -> u64 {
         let parts = (
             FORMAT,
             self.rules.name(),
@@ -135,6 +147,7 @@ impl Job {
             protocol.seed,
             protocol.seeds,
             rules_hash,
+            scenarios,
         );
         srm_runtime::hash(&postcard::to_allocvec(&parts).expect("a tuple serializes"))
     }
@@ -154,10 +167,14 @@ struct RawProtocol {
 }
 
 impl Protocol {
-    /// Parses and validates a protocol. `known_setups` lists the setup ids
-    /// that exist (as [`crate::sim_eval::setup_catalogue`] gives them); `3`
-    /// stands for its five robot counts.
-    pub fn parse(src: &str, known_setups: &[(&str, usize)]) -> Result<Protocol, Vec<ConfigError>> {
+    /// Parses and validates a protocol. `known_setups` says what the setups
+    /// it names hold (the built-in ones, as
+    /// [`crate::sim_eval::setup_catalogue`] gives them, and any setup files);
+    /// `3` stands for its five robot counts.
+    pub fn parse(
+        src: &str,
+        known_setups: &(impl SetupCounts + ?Sized),
+    ) -> Result<Protocol, Vec<ConfigError>> {
         let raw: RawProtocol = toml::from_str(src).map_err(toml_error)?;
         let mut errors = Errors::default();
         let mut seeds = 10;
@@ -176,9 +193,7 @@ impl Protocol {
             let mut out = Vec::new();
             for element in list.get_ref() {
                 let id = element.get_ref();
-                if !known_setups.iter().any(|(k, _)| k == id) {
-                    let ids = setup_list(known_setups.iter().map(|(k, _)| *k));
-                    let message = format!("no setup `{id}`; the setups are {ids}");
+                if let Err(message) = known_setups.scenarios(id) {
                     errors.push(key, element.span(), message);
                     continue;
                 }
@@ -299,17 +314,25 @@ pub struct SetupInfo {
     pub targets: usize,
     pub max_steps: usize,
     pub scenarios: usize,
+    /// A hash of the scenarios (`srm_sim::scenario::digest_of`), part of
+    /// the job keys, so that an edited setup file is another job.
+    pub digest: u64,
 }
 
 impl SetupInfo {
     /// The information of built-in setup `id`.
     pub fn of(id: &str) -> Result<SetupInfo, String> {
-        let setup = srm_sim::builtin_setup(id).map_err(|e| e.to_string())?;
+        Self::from_setup(&srm_sim::builtin_setup(id).map_err(|e| e.to_string())?)
+    }
+
+    /// The information of `setup`.
+    pub fn from_setup(setup: &Setup) -> Result<SetupInfo, String> {
         let first = setup
             .scenarios
             .first()
-            .ok_or_else(|| format!("setup {id} has no scenarios"))?;
+            .ok_or_else(|| format!("setup {} has no scenarios", setup.id))?;
         Ok(SetupInfo {
+            digest: srm_sim::scenario::digest_of(&setup.scenarios),
             id: setup.id.clone(),
             purpose: setup.purpose.clone(),
             layout: first.layout.name.clone(),
@@ -499,12 +522,18 @@ impl std::fmt::Display for JobError {
 impl std::error::Error for JobError {}
 
 impl JobResult {
-    /// Runs `job` with `rules` under `protocol`, in parallel over scenarios
-    /// and seeds; the rewards do not depend on the thread count.
-    pub fn run(job: &Job, protocol: &Protocol, rules: &TestedRules) -> Result<JobResult, String> {
+    /// Runs `job` with `rules` under `protocol` on `setup` (the one the
+    /// job's test names), in parallel over scenarios and seeds; the rewards
+    /// do not depend on the thread count.
+    pub fn run(
+        job: &Job,
+        protocol: &Protocol,
+        rules: &TestedRules,
+        setup: &Setup,
+    ) -> Result<JobResult, String> {
         let started = Instant::now();
-        let eval = SimEvaluator::for_setup(
-            &job.test.setup,
+        let eval = SimEvaluator::from_setups(
+            std::slice::from_ref(setup),
             None,
             job.test.noise,
             protocol.seed,
@@ -519,7 +548,11 @@ impl JobResult {
             &seeds,
             &|| {},
         );
-        let key = job.key(protocol, rules.hash);
+        let key = job.key(
+            protocol,
+            rules.hash,
+            srm_sim::scenario::digest_of(&setup.scenarios),
+        );
         let rewards: Vec<Vec<f64>> = all.chunks(seeds.len()).map(<[f64]>::to_vec).collect();
         Ok(JobResult {
             format: FORMAT.to_string(),
@@ -652,7 +685,7 @@ mod tests {
     fn parse(src: &str) -> Result<Protocol, Vec<ConfigError>> {
         let k = known();
         let k: Vec<(&str, usize)> = k.iter().map(|(i, n)| (i.as_str(), *n)).collect();
-        Protocol::parse(src, &k)
+        Protocol::parse(src, &k[..])
     }
 
     #[test]
@@ -717,7 +750,7 @@ mod tests {
 
     #[test]
     fn setup_errors_label_the_element_at_fault() {
-        let ids = setup_list(known().iter().map(|(k, _)| k.as_str()));
+        let ids = crate::config::setup_list(known().iter().map(|(k, _)| k.as_str()));
         assert_eq!(
             ids,
             "1, 2, 3, 3-15, 3-20, 3-25, 3-30, 3-35, 4a, 4b, 4c, 5a, 5b, 5c, 6"
@@ -738,11 +771,32 @@ mod tests {
     }
 
     #[test]
+    fn job_files_stay_in_the_jobs_folder() {
+        let job = |setup: &str| Job {
+            rules: Rules::Learned,
+            test: Test {
+                setup: setup.to_string(),
+                noise: true,
+            },
+        };
+        assert_eq!(job("6").file_name(), "learned-6-noise.json");
+        assert_eq!(job("home.toml").file_name(), "learned-home.toml-noise.json");
+        let nested = job("setups/home.toml").file_name();
+        assert!(nested.starts_with("learned-setups_home.toml-noise-") && !nested.contains('/'));
+        assert_ne!(nested, job("setups_home.toml").file_name());
+        assert_ne!(
+            job("../x y.toml").file_name(),
+            job("../x_y.toml").file_name()
+        );
+    }
+
+    #[test]
     fn keys_change_with_what_changes_rewards() {
         let p = parse("").unwrap();
         let job = &p.jobs()[0];
-        let k = job.key(&p, 7);
-        assert_ne!(k, job.key(&p, 8));
+        let k = job.key(&p, 7, 0);
+        assert_ne!(k, job.key(&p, 8, 0));
+        assert_ne!(k, job.key(&p, 7, 1), "other scenarios");
         assert_ne!(
             k,
             job.key(
@@ -750,7 +804,8 @@ mod tests {
                     seeds: 3,
                     ..p.clone()
                 },
-                7
+                7,
+                0
             )
         );
         assert_ne!(
@@ -760,10 +815,11 @@ mod tests {
                     seed: 1,
                     ..p.clone()
                 },
-                7
+                7,
+                0
             )
         );
-        assert_ne!(k, p.jobs()[1].key(&p, 7));
+        assert_ne!(k, p.jobs()[1].key(&p, 7, 0));
         assert_eq!(
             k,
             job.key(
@@ -771,7 +827,8 @@ mod tests {
                     alpha: 0.01,
                     ..p.clone()
                 },
-                7
+                7,
+                0
             )
         );
     }
@@ -779,7 +836,7 @@ mod tests {
     /// The result of `job` of `p` (seeds 1 and 2, key of rulebase hash 1),
     /// checksummed.
     fn job_result(p: &Protocol, job: &Job, rewards: Vec<Vec<f64>>, seconds: f64) -> JobResult {
-        let key = job.key(p, 1);
+        let key = job.key(p, 1, 0);
         JobResult {
             format: FORMAT.to_string(),
             key,

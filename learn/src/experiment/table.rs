@@ -177,15 +177,17 @@ pub struct Report {
 
 impl Report {
     /// Gathers `results` (in any order) into rows; every job of `protocol`
-    /// must have its result.
+    /// must have its result. `infos` describes the setup of each of the
+    /// protocol's tests, in order.
     pub fn new(
         protocol: &Protocol,
         learned: LearnedSummary,
         results: &[JobResult],
+        infos: &[SetupInfo],
     ) -> Result<Report, String> {
         let mut rows = Vec::new();
-        for test in &protocol.tests {
-            let info = SetupInfo::of(&test.setup)?;
+        for (test, info) in protocol.tests.iter().zip(infos) {
+            let info = info.clone();
             let mut cells = Vec::new();
             for rules in protocol.rules() {
                 let r = results
@@ -540,7 +542,7 @@ pub(crate) mod tests {
     pub(crate) fn report(setups: &str, base: impl Fn(&str, bool) -> f64) -> Report {
         let k: Vec<(String, usize)> = crate::sim_eval::setup_catalogue();
         let k: Vec<(&str, usize)> = k.iter().map(|(i, n)| (i.as_str(), *n)).collect();
-        let p = Protocol::parse(&format!("seeds = 2\n{setups}"), &k).unwrap();
+        let p = Protocol::parse(&format!("seeds = 2\n{setups}"), &k[..]).unwrap();
         let results: Vec<JobResult> = p
             .jobs()
             .iter()
@@ -567,7 +569,12 @@ pub(crate) mod tests {
                 }
             })
             .collect();
-        Report::new(&p, learned(), &results).unwrap()
+        let infos: Vec<SetupInfo> = p
+            .tests
+            .iter()
+            .map(|t| SetupInfo::of(&t.setup).unwrap())
+            .collect();
+        Report::new(&p, learned(), &results, &infos).unwrap()
     }
 
     /// Generation 3 of 5, not chosen by the final episodes.
@@ -692,7 +699,8 @@ pub(crate) mod tests {
     #[test]
     fn a_missing_result_is_an_error() {
         let r = report("setups = [\"2\"]\nnoisy = []", |_, _| 0.5);
-        let err = Report::new(&r.protocol, r.learned.clone(), &[]).unwrap_err();
+        let infos: Vec<SetupInfo> = r.rows.iter().map(|row| row.info.clone()).collect();
+        let err = Report::new(&r.protocol, r.learned.clone(), &[], &infos).unwrap_err();
         assert_eq!(err, "no result for learned-2");
     }
 }

@@ -20,7 +20,7 @@ use srm_compiler::render;
 use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, ConfigError, DEFAULT_TOML};
 use srm_learn::evaluate::Evaluate;
-use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, TestedRules};
+use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, Test, TestedRules};
 use srm_learn::experiment::table::{LearnedSummary, Origin};
 use srm_learn::experiment::{Job, JobError, JobResult, Protocol, Report, Rules, Shard, figures};
 use srm_learn::learn_rules::Learner;
@@ -30,6 +30,7 @@ use crate::cmd::check::Color;
 use crate::fsutil::TextError;
 use crate::learning::{self, Failure, checkpoint_failure, config_failure, io};
 use crate::rule_file::RuleFile;
+use crate::world_files;
 
 /// Run the paper's experiments: learn, test on every setup, report.
 #[derive(clap::Args)]
@@ -103,6 +104,16 @@ struct Setup {
     evaluator: SimEvaluator,
     /// The rules the protocol names to test instead of learning (`rules`).
     given: Option<RuleFile>,
+    /// The setups tested, by the name the protocol gives them.
+    tested_setups: Vec<(String, srm_sim::Setup)>,
+}
+
+impl Setup {
+    /// The tested setup the protocol names `name`.
+    fn tested_setup(&self, name: &str) -> &srm_sim::Setup {
+        let found = self.tested_setups.iter().find(|(n, _)| n == name);
+        &found.expect("every tested setup is loaded").1
+    }
 }
 
 impl Setup {
@@ -121,16 +132,22 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
         Some(p) => (p.display().to_string(), learning::read_config(p)?),
         None => ("<default protocol>".to_string(), PAPER_TOML.to_string()),
     };
-    let setups = srm_learn::sim_eval::setup_catalogue();
-    let known: Vec<(&str, usize)> = setups.iter().map(|(id, n)| (id.as_str(), *n)).collect();
-    let protocol =
-        Protocol::parse(&src, &known[..]).map_err(|e| config_failure(&e, &name, &src))?;
     // The files the protocol names are relative to it.
     let base = args
         .config
         .as_deref()
         .and_then(Path::parent)
         .unwrap_or(Path::new(""));
+    let protocol = Protocol::parse(&src, &learning::setup_counts(base))
+        .map_err(|e| config_failure(&e, &name, &src))?;
+    let mut tested_setups: Vec<(String, srm_sim::Setup)> = Vec::new();
+    for test in &protocol.tests {
+        if tested_setups.iter().all(|(n, _)| *n != test.setup) {
+            let loaded =
+                world_files::setup(&test.setup, base).map_err(|f| Failure::Input(f.summary()))?;
+            tested_setups.push((test.setup.clone(), loaded));
+        }
+    }
     let (learning_name, file, learning_src, dir) = match &protocol.learning {
         None => (
             "the built-in setup 1 configuration (examples/evolve/setup1.toml)".to_string(),
@@ -186,6 +203,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
         apriori,
         evaluator,
         given,
+        tested_setups,
     })
 }
 
@@ -204,9 +222,10 @@ fn experiment(args: &Args) -> Result<(), Failure> {
     };
     let protocol = &setup.protocol;
     let jobs = protocol.jobs();
+    let info = |test: &Test| SetupInfo::from_setup(setup.tested_setup(&test.setup));
     let infos: Vec<SetupInfo> = jobs
         .iter()
-        .map(|j| SetupInfo::of(&j.test.setup))
+        .map(|j| info(&j.test))
         .collect::<Result<_, _>>()
         .map_err(Failure::Input)?;
 
@@ -225,7 +244,7 @@ fn experiment(args: &Args) -> Result<(), Failure> {
             pending.push(j);
         }
     }
-    run_jobs(out, &jobs, &pending, &infos, protocol, &tested, args.quiet)?;
+    run_jobs(out, &jobs, &pending, &setup, &infos, &tested, args.quiet)?;
 
     let mut results = Vec::new();
     let mut missing = Vec::new();
@@ -264,7 +283,13 @@ fn experiment(args: &Args) -> Result<(), Failure> {
         apriori: setup.apriori.name.clone(),
         rules: tested.learned.strengths.len(),
     };
-    let report = Report::new(protocol, summary, &results).map_err(Failure::Input)?;
+    let test_infos: Vec<SetupInfo> = protocol
+        .tests
+        .iter()
+        .map(info)
+        .collect::<Result<_, _>>()
+        .map_err(Failure::Input)?;
+    let report = Report::new(protocol, summary, &results, &test_infos).map_err(Failure::Input)?;
     write_report(out, &report, &results, state.as_ref())
 }
 
@@ -474,7 +499,7 @@ fn read_job(
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(io("read", &path, e)),
     };
-    let key = job.key(protocol, rules.hash);
+    let key = job.key(protocol, rules.hash, info.digest);
     JobResult::from_json(&bytes, job, key, info.scenarios, protocol.seeds as usize)
         .map(Some)
         .map_err(|e| job_failure(&path, &bytes, &e))
@@ -528,19 +553,21 @@ fn run_jobs(
     out: &Path,
     jobs: &[Job],
     pending: &[usize],
+    setup: &Setup,
     infos: &[SetupInfo],
-    protocol: &Protocol,
     tested: &Tested,
     quiet: bool,
 ) -> Result<(), Failure> {
+    let protocol = &setup.protocol;
     let episodes = |j: usize| infos[j].scenarios as u64 * protocol.seeds;
     let total = pending.iter().map(|&j| episodes(j)).sum();
     let bar = learning::episode_bar(total, "test episodes", quiet);
     for (done, &j) in pending.iter().enumerate() {
         let job = &jobs[j];
         bar.set_message(format!("job {}/{}: {}", done + 1, pending.len(), job.id()));
+        let world = setup.tested_setup(&job.test.setup);
         let result =
-            JobResult::run(job, protocol, tested.get(job.rules)).map_err(Failure::Input)?;
+            JobResult::run(job, protocol, tested.get(job.rules), world).map_err(Failure::Input)?;
         let path = out.join(JOBS).join(job.file_name());
         learning::write(&path, result.to_json().as_bytes())?;
         bar.inc(episodes(j));
