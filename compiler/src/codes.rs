@@ -331,9 +331,10 @@ codes! {
          `--fresh`.";
     /// A job result computed for another job or under another protocol.
     JobForeign = "E710", Error, "job result of another configuration",
-        "A job result carries the key of what it was computed from (the rulebase, the setup, \
-         the noise, the seeds). The experiment's configuration or its learned rules changed \
-         since the file was written, so the result does not belong to this run: remove it (the \
+        "A job result carries the key of what it was computed from (the rulebase, the setup and \
+         its scenarios, the noise, the seeds). The experiment's configuration, its learned rules \
+         or a setup file it tests changed since the file was written (or it was written by \
+         another version of srm), so the result does not belong to this run: remove it (the \
          job runs again), or start the experiment over with `--fresh`.";
 
     /// A configuration that is not TOML, or has an unknown key or a value of the wrong type.
