@@ -258,24 +258,26 @@ fn srmc_assess_reproduces_a_row() {
     assess_reproduces(&out, "learned_mean", &out.join("learned.srm"));
 }
 
-/// `srmc assess RULES --setup 6 --seeds 1 --noise` prints the mean of
-/// `column` in the noisy setup 6 row of the report's `results.csv`.
-fn assess_reproduces(out: &Path, column: &str, rules: &Path) {
+/// `srmc assess RULES --setup SETUP --seeds 1 --noise` prints the mean of
+/// `column` in the noisy `setup` row (as the report names it) of the
+/// report's `results.csv`; `setup` is relative to `from` for `assess`.
+pub fn assess_reproduces_on(out: &Path, column: &str, rules: &Path, setup: &str, from: &Path) {
     let csv = String::from_utf8(read(out, "results.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let at = header.iter().position(|h| *h == column).unwrap();
     let row: Vec<&str> = csv
         .lines()
-        .find(|l| l.starts_with("6,true,"))
+        .find(|l| l.starts_with(&format!("{setup},true,")))
         .unwrap()
         .split(',')
         .collect();
     let mean: f64 = row[at].parse().unwrap();
+    let named = from.join(setup);
     let args = [
         "assess",
         rules.to_str().unwrap(),
         "--setup",
-        "6",
+        named.to_str().unwrap(),
         "--seeds",
         "1",
         "--noise",
@@ -288,6 +290,11 @@ fn assess_reproduces(out: &Path, column: &str, rules: &Path) {
         "{expected} not in\n{}",
         stdout(&o)
     );
+}
+
+/// [`assess_reproduces_on`] the noisy setup 6 row.
+fn assess_reproduces(out: &Path, column: &str, rules: &Path) {
+    assess_reproduces_on(out, column, rules, "6", Path::new(""));
 }
 
 #[test]

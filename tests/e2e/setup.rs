@@ -7,6 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::evolve::{TINY, evolve, write_config};
+use crate::experiment::assess_reproduces_on;
 use crate::util::{code, root, srmc, stderr, stdout, temp_dir};
 
 /// A copy of a built-in layout in `dir/layouts/`.
@@ -318,26 +319,7 @@ fn an_experiment_tests_setup_files_beside_the_papers() {
     assert_eq!(jobs, 6, "one file a job, in the jobs folder");
 
     // The row is what `srmc assess` gives on the same setup file.
-    let csv = text(&out.join("results.csv"));
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let at = header.iter().position(|h| *h == "learned_mean").unwrap();
-    let cells: Vec<&str> = csv
-        .lines()
-        .find(|l| l.starts_with("setups/home.toml,true,"))
-        .unwrap()
-        .split(',')
-        .collect();
-    let mean: f64 = cells[at].parse().unwrap();
-    let args = [
-        "assess",
-        rules.to_str().unwrap(),
-        "--setup",
-        home.to_str().unwrap(),
-    ];
-    let o = srmc(&[&args[..], &["--seeds", "1", "--noise"]].concat(), None);
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
-    let expected = format!("reward {mean:.3} ± ");
-    assert!(stdout(&o).contains(&expected), "{expected}\n{}", stdout(&o));
+    assess_reproduces_on(&out, "learned_mean", &rules, "setups/home.toml", &dir);
 
     // Other scenarios under the same name: their jobs are refused, not reused.
     let edited = text(&home).replace("max_steps = 1000", "max_steps = 800");
