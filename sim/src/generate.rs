@@ -461,21 +461,38 @@ pub struct SetupKeys<'a> {
 }
 
 /// The text of a setup file (the format of `crate::scenario`): the
-/// `comment` lines, the keys, then the scenarios.
+/// `comment` lines (control characters escaped, as TOML comments cannot
+/// hold them), the keys, then the scenarios.
 pub fn setup_text(comment: &[String], keys: &SetupKeys, scenarios: &[Placement]) -> String {
     let mut out = String::new();
     for line in comment {
-        let _ = writeln!(out, "# {line}");
+        out.push_str("# ");
+        for c in line.chars() {
+            if c.is_control() && c != '\t' {
+                out.extend(c.escape_debug());
+            } else {
+                out.push(c);
+            }
+        }
+        out.push('\n');
     }
     let _ = writeln!(
         out,
         "# Robots: [x m, y m, heading deg]; targets: [x m, y m]."
     );
-    let _ = writeln!(out, "id = {:?}\npurpose = {:?}", keys.id, keys.purpose);
+    let quoted = |s: &str| toml::Value::String(s.to_string()).to_string();
     let _ = writeln!(
         out,
-        "layout = {:?}\nmax_steps = {}\nseed = {}",
-        keys.layout, keys.max_steps, keys.seed
+        "id = {}\npurpose = {}",
+        quoted(keys.id),
+        quoted(keys.purpose)
+    );
+    let _ = writeln!(
+        out,
+        "layout = {}\nmax_steps = {}\nseed = {}",
+        quoted(keys.layout),
+        keys.max_steps,
+        keys.seed
     );
     for (robots, targets) in scenarios {
         let _ = writeln!(out, "\n[[scenario]]\nrobots = [");

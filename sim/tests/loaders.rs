@@ -90,18 +90,22 @@ proptest! {
         targets in 1usize..12,
         count in 1usize..4,
         seed in any::<u64>(),
+        id in "(?s).{0,12}",
+        comment in "(?s).{0,40}",
     ) {
         let layout = srm_sim::builtin_layout("6rooms.toml").unwrap();
         let placed = srm_sim::generate::scenarios(&layout, robots, targets, count, seed).unwrap();
         let keys = srm_sim::generate::SetupKeys {
-            id: "mine",
-            purpose: "learning",
+            id: &id,
+            purpose: &comment,
             layout: "6rooms.toml",
             max_steps: 700,
             seed,
         };
-        let text = srm_sim::generate::setup_text(&["a comment".to_string()], &keys, &placed);
+        let text = srm_sim::generate::setup_text(&[comment.clone()], &keys, &placed);
         let setup = parse_setup("mine.toml", &text, &|_| Ok(layout.clone())).unwrap();
+        prop_assert_eq!(&setup.id, &id);
+        prop_assert_eq!(&setup.purpose, &comment);
         prop_assert_eq!(setup.seed, Some(seed));
         prop_assert_eq!(setup.scenarios.len(), count);
         for (s, (poses, spots)) in setup.scenarios.iter().zip(&placed) {

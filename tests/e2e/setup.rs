@@ -150,6 +150,29 @@ fn layouts_and_flags_it_cannot_use_are_refused() {
         text(&layout),
         text(&root().join("examples/layouts/6rooms.toml"))
     );
+    // Any id and purpose go in as TOML strings.
+    let odd = "a \"home\"\t\u{1b}\\é";
+    let o = setup(
+        &layout,
+        &out,
+        &["--id", odd, "--purpose", "tests: 'quoted'"],
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let o = srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--setup",
+            out.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stdout(&o).starts_with(&format!("setup {odd} scenario 0,")),
+        "{}",
+        stdout(&o)
+    );
     for bad in [
         ["--scenarios", "0"],
         ["--targets", "1001"],

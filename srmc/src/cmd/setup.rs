@@ -118,28 +118,24 @@ pub fn run(args: Args) -> ExitCode {
         seed: args.seed,
     };
     let written = setup_text(&comment, &keys, &placed);
+    // Only what the loader reads back whole is written.
+    let name = args.out.display().to_string();
+    match srm_sim::parse_setup(&name, &written, &|_| Ok(layout.clone())) {
+        Ok(setup) if setup.scenarios.len() == args.scenarios => {}
+        _ => {
+            eprintln!("error: the setup generated for {name} does not read back whole");
+            return ExitCode::from(1);
+        }
+    }
     if let Err(e) = write_atomic(&args.out, written.as_bytes()) {
-        eprintln!("error: cannot write {}: {e}", args.out.display());
+        eprintln!("error: cannot write {name}: {e}");
         return ExitCode::from(2);
     }
-    // What the loaders read back is what was generated.
-    match world_files::read_setup(&args.out) {
-        Ok(setup) if setup.scenarios.len() == args.scenarios => {
-            eprintln!(
-                "wrote {}: setup `{id}`, {} scenarios of {} robots and {} targets",
-                args.out.display(),
-                args.scenarios,
-                args.robots,
-                args.targets
-            );
-            ExitCode::SUCCESS
-        }
-        Ok(_) => {
-            eprintln!("error: {} does not read back whole", args.out.display());
-            ExitCode::from(1)
-        }
-        Err(f) => f.report(args.color),
-    }
+    eprintln!(
+        "wrote {name}: setup `{id}`, {} scenarios of {} robots and {} targets",
+        args.scenarios, args.robots, args.targets
+    );
+    ExitCode::SUCCESS
 }
 
 /// `path` as the file `file` names it: relative to `file`'s folder where
