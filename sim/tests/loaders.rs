@@ -102,7 +102,7 @@ proptest! {
             max_steps: 700,
             seed,
         };
-        let text = srm_sim::generate::setup_text(&[comment.clone()], &keys, &placed);
+        let text = srm_sim::generate::setup_text(std::slice::from_ref(&comment), &keys, &placed);
         let setup = parse_setup("mine.toml", &text, &|_| Ok(layout.clone())).unwrap();
         prop_assert_eq!(&setup.id, &id);
         prop_assert_eq!(&setup.purpose, &comment);
