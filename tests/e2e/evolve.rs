@@ -23,6 +23,28 @@ pub fn evolve(config: &str, out: &Path, extra: &[&str]) -> std::process::Output 
     srmc(&args, None)
 }
 
+/// Starts `srmc evolve CONFIG --out OUT EXTRA -q` and kills it as soon as
+/// `OUT/file` exists (within a minute).
+pub fn kill_once_written(config: &str, out: &Path, extra: &[&str], file: &str) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_srmc"))
+        .args(["evolve", config, "--out", out.to_str().unwrap(), "-q"])
+        .args(extra)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    while !out.join(file).exists() {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "no {file} appeared"
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+}
+
 /// log.csv without its last column, the wall time.
 pub fn log_without_times(out: &Path) -> String {
     let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
@@ -204,23 +226,8 @@ fn a_killed_run_resumes_to_the_uninterrupted_result() {
     assert!(evolve(&config, &whole, &[]).status.success());
 
     let cut = dir.join("cut");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_srmc"))
-        .args(["evolve", &config, "--out", cut.to_str().unwrap(), "-q"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let started = Instant::now();
     // The outputs follow each checkpoint: the best so far, marked unfinished.
-    while !cut.join("best.srm").exists() {
-        assert!(
-            started.elapsed() < Duration::from_secs(60),
-            "no outputs appeared"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child.kill().unwrap();
-    child.wait().unwrap();
+    kill_once_written(&config, &cut, &[], "best.srm");
     let best = std::fs::read_to_string(cut.join("best.srm")).unwrap();
     assert!(best.contains("(the run is not finished)"), "{best}");
     assert!(cut.join("checkpoint.srmck").exists());

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use crate::evolve::{TINY, evolve, log_without_times, write_config};
+use crate::evolve::{TINY, evolve, kill_once_written, log_without_times, write_config};
 use crate::util::{srmc, stderr, stdout, temp_dir};
 
 fn read(path: &Path) -> Vec<u8> {
@@ -157,28 +157,8 @@ fn killed_runs_resume_to_the_uninterrupted_result() {
     assert!(evolve(&config, &whole, &["--runs", "2"]).status.success());
 
     let cut = dir.join("cut");
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_srmc"))
-        .args([
-            "evolve",
-            &config,
-            "--runs",
-            "2",
-            "--out",
-            cut.to_str().unwrap(),
-            "-q",
-        ])
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let started = std::time::Instant::now();
     // Killed in the first run, once it has a checkpoint.
-    while !cut.join("seed-5/best.srm").exists() {
-        assert!(started.elapsed().as_secs() < 60, "no outputs appeared");
-        std::thread::sleep(std::time::Duration::from_millis(2));
-    }
-    child.kill().unwrap();
-    child.wait().unwrap();
+    kill_once_written(&config, &cut, &["--runs", "2"], "seed-5/best.srm");
     let again = evolve(&config, &cut, &["--runs", "2"]);
     assert_eq!(again.status.code(), Some(1), "{}", stderr(&again));
     assert!(
