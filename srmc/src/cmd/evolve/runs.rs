@@ -28,8 +28,9 @@ pub fn runs_arg() -> clap::builder::RangedI64ValueParser<u16> {
 struct Run {
     seed: u64,
     generations: usize,
-    /// Its result, and the generation it is from.
-    result: (Rulebase, usize),
+    /// The generation its result is from, and that result's learning fitness.
+    generation: usize,
+    fitness: Option<f64>,
     /// Its result's mean on its own final choice's episodes.
     chosen: Option<f64>,
 }
@@ -48,6 +49,8 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
     check_folder(out, cx.args.fresh)?;
 
     let mut runs = Vec::with_capacity(n);
+    // Each run's result and the generation it is from, as the pick takes them.
+    let mut results: Vec<(Rulebase, usize)> = Vec::with_capacity(n);
     for k in 0..n {
         let config = run_config(base, k);
         let label = format!("seed {} (run {}/{n}): ", config.seed, k + 1);
@@ -62,9 +65,11 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
         runs.push(Run {
             seed: config.seed,
             generations: state.generation,
-            result: (rb.clone(), generation),
+            generation,
+            fitness: rb.fitness,
             chosen: state.choice.as_ref().map(|c| c.scored.mean),
         });
+        results.push((rb.clone(), generation));
     }
 
     let evaluator = learning::evaluator(base, &cx.dir, &cx.vocab)?;
@@ -75,7 +80,6 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
         cx.args.quiet,
     );
     bar.set_message(format!("comparing the results of {n} runs"));
-    let results: Vec<(Rulebase, usize)> = runs.iter().map(|r| r.result.clone()).collect();
     let count = |p: Progress| {
         if let Progress::Episode = p {
             bar.inc(1);
@@ -167,8 +171,8 @@ fn table(runs: &[Run], pick: &Pick) -> String {
             k + 1,
             r.seed,
             r.generations,
-            r.result.1,
-            figure(r.result.0.fitness),
+            r.generation,
+            figure(r.fitness),
             figure(r.chosen),
             k == pick.run
         );
