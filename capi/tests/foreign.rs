@@ -1,0 +1,288 @@
+//! The C interface from C (and Python, through `python/srm_robot.py`): the
+//! example controller builds and prints what the a priori rules decide, and
+//! random control steps replayed through the C functions give the Rust
+//! engine's decisions, tie breaks included. Needs a C compiler (`CC`, or
+//! `cc`) and `python3`, as every machine CI runs on has.
+
+#[path = "../../compiler/benches/support/rulegen.rs"]
+mod rulegen;
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use srm_compiler::check::{check_rule, check_source, standard_vocabulary};
+use srm_compiler::lower::lower;
+use srm_runtime::{Percept, Program, Scratch, decide};
+
+fn workspace() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The library this test was built with: cargo writes the crate's static
+/// and dynamic libraries beside the test binary's dependencies.
+fn library(file: &str) -> PathBuf {
+    let deps = std::env::current_exe()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .to_owned();
+    let lib = deps.join(file);
+    assert!(lib.exists(), "cargo did not build {}", lib.display());
+    lib
+}
+
+fn run(command: &mut Command) -> Output {
+    let out = command
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {command:?}: {e}"));
+    assert!(
+        out.status.success(),
+        "{command:?} failed ({}):\n{}{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Compiles and links a C program against `srm.h` and `libsrm.a`, warnings
+/// as errors.
+fn compile_c(source: &Path, dir: &Path) -> PathBuf {
+    let exe = dir.join(source.file_stem().unwrap());
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    run(Command::new(cc)
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-I"])
+        .arg(workspace().join("capi/include"))
+        .arg(source)
+        .arg(library("libsrm.a"))
+        .args(["-lm", "-lpthread", "-ldl", "-o"])
+        .arg(&exe));
+    exe
+}
+
+/// Writes `program` to `dir/rules.srmb`.
+fn write_program(program: &Program, dir: &Path) -> PathBuf {
+    let path = dir.join("rules.srmb");
+    std::fs::write(&path, program.to_bytes()).unwrap();
+    path
+}
+
+fn apriori() -> Program {
+    let text = std::fs::read_to_string(workspace().join("stdlib/apriori.srm")).unwrap();
+    let (_, checked) = check_source(&text, &|p| Err(format!("no file {p}")));
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    lower(&checked.rules, &checked.vocab)
+}
+
+#[test]
+fn the_example_controller_drives_by_the_apriori_rules() {
+    let dir = temp_dir("example");
+    let exe = compile_c(&workspace().join("capi/examples/robot.c"), &dir);
+    let rules = write_program(&apriori(), &dir);
+    let out = run(Command::new(&exe).arg(&rules));
+    assert_eq!(
+        String::from_utf8(out.stdout).unwrap(),
+        "8 rules\n\
+         ApproachSeenTarget: ApproachTarget (Speed = 0.5), by the track 2 m away at -20 deg\n\
+         AvoidNearRobot: AvoidObstacle (Speed = 0.1, Turn_rate = 30), by the track 0.9 m away at 25 deg\n\
+         ConsumeInGripper: ConsumeTarget\n"
+    );
+
+    // A file that is no program: the loader's reason, exit code 1.
+    let out = Command::new(&exe)
+        .arg(dir.join("missing.srmb"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).starts_with("error: cannot read `"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let not_program = dir.join("robot.c");
+    std::fs::copy(workspace().join("capi/examples/robot.c"), &not_program).unwrap();
+    let out = Command::new(&exe).arg(&not_program).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "error: not an srm program: the file does not start with `SRMB`\n"
+    );
+}
+
+/// A random rulebase of `n_rules` rules of the standard vocabulary.
+fn random_program(rng: &mut ChaCha8Rng, n_rules: usize) -> Program {
+    let vocab = standard_vocabulary();
+    let checked: Vec<_> = rulegen::rules(rng, &vocab, n_rules)
+        .iter()
+        .map(|r| check_rule(r, &vocab).unwrap())
+        .collect();
+    lower(&checked, &vocab)
+}
+
+/// A script of `steps` control steps for the replay programs, and the lines
+/// the Rust engine prints for it with ties broken by `seed`. Strengths are
+/// now and then replaced by few distinct values, so that ties are common;
+/// tracks are sometimes left unsorted, and a few calls have a bad id or
+/// length, which must be refused.
+fn script(rng: &mut ChaCha8Rng, program: &Program, seed: u64, steps: usize) -> (String, String) {
+    let vocab = standard_vocabulary();
+    let (n_sensors, n_attrs) = (program.n_sensors(), program.n_track_attrs());
+    let mut percept = Percept::new(n_sensors, n_attrs, 32);
+    let mut scratch = Scratch::new(program);
+    let mut ties = ChaCha8Rng::seed_from_u64(seed);
+    let (mut script, mut want) = (String::new(), String::new());
+    let numbers = |values: &[f64]| values.iter().map(|v| format!(" {v:?}")).collect::<String>();
+    for _ in 0..steps {
+        if rng.random_bool(0.1) {
+            let strengths: Vec<f64> = (0..program.n_rules())
+                .map(|_| [0.2, 0.5, 0.9][rng.random_range(0..3)])
+                .collect();
+            writeln!(script, "w{}", numbers(&strengths)).unwrap();
+            scratch.set_strengths(&strengths);
+        }
+        let n_tracks = rng.random_range(0..=12);
+        let view = rulegen::robot_percept(rng, &vocab, n_tracks);
+        for (s, v) in view.sensors.iter().enumerate() {
+            writeln!(script, "s {s} {v:?}").unwrap();
+        }
+        percept.sensors.copy_from_slice(&view.sensors);
+        writeln!(script, "c").unwrap();
+        percept.clear_tracks();
+        for t in 0..view.n_tracks() {
+            writeln!(script, "t{}", numbers(view.track(t))).unwrap();
+            percept.push_track(view.track(t));
+        }
+        if rng.random_bool(0.8) {
+            let attr = rng.random_range(0..n_attrs);
+            writeln!(script, "o {attr}").unwrap();
+            percept.sort_tracks_by(attr);
+        }
+        if rng.random_bool(0.05) {
+            // Refused, changing nothing: a sensor, attribute or length out of range.
+            let strengths = vec![0.5; program.n_rules() + 1];
+            writeln!(
+                script,
+                "s {n_sensors} 1\no {n_attrs}\nt 1\nw{}",
+                numbers(&strengths)
+            )
+            .unwrap();
+            want.push_str("refused\nrefused\nrefused\nrefused\n");
+        }
+        writeln!(script, "d").unwrap();
+        match decide(program, &percept, &mut ties, &mut scratch) {
+            Some(d) => {
+                let witness = d.witness.map_or(-1, |w| w as i64);
+                write!(want, "{} {} {witness}", d.rule, d.action).unwrap();
+                for p in program.params(d.rule) {
+                    write!(want, " {p}").unwrap();
+                }
+            }
+            None => want.push_str("none"),
+        }
+        want.push_str(" |");
+        for r in scratch.active_rules() {
+            write!(want, " {r}").unwrap();
+        }
+        want.push('\n');
+    }
+    (script, want)
+}
+
+/// Runs a replay program on `script`.
+fn replay(command: &mut Command, script: &str) -> String {
+    use std::io::Write;
+    let mut child = command
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot run {command:?}: {e}"));
+    let mut stdin = child.stdin.take().unwrap();
+    let text = script.to_owned();
+    let writer = std::thread::spawn(move || stdin.write_all(text.as_bytes()));
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap().unwrap();
+    assert!(
+        out.status.success(),
+        "{command:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Compares a replay's lines with the Rust engine's, numbers as numbers
+/// (the C replay prints parameters with `%.17g`), naming the first that
+/// differs.
+fn assert_same_decisions(got: &str, want: &str, what: &str) {
+    let words = |line: &str| -> Vec<String> {
+        let number = |w: &str| w.parse::<f64>().map(|v| format!("{v:?}"));
+        line.split(' ')
+            .map(|w| number(w).unwrap_or_else(|_| w.to_owned()))
+            .collect()
+    };
+    let (got, want): (Vec<_>, Vec<_>) = (got.lines().collect(), want.lines().collect());
+    for (i, (g, w)) in got.iter().zip(&want).enumerate() {
+        assert_eq!(words(g), words(w), "{what}: line {} differs", i + 1);
+    }
+    assert_eq!(got.len(), want.len(), "{what}: line counts");
+}
+
+#[test]
+fn c_decides_as_the_rust_engine() {
+    let dir = temp_dir("replay-c");
+    let exe = compile_c(&workspace().join("capi/tests/replay.c"), &dir);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut fired = 0;
+    for (i, n_rules) in [1, 8, 64, 100].into_iter().enumerate() {
+        let program = random_program(&mut rng, n_rules);
+        let rules = write_program(&program, &dir);
+        let seed = 100 + i as u64;
+        let (script, want) = script(&mut rng, &program, seed, 400);
+        let got = replay(
+            Command::new(&exe).arg(&rules).arg(seed.to_string()),
+            &script,
+        );
+        assert_same_decisions(&got, &want, &format!("{n_rules} rules"));
+        fired += want.lines().filter(|l| !l.starts_with("none")).count();
+    }
+    assert!(fired > 400, "only {fired} decisions fired a rule");
+}
+
+/// The names of the `srm_` functions in `text`, each followed by `(`:
+/// definitions in Rust (`extern "C" fn srm_x(`), declarations in C.
+fn functions(text: &str, after: &str) -> std::collections::BTreeSet<String> {
+    text.match_indices(after)
+        .map(|(i, _)| &text[i + after.len()..])
+        .filter_map(|rest| {
+            let name = rest.split('(').next()?;
+            let ok =
+                name.starts_with("srm_") && name.chars().all(|c| c.is_alphanumeric() || c == '_');
+            ok.then(|| name.to_owned())
+        })
+        .collect()
+}
+
+#[test]
+fn the_header_declares_every_exported_function() {
+    let rust = std::fs::read_to_string(workspace().join("capi/src/ffi.rs")).unwrap();
+    let header = std::fs::read_to_string(workspace().join("capi/include/srm.h")).unwrap();
+    let defined = functions(&rust, "extern \"C\" fn ");
+    // Declarations only, not the usage in comments.
+    let code: String = header
+        .split("/*")
+        .map(|part| part.split_once("*/").map_or(part, |(_, after)| after))
+        .collect();
+    let declared = functions(&code.replace('*', " "), " ");
+    assert!(defined.len() >= 25, "{defined:?}");
+    assert_eq!(defined, declared);
+}
