@@ -81,6 +81,7 @@ int srm_set_sensor(srm_robot *robot, int32_t sensor, double value);
 void srm_clear_tracks(srm_robot *robot);
 int srm_push_track(srm_robot *robot, const double *values, size_t n);
 int srm_sort_tracks_by(srm_robot *robot, int32_t attr);
+int32_t srm_n_tracks(const srm_robot *robot);
 /* Attribute `attr` of track `track` in percept order (after sorting), as
  * the witness of a decision indexes it; NaN for no such track. */
 double srm_track(const srm_robot *robot, int32_t track, int32_t attr);

@@ -436,6 +436,16 @@ pub unsafe extern "C" fn srm_sort_tracks_by(robot: *mut Robot, attr: i32) -> i32
     status(robot.and_then(|r| r.sort_tracks_by(id_in(attr)?)))
 }
 
+/// The number of tracks pushed since the last `srm_clear_tracks`.
+///
+/// # Safety
+/// As the module's.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn srm_n_tracks(robot: *const Robot) -> i32 {
+    // SAFETY: the caller's pointer.
+    unsafe { count(robot, Robot::n_tracks) }
+}
+
 /// Attribute `attr` of track `track`, in percept order (after sorting, as
 /// a decision's witness indexes it); NaN for no such track or attribute.
 ///

@@ -96,6 +96,11 @@ impl Robot {
         (attr < self.percept.stride()).then(|| self.percept.sort_tracks_by(attr))
     }
 
+    /// The number of tracks pushed since they were last cleared.
+    pub fn n_tracks(&self) -> usize {
+        self.percept.n_tracks()
+    }
+
     /// Attribute `attr` of track `track`, in percept order.
     pub fn track_value(&self, track: usize, attr: usize) -> Option<f64> {
         let p = &self.percept;

@@ -126,7 +126,9 @@ fn a_robot_names_its_vocabulary_and_decides() {
         assert_eq!(srm_strength(robot, 1), 0.9);
 
         // Tracks cleared, nothing for the approach.
+        assert_eq!(srm_n_tracks(robot), 2);
         srm_clear_tracks(robot);
+        assert_eq!(srm_n_tracks(robot), 0);
         assert!(srm_track(robot, 0, range).is_nan());
         srm_robot_free(robot);
     }

@@ -1,7 +1,8 @@
-//! The C interface from C (and Python, through `python/srm_robot.py`): the
-//! example controller builds and prints what the a priori rules decide, and
-//! random control steps replayed through the C functions give the Rust
-//! engine's decisions, tie breaks included. Needs a C compiler (`CC`, or
+//! The C interface from C and from Python (`python/srm_robot.py`): the
+//! example controller builds and prints what the a priori rules decide, the
+//! header declares what the library exports, and random control steps
+//! replayed through either give the Rust engine's decisions, tie breaks
+//! included. Needs a C compiler (`CC`, or
 //! `cc`) and `python3`, as every machine CI runs on has.
 
 #[path = "../../compiler/benches/support/rulegen.rs"]
@@ -84,19 +85,43 @@ fn apriori() -> Program {
     lower(&checked.rules, &checked.vocab)
 }
 
+/// What both example controllers print for the a priori rules.
+const EXAMPLE_OUTPUT: &str = "8 rules\n\
+    ApproachSeenTarget: ApproachTarget (Speed = 0.5), by the track 2 m away at -20 deg\n\
+    AvoidNearRobot: AvoidObstacle (Speed = 0.1, Turn_rate = 30), by the track 0.9 m away at 25 deg\n\
+    ConsumeInGripper: ConsumeTarget\n";
+
+#[test]
+fn the_python_example_controller_prints_as_the_c_one() {
+    let dir = temp_dir("example-python");
+    let rules = write_program(&apriori(), &dir);
+    let out = run(Command::new("python3")
+        .env("PYTHONPATH", workspace().join("capi/python"))
+        .arg(workspace().join("capi/examples/robot.py"))
+        .arg(&rules)
+        .arg(library("libsrm.so")));
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), EXAMPLE_OUTPUT);
+    let out = Command::new("python3")
+        .env("PYTHONPATH", workspace().join("capi/python"))
+        .arg(workspace().join("capi/examples/robot.py"))
+        .arg(workspace().join("capi/examples/robot.py"))
+        .arg(library("libsrm.so"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "error: not an srm program: the file does not start with `SRMB`\n"
+    );
+}
+
 #[test]
 fn the_example_controller_drives_by_the_apriori_rules() {
     let dir = temp_dir("example");
     let exe = compile_c(&workspace().join("capi/examples/robot.c"), &dir);
     let rules = write_program(&apriori(), &dir);
     let out = run(Command::new(&exe).arg(&rules));
-    assert_eq!(
-        String::from_utf8(out.stdout).unwrap(),
-        "8 rules\n\
-         ApproachSeenTarget: ApproachTarget (Speed = 0.5), by the track 2 m away at -20 deg\n\
-         AvoidNearRobot: AvoidObstacle (Speed = 0.1, Turn_rate = 30), by the track 0.9 m away at 25 deg\n\
-         ConsumeInGripper: ConsumeTarget\n"
-    );
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), EXAMPLE_OUTPUT);
 
     // A file that is no program: the loader's reason, exit code 1.
     let out = Command::new(&exe)
@@ -237,25 +262,41 @@ fn assert_same_decisions(got: &str, want: &str, what: &str) {
     assert_eq!(got.len(), want.len(), "{what}: line counts");
 }
 
-#[test]
-fn c_decides_as_the_rust_engine() {
-    let dir = temp_dir("replay-c");
-    let exe = compile_c(&workspace().join("capi/tests/replay.c"), &dir);
+/// Replays random scripts through `replayer`, run with the rules' path and
+/// the seed as its last two arguments, on random rulebases of 1 to 100
+/// rules, and compares with the Rust engine.
+fn decides_as_the_rust_engine(dir: &Path, replayer: impl Fn() -> Command) {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut fired = 0;
     for (i, n_rules) in [1, 8, 64, 100].into_iter().enumerate() {
         let program = random_program(&mut rng, n_rules);
-        let rules = write_program(&program, &dir);
+        let rules = write_program(&program, dir);
         let seed = 100 + i as u64;
         let (script, want) = script(&mut rng, &program, seed, 400);
-        let got = replay(
-            Command::new(&exe).arg(&rules).arg(seed.to_string()),
-            &script,
-        );
+        let got = replay(replayer().arg(&rules).arg(seed.to_string()), &script);
         assert_same_decisions(&got, &want, &format!("{n_rules} rules"));
         fired += want.lines().filter(|l| !l.starts_with("none")).count();
     }
     assert!(fired > 400, "only {fired} decisions fired a rule");
+}
+
+#[test]
+fn c_decides_as_the_rust_engine() {
+    let dir = temp_dir("replay-c");
+    let exe = compile_c(&workspace().join("capi/tests/replay.c"), &dir);
+    decides_as_the_rust_engine(&dir, || Command::new(&exe));
+}
+
+#[test]
+fn python_decides_as_the_rust_engine() {
+    let dir = temp_dir("replay-python");
+    decides_as_the_rust_engine(&dir, || {
+        let mut python = Command::new("python3");
+        python
+            .arg(workspace().join("capi/tests/replay.py"))
+            .arg(library("libsrm.so"));
+        python
+    });
 }
 
 /// The names of the `srm_` functions in `text`, each followed by `(`:
