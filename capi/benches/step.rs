@@ -1,0 +1,100 @@
+//! A whole control step (set the sensors, refill the tracks, sort them by
+//! range, decide) through the C functions against the same step on
+//! `srm-runtime` directly: what the C interface costs. Random rulebases of
+//! 8 and 64 rules of the standard vocabulary, 10 tracks, each iteration on
+//! the next of 1024 different percepts. `cargo bench -p srm-capi`.
+
+#[path = "../../compiler/benches/support/rulegen.rs"]
+mod rulegen;
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use srm::SrmDecision;
+use srm::ffi::*;
+use srm_compiler::check::{check_rule, standard_vocabulary};
+use srm_compiler::lower::lower;
+use srm_runtime::{Percept, Program, Scratch, decide};
+
+const PERCEPTS: usize = 1024;
+const TRACKS: usize = 10;
+
+fn program(rng: &mut ChaCha8Rng, n_rules: usize) -> Program {
+    let vocab = standard_vocabulary();
+    let checked: Vec<_> = rulegen::rules(rng, &vocab, n_rules)
+        .iter()
+        .map(|r| check_rule(r, &vocab).unwrap())
+        .collect();
+    lower(&checked, &vocab)
+}
+
+fn steps(c: &mut Criterion) {
+    let mut group = c.benchmark_group("control step");
+    group
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(2));
+    let vocab = standard_vocabulary();
+    let range = vocab.track("Range").unwrap();
+    for n in [8, 64] {
+        let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
+        let program = program(&mut rng, n);
+        let views: Vec<Percept> = (0..PERCEPTS)
+            .map(|_| rulegen::robot_percept(&mut rng, &vocab, TRACKS))
+            .collect();
+
+        let mut percept = Percept::new(program.n_sensors(), program.n_track_attrs(), 64);
+        let mut scratch = Scratch::new(&program);
+        let mut ties = ChaCha8Rng::seed_from_u64(1);
+        let mut i = 0;
+        group.bench_function(BenchmarkId::new("srm-runtime", format!("{n} rules")), |b| {
+            b.iter(|| {
+                i = (i + 1) % PERCEPTS;
+                let view = black_box(&views[i]);
+                percept.sensors.copy_from_slice(&view.sensors);
+                percept.clear_tracks();
+                for t in 0..view.n_tracks() {
+                    percept.push_track(view.track(t));
+                }
+                percept.sort_tracks_by(range);
+                black_box(decide(&program, &percept, &mut ties, &mut scratch))
+            })
+        });
+
+        let bytes = program.to_bytes();
+        let mut d = SrmDecision {
+            rule: 0,
+            action: 0,
+            witness: 0,
+            n_params: 0,
+            params: std::ptr::null(),
+        };
+        // SAFETY: valid slices and buffers; the robot is freed once, below.
+        unsafe {
+            let robot = srm_robot_load(bytes.as_ptr(), bytes.len(), 1, std::ptr::null_mut(), 0);
+            assert!(!robot.is_null());
+            group.bench_function(BenchmarkId::new("C interface", format!("{n} rules")), |b| {
+                b.iter(|| {
+                    i = (i + 1) % PERCEPTS;
+                    let view = black_box(&views[i]);
+                    for (s, &v) in view.sensors.iter().enumerate() {
+                        srm_set_sensor(robot, s as i32, v);
+                    }
+                    srm_clear_tracks(robot);
+                    for t in 0..view.n_tracks() {
+                        srm_push_track(robot, view.track(t).as_ptr(), view.stride());
+                    }
+                    srm_sort_tracks_by(robot, range as i32);
+                    black_box(srm_decide(robot, &mut d))
+                })
+            });
+            srm_robot_free(robot);
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, steps);
+criterion_main!(benches);
