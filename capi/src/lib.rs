@@ -11,7 +11,8 @@
 //! and parameters, and the track it steers by. The decisions are the Rust
 //! engine's, tie breaks included (a ChaCha8 stream of the seed given at
 //! load). `examples/robot.c` is a complete controller step;
-//! `python/srm_robot.py` wraps the library for Python with `ctypes`.
+//! `include/srm.hpp` wraps the library for C++ and `python/srm_robot.py`
+//! for Python (`ctypes`), each with its example.
 //!
 //! - [`robot`]: one robot's engine, percept and tie-break stream, in Rust;
 //! - [`ffi`]: the C functions, which check every pointer and id.

@@ -1,8 +1,8 @@
-//! The C interface from C and from Python (`python/srm_robot.py`): the
-//! example controller builds and prints what the a priori rules decide, the
-//! header declares what the library exports, and random control steps
-//! replayed through either give the Rust engine's decisions, tie breaks
-//! included. Needs a C compiler (`CC`, or
+//! The C interface from C, from C++ (`include/srm.hpp`) and from Python
+//! (`python/srm_robot.py`): the three example controllers print what the a
+//! priori rules decide, the header declares what the library exports, and
+//! random control steps replayed through each give the Rust engine's
+//! decisions, tie breaks included. Needs a C compiler (`CC`, or
 //! `cc`) and `python3`, as every machine CI runs on has.
 
 #[path = "../../compiler/benches/support/rulegen.rs"]
@@ -56,13 +56,16 @@ fn run(command: &mut Command) -> Output {
     out
 }
 
-/// Compiles and links a C program against `srm.h` and `libsrm.a`, warnings
-/// as errors.
+/// Compiles and links a C (`.c`, C99) or C++ (`.cpp`, C++17) program
+/// against `include/` and `libsrm.a`, warnings as errors.
 fn compile_c(source: &Path, dir: &Path) -> PathBuf {
     let exe = dir.join(source.file_stem().unwrap());
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
-    run(Command::new(cc)
-        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-I"])
+    let (compiler, std) = match source.extension().and_then(|e| e.to_str()) {
+        Some("cpp") => (std::env::var("CXX").unwrap_or_else(|_| "c++".into()), "-std=c++17"),
+        _ => (std::env::var("CC").unwrap_or_else(|_| "cc".into()), "-std=c99"),
+    };
+    run(Command::new(compiler)
+        .args([std, "-Wall", "-Wextra", "-Werror", "-I"])
         .arg(workspace().join("capi/include"))
         .arg(source)
         .arg(library("libsrm.a"))
@@ -108,6 +111,21 @@ fn the_python_example_controller_prints_as_the_c_one() {
         .arg(library("libsrm.so"))
         .output()
         .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "error: not an srm program: the file does not start with `SRMB`\n"
+    );
+}
+
+#[test]
+fn the_cpp_example_controller_prints_as_the_c_one() {
+    let dir = temp_dir("example-cpp");
+    let exe = compile_c(&workspace().join("capi/examples/robot.cpp"), &dir);
+    let rules = write_program(&apriori(), &dir);
+    let out = run(Command::new(&exe).arg(&rules));
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), EXAMPLE_OUTPUT);
+    let out = Command::new(&exe).arg(&exe).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(
         String::from_utf8_lossy(&out.stderr),
@@ -284,6 +302,13 @@ fn decides_as_the_rust_engine(dir: &Path, replayer: impl Fn() -> Command) {
 fn c_decides_as_the_rust_engine() {
     let dir = temp_dir("replay-c");
     let exe = compile_c(&workspace().join("capi/tests/replay.c"), &dir);
+    decides_as_the_rust_engine(&dir, || Command::new(&exe));
+}
+
+#[test]
+fn cpp_decides_as_the_rust_engine() {
+    let dir = temp_dir("replay-cpp");
+    let exe = compile_c(&workspace().join("capi/tests/replay.cpp"), &dir);
     decides_as_the_rust_engine(&dir, || Command::new(&exe));
 }
 
