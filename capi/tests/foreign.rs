@@ -61,8 +61,14 @@ fn run(command: &mut Command) -> Output {
 fn compile_c(source: &Path, dir: &Path) -> PathBuf {
     let exe = dir.join(source.file_stem().unwrap());
     let (compiler, std) = match source.extension().and_then(|e| e.to_str()) {
-        Some("cpp") => (std::env::var("CXX").unwrap_or_else(|_| "c++".into()), "-std=c++17"),
-        _ => (std::env::var("CC").unwrap_or_else(|_| "cc".into()), "-std=c99"),
+        Some("cpp") => (
+            std::env::var("CXX").unwrap_or_else(|_| "c++".into()),
+            "-std=c++17",
+        ),
+        _ => (
+            std::env::var("CC").unwrap_or_else(|_| "cc".into()),
+            "-std=c99",
+        ),
     };
     run(Command::new(compiler)
         .args([std, "-Wall", "-Wextra", "-Werror", "-I"])
