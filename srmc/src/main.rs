@@ -42,6 +42,8 @@ enum Command {
     /// Explain what the rules decide in one state, and why.
     Explain(cmd::explain::Args),
     Fmt(cmd::fmt::Args),
+    /// Serve editors: a language server for rule files (diagnostics, formatting, hover, completion) on standard input and output.
+    Lsp(cmd::lsp::Args),
     /// Write a setup file of scenarios generated on a layout file, to simulate, assess and learn on.
     Setup(cmd::setup::Args),
     /// Run one simulated episode with a rulebase and report the reward.
@@ -59,6 +61,7 @@ fn main() -> ExitCode {
         Command::Experiment(args) => cmd::experiment::run(args),
         Command::Explain(args) => cmd::explain::run(args),
         Command::Fmt(args) => cmd::fmt::run(args),
+        Command::Lsp(args) => cmd::lsp::run(args),
         Command::Setup(args) => cmd::setup::run(args),
         Command::Sim(args) => cmd::sim::run(args),
     }

@@ -10,6 +10,7 @@ mod evolve_runs;
 mod experiment;
 mod explain;
 mod fmt;
+mod lsp;
 mod readme;
 mod setup;
 mod sim;

@@ -14,7 +14,7 @@
 //! are not checked; a broken declaration is reported once and the rules
 //! using its name are left unchecked without an error of their own.
 
-mod describe;
+pub mod describe;
 mod lint;
 mod rule;
 pub mod suggest;

@@ -11,5 +11,6 @@ pub mod evolve;
 pub mod experiment;
 pub mod explain;
 pub mod fmt;
+pub mod lsp;
 pub mod setup;
 pub mod sim;

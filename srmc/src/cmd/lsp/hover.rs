@@ -1,0 +1,266 @@
+//! What a name under the cursor means: a sensor, track attribute, value,
+//! action or parameter as the vocabulary declares it (type, range, unit, and
+//! the comment beside or above its declaration), or a rule's strength and
+//! action.
+
+use srm_compiler::ast::{self, Conjunct, Ident, Item, Span, Value};
+use srm_compiler::check::describe;
+use srm_compiler::vocab::{ActionDef, Feature, FeatureType, Vocabulary};
+
+/// The span of the name at byte `offset` of `file` and its description in
+/// Markdown; `sources` are the texts to find declarations' comments in (the
+/// file's own, then its vocabulary's).
+pub fn at(
+    file: &ast::File,
+    vocab: &Vocabulary,
+    sources: &[&str],
+    offset: usize,
+) -> Option<(Span, String)> {
+    let words = Words { vocab, sources };
+    file.items.iter().find_map(|item| match item {
+        Item::Rule(r) => words.rule(r, offset),
+        Item::Sensor(d) if holds(&d.name, offset) => words.feature(
+            "SENSOR",
+            vocab.sensors.iter().find(|f| f.name == d.name.name)?,
+            &d.name,
+        ),
+        Item::Track(d) if holds(&d.name, offset) => words.feature(
+            "TRACK",
+            vocab.tracks.iter().find(|f| f.name == d.name.name)?,
+            &d.name,
+        ),
+        Item::Action(a) if holds(&a.name, offset) => {
+            words.action(&vocab.actions[vocab.action(&a.name.name)?], &a.name)
+        }
+        Item::Use(u) if u.span.start <= offset && offset <= u.span.end => Some((
+            u.span.clone(),
+            format!(
+                "vocabulary `{}`: {} sensors, {} track attributes, {} actions",
+                vocab.platform,
+                vocab.sensors.len(),
+                vocab.tracks.len(),
+                vocab.actions.len()
+            ),
+        )),
+        _ => None,
+    })
+}
+
+fn holds(id: &Ident, offset: usize) -> bool {
+    id.span.start <= offset && offset <= id.span.end
+}
+
+struct Words<'a> {
+    vocab: &'a Vocabulary,
+    sources: &'a [&'a str],
+}
+
+impl Words<'_> {
+    fn rule(&self, r: &ast::Rule, offset: usize) -> Option<(Span, String)> {
+        if holds(&r.name, offset) {
+            let text = format!(
+                "rule `{}`, strength {}: `Action = {}` when its condition holds and no stronger \
+                 rule's does",
+                r.name.name,
+                describe::num(r.strength.value),
+                r.action.name.name
+            );
+            return Some((r.name.span.clone(), text));
+        }
+        if let Some(found) = self.conjuncts(&r.condition, false, offset) {
+            return Some(found);
+        }
+        let action = self
+            .vocab
+            .action(&r.action.name.name)
+            .map(|a| &self.vocab.actions[a]);
+        if holds(&r.action.name, offset) {
+            return self.action(action?, &r.action.name);
+        }
+        let arg = r.action.args.iter().find(|a| holds(&a.name, offset))?;
+        let param = action?.params.iter().find(|p| p.name == arg.name.name)?;
+        let text = format!(
+            "{}\n\nparameter of `{}`",
+            code(&format!("{} : {}", param.name, describe::ty(param))),
+            r.action.name.name
+        );
+        Some((arg.name.span.clone(), text))
+    }
+
+    /// Within a condition: sensors at top level, track attributes inside
+    /// `EXIST`, and the values they are tested against.
+    fn conjuncts(
+        &self,
+        body: &[Conjunct],
+        in_exist: bool,
+        offset: usize,
+    ) -> Option<(Span, String)> {
+        body.iter().find_map(|c| match c {
+            Conjunct::Exist(e) => self.conjuncts(&e.body, true, offset),
+            Conjunct::Pred(p) => {
+                let features = if in_exist {
+                    &self.vocab.tracks
+                } else {
+                    &self.vocab.sensors
+                };
+                let feature = features.iter().find(|f| f.name == p.feature.name)?;
+                if holds(&p.feature, offset) {
+                    let kind = if in_exist { "TRACK" } else { "SENSOR" };
+                    return self.feature(kind, feature, &p.feature);
+                }
+                let value = match &p.value {
+                    Value::Ident(id) => Some(id),
+                    Value::Set { items, .. } => items.iter().find(|id| holds(id, offset)),
+                    Value::Number(_) | Value::Interval { .. } => None,
+                }
+                .filter(|id| holds(id, offset))?;
+                let text = match &feature.ty {
+                    FeatureType::Enum(values) => format!(
+                        "value {} of `{}`, one of {}",
+                        values.iter().position(|v| *v == value.name)?,
+                        feature.name,
+                        values
+                            .iter()
+                            .map(|v| format!("`{v}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                    FeatureType::Bool => format!("`{}` is a bool", feature.name),
+                    _ => return None,
+                };
+                Some((value.span.clone(), text))
+            }
+        })
+    }
+
+    fn feature(&self, kind: &str, f: &Feature, at: &Ident) -> Option<(Span, String)> {
+        let role = match kind {
+            "SENSOR" => "the robot's own sensor, tested outside `EXIST`",
+            _ => "an attribute of every track, tested inside `EXIST ( ... )`",
+        };
+        let text = format!(
+            "{}\n\n{role}; vocabulary `{}`{}",
+            code(&format!("{kind} {} : {}", f.name, describe::ty(f))),
+            self.vocab.platform,
+            self.comment(kind, &f.name)
+        );
+        Some((at.span.clone(), text))
+    }
+
+    fn action(&self, a: &ActionDef, at: &Ident) -> Option<(Span, String)> {
+        let params: Vec<String> = a
+            .params
+            .iter()
+            .map(|p| format!("{} : {}", p.name, describe::ty(p)))
+            .collect();
+        let mut decl = format!("ACTION {}", a.name);
+        if !params.is_empty() {
+            decl.push_str(&format!(" ({})", params.join(", ")));
+        }
+        if let Some(needs) = &a.needs {
+            decl.push_str(&format!(
+                " NEEDS EXIST ({})",
+                describe::conj(needs, &self.vocab.tracks)
+            ));
+        }
+        let steers = if a.needs.is_some() {
+            "; steers to the nearest track of the rule's `EXIST` group that implies its `NEEDS`"
+        } else {
+            ""
+        };
+        let text = format!(
+            "{}\n\nan action of vocabulary `{}`{steers}{}",
+            code(&decl),
+            self.vocab.platform,
+            self.comment("ACTION", &a.name)
+        );
+        Some((at.span.clone(), text))
+    }
+
+    /// The comment beside a declaration, or the comment lines just above it,
+    /// in the first source that declares `name`, as a paragraph.
+    fn comment(&self, kind: &str, name: &str) -> String {
+        for source in self.sources {
+            let lines: Vec<&str> = source.lines().collect();
+            let declares = |line: &str| {
+                let mut words = line.split(|c: char| c.is_whitespace() || c == '(' || c == ':');
+                words.next() == Some(kind) && words.find(|w| !w.is_empty()) == Some(name)
+            };
+            let Some(i) = lines.iter().position(|l| declares(l)) else {
+                continue;
+            };
+            if let Some((_, beside)) = lines[i].split_once("//") {
+                return format!("\n\n{}", beside.trim());
+            }
+            let above: Vec<&str> = lines[..i]
+                .iter()
+                .rev()
+                .map_while(|l| l.trim().strip_prefix("//"))
+                .map(str::trim)
+                .collect();
+            return if above.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "\n\n{}",
+                    above.into_iter().rev().collect::<Vec<_>>().join(" ")
+                )
+            };
+        }
+        String::new()
+    }
+}
+
+fn code(text: &str) -> String {
+    format!("```srm\n{text}\n```")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use srm_compiler::check::check_source;
+    use srm_compiler::vocab::STANDARD_SOURCE;
+
+    const RULES: &str = "RULE Go (strength = 0.8)\n\
+        IF    Stall = false AND\n\
+        EXIST ( Identity = {Target, Robot} AND Range < 2 )\n\
+        THEN  Action = ApproachTarget (Speed = 0.5)\n";
+
+    fn hover(word: &str, nth: usize) -> String {
+        let (file, checked) = check_source(RULES, &|p| Err(format!("no file {p}")));
+        let offset = RULES.match_indices(word).nth(nth).unwrap().0 + 1;
+        let (span, text) = at(&file, &checked.vocab, &[RULES, STANDARD_SOURCE], offset).unwrap();
+        assert_eq!(&RULES[span], word);
+        text
+    }
+
+    #[test]
+    fn names_are_described_as_declared() {
+        assert_eq!(
+            hover("Stall", 0),
+            "```srm\nSENSOR Stall : bool\n```\n\nthe robot's own sensor, tested outside `EXIST`; \
+             vocabulary `Pioneer3AT`\n\nthe last motion was blocked by a collision"
+        );
+        assert!(hover("Range", 0).starts_with("```srm\nTRACK Range : real [0, 4] m\n```"));
+        assert_eq!(
+            hover("Robot", 0),
+            "value 0 of `Identity`, one of `Robot`, `Target`, `Obstacle`, `Opening`"
+        );
+        let action = hover("ApproachTarget", 0);
+        assert!(
+            action.starts_with(
+                "```srm\nACTION ApproachTarget (Speed : real [0, 0.7] m/s) NEEDS EXIST (Identity = Target)\n```"
+            ),
+            "{action}"
+        );
+        assert!(hover("Speed", 0).contains("Speed : real [0, 0.7] m/s"));
+        assert!(hover("Go", 0).starts_with("rule `Go`, strength 0.8"));
+    }
+
+    #[test]
+    fn nothing_between_names() {
+        let (file, checked) = check_source(RULES, &|p| Err(format!("no file {p}")));
+        let offset = RULES.find("0.8").unwrap();
+        assert_eq!(at(&file, &checked.vocab, &[RULES], offset), None);
+    }
+}

@@ -1,0 +1,342 @@
+//! `srmc lsp`: a language server for `.srm` rule files, over standard input
+//! and output, for any editor that speaks the Language Server Protocol.
+//!
+//! It checks every open file as it is typed and publishes the diagnostics
+//! `srmc check` reports (code, message, range, related places); formats a
+//! file as `srmc fmt` does; describes the name under the cursor (a sensor's
+//! type, range, unit and comment; an action's parameters and `NEEDS`); and
+//! completes sensors, track attributes, values, actions and parameters where
+//! each may stand. A `USE "vocab.srm"` that names an open file reads the
+//! editor's text of it, so editing a vocabulary re-checks the rules using it.
+
+mod complete;
+mod diagnostics;
+mod hover;
+mod text;
+
+use std::collections::BTreeMap;
+use std::error::Error;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};
+use lsp_types as lsp;
+use srm_compiler::ast::{self, Item, UseTarget};
+use srm_compiler::check::{Checked, check_source};
+use srm_compiler::vocab::STANDARD_SOURCE;
+
+use crate::load::Source;
+use text::{Encoding, LineIndex};
+
+/// Serve editors: a language server for rule files on standard input and output.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Talk over standard input and output (the only transport; accepted
+    /// because editors pass it).
+    #[arg(long)]
+    stdio: bool,
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let _ = args.stdio;
+    let (connection, io_threads) = Connection::stdio();
+    if let Err(e) = serve(&connection) {
+        eprintln!("error: srmc lsp: {e}");
+        return ExitCode::from(1);
+    }
+    drop(connection);
+    match io_threads.join() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: srmc lsp: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+type Failure = Box<dyn Error + Send + Sync>;
+
+/// A request's answer: its result, or the protocol's error code and a message.
+type Answer<R> = Result<R, (ErrorCode, String)>;
+
+/// Runs the protocol on `connection` until the client shuts it down.
+pub fn serve(connection: &Connection) -> Result<(), Failure> {
+    let (id, params) = connection.initialize_start()?;
+    let params: lsp::InitializeParams = serde_json::from_value(params)?;
+    let offered = params
+        .capabilities
+        .general
+        .and_then(|g| g.position_encodings);
+    let encoding = Encoding::negotiate(offered.as_deref());
+    let result = lsp::InitializeResult {
+        capabilities: capabilities(encoding),
+        server_info: Some(lsp::ServerInfo {
+            name: "srmc".to_string(),
+            version: Some(env!("CARGO_PKG_VERSION").to_string()),
+        }),
+    };
+    connection.initialize_finish(id, serde_json::to_value(result)?)?;
+    let mut server = Server {
+        encoding,
+        docs: BTreeMap::new(),
+    };
+    for message in &connection.receiver {
+        match message {
+            Message::Request(request) => {
+                if connection.handle_shutdown(&request)? {
+                    return Ok(());
+                }
+                connection.sender.send(server.respond(request).into())?;
+            }
+            Message::Notification(n) => {
+                for out in server.notify(n) {
+                    connection.sender.send(out.into())?;
+                }
+            }
+            Message::Response(_) => {}
+        }
+    }
+    Ok(())
+}
+
+fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
+    lsp::ServerCapabilities {
+        position_encoding: Some(encoding.kind()),
+        text_document_sync: Some(lsp::TextDocumentSyncCapability::Options(
+            lsp::TextDocumentSyncOptions {
+                open_close: Some(true),
+                change: Some(lsp::TextDocumentSyncKind::FULL),
+                save: Some(lsp::TextDocumentSyncSaveOptions::Supported(true)),
+                ..Default::default()
+            },
+        )),
+        hover_provider: Some(lsp::HoverProviderCapability::Simple(true)),
+        completion_provider: Some(lsp::CompletionOptions {
+            trigger_characters: Some(vec!["(".into(), "{".into(), ",".into(), "=".into()]),
+            ..Default::default()
+        }),
+        document_formatting_provider: Some(lsp::OneOf::Left(true)),
+        ..Default::default()
+    }
+}
+
+/// An open file: the editor's text of it.
+struct Document {
+    uri: lsp::Url,
+    version: i32,
+    text: String,
+}
+
+impl Document {
+    /// The file's path, for a `file:` URI.
+    fn path(&self) -> Option<PathBuf> {
+        self.uri.to_file_path().ok()
+    }
+
+    /// As a source for the checker: `USE` paths are relative to its folder.
+    fn source(&self) -> Source {
+        let path = self.path();
+        let dir = path
+            .as_deref()
+            .and_then(Path::parent)
+            .unwrap_or(Path::new("."));
+        Source {
+            name: path
+                .as_ref()
+                .map_or(self.uri.to_string(), |p| p.display().to_string()),
+            dir: dir.to_path_buf(),
+            text: self.text.clone(),
+        }
+    }
+}
+
+struct Server {
+    encoding: Encoding,
+    docs: BTreeMap<lsp::Url, Document>,
+}
+
+impl Server {
+    /// Checks `doc`, reading a used vocabulary from the editor if it is open.
+    fn check(&self, doc: &Document) -> (ast::File, Checked, Option<String>) {
+        let source = doc.source();
+        let resolve = |path: &str| -> Result<String, String> {
+            let full = source.dir.join(path);
+            let open = self
+                .docs
+                .values()
+                .find(|d| d.path().as_deref() == Some(&full));
+            open.map_or_else(|| source.resolve(path), |d| Ok(d.text.clone()))
+        };
+        let (file, checked) = check_source(&doc.text, &resolve);
+        let used = file.items.iter().find_map(|item| match item {
+            Item::Use(u) => match &u.target {
+                UseTarget::Path { path, .. } => resolve(path).ok(),
+                UseTarget::Builtin(_) => None,
+            },
+            _ => None,
+        });
+        (file, checked, used)
+    }
+
+    fn diagnostics(&self, doc: &Document) -> Notification {
+        let (_, checked, _) = self.check(doc);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        let params = lsp::PublishDiagnosticsParams {
+            uri: doc.uri.clone(),
+            diagnostics: checked
+                .diagnostics
+                .iter()
+                .map(|d| diagnostics::to_lsp(d, &doc.uri, &index))
+                .collect(),
+            version: Some(doc.version),
+        };
+        Notification::new("textDocument/publishDiagnostics".into(), params)
+    }
+
+    /// Every open file's diagnostics: an edit to one (a vocabulary) may
+    /// change another's.
+    fn all_diagnostics(&self) -> Vec<Notification> {
+        self.docs.values().map(|d| self.diagnostics(d)).collect()
+    }
+
+    fn notify(&mut self, n: Notification) -> Vec<Notification> {
+        match n.method.as_str() {
+            "textDocument/didOpen" => {
+                let Ok(p) = n.extract::<lsp::DidOpenTextDocumentParams>("textDocument/didOpen")
+                else {
+                    return vec![];
+                };
+                let d = p.text_document;
+                self.docs.insert(
+                    d.uri.clone(),
+                    Document {
+                        uri: d.uri,
+                        version: d.version,
+                        text: d.text,
+                    },
+                );
+                self.all_diagnostics()
+            }
+            "textDocument/didChange" => {
+                let Ok(p) = n.extract::<lsp::DidChangeTextDocumentParams>("textDocument/didChange")
+                else {
+                    return vec![];
+                };
+                let encoding = self.encoding;
+                let Some(doc) = self.docs.get_mut(&p.text_document.uri) else {
+                    return vec![];
+                };
+                for change in p.content_changes {
+                    match change.range {
+                        Some(range) => {
+                            let index = LineIndex::new(&doc.text, encoding);
+                            let (start, end) = (index.offset(range.start), index.offset(range.end));
+                            doc.text.replace_range(start..end.max(start), &change.text);
+                        }
+                        None => doc.text = change.text,
+                    }
+                }
+                doc.version = p.text_document.version;
+                self.all_diagnostics()
+            }
+            "textDocument/didClose" => {
+                let Ok(p) = n.extract::<lsp::DidCloseTextDocumentParams>("textDocument/didClose")
+                else {
+                    return vec![];
+                };
+                self.docs.remove(&p.text_document.uri);
+                let cleared = lsp::PublishDiagnosticsParams {
+                    uri: p.text_document.uri,
+                    diagnostics: vec![],
+                    version: None,
+                };
+                let mut out = vec![Notification::new(
+                    "textDocument/publishDiagnostics".into(),
+                    cleared,
+                )];
+                out.extend(self.all_diagnostics());
+                out
+            }
+            "textDocument/didSave" => self.all_diagnostics(),
+            _ => vec![],
+        }
+    }
+
+    fn respond(&self, request: Request) -> Response {
+        let id = request.id.clone();
+        let result = match request.method.as_str() {
+            "textDocument/hover" => self.handle(request, Self::hover),
+            "textDocument/completion" => self.handle(request, Self::complete),
+            "textDocument/formatting" => self.handle(request, Self::format),
+            method => Err((
+                ErrorCode::MethodNotFound,
+                format!("srmc lsp does not do `{method}`"),
+            )),
+        };
+        match result {
+            Ok(value) => Response::new_ok(id, value),
+            Err((code, message)) => Response::new_err(id, code as i32, message),
+        }
+    }
+
+    /// Decodes the parameters, then answers with `f`.
+    fn handle<P: serde::de::DeserializeOwned, R: serde::Serialize>(
+        &self,
+        request: Request,
+        f: fn(&Self, P) -> Answer<R>,
+    ) -> Answer<serde_json::Value> {
+        let method = request.method.clone();
+        let (_, params) = request
+            .extract::<P>(&method)
+            .map_err(|e| (ErrorCode::InvalidParams, e.to_string()))?;
+        let result = f(self, params)?;
+        serde_json::to_value(result).map_err(|e| (ErrorCode::InternalError, e.to_string()))
+    }
+
+    fn doc(&self, uri: &lsp::Url) -> Answer<&Document> {
+        self.docs
+            .get(uri)
+            .ok_or_else(|| (ErrorCode::InvalidParams, format!("`{uri}` is not open")))
+    }
+
+    fn hover(&self, p: lsp::HoverParams) -> Answer<Option<lsp::Hover>> {
+        let at = p.text_document_position_params;
+        let doc = self.doc(&at.text_document.uri)?;
+        let (file, checked, used) = self.check(doc);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        let mut sources = vec![doc.text.as_str()];
+        sources.extend(used.as_deref());
+        sources.push(STANDARD_SOURCE);
+        let found = hover::at(&file, &checked.vocab, &sources, index.offset(at.position));
+        Ok(found.map(|(span, text)| lsp::Hover {
+            contents: lsp::HoverContents::Markup(lsp::MarkupContent {
+                kind: lsp::MarkupKind::Markdown,
+                value: text,
+            }),
+            range: Some(index.range(&span)),
+        }))
+    }
+
+    fn complete(&self, p: lsp::CompletionParams) -> Answer<lsp::CompletionResponse> {
+        let at = p.text_document_position;
+        let doc = self.doc(&at.text_document.uri)?;
+        let (_, checked, _) = self.check(doc);
+        let offset = LineIndex::new(&doc.text, self.encoding).offset(at.position);
+        Ok(lsp::CompletionResponse::Array(complete::at(
+            &doc.text,
+            &checked.vocab,
+            offset,
+        )))
+    }
+
+    fn format(&self, p: lsp::DocumentFormattingParams) -> Answer<Vec<lsp::TextEdit>> {
+        let doc = self.doc(&p.text_document.uri)?;
+        let formatted = srm_compiler::format_source(&doc.text)
+            .map_err(|e| (ErrorCode::RequestFailed, format!("not formatted: {e}")))?;
+        if formatted == doc.text {
+            return Ok(vec![]);
+        }
+        let all = LineIndex::new(&doc.text, self.encoding).all();
+        Ok(vec![lsp::TextEdit::new(all, formatted)])
+    }
+}

@@ -1,0 +1,303 @@
+//! `srmc lsp` spoken to as an editor does, over its standard input and
+//! output: diagnostics as a file is opened and edited, a used vocabulary
+//! open in the editor, hover, completion, formatting, errors for what it
+//! cannot do, a clean shutdown, and no panic on garbage.
+
+use std::io::{BufRead, BufReader, Write};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{Receiver, channel};
+use std::time::Duration;
+
+use serde_json::{Value, json};
+
+use crate::util::{srmc, stderr, temp_dir};
+
+/// An editor's end of the connection.
+struct Client {
+    child: Child,
+    stdin: ChildStdin,
+    messages: Receiver<Value>,
+    next_id: i64,
+}
+
+impl Client {
+    fn start() -> Client {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_srmc"))
+            .args(["lsp", "--stdio"])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("srmc starts");
+        let stdin = child.stdin.take().unwrap();
+        let mut stdout = BufReader::new(child.stdout.take().unwrap());
+        let (send, messages) = channel();
+        std::thread::spawn(move || {
+            while let Some(message) = read_message(&mut stdout) {
+                if send.send(message).is_err() {
+                    break;
+                }
+            }
+        });
+        Client {
+            child,
+            stdin,
+            messages,
+            next_id: 1,
+        }
+    }
+
+    fn send(&mut self, message: Value) {
+        let body = message.to_string();
+        write!(self.stdin, "Content-Length: {}\r\n\r\n{body}", body.len()).unwrap();
+        self.stdin.flush().unwrap();
+    }
+
+    fn notify(&mut self, method: &str, params: Value) {
+        self.send(json!({"jsonrpc": "2.0", "method": method, "params": params}));
+    }
+
+    /// Sends a request and returns its response, keeping notifications
+    /// that come before it out of the way.
+    fn request(&mut self, method: &str, params: Value) -> Value {
+        let id = self.next_id;
+        self.next_id += 1;
+        self.send(json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}));
+        loop {
+            let message = self.receive();
+            if message["id"] == json!(id) {
+                return message;
+            }
+        }
+    }
+
+    fn receive(&self) -> Value {
+        self.messages
+            .recv_timeout(Duration::from_secs(20))
+            .expect("srmc lsp answers within 20 s")
+    }
+
+    /// The next diagnostics published for `uri`.
+    fn diagnostics(&self, uri: &str) -> Vec<Value> {
+        loop {
+            let message = self.receive();
+            if message["method"] == "textDocument/publishDiagnostics"
+                && message["params"]["uri"] == uri
+            {
+                return message["params"]["diagnostics"].as_array().unwrap().clone();
+            }
+        }
+    }
+}
+
+/// One message in the protocol's framing; `None` at the end of the stream.
+fn read_message(r: &mut impl BufRead) -> Option<Value> {
+    let mut length = None;
+    loop {
+        let mut line = String::new();
+        if r.read_line(&mut line).ok()? == 0 {
+            return None;
+        }
+        let line = line.trim_end();
+        if line.is_empty() {
+            break;
+        }
+        if let Some(n) = line.strip_prefix("Content-Length: ") {
+            length = n.parse::<usize>().ok();
+        }
+    }
+    let mut body = vec![0; length?];
+    r.read_exact(&mut body).ok()?;
+    serde_json::from_slice(&body).ok()
+}
+
+fn initialize(client: &mut Client) -> Value {
+    let response = client.request(
+        "initialize",
+        json!({"processId": null, "rootUri": null, "capabilities": {
+            "general": {"positionEncodings": ["utf-16"]}
+        }}),
+    );
+    client.notify("initialized", json!({}));
+    response
+}
+
+fn open(client: &mut Client, uri: &str, text: &str) {
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "srm", "version": 1, "text": text}}),
+    );
+}
+
+fn at(uri: &str, line: u32, character: u32) -> Value {
+    json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": character}})
+}
+
+const BROKEN: &str =
+    "RULE Go (strength = 0.8)\nIF Stal = true\nTHEN Action = MoveStraight (Speed = 0.5)\n";
+
+#[test]
+fn an_editor_sees_diagnostics_hovers_completes_and_formats() {
+    let dir = temp_dir("lsp");
+    let path = dir.join("rules.srm");
+    let uri = format!("file://{}", path.display());
+    let mut client = Client::start();
+    let init = initialize(&mut client);
+    let caps = &init["result"]["capabilities"];
+    assert_eq!(caps["positionEncoding"], "utf-16");
+    assert_eq!(caps["hoverProvider"], true);
+    assert_eq!(caps["documentFormattingProvider"], true);
+    assert_eq!(init["result"]["serverInfo"]["name"], "srmc");
+
+    // An unknown sensor: the checker's code and did-you-mean, where it is.
+    open(&mut client, &uri, BROKEN);
+    let diags = client.diagnostics(&uri);
+    assert_eq!(diags.len(), 1, "{diags:?}");
+    assert_eq!(diags[0]["code"], "E201");
+    assert_eq!(diags[0]["severity"], 1);
+    assert_eq!(diags[0]["source"], "srmc");
+    assert_eq!(
+        diags[0]["range"]["start"],
+        json!({"line": 1, "character": 3})
+    );
+    assert_eq!(diags[0]["range"]["end"], json!({"line": 1, "character": 7}));
+    assert!(
+        diags[0]["message"].as_str().unwrap().contains("Stall"),
+        "{diags:?}"
+    );
+
+    // Fixed, laid out badly: no diagnostics; formatting gives `srmc fmt`'s text.
+    let fixed = BROKEN.replace("Stal ", "Stall ");
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": fixed}]}),
+    );
+    assert_eq!(client.diagnostics(&uri), Vec::<Value>::new());
+    let edits = client.request(
+        "textDocument/formatting",
+        json!({
+            "textDocument": {"uri": uri}, "options": {"tabSize": 4, "insertSpaces": true}
+        }),
+    );
+    let formatted = edits["result"][0]["newText"].as_str().unwrap();
+    assert_eq!(
+        formatted,
+        crate::util::stdout(&srmc(&["fmt", "-"], Some(&fixed)))
+    );
+    assert_eq!(
+        edits["result"][0]["range"]["start"],
+        json!({"line": 0, "character": 0})
+    );
+
+    // Hover on `Stall` (line 1) and on the action (line 2).
+    let hover = client.request("textDocument/hover", at(&uri, 1, 4));
+    let text = hover["result"]["contents"]["value"].as_str().unwrap();
+    assert!(text.contains("SENSOR Stall : bool"), "{text}");
+    assert!(text.contains("blocked by a collision"), "{text}");
+    assert_eq!(
+        hover["result"]["range"]["start"],
+        json!({"line": 1, "character": 3})
+    );
+    let hover = client.request("textDocument/hover", at(&uri, 2, 17));
+    let text = hover["result"]["contents"]["value"].as_str().unwrap();
+    assert!(
+        text.contains("ACTION MoveStraight (Speed : real [0, 0.7] m/s)"),
+        "{text}"
+    );
+    let nothing = client.request("textDocument/hover", at(&uri, 0, 21));
+    assert_eq!(nothing["result"], Value::Null);
+
+    // Completion of the action's name and of its parameters.
+    let action_at = fixed.lines().nth(2).unwrap().find("MoveStraight").unwrap() as u32;
+    let items = client.request("textDocument/completion", at(&uri, 2, action_at + 2));
+    let labels: Vec<&str> = items["result"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i["label"].as_str().unwrap())
+        .collect();
+    assert!(
+        labels.contains(&"MoveStraight") && labels.contains(&"TurnLeft"),
+        "{labels:?}"
+    );
+
+    // A file that does not parse is not formatted: an error, not an edit.
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 3}, "contentChanges": [{"text": "RULE ("}]}),
+    );
+    assert!(!client.diagnostics(&uri).is_empty());
+    let refused = client.request(
+        "textDocument/formatting",
+        json!({
+            "textDocument": {"uri": uri}, "options": {"tabSize": 4, "insertSpaces": true}
+        }),
+    );
+    assert_eq!(refused["error"]["code"], -32803, "{refused}");
+
+    // What it does not do, and files it was not given, are errors.
+    let unknown = client.request("textDocument/definition", at(&uri, 0, 0));
+    assert_eq!(unknown["error"]["code"], -32601);
+    let unopened = client.request("textDocument/hover", at("file:///nowhere.srm", 0, 0));
+    assert_eq!(unopened["error"]["code"], -32602);
+
+    let shutdown = client.request("shutdown", Value::Null);
+    assert_eq!(shutdown["result"], Value::Null);
+    client.notify("exit", Value::Null);
+    let status = client.child.wait().unwrap();
+    assert!(status.success(), "{status}");
+}
+
+#[test]
+fn editing_an_open_vocabulary_rechecks_the_rules_using_it() {
+    let dir = temp_dir("lsp-vocab");
+    let vocab = "PLATFORM Mine\nSENSOR Bumped : bool // the bumper is pressed\nACTION Stop\n";
+    std::fs::write(dir.join("mine.srm"), vocab).unwrap();
+    let vocab_uri = format!("file://{}", dir.join("mine.srm").display());
+    let rules_uri = format!("file://{}", dir.join("rules.srm").display());
+    let rules =
+        "USE \"mine.srm\"\n\nRULE Halt (strength = 0.9)\nIF Bumped = true\nTHEN Action = Stop\n";
+    let mut client = Client::start();
+    initialize(&mut client);
+    open(&mut client, &rules_uri, rules);
+    assert_eq!(client.diagnostics(&rules_uri), Vec::<Value>::new());
+    let hover = client.request("textDocument/hover", at(&rules_uri, 3, 4));
+    let text = hover["result"]["contents"]["value"].as_str().unwrap();
+    assert!(text.contains("SENSOR Bumped : bool"), "{text}");
+    assert!(text.contains("the bumper is pressed"), "{text}");
+    assert!(text.contains("vocabulary `Mine`"), "{text}");
+
+    // The vocabulary opened and its sensor renamed, unsaved: the rules now
+    // name a sensor it lacks.
+    open(&mut client, &vocab_uri, vocab);
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": vocab_uri, "version": 2},
+               "contentChanges": [{"text": vocab.replace("Bumped", "Bumper")}]}),
+    );
+    let diags = loop {
+        let d = client.diagnostics(&rules_uri);
+        if !d.is_empty() {
+            break d;
+        }
+    };
+    assert_eq!(diags[0]["code"], "E201", "{diags:?}");
+    client.request("shutdown", Value::Null);
+    client.notify("exit", Value::Null);
+    assert!(client.child.wait().unwrap().success());
+}
+
+#[test]
+fn garbage_is_an_error_not_a_panic() {
+    let o = srmc(&["lsp"], Some("Content-Length: 5\r\n\r\n{oops"));
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).starts_with("error: srmc lsp: "),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    // The input ends before `initialize`: an error too.
+    let o = srmc(&["lsp"], Some(""));
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+}
