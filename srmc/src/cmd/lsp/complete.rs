@@ -226,6 +226,22 @@ mod tests {
             .collect()
     }
 
+    proptest::proptest! {
+        /// Any text, any offset: completions, never a panic; and hover the same.
+        #[test]
+        fn any_text_and_offset_is_answered(
+            text in "(RULE|IF|THEN|EXIST|NOT|AND|Action|Identity|Stall|TurnLeft|Speed|[(){},=<\\[\\]]|é| |\n|0.5|x){0,30}",
+            at_fraction in 0.0..=1.0f64,
+        ) {
+            let vocab = standard_vocabulary();
+            let offset = (text.len() as f64 * at_fraction) as usize;
+            let _ = at(&text, &vocab, offset);
+            let (file, checked) =
+                srm_compiler::check::check_source(&text, &|p| Err(format!("no file {p}")));
+            let _ = crate::cmd::lsp::hover::at(&file, &checked.vocab, &[&text], offset);
+        }
+    }
+
     #[test]
     fn each_place_offers_what_fits_there() {
         let head = "RULE R (strength = 0.5)\nIF ";
