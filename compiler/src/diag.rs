@@ -24,6 +24,14 @@ pub struct Label {
     pub primary: bool,
 }
 
+/// An edit that fixes a diagnostic: `replacement` in place of the text at
+/// `span` (the name a misspelt one was probably meant to be).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Fix {
+    pub span: Span,
+    pub replacement: String,
+}
+
 /// One finding about a source text.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Diagnostic {
@@ -32,6 +40,8 @@ pub struct Diagnostic {
     pub message: String,
     pub labels: Vec<Label>,
     pub help: Option<String>,
+    /// The edit that fixes it, when there is one sure enough to offer.
+    pub fix: Option<Fix>,
 }
 
 impl Diagnostic {
@@ -43,6 +53,7 @@ impl Diagnostic {
             message: message.into(),
             labels: Vec::new(),
             help: None,
+            fix: None,
         }
     }
 
@@ -69,6 +80,15 @@ impl Diagnostic {
     /// Sets the help line.
     pub fn help(mut self, help: impl Into<String>) -> Self {
         self.help = Some(help.into());
+        self
+    }
+
+    /// Sets the fix: `replacement` in place of the text at `span`.
+    pub fn fix(mut self, span: Span, replacement: impl Into<String>) -> Self {
+        self.fix = Some(Fix {
+            span,
+            replacement: replacement.into(),
+        });
         self
     }
 

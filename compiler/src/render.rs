@@ -124,11 +124,22 @@ struct JsonDiagnostic<'a> {
     message: &'a str,
     labels: Vec<JsonLabel<'a>>,
     help: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fix: Option<JsonFix<'a>>,
+}
+
+/// The edit that fixes a diagnostic, as JSON.
+#[derive(Serialize)]
+struct JsonFix<'a> {
+    start: usize,
+    end: usize,
+    replacement: &'a str,
 }
 
 /// Renders diagnostics as JSON lines, one object per diagnostic: `file`,
 /// `code`, `severity`, `message`, `labels` (byte `start`/`end`, `from`/`to`
-/// line and column, `message`, `primary`) and `help`.
+/// line and column, `message`, `primary`), `help` and, when there is one,
+/// `fix` (byte `start`/`end` and the `replacement` to put there).
 pub fn to_json_lines(diags: &[Diagnostic], name: &str, src: &str) -> String {
     let index = LineIndex::new(src);
     let mut out = String::new();
@@ -151,6 +162,11 @@ pub fn to_json_lines(diags: &[Diagnostic], name: &str, src: &str) -> String {
                 })
                 .collect(),
             help: d.help.as_deref(),
+            fix: d.fix.as_ref().map(|f| JsonFix {
+                start: f.span.start,
+                end: f.span.end,
+                replacement: &f.replacement,
+            }),
         };
         out.push_str(&serde_json::to_string(&json).expect("diagnostics serialize"));
         out.push('\n');

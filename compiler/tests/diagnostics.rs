@@ -116,3 +116,45 @@ fn a_crlf_file_is_labelled_like_its_lf_twin() {
     };
     assert_eq!(text(&a, &crlf), text(&b, &lf));
 }
+
+/// Every fix of every fixture does what it says: written in, the
+/// diagnostic it fixes is gone and no new error takes its place.
+#[test]
+fn every_fix_fixes_its_diagnostic() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/check");
+    let mut fixed = BTreeSet::new();
+    for entry in std::fs::read_dir(&dir).expect("the fixture folder") {
+        let path = entry.expect("a directory entry").path();
+        if path.extension().is_none_or(|e| e != "srm") {
+            continue;
+        }
+        let src = std::fs::read_to_string(&path).expect("a UTF-8 fixture");
+        let before = check_fixture(&path, &src).diagnostics;
+        for d in before.iter().filter(|d| d.fix.is_some()) {
+            let fix = d.fix.as_ref().unwrap();
+            let mut text = src.clone();
+            text.replace_range(fix.span.clone(), &fix.replacement);
+            let after = check_fixture(&path, &text).diagnostics;
+            let name = file_name(&path);
+            assert_eq!(
+                after.iter().filter(|a| a.code == d.code).count() + 1,
+                before.iter().filter(|b| b.code == d.code).count(),
+                "{name}: writing `{}` fixes one {}",
+                fix.replacement,
+                d.code.as_str()
+            );
+            assert!(
+                after.iter().filter(|a| a.is_error()).count()
+                    < before.iter().filter(|b| b.is_error()).count(),
+                "{name}: the fix `{}` leaves as many errors",
+                fix.replacement
+            );
+            fixed.insert(d.code.as_str());
+        }
+    }
+    // Misspelt sensors, track attributes, values, actions, parameters and vocabularies.
+    assert_eq!(
+        fixed.into_iter().collect::<Vec<_>>(),
+        ["E201", "E202", "E203", "E204", "E205"],
+    );
+}

@@ -106,6 +106,10 @@ fn json_reports_one_object_per_diagnostic_on_stdout() {
     assert_eq!(label["from"]["column"], 20);
     assert_eq!(label["primary"], true);
     assert_eq!(lines[1]["help"], "did you mean `Stall`?");
+    let (bad, fix) = (&lines[1]["labels"][0], &lines[1]["fix"]);
+    assert_eq!(fix["replacement"], "Stall", "the fix puts the name in");
+    assert_eq!((&fix["start"], &fix["end"]), (&bad["start"], &bad["end"]));
+    assert_eq!(first.get("fix"), None, "no fix where none is sure");
     assert_eq!(lines[2]["labels"][0]["from"]["line"], 2);
 }
 

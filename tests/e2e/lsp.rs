@@ -165,6 +165,22 @@ fn an_editor_sees_diagnostics_hovers_completes_and_formats() {
         diags[0]["message"].as_str().unwrap().contains("Stall"),
         "{diags:?}"
     );
+    let fixes = client.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": uri}, "range": diags[0]["range"],
+               "context": {"diagnostics": diags}}),
+    );
+    let fix = &fixes["result"][0];
+    assert_eq!(fix["title"], "Write `Stall`");
+    assert_eq!(fix["kind"], "quickfix");
+    assert_eq!(fix["edit"]["changes"][&uri][0]["newText"], "Stall");
+    assert_eq!(fix["edit"]["changes"][&uri][0]["range"], diags[0]["range"]);
+    let elsewhere = client.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": uri}, "range": {"start": {"line": 2, "character": 0},
+               "end": {"line": 2, "character": 4}}, "context": {"diagnostics": []}}),
+    );
+    assert_eq!(elsewhere["result"], json!([]));
 
     // Fixed, laid out badly: no diagnostics; formatting gives `srmc fmt`'s text.
     let fixed = BROKEN.replace("Stal ", "Stall ");

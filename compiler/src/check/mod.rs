@@ -282,18 +282,17 @@ fn load_use(u: &UseDecl, resolve: Resolver) -> Result<Arc<Vocabulary>, Diagnosti
     let (path, span) = match &u.target {
         UseTarget::Builtin(id) if id.name == STANDARD_NAME => return Ok(standard_vocabulary()),
         UseTarget::Builtin(id) => {
-            let help = match suggest::closest(&id.name, [STANDARD_NAME]) {
-                Some(c) => format!("did you mean `{c}`?"),
-                None => format!(
-                    "the standard vocabulary is `{STANDARD_NAME}`; name a vocabulary file by its path in quotes: `USE \"my_robot.srm\"`"
-                ),
-            };
-            return Err(Diagnostic::new(
+            let d = Diagnostic::new(
                 Code::UnknownVocabulary,
                 format!("unknown vocabulary `{}`", id.name),
             )
-            .primary(id.span.clone(), "no vocabulary has this PLATFORM name")
-            .help(help));
+            .primary(id.span.clone(), "no vocabulary has this PLATFORM name");
+            return Err(match suggest::closest(&id.name, [STANDARD_NAME]) {
+                Some(c) => d.help(format!("did you mean `{c}`?")).fix(id.span.clone(), c),
+                None => d.help(format!(
+                    "the standard vocabulary is `{STANDARD_NAME}`; name a vocabulary file by its path in quotes: `USE \"my_robot.srm\"`"
+                )),
+            });
         }
         UseTarget::Path { path, span } => (path, span.clone()),
     };

@@ -244,10 +244,7 @@ impl Checker<'_> {
                 let names: Vec<&str> = v.sensors.iter().map(|f| f.name.as_str()).collect();
                 let d = Diagnostic::new(Code::UnknownFeature, format!("unknown sensor `{name}`"))
                     .primary(p.feature.span.clone(), format!("not a sensor{}", of(v)));
-                Some(match suggest::help(name, &names, "sensors") {
-                    Some(h) => d.help(h),
-                    None => d,
-                })
+                Some(suggest::unknown(d, &p.feature, &names, "sensors"))
             }
             Place::Track => Some(unknown_track(&p.feature, v)),
         };
@@ -275,10 +272,7 @@ impl Checker<'_> {
             let names: Vec<&str> = v.actions.iter().map(|a| a.name.as_str()).collect();
             let d = Diagnostic::new(Code::UnknownAction, format!("unknown action `{name}`"))
                 .primary(call.name.span.clone(), format!("not an action{}", of(v)));
-            self.error(match suggest::help(name, &names, "actions") {
-                Some(h) => d.help(h),
-                None => d,
-            });
+            self.error(suggest::unknown(d, &call.name, &names, "actions"));
             return None;
         };
         let decl = &v.actions[id];
@@ -294,7 +288,12 @@ impl Checker<'_> {
                     format!("`{name}` has no parameter `{}`", arg.name.name),
                 )
                 .primary(arg.name.span.clone(), "unknown parameter");
-                let help = match suggest::closest(&arg.name.name, names.iter().copied()) {
+                let close = suggest::closest(&arg.name.name, names.iter().copied());
+                let d = match close {
+                    Some(c) => d.fix(arg.name.span.clone(), c),
+                    None => d,
+                };
+                let help = match close {
                     Some(c) => {
                         misspelt.push(c);
                         format!("did you mean `{c}`?")

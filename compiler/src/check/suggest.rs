@@ -1,5 +1,8 @@
 //! "Did you mean `X`?": the declared name closest to a misspelt one.
 
+use crate::ast::Ident;
+use crate::diag::Diagnostic;
+
 /// How similar two names must be (normalized Damerau-Levenshtein, case
 /// ignored) for one to be suggested for the other.
 const MIN_SIMILARITY: f64 = 0.6;
@@ -40,6 +43,19 @@ pub fn help(name: &str, candidates: &[&str], what: &str) -> Option<String> {
                 .join(", ")
         )),
         _ => None,
+    }
+}
+
+/// `d` about the unknown name `id`, with the help of [`help`] and, when a
+/// candidate is close, the fix that writes it instead.
+pub fn unknown(d: Diagnostic, id: &Ident, candidates: &[&str], what: &str) -> Diagnostic {
+    let d = match closest(&id.name, candidates.iter().copied()) {
+        Some(c) => d.fix(id.span.clone(), c),
+        None => d,
+    };
+    match help(&id.name, candidates, what) {
+        Some(h) => d.help(h),
+        None => d,
     }
 }
 

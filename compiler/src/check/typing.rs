@@ -137,10 +137,7 @@ fn named_set(p: &Predicate, f: &Feature) -> Result<ValueSet, Vec<Diagnostic>> {
                     format!("`{}` is not a value of `{}`", id.name, f.name),
                 )
                 .primary(id.span.clone(), describe::declared(f));
-                Err(match suggest::help(&id.name, &names, "values") {
-                    Some(h) => d.help(h),
-                    None => d,
-                })
+                Err(suggest::unknown(d, id, &names, "values"))
             }
         }
     };

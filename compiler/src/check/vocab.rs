@@ -326,10 +326,7 @@ pub(super) fn unknown_track(id: &Ident, vocab: &Vocabulary) -> Diagnostic {
         id.span.clone(),
         format!("not a track attribute{}", of(vocab)),
     );
-    match suggest::help(&id.name, &names, "track attributes") {
-        Some(h) => d.help(h),
-        None => d,
-    }
+    suggest::unknown(d, id, &names, "track attributes")
 }
 
 /// " of Pioneer3AT", or nothing for an unnamed vocabulary.

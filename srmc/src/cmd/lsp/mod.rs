@@ -4,9 +4,10 @@
 //! It checks every open file as it is typed and publishes the diagnostics
 //! `srmc check` reports (code, message, range, related places); formats a
 //! file as `srmc fmt` does; describes the name under the cursor (a sensor's
-//! type, range, unit and comment; an action's parameters and `NEEDS`); and
+//! type, range, unit and comment; an action's parameters and `NEEDS`);
 //! completes sensors, track attributes, values, actions and parameters where
-//! each may stand. A `USE "vocab.srm"` that names an open file reads the
+//! each may stand; and offers the checker's fixes (a misspelt name's
+//! likely intent) as quick fixes. A `USE "vocab.srm"` that names an open file reads the
 //! editor's text of it, so editing a vocabulary re-checks the rules using it.
 
 mod complete;
@@ -116,6 +117,7 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
             ..Default::default()
         }),
         document_formatting_provider: Some(lsp::OneOf::Left(true)),
+        code_action_provider: Some(lsp::CodeActionProviderCapability::Simple(true)),
         ..Default::default()
     }
 }
@@ -268,6 +270,7 @@ impl Server {
             "textDocument/hover" => self.handle(request, Self::hover),
             "textDocument/completion" => self.handle(request, Self::complete),
             "textDocument/formatting" => self.handle(request, Self::format),
+            "textDocument/codeAction" => self.handle(request, Self::fixes),
             method => Err((
                 ErrorCode::MethodNotFound,
                 format!("srmc lsp does not do `{method}`"),
@@ -327,6 +330,35 @@ impl Server {
             &checked.vocab,
             offset,
         )))
+    }
+
+    /// Quick fixes for the diagnostics in the range: the name a misspelt one
+    /// was probably meant to be.
+    fn fixes(&self, p: lsp::CodeActionParams) -> Answer<Vec<lsp::CodeActionOrCommand>> {
+        let doc = self.doc(&p.text_document.uri)?;
+        let (_, checked, _) = self.check(doc);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        let (start, end) = (index.offset(p.range.start), index.offset(p.range.end));
+        let actions = checked.diagnostics.iter().filter_map(|d| {
+            let fix = d.fix.as_ref()?;
+            if fix.span.start > end || start > fix.span.end {
+                return None;
+            }
+            let edit = lsp::TextEdit::new(index.range(&fix.span), fix.replacement.clone());
+            let changes = [(doc.uri.clone(), vec![edit])].into_iter().collect();
+            Some(lsp::CodeActionOrCommand::CodeAction(lsp::CodeAction {
+                title: format!("Write `{}`", fix.replacement),
+                kind: Some(lsp::CodeActionKind::QUICKFIX),
+                diagnostics: Some(vec![diagnostics::to_lsp(d, &doc.uri, &index)]),
+                edit: Some(lsp::WorkspaceEdit {
+                    changes: Some(changes),
+                    ..Default::default()
+                }),
+                is_preferred: Some(true),
+                ..Default::default()
+            }))
+        });
+        Ok(actions.collect())
     }
 
     fn format(&self, p: lsp::DocumentFormattingParams) -> Answer<Vec<lsp::TextEdit>> {
