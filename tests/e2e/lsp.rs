@@ -223,6 +223,34 @@ fn an_editor_sees_diagnostics_hovers_completes_and_formats() {
     let nothing = client.request("textDocument/hover", at(&uri, 0, 21));
     assert_eq!(nothing["result"], Value::Null);
 
+    // `Stall` is declared in the standard vocabulary's file (srmc runs
+    // beside its source tree here).
+    let found = client.request("textDocument/definition", at(&uri, 1, 4));
+    let target = found["result"]["uri"].as_str().unwrap();
+    assert!(target.ends_with("/stdlib/pioneer3at.srm"), "{found}");
+    let line = found["result"]["range"]["start"]["line"].as_u64().unwrap() as usize;
+    let standard =
+        std::fs::read_to_string(crate::util::root().join("stdlib/pioneer3at.srm")).unwrap();
+    assert!(
+        standard
+            .lines()
+            .nth(line)
+            .unwrap()
+            .starts_with("SENSOR Stall")
+    );
+
+    // The outline: the rule, its strength and action.
+    let symbols = client.request(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    assert_eq!(symbols["result"][0]["name"], "Go");
+    assert_eq!(symbols["result"][0]["detail"], "0.8 → MoveStraight");
+    assert_eq!(
+        symbols["result"][0]["selectionRange"]["start"],
+        json!({"line": 0, "character": 5})
+    );
+
     // Completion of the action's name and of its parameters.
     let action_at = fixed.lines().nth(2).unwrap().find("MoveStraight").unwrap() as u32;
     let items = client.request("textDocument/completion", at(&uri, 2, action_at + 2));
@@ -252,7 +280,7 @@ fn an_editor_sees_diagnostics_hovers_completes_and_formats() {
     assert_eq!(refused["error"]["code"], -32803, "{refused}");
 
     // What it does not do, and files it was not given, are errors.
-    let unknown = client.request("textDocument/definition", at(&uri, 0, 0));
+    let unknown = client.request("textDocument/rename", at(&uri, 0, 0));
     assert_eq!(unknown["error"]["code"], -32601);
     let unopened = client.request("textDocument/hover", at("file:///nowhere.srm", 0, 0));
     assert_eq!(unopened["error"]["code"], -32602);
@@ -282,6 +310,14 @@ fn editing_an_open_vocabulary_rechecks_the_rules_using_it() {
     assert!(text.contains("SENSOR Bumped : bool"), "{text}");
     assert!(text.contains("the bumper is pressed"), "{text}");
     assert!(text.contains("vocabulary `Mine`"), "{text}");
+    let found = client.request("textDocument/definition", at(&rules_uri, 3, 4));
+    assert_eq!(found["result"]["uri"], vocab_uri);
+    assert_eq!(
+        found["result"]["range"]["start"],
+        json!({"line": 1, "character": 7})
+    );
+    let found = client.request("textDocument/definition", at(&rules_uri, 0, 1));
+    assert_eq!(found["result"]["uri"], vocab_uri, "a USE goes to the file");
 
     // The vocabulary opened and its sensor renamed, unsaved: the rules now
     // name a sensor it lacks.

@@ -3,9 +3,11 @@
 //! the comment beside or above its declaration), or a rule's strength and
 //! action.
 
-use srm_compiler::ast::{self, Conjunct, Ident, Item, Span, Value};
+use srm_compiler::ast::{self, Span};
 use srm_compiler::check::describe;
 use srm_compiler::vocab::{ActionDef, Feature, FeatureType, Vocabulary};
+
+use super::cursor::{self, Target};
 
 /// The span of the name at byte `offset` of `file` and its description in
 /// Markdown; `sources` are the texts to find declarations' comments in (the
@@ -16,38 +18,66 @@ pub fn at(
     sources: &[&str],
     offset: usize,
 ) -> Option<(Span, String)> {
+    let (span, target) = cursor::at(file, offset)?;
     let words = Words { vocab, sources };
-    file.items.iter().find_map(|item| match item {
-        Item::Rule(r) => words.rule(r, offset),
-        Item::Sensor(d) if holds(&d.name, offset) => words.feature(
-            "SENSOR",
-            vocab.sensors.iter().find(|f| f.name == d.name.name)?,
-            &d.name,
+    let action = |name: &str| vocab.action(name).map(|a| &vocab.actions[a]);
+    let text = match target {
+        Target::Rule(r) => format!(
+            "rule `{}`, strength {}: `Action = {}` when its condition holds and no stronger \
+             rule's does",
+            r.name.name,
+            describe::num(r.strength.value),
+            r.action.name.name
         ),
-        Item::Track(d) if holds(&d.name, offset) => words.feature(
-            "TRACK",
-            vocab.tracks.iter().find(|f| f.name == d.name.name)?,
-            &d.name,
-        ),
-        Item::Action(a) if holds(&a.name, offset) => {
-            words.action(&vocab.actions[vocab.action(&a.name.name)?], &a.name)
+        Target::Sensor(name) => {
+            words.feature("SENSOR", vocab.sensors.iter().find(|f| f.name == name)?)
         }
-        Item::Use(u) if u.span.start <= offset && offset <= u.span.end => Some((
-            u.span.clone(),
+        Target::Track(name) => {
+            words.feature("TRACK", vocab.tracks.iter().find(|f| f.name == name)?)
+        }
+        Target::Value {
+            feature,
+            in_exist,
+            value,
+        } => {
+            let features = if in_exist {
+                &vocab.tracks
+            } else {
+                &vocab.sensors
+            };
+            let f = features.iter().find(|f| f.name == feature)?;
+            match &f.ty {
+                FeatureType::Enum(values) => format!(
+                    "value {} of `{}`, one of {}",
+                    values.iter().position(|v| *v == value)?,
+                    f.name,
+                    values
+                        .iter()
+                        .map(|v| format!("`{v}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                FeatureType::Bool => format!("`{}` is a bool", f.name),
+                _ => return None,
+            }
+        }
+        Target::Action(name) => words.action(action(&name)?),
+        Target::Param { action: a, param } => {
+            let p = action(&a)?.params.iter().find(|p| p.name == param)?;
             format!(
-                "vocabulary `{}`: {} sensors, {} track attributes, {} actions",
-                vocab.platform,
-                vocab.sensors.len(),
-                vocab.tracks.len(),
-                vocab.actions.len()
-            ),
-        )),
-        _ => None,
-    })
-}
-
-fn holds(id: &Ident, offset: usize) -> bool {
-    id.span.start <= offset && offset <= id.span.end
+                "{}\n\nparameter of `{a}`",
+                code(&format!("{} : {}", p.name, describe::ty(p)))
+            )
+        }
+        Target::Use => format!(
+            "vocabulary `{}`: {} sensors, {} track attributes, {} actions",
+            vocab.platform,
+            vocab.sensors.len(),
+            vocab.tracks.len(),
+            vocab.actions.len()
+        ),
+    };
+    Some((span, text))
 }
 
 struct Words<'a> {
@@ -56,98 +86,20 @@ struct Words<'a> {
 }
 
 impl Words<'_> {
-    fn rule(&self, r: &ast::Rule, offset: usize) -> Option<(Span, String)> {
-        if holds(&r.name, offset) {
-            let text = format!(
-                "rule `{}`, strength {}: `Action = {}` when its condition holds and no stronger \
-                 rule's does",
-                r.name.name,
-                describe::num(r.strength.value),
-                r.action.name.name
-            );
-            return Some((r.name.span.clone(), text));
-        }
-        if let Some(found) = self.conjuncts(&r.condition, false, offset) {
-            return Some(found);
-        }
-        let action = self
-            .vocab
-            .action(&r.action.name.name)
-            .map(|a| &self.vocab.actions[a]);
-        if holds(&r.action.name, offset) {
-            return self.action(action?, &r.action.name);
-        }
-        let arg = r.action.args.iter().find(|a| holds(&a.name, offset))?;
-        let param = action?.params.iter().find(|p| p.name == arg.name.name)?;
-        let text = format!(
-            "{}\n\nparameter of `{}`",
-            code(&format!("{} : {}", param.name, describe::ty(param))),
-            r.action.name.name
-        );
-        Some((arg.name.span.clone(), text))
-    }
-
-    /// Within a condition: sensors at top level, track attributes inside
-    /// `EXIST`, and the values they are tested against.
-    fn conjuncts(
-        &self,
-        body: &[Conjunct],
-        in_exist: bool,
-        offset: usize,
-    ) -> Option<(Span, String)> {
-        body.iter().find_map(|c| match c {
-            Conjunct::Exist(e) => self.conjuncts(&e.body, true, offset),
-            Conjunct::Pred(p) => {
-                let features = if in_exist {
-                    &self.vocab.tracks
-                } else {
-                    &self.vocab.sensors
-                };
-                let feature = features.iter().find(|f| f.name == p.feature.name)?;
-                if holds(&p.feature, offset) {
-                    let kind = if in_exist { "TRACK" } else { "SENSOR" };
-                    return self.feature(kind, feature, &p.feature);
-                }
-                let value = match &p.value {
-                    Value::Ident(id) => Some(id),
-                    Value::Set { items, .. } => items.iter().find(|id| holds(id, offset)),
-                    Value::Number(_) | Value::Interval { .. } => None,
-                }
-                .filter(|id| holds(id, offset))?;
-                let text = match &feature.ty {
-                    FeatureType::Enum(values) => format!(
-                        "value {} of `{}`, one of {}",
-                        values.iter().position(|v| *v == value.name)?,
-                        feature.name,
-                        values
-                            .iter()
-                            .map(|v| format!("`{v}`"))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                    FeatureType::Bool => format!("`{}` is a bool", feature.name),
-                    _ => return None,
-                };
-                Some((value.span.clone(), text))
-            }
-        })
-    }
-
-    fn feature(&self, kind: &str, f: &Feature, at: &Ident) -> Option<(Span, String)> {
+    fn feature(&self, kind: &str, f: &Feature) -> String {
         let role = match kind {
             "SENSOR" => "the robot's own sensor, tested outside `EXIST`",
             _ => "an attribute of every track, tested inside `EXIST ( ... )`",
         };
-        let text = format!(
+        format!(
             "{}\n\n{role}; vocabulary `{}`{}",
             code(&format!("{kind} {} : {}", f.name, describe::ty(f))),
             self.vocab.platform,
             self.comment(kind, &f.name)
-        );
-        Some((at.span.clone(), text))
+        )
     }
 
-    fn action(&self, a: &ActionDef, at: &Ident) -> Option<(Span, String)> {
+    fn action(&self, a: &ActionDef) -> String {
         let params: Vec<String> = a
             .params
             .iter()
@@ -168,13 +120,12 @@ impl Words<'_> {
         } else {
             ""
         };
-        let text = format!(
+        format!(
             "{}\n\nan action of vocabulary `{}`{steers}{}",
             code(&decl),
             self.vocab.platform,
             self.comment("ACTION", &a.name)
-        );
-        Some((at.span.clone(), text))
+        )
     }
 
     /// The comment beside a declaration, or the comment lines just above it,

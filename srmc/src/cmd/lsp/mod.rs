@@ -6,11 +6,14 @@
 //! file as `srmc fmt` does; describes the name under the cursor (a sensor's
 //! type, range, unit and comment; an action's parameters and `NEEDS`);
 //! completes sensors, track attributes, values, actions and parameters where
-//! each may stand; and offers the checker's fixes (a misspelt name's
-//! likely intent) as quick fixes. A `USE "vocab.srm"` that names an open file reads the
+//! each may stand; offers the checker's fixes (a misspelt name's likely
+//! intent) as quick fixes; goes to a name's declaration; and outlines a
+//! file's rules with their strengths and actions. A `USE "vocab.srm"` that names an open file reads the
 //! editor's text of it, so editing a vocabulary re-checks the rules using it.
 
 mod complete;
+mod cursor;
+mod definition;
 mod diagnostics;
 mod hover;
 mod text;
@@ -118,8 +121,19 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
         }),
         document_formatting_provider: Some(lsp::OneOf::Left(true)),
         code_action_provider: Some(lsp::CodeActionProviderCapability::Simple(true)),
+        definition_provider: Some(lsp::OneOf::Left(true)),
+        document_symbol_provider: Some(lsp::OneOf::Left(true)),
         ..Default::default()
     }
+}
+
+/// The standard vocabulary's file, `stdlib/pioneer3at.srm`, when srmc runs
+/// beside the source tree it was built from (the text built in is the same).
+fn standard_file() -> Option<(lsp::Url, String)> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../stdlib/pioneer3at.srm");
+    let text = std::fs::read_to_string(&path).ok()?;
+    let path = path.canonicalize().ok()?;
+    (text == STANDARD_SOURCE).then_some((lsp::Url::from_file_path(path).ok()?, text))
 }
 
 /// An open file: the editor's text of it.
@@ -158,8 +172,9 @@ struct Server {
 }
 
 impl Server {
-    /// Checks `doc`, reading a used vocabulary from the editor if it is open.
-    fn check(&self, doc: &Document) -> (ast::File, Checked, Option<String>) {
+    /// Checks `doc`, reading a used vocabulary from the editor if it is open;
+    /// also returns the used vocabulary file's path and text.
+    fn check(&self, doc: &Document) -> (ast::File, Checked, Option<(PathBuf, String)>) {
         let source = doc.source();
         let resolve = |path: &str| -> Result<String, String> {
             let full = source.dir.join(path);
@@ -172,7 +187,7 @@ impl Server {
         let (file, checked) = check_source(&doc.text, &resolve);
         let used = file.items.iter().find_map(|item| match item {
             Item::Use(u) => match &u.target {
-                UseTarget::Path { path, .. } => resolve(path).ok(),
+                UseTarget::Path { path, .. } => Some((source.dir.join(path), resolve(path).ok()?)),
                 UseTarget::Builtin(_) => None,
             },
             _ => None,
@@ -271,6 +286,8 @@ impl Server {
             "textDocument/completion" => self.handle(request, Self::complete),
             "textDocument/formatting" => self.handle(request, Self::format),
             "textDocument/codeAction" => self.handle(request, Self::fixes),
+            "textDocument/definition" => self.handle(request, Self::definition),
+            "textDocument/documentSymbol" => self.handle(request, Self::symbols),
             method => Err((
                 ErrorCode::MethodNotFound,
                 format!("srmc lsp does not do `{method}`"),
@@ -308,7 +325,7 @@ impl Server {
         let (file, checked, used) = self.check(doc);
         let index = LineIndex::new(&doc.text, self.encoding);
         let mut sources = vec![doc.text.as_str()];
-        sources.extend(used.as_deref());
+        sources.extend(used.as_ref().map(|(_, text)| text.as_str()));
         sources.push(STANDARD_SOURCE);
         let found = hover::at(&file, &checked.vocab, &sources, index.offset(at.position));
         Ok(found.map(|(span, text)| lsp::Hover {
@@ -330,6 +347,85 @@ impl Server {
             &checked.vocab,
             offset,
         )))
+    }
+
+    /// Where the name under the cursor is declared: this file, the used
+    /// vocabulary file, or the standard vocabulary's file when srmc runs
+    /// beside its source tree.
+    fn definition(&self, p: lsp::GotoDefinitionParams) -> Answer<Option<lsp::Location>> {
+        let at = p.text_document_position_params;
+        let doc = self.doc(&at.text_document.uri)?;
+        let (file, _, used) = self.check(doc);
+        let mut files = vec![definition::Declaring {
+            uri: Some(doc.uri.clone()),
+            text: doc.text.as_str(),
+        }];
+        if let Some((path, text)) = &used {
+            let uri = std::path::absolute(path)
+                .ok()
+                .and_then(|p| lsp::Url::from_file_path(p).ok());
+            files.push(definition::Declaring { uri, text });
+        }
+        let standard = standard_file();
+        if let Some((uri, text)) = &standard {
+            files.push(definition::Declaring {
+                uri: Some(uri.clone()),
+                text,
+            });
+        }
+        let offset = LineIndex::new(&doc.text, self.encoding).offset(at.position);
+        Ok(definition::at(&file, offset, &files).and_then(|(f, span)| {
+            let range = LineIndex::new(f.text, self.encoding).range(&span);
+            Some(lsp::Location::new(f.uri.clone()?, range))
+        }))
+    }
+
+    /// The file's items, for the editor's outline: rules with their
+    /// strength and action, and declarations.
+    fn symbols(&self, p: lsp::DocumentSymbolParams) -> Answer<lsp::DocumentSymbolResponse> {
+        let doc = self.doc(&p.text_document.uri)?;
+        let (file, _) = srm_compiler::parse(&doc.text);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        let symbol = |name: &ast::Ident, detail: String, kind, span: &ast::Span| {
+            #[allow(deprecated, reason = "`deprecated` is a field the type still requires")]
+            lsp::DocumentSymbol {
+                name: name.name.clone(),
+                detail: Some(detail),
+                kind,
+                tags: None,
+                deprecated: None,
+                range: index.range(span),
+                selection_range: index.range(&name.span),
+                children: None,
+            }
+        };
+        let symbols = file.items.iter().filter_map(|item| {
+            Some(match item {
+                Item::Rule(r) => symbol(
+                    &r.name,
+                    format!("{} → {}", r.strength.value, r.action.name.name),
+                    lsp::SymbolKind::FUNCTION,
+                    &r.span,
+                ),
+                Item::Sensor(d) => {
+                    symbol(&d.name, "sensor".into(), lsp::SymbolKind::FIELD, &d.span)
+                }
+                Item::Track(d) => symbol(
+                    &d.name,
+                    "track attribute".into(),
+                    lsp::SymbolKind::FIELD,
+                    &d.span,
+                ),
+                Item::Action(a) => {
+                    symbol(&a.name, "action".into(), lsp::SymbolKind::METHOD, &a.span)
+                }
+                Item::Platform(id) => {
+                    symbol(id, "platform".into(), lsp::SymbolKind::NAMESPACE, &id.span)
+                }
+                Item::Use(_) => return None,
+            })
+        });
+        Ok(lsp::DocumentSymbolResponse::Nested(symbols.collect()))
     }
 
     /// Quick fixes for the diagnostics in the range: the name a misspelt one
