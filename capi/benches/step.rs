@@ -15,21 +15,11 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use srm::SrmDecision;
 use srm::ffi::*;
-use srm_compiler::check::{check_rule, standard_vocabulary};
-use srm_compiler::lower::lower;
-use srm_runtime::{Percept, Program, Scratch, decide};
+use srm_compiler::check::standard_vocabulary;
+use srm_runtime::{Percept, Scratch, decide};
 
 const PERCEPTS: usize = 1024;
 const TRACKS: usize = 10;
-
-fn program(rng: &mut ChaCha8Rng, n_rules: usize) -> Program {
-    let vocab = standard_vocabulary();
-    let checked: Vec<_> = rulegen::rules(rng, &vocab, n_rules)
-        .iter()
-        .map(|r| check_rule(r, &vocab).unwrap())
-        .collect();
-    lower(&checked, &vocab)
-}
 
 fn steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("control step");
@@ -40,7 +30,7 @@ fn steps(c: &mut Criterion) {
     let range = vocab.track("Range").unwrap();
     for n in [8, 64] {
         let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
-        let program = program(&mut rng, n);
+        let program = rulegen::program(&mut rng, &vocab, n);
         let views: Vec<Percept> = (0..PERCEPTS)
             .map(|_| rulegen::robot_percept(&mut rng, &vocab, TRACKS))
             .collect();
@@ -64,13 +54,7 @@ fn steps(c: &mut Criterion) {
         });
 
         let bytes = program.to_bytes();
-        let mut d = SrmDecision {
-            rule: 0,
-            action: 0,
-            witness: 0,
-            n_params: 0,
-            params: std::ptr::null(),
-        };
+        let mut d = SrmDecision::default();
         // SAFETY: valid slices and buffers; the robot is freed once, below.
         unsafe {
             let robot = srm_robot_load(bytes.as_ptr(), bytes.len(), 1, std::ptr::null_mut(), 0);

@@ -17,6 +17,8 @@
 use std::ffi::{CStr, c_char};
 use std::io::Read;
 
+use srm_runtime::{FeatureInfo, Signature};
+
 use crate::robot::Robot;
 
 /// What `srm_decide` returns when a rule fired (C `srm_decision`).
@@ -33,6 +35,19 @@ pub struct SrmDecision {
     pub n_params: i32,
     /// The action parameters, `n_params` of them, owned by the robot.
     pub params: *const f64,
+}
+
+impl Default for SrmDecision {
+    /// Nothing fired yet: every id -1, no parameters.
+    fn default() -> Self {
+        SrmDecision {
+            rule: -1,
+            action: -1,
+            witness: -1,
+            n_params: 0,
+            params: std::ptr::null(),
+        }
+    }
 }
 
 /// The largest program file `srm_robot_open` reads.
@@ -222,6 +237,25 @@ pub unsafe extern "C" fn srm_action(robot: *const Robot, name: *const c_char) ->
     unsafe { look_up(robot, name, |r, n| r.program().signature().action(n)) }
 }
 
+/// The code of value `value` of feature `id` among `features`, or -1.
+///
+/// # Safety
+/// As the module's.
+unsafe fn value_code(
+    robot: *const Robot,
+    features: fn(&Signature) -> &[FeatureInfo],
+    id: i32,
+    value: *const c_char,
+) -> i32 {
+    // SAFETY: the caller's pointers.
+    unsafe {
+        look_up(robot, value, |r, v| {
+            let f = features(r.program().signature()).get(id_in(id)?)?;
+            f.value(v).map(|c| c as usize)
+        })
+    }
+}
+
 /// The code of value `value` (`true`, or an enum value) of own sensor
 /// `sensor`, to pass as its reading; -1 if it has no such value.
 ///
@@ -234,16 +268,7 @@ pub unsafe extern "C" fn srm_sensor_value(
     value: *const c_char,
 ) -> i32 {
     // SAFETY: the caller's pointers.
-    unsafe {
-        look_up(robot, value, |r, v| {
-            r.program()
-                .signature()
-                .sensors
-                .get(id_in(sensor)?)?
-                .value(v)
-                .map(|c| c as usize)
-        })
-    }
+    unsafe { value_code(robot, |s| &s.sensors, sensor, value) }
 }
 
 /// The code of value `value` of track attribute `attr`, or -1.
@@ -257,16 +282,7 @@ pub unsafe extern "C" fn srm_track_value(
     value: *const c_char,
 ) -> i32 {
     // SAFETY: the caller's pointers.
-    unsafe {
-        look_up(robot, value, |r, v| {
-            r.program()
-                .signature()
-                .track_attrs
-                .get(id_in(attr)?)?
-                .value(v)
-                .map(|c| c as usize)
-        })
-    }
+    unsafe { value_code(robot, |s| &s.track_attrs, attr, value) }
 }
 
 /// A count of the robot's program, by `count`; -1 for a NULL robot.

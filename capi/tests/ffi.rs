@@ -90,13 +90,7 @@ fn a_robot_names_its_vocabulary_and_decides() {
 
         // Nothing seen: wander. A target 1 m away, behind a farther robot
         // pushed first: approach it, the nearest first after sorting.
-        let mut d = SrmDecision {
-            rule: -9,
-            action: -9,
-            witness: -9,
-            n_params: 0,
-            params: null(),
-        };
+        let mut d = SrmDecision::default();
         assert_eq!(srm_decide(robot, &mut d), 1);
         assert_eq!((d.rule, d.witness), (1, -1));
         assert_eq!(srm_is_active(robot, 0), 0);
@@ -168,13 +162,7 @@ fn bad_pointers_ids_and_lengths_are_refused_and_change_nothing() {
         assert_eq!(srm_is_active(robot, 2), -1);
         srm_clear_tracks(none);
         assert_eq!(srm_decide(robot, null_mut()), -1);
-        let mut d = SrmDecision {
-            rule: -9,
-            action: -9,
-            witness: -9,
-            n_params: 0,
-            params: null(),
-        };
+        let mut d = SrmDecision::default();
         assert_eq!(srm_decide(none, &mut d), -1);
         // Nothing changed: no track was pushed, the strengths are the program's.
         assert_eq!(srm_decide(robot, &mut d), 1);
@@ -278,7 +266,7 @@ proptest! {
         for bytes in [&noise[..], &good[..cut.index(good.len())], &flipped[..]] {
             match load(bytes, 200) {
                 Ok(robot) => {
-                    let mut d = SrmDecision { rule: 0, action: 0, witness: 0, n_params: 0, params: null() };
+                    let mut d = SrmDecision::default();
                     // SAFETY: a live robot, freed once.
                     unsafe {
                         prop_assert!(srm_decide(robot, &mut d) >= 0);

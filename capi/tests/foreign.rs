@@ -14,7 +14,7 @@ use std::process::{Command, Output};
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use srm_compiler::check::{check_rule, check_source, standard_vocabulary};
+use srm_compiler::check::{check_source, standard_vocabulary};
 use srm_compiler::lower::lower;
 use srm_runtime::{Percept, Program, Scratch, decide};
 
@@ -100,82 +100,68 @@ const EXAMPLE_OUTPUT: &str = "8 rules\n\
     AvoidNearRobot: AvoidObstacle (Speed = 0.1, Turn_rate = 30), by the track 0.9 m away at 25 deg\n\
     ConsumeInGripper: ConsumeTarget\n";
 
-#[test]
-fn the_python_example_controller_prints_as_the_c_one() {
-    let dir = temp_dir("example-python");
+/// Runs an example controller, `example` followed by the program's path
+/// (and for Python the library's), and checks what it prints: the a priori
+/// rules' decisions; for a file missing or no program, the loader's reason
+/// and exit code 1.
+fn example_prints_the_decisions(name: &str, example: impl Fn(&Path) -> Command) {
+    let dir = temp_dir(name);
     let rules = write_program(&apriori(), &dir);
-    let out = run(Command::new("python3")
-        .env("PYTHONPATH", workspace().join("capi/python"))
-        .arg(workspace().join("capi/examples/robot.py"))
-        .arg(&rules)
-        .arg(library("libsrm.so")));
+    let out = run(&mut example(&rules));
     assert_eq!(String::from_utf8(out.stdout).unwrap(), EXAMPLE_OUTPUT);
-    let out = Command::new("python3")
-        .env("PYTHONPATH", workspace().join("capi/python"))
-        .arg(workspace().join("capi/examples/robot.py"))
-        .arg(workspace().join("capi/examples/robot.py"))
-        .arg(library("libsrm.so"))
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    assert_eq!(
-        String::from_utf8_lossy(&out.stderr),
-        "error: not an srm program: the file does not start with `SRMB`\n"
+    let not_program = dir.join("rules.txt");
+    std::fs::write(&not_program, "RULE Go (strength = 1)\n").unwrap();
+    for (file, reason) in [
+        (dir.join("missing.srmb"), "error: cannot read `"),
+        (
+            not_program,
+            "error: not an srm program: the file does not start with `SRMB`\n",
+        ),
+    ] {
+        let out = example(&file).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{name}: {stderr}");
+        assert!(stderr.starts_with(reason), "{name}: {stderr}");
+    }
+}
+
+#[test]
+fn the_c_example_controller_drives_by_the_apriori_rules() {
+    let exe = compile_c(
+        &workspace().join("capi/examples/robot.c"),
+        &temp_dir("build-c"),
     );
+    example_prints_the_decisions("example-c", |rules| {
+        let mut c = Command::new(&exe);
+        c.arg(rules);
+        c
+    });
 }
 
 #[test]
 fn the_cpp_example_controller_prints_as_the_c_one() {
-    let dir = temp_dir("example-cpp");
-    let exe = compile_c(&workspace().join("capi/examples/robot.cpp"), &dir);
-    let rules = write_program(&apriori(), &dir);
-    let out = run(Command::new(&exe).arg(&rules));
-    assert_eq!(String::from_utf8(out.stdout).unwrap(), EXAMPLE_OUTPUT);
-    let out = Command::new(&exe).arg(&exe).output().unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    assert_eq!(
-        String::from_utf8_lossy(&out.stderr),
-        "error: not an srm program: the file does not start with `SRMB`\n"
+    let exe = compile_c(
+        &workspace().join("capi/examples/robot.cpp"),
+        &temp_dir("build-cpp"),
     );
+    example_prints_the_decisions("example-cpp", |rules| {
+        let mut c = Command::new(&exe);
+        c.arg(rules);
+        c
+    });
 }
 
 #[test]
-fn the_example_controller_drives_by_the_apriori_rules() {
-    let dir = temp_dir("example");
-    let exe = compile_c(&workspace().join("capi/examples/robot.c"), &dir);
-    let rules = write_program(&apriori(), &dir);
-    let out = run(Command::new(&exe).arg(&rules));
-    assert_eq!(String::from_utf8(out.stdout).unwrap(), EXAMPLE_OUTPUT);
-
-    // A file that is no program: the loader's reason, exit code 1.
-    let out = Command::new(&exe)
-        .arg(dir.join("missing.srmb"))
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        String::from_utf8_lossy(&out.stderr).starts_with("error: cannot read `"),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let not_program = dir.join("robot.c");
-    std::fs::copy(workspace().join("capi/examples/robot.c"), &not_program).unwrap();
-    let out = Command::new(&exe).arg(&not_program).output().unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    assert_eq!(
-        String::from_utf8_lossy(&out.stderr),
-        "error: not an srm program: the file does not start with `SRMB`\n"
-    );
-}
-
-/// A random rulebase of `n_rules` rules of the standard vocabulary.
-fn random_program(rng: &mut ChaCha8Rng, n_rules: usize) -> Program {
-    let vocab = standard_vocabulary();
-    let checked: Vec<_> = rulegen::rules(rng, &vocab, n_rules)
-        .iter()
-        .map(|r| check_rule(r, &vocab).unwrap())
-        .collect();
-    lower(&checked, &vocab)
+fn the_python_example_controller_prints_as_the_c_one() {
+    example_prints_the_decisions("example-python", |rules| {
+        let mut python = Command::new("python3");
+        python
+            .env("PYTHONPATH", workspace().join("capi/python"))
+            .arg(workspace().join("capi/examples/robot.py"))
+            .arg(rules)
+            .arg(library("libsrm.so"));
+        python
+    });
 }
 
 /// A script of `steps` control steps for the replay programs, and the lines
@@ -293,7 +279,7 @@ fn decides_as_the_rust_engine(dir: &Path, replayer: impl Fn() -> Command) {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut fired = 0;
     for (i, n_rules) in [1, 8, 64, 100].into_iter().enumerate() {
-        let program = random_program(&mut rng, n_rules);
+        let program = rulegen::program(&mut rng, &standard_vocabulary(), n_rules);
         let rules = write_program(&program, dir);
         let seed = 100 + i as u64;
         let (script, want) = script(&mut rng, &program, seed, 400);

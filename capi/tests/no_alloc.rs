@@ -20,13 +20,7 @@ fn a_control_step_allocates_nothing() {
     .unwrap();
     let (_, checked) = check_source(&text, &|p| Err(format!("no file {p}")));
     let bytes = lower(&checked.rules, &checked.vocab).to_bytes();
-    let mut d = SrmDecision {
-        rule: 0,
-        action: 0,
-        witness: 0,
-        n_params: 0,
-        params: std::ptr::null(),
-    };
+    let mut d = SrmDecision::default();
     // SAFETY: valid slices and buffers; the robot is freed once, at the end.
     unsafe {
         let robot = srm_robot_load(bytes.as_ptr(), bytes.len(), 1, std::ptr::null_mut(), 0);

@@ -4,7 +4,7 @@
 //! must check clean; every other file must have a diagnostic.
 
 use std::collections::BTreeSet;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use srm_compiler::check::{Checked, check_source};
 use srm_compiler::codes::Code;
@@ -61,21 +61,26 @@ fn from_check_source(c: Code) -> bool {
         || c.as_str()[1..].starts_with(['1', '2', '3', '4'])
 }
 
-#[test]
-fn every_code_has_a_fixture() {
+/// Every `tests/check/*.srm` fixture: its path and text.
+fn fixtures() -> Vec<(PathBuf, String)> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/check");
-    let mut seen = BTreeSet::new();
+    let mut all = Vec::new();
     for entry in std::fs::read_dir(&dir).expect("the fixture folder") {
         let path = entry.expect("a directory entry").path();
         if path.extension().is_some_and(|e| e == "srm") {
             let src = std::fs::read_to_string(&path).expect("a UTF-8 fixture");
-            seen.extend(
-                check_fixture(&path, &src)
-                    .diagnostics
-                    .iter()
-                    .map(|d| d.code.as_str()),
-            );
+            all.push((path, src));
         }
+    }
+    all
+}
+
+#[test]
+fn every_code_has_a_fixture() {
+    let mut seen = BTreeSet::new();
+    for (path, src) in fixtures() {
+        let checked = check_fixture(&path, &src);
+        seen.extend(checked.diagnostics.iter().map(|d| d.code.as_str()));
     }
     let missing: Vec<&str> = Code::ALL
         .iter()
@@ -121,14 +126,8 @@ fn a_crlf_file_is_labelled_like_its_lf_twin() {
 /// diagnostic it fixes is gone and no new error takes its place.
 #[test]
 fn every_fix_fixes_its_diagnostic() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/check");
     let mut fixed = BTreeSet::new();
-    for entry in std::fs::read_dir(&dir).expect("the fixture folder") {
-        let path = entry.expect("a directory entry").path();
-        if path.extension().is_none_or(|e| e != "srm") {
-            continue;
-        }
-        let src = std::fs::read_to_string(&path).expect("a UTF-8 fixture");
+    for (path, src) in fixtures() {
         let before = check_fixture(&path, &src).diagnostics;
         for d in before.iter().filter(|d| d.fix.is_some()) {
             let fix = d.fix.as_ref().unwrap();

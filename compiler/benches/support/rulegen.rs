@@ -1,5 +1,6 @@
 //! Random type-correct rulebases and percepts for a vocabulary, shared by
-//! the engine's differential test (`tests/engine.rs`) and the benchmarks.
+//! the engine's differential test (`tests/engine.rs`), the benchmarks, and
+//! the C interface's tests and benchmark (`capi/`).
 //!
 //! Rules look like the paper's: a few own tests, up to two `EXIST` or `NOT
 //! EXIST` groups of a few attribute tests, any operator and value form the
@@ -15,9 +16,11 @@ use rand::seq::IndexedRandom;
 use srm_compiler::ast::{
     ActionCall, Arg, Conjunct, Exist, Ident, Number, Op, Predicate, Rule, Value,
 };
+use srm_compiler::check::check_rule;
 use srm_compiler::cond::{Conj, ValueSet};
+use srm_compiler::lower::lower;
 use srm_compiler::vocab::{Feature, FeatureType, Vocabulary};
-use srm_runtime::Percept;
+use srm_runtime::{Percept, Program};
 
 fn ident(name: &str) -> Ident {
     Ident {
@@ -211,6 +214,15 @@ pub fn rule<R: Rng>(rng: &mut R, vocab: &Vocabulary, name: String) -> Rule {
 /// `n` random rules, `R0` to `R{n-1}`.
 pub fn rules<R: Rng>(rng: &mut R, vocab: &Vocabulary, n: usize) -> Vec<Rule> {
     (0..n).map(|i| rule(rng, vocab, format!("R{i}"))).collect()
+}
+
+/// `n` random rules, checked and compiled.
+pub fn program<R: Rng>(rng: &mut R, vocab: &Vocabulary, n: usize) -> Program {
+    let checked: Vec<_> = rules(rng, vocab, n)
+        .iter()
+        .map(|r| check_rule(r, vocab).expect("random rules are type-correct"))
+        .collect();
+    lower(&checked, vocab)
 }
 
 /// A declared value of `f`: often a range end or on the grid.
