@@ -8,7 +8,7 @@ use srm_compiler::diag::{Diagnostic, Severity};
 use super::text::LineIndex;
 
 /// One diagnostic of the file at `uri`, whose text `index` indexes.
-pub fn to_lsp(d: &Diagnostic, uri: &lsp::Url, index: &LineIndex) -> lsp::Diagnostic {
+pub fn to_lsp(d: &Diagnostic, uri: &lsp::Uri, index: &LineIndex) -> lsp::Diagnostic {
     let primary = d.labels.iter().find(|l| l.primary).or(d.labels.first());
     let range = primary.map_or_else(|| index.range(&(0..0)), |l| index.range(&l.span));
     let mut message = d.message.clone();
@@ -52,7 +52,7 @@ mod tests {
         let text = "RULE A (strength = 0.5)\nTHEN Action = ConsumeTarget\n\
                     RULE A (strength = 0.5)\nTHEN Action = ConsumeTarget\n";
         let (_, checked) = check_source(text, &|p| Err(format!("no file {p}")));
-        let uri = lsp::Url::parse("file:///rules.srm").unwrap();
+        let uri = "file:///rules.srm".parse::<lsp::Uri>().unwrap();
         let index = LineIndex::new(text, Encoding::Utf16);
         let all: Vec<_> = checked
             .diagnostics

@@ -17,6 +17,7 @@ mod definition;
 mod diagnostics;
 mod hover;
 mod text;
+mod uri;
 
 use std::collections::BTreeMap;
 use std::error::Error;
@@ -129,16 +130,16 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
 
 /// The standard vocabulary's file, `stdlib/pioneer3at.srm`, when srmc runs
 /// beside the source tree it was built from (the text built in is the same).
-fn standard_file() -> Option<(lsp::Url, String)> {
+fn standard_file() -> Option<(lsp::Uri, String)> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../stdlib/pioneer3at.srm");
     let text = std::fs::read_to_string(&path).ok()?;
     let path = path.canonicalize().ok()?;
-    (text == STANDARD_SOURCE).then_some((lsp::Url::from_file_path(path).ok()?, text))
+    (text == STANDARD_SOURCE).then_some((uri::from_path(&path)?, text))
 }
 
 /// An open file: the editor's text of it.
 struct Document {
-    uri: lsp::Url,
+    uri: lsp::Uri,
     version: i32,
     text: String,
 }
@@ -146,7 +147,7 @@ struct Document {
 impl Document {
     /// The file's path, for a `file:` URI.
     fn path(&self) -> Option<PathBuf> {
-        self.uri.to_file_path().ok()
+        uri::to_path(&self.uri)
     }
 
     /// As a source for the checker: `USE` paths are relative to its folder.
@@ -168,7 +169,7 @@ impl Document {
 
 struct Server {
     encoding: Encoding,
-    docs: BTreeMap<lsp::Url, Document>,
+    docs: BTreeMap<lsp::Uri, Document>,
 }
 
 impl Server {
@@ -313,10 +314,10 @@ impl Server {
         serde_json::to_value(result).map_err(|e| (ErrorCode::InternalError, e.to_string()))
     }
 
-    fn doc(&self, uri: &lsp::Url) -> Answer<&Document> {
+    fn doc(&self, uri: &lsp::Uri) -> Answer<&Document> {
         self.docs
             .get(uri)
-            .ok_or_else(|| (ErrorCode::InvalidParams, format!("`{uri}` is not open")))
+            .ok_or_else(|| (ErrorCode::InvalidParams, format!("`{}` is not open", uri.as_str())))
     }
 
     fn hover(&self, p: lsp::HoverParams) -> Answer<Option<lsp::Hover>> {
@@ -363,7 +364,7 @@ impl Server {
         if let Some((path, text)) = &used {
             let uri = std::path::absolute(path)
                 .ok()
-                .and_then(|p| lsp::Url::from_file_path(p).ok());
+                .and_then(|p| uri::from_path(&p));
             files.push(definition::Declaring { uri, text });
         }
         let standard = standard_file();
@@ -441,6 +442,10 @@ impl Server {
                 return None;
             }
             let edit = lsp::TextEdit::new(index.range(&fix.span), fix.replacement.clone());
+            #[allow(
+                clippy::mutable_key_type,
+                reason = "a `Uri` hashes and compares by its text, which never changes"
+            )]
             let changes = [(doc.uri.clone(), vec![edit])].into_iter().collect();
             Some(lsp::CodeActionOrCommand::CodeAction(lsp::CodeAction {
                 title: format!("Write `{}`", fix.replacement),
