@@ -251,6 +251,29 @@ fn an_editor_sees_diagnostics_hovers_completes_and_formats() {
         json!({"line": 0, "character": 5})
     );
 
+    // Colours: the legend says what the indexes mean; `Stall` (line 1,
+    // column 3, 5 long) is a variable.
+    let legend = &caps["semanticTokensProvider"]["legend"]["tokenTypes"];
+    let tokens = client.request(
+        "textDocument/semanticTokens/full",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    let data: Vec<u64> = tokens["result"]["data"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    let (mut line, mut column, mut stall) = (0, 0, None);
+    for t in data.chunks(5) {
+        line += t[0];
+        column = if t[0] == 0 { column + t[1] } else { t[1] };
+        if (line, column, t[2]) == (1, 3, 5) {
+            stall = Some(legend[t[3] as usize].clone());
+        }
+    }
+    assert_eq!(stall, Some(json!("variable")), "{data:?}");
+
     // Completion of the action's name and of its parameters.
     let action_at = fixed.lines().nth(2).unwrap().find("MoveStraight").unwrap() as u32;
     let items = client.request("textDocument/completion", at(&uri, 2, action_at + 2));

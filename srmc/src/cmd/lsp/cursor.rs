@@ -1,13 +1,18 @@
-//! What name is under the cursor, found in the syntax tree: a rule, a
-//! sensor (tested at top level or declared), a track attribute (tested
-//! inside `EXIST` or declared), a value, an action, a parameter, a `USE`.
+//! The names of a syntax tree and what each names: a rule, a sensor (tested
+//! at top level or declared), a track attribute (tested inside `EXIST` or
+//! declared), a value, an action, a parameter, a `USE`. Hover and
+//! definition ask for the one under the cursor; highlighting takes them all.
 
-use srm_compiler::ast::{self, Conjunct, Ident, Item, Span, Value};
+use srm_compiler::ast::{self, Conjunct, Ident, Item, Span, TypeExpr, Value};
 
-/// A name, and what it names.
+/// What a name names.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Target {
-    Rule(ast::Rule),
+    Rule {
+        name: String,
+        strength: f64,
+        action: String,
+    },
     Sensor(String),
     Track(String),
     /// A value of a sensor (`in_exist` false) or track attribute.
@@ -24,81 +29,148 @@ pub enum Target {
     Use,
 }
 
+/// One name: where it is, what it names, and whether this is where it is
+/// declared (a rule's or a declaration's own name).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Name {
+    pub span: Span,
+    pub target: Target,
+    pub declared: bool,
+}
+
 /// The name at byte `offset` of `file` (a cursor just after a name is on
 /// it), with its span.
 pub fn at(file: &ast::File, offset: usize) -> Option<(Span, Target)> {
-    let on = |id: &Ident| id.span.start <= offset && offset <= id.span.end;
-    let named = |id: &Ident, t: Target| on(id).then(|| (id.span.clone(), t));
-    file.items.iter().find_map(|item| match item {
-        Item::Rule(r) => named(&r.name, Target::Rule(r.clone()))
-            .or_else(|| in_condition(&r.condition, false, &on))
-            .or_else(|| named(&r.action.name, Target::Action(r.action.name.name.clone())))
-            .or_else(|| {
-                r.action.args.iter().find_map(|a| {
-                    let action = r.action.name.name.clone();
-                    named(
+    names(file)
+        .into_iter()
+        .find(|n| n.span.start <= offset && offset <= n.span.end)
+        .map(|n| (n.span, n.target))
+}
+
+/// Every name of `file`, in source order.
+pub fn names(file: &ast::File) -> Vec<Name> {
+    let mut out = Vec::new();
+    let mut name = |id: &Ident, target: Target, declared: bool| {
+        out.push(Name {
+            span: id.span.clone(),
+            target,
+            declared,
+        });
+    };
+    for item in &file.items {
+        match item {
+            Item::Rule(r) => {
+                let action = r.action.name.name.clone();
+                let rule = Target::Rule {
+                    name: r.name.name.clone(),
+                    strength: r.strength.value,
+                    action: action.clone(),
+                };
+                name(&r.name, rule, true);
+                condition(&r.condition, false, &mut name);
+                name(&r.action.name, Target::Action(action.clone()), false);
+                for a in &r.action.args {
+                    let param = a.name.name.clone();
+                    name(
                         &a.name,
                         Target::Param {
-                            action,
-                            param: a.name.name.clone(),
+                            action: action.clone(),
+                            param,
                         },
-                    )
-                })
-            }),
-        Item::Sensor(d) => named(&d.name, Target::Sensor(d.name.name.clone())),
-        Item::Track(d) => named(&d.name, Target::Track(d.name.name.clone())),
-        Item::Action(a) => named(&a.name, Target::Action(a.name.name.clone())).or_else(|| {
-            a.params.iter().find_map(|p| {
+                        false,
+                    );
+                }
+            }
+            Item::Sensor(d) | Item::Track(d) => {
+                let in_exist = matches!(item, Item::Track(_));
+                let feature = d.name.name.clone();
+                let target = if in_exist {
+                    Target::Track(feature.clone())
+                } else {
+                    Target::Sensor(feature.clone())
+                };
+                name(&d.name, target, true);
+                if let TypeExpr::Enum { variants, .. } = &d.ty {
+                    for v in variants {
+                        let value = v.name.clone();
+                        name(
+                            v,
+                            Target::Value {
+                                feature: feature.clone(),
+                                in_exist,
+                                value,
+                            },
+                            true,
+                        );
+                    }
+                }
+            }
+            Item::Action(a) => {
                 let action = a.name.name.clone();
-                named(
-                    &p.name,
-                    Target::Param {
-                        action,
-                        param: p.name.name.clone(),
-                    },
-                )
-            })
-        }),
-        Item::Use(u) => {
-            (u.span.start <= offset && offset <= u.span.end).then(|| (u.span.clone(), Target::Use))
+                name(&a.name, Target::Action(action.clone()), true);
+                for p in &a.params {
+                    let param = p.name.name.clone();
+                    name(
+                        &p.name,
+                        Target::Param {
+                            action: action.clone(),
+                            param,
+                        },
+                        true,
+                    );
+                }
+                if let Some(needs) = &a.needs {
+                    condition(needs, true, &mut name);
+                }
+            }
+            // The whole `USE`, so that the cursor anywhere on it finds it.
+            Item::Use(u) => {
+                let whole = Ident {
+                    name: String::new(),
+                    span: u.span.clone(),
+                };
+                name(&whole, Target::Use, false);
+            }
+            Item::Platform(_) => {}
         }
-        Item::Platform(_) => None,
-    })
+    }
+    out
 }
 
 /// Within a condition: sensors at top level, track attributes inside
 /// `EXIST`, and the values they are tested against.
-fn in_condition(
-    body: &[Conjunct],
-    in_exist: bool,
-    on: &impl Fn(&Ident) -> bool,
-) -> Option<(Span, Target)> {
-    body.iter().find_map(|c| match c {
-        Conjunct::Exist(e) => in_condition(&e.body, true, on),
-        Conjunct::Pred(p) => {
-            let feature = p.feature.name.clone();
-            if on(&p.feature) {
-                let t = if in_exist {
-                    Target::Track(feature)
+fn condition(body: &[Conjunct], in_exist: bool, name: &mut impl FnMut(&Ident, Target, bool)) {
+    for c in body {
+        match c {
+            Conjunct::Exist(e) => condition(&e.body, true, name),
+            Conjunct::Pred(p) => {
+                let feature = p.feature.name.clone();
+                let target = if in_exist {
+                    Target::Track(feature.clone())
                 } else {
-                    Target::Sensor(feature)
+                    Target::Sensor(feature.clone())
                 };
-                return Some((p.feature.span.clone(), t));
+                name(&p.feature, target, false);
+                let values = match &p.value {
+                    Value::Ident(id) => std::slice::from_ref(id),
+                    Value::Set { items, .. } => items.as_slice(),
+                    Value::Number(_) | Value::Interval { .. } => &[],
+                };
+                for v in values {
+                    let value = v.name.clone();
+                    name(
+                        v,
+                        Target::Value {
+                            feature: feature.clone(),
+                            in_exist,
+                            value,
+                        },
+                        false,
+                    );
+                }
             }
-            let value = match &p.value {
-                Value::Ident(id) => Some(id),
-                Value::Set { items, .. } => items.iter().find(|id| on(id)),
-                Value::Number(_) | Value::Interval { .. } => None,
-            }
-            .filter(|id| on(id))?;
-            let t = Target::Value {
-                feature,
-                in_exist,
-                value: value.name.clone(),
-            };
-            Some((value.span.clone(), t))
         }
-    })
+    }
 }
 
 #[cfg(test)]
@@ -132,7 +204,25 @@ mod tests {
             param: "Speed".into(),
         };
         assert_eq!(at_word("Speed"), Some(("Speed", speed)));
-        assert!(matches!(at_word("Go"), Some(("Go", Target::Rule(_)))));
+        let go = Target::Rule {
+            name: "Go".into(),
+            strength: 0.8,
+            action: "ApproachTarget".into(),
+        };
+        assert_eq!(at_word("Go"), Some(("Go", go)));
         assert_eq!(at(&file, text.find("0.8").unwrap() + 1), None);
+        assert_eq!(names(&file).len(), 9, "{:?}", names(&file));
+    }
+
+    #[test]
+    fn declarations_are_names_too() {
+        let text = "SENSOR Mode : enum { Idle, Busy }\nACTION Go (Speed : real [0, 1] m/s)\n";
+        let (file, _) = srm_compiler::parse(text);
+        let declared: Vec<_> = names(&file)
+            .into_iter()
+            .filter(|n| n.declared)
+            .map(|n| &text[n.span])
+            .collect();
+        assert_eq!(declared, ["Mode", "Idle", "Busy", "Go", "Speed"]);
     }
 }

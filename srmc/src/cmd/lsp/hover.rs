@@ -22,12 +22,14 @@ pub fn at(
     let words = Words { vocab, sources };
     let action = |name: &str| vocab.action(name).map(|a| &vocab.actions[a]);
     let text = match target {
-        Target::Rule(r) => format!(
-            "rule `{}`, strength {}: `Action = {}` when its condition holds and no stronger \
-             rule's does",
-            r.name.name,
-            describe::num(r.strength.value),
-            r.action.name.name
+        Target::Rule {
+            name,
+            strength,
+            action,
+        } => format!(
+            "rule `{name}`, strength {}: `Action = {action}` when its condition holds and no \
+             stronger rule's does",
+            describe::num(strength),
         ),
         Target::Sensor(name) => {
             words.feature("SENSOR", vocab.sensors.iter().find(|f| f.name == name)?)

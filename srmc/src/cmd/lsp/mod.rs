@@ -7,14 +7,16 @@
 //! type, range, unit and comment; an action's parameters and `NEEDS`);
 //! completes sensors, track attributes, values, actions and parameters where
 //! each may stand; offers the checker's fixes (a misspelt name's likely
-//! intent) as quick fixes; goes to a name's declaration; and outlines a
-//! file's rules with their strengths and actions. A `USE "vocab.srm"` that names an open file reads the
+//! intent) as quick fixes; goes to a name's declaration; outlines a file's
+//! rules with their strengths and actions; and colours names by what they
+//! name (semantic tokens). A `USE "vocab.srm"` that names an open file reads the
 //! editor's text of it, so editing a vocabulary re-checks the rules using it.
 
 mod complete;
 mod cursor;
 mod definition;
 mod diagnostics;
+mod highlight;
 mod hover;
 mod text;
 mod uri;
@@ -124,6 +126,14 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
         code_action_provider: Some(lsp::CodeActionProviderCapability::Simple(true)),
         definition_provider: Some(lsp::OneOf::Left(true)),
         document_symbol_provider: Some(lsp::OneOf::Left(true)),
+        semantic_tokens_provider: Some(
+            lsp::SemanticTokensOptions {
+                legend: highlight::legend(),
+                full: Some(lsp::SemanticTokensFullOptions::Bool(true)),
+                ..Default::default()
+            }
+            .into(),
+        ),
         ..Default::default()
     }
 }
@@ -289,6 +299,7 @@ impl Server {
             "textDocument/codeAction" => self.handle(request, Self::fixes),
             "textDocument/definition" => self.handle(request, Self::definition),
             "textDocument/documentSymbol" => self.handle(request, Self::symbols),
+            "textDocument/semanticTokens/full" => self.handle(request, Self::highlight),
             method => Err((
                 ErrorCode::MethodNotFound,
                 format!("srmc lsp does not do `{method}`"),
@@ -315,9 +326,12 @@ impl Server {
     }
 
     fn doc(&self, uri: &lsp::Uri) -> Answer<&Document> {
-        self.docs
-            .get(uri)
-            .ok_or_else(|| (ErrorCode::InvalidParams, format!("`{}` is not open", uri.as_str())))
+        self.docs.get(uri).ok_or_else(|| {
+            (
+                ErrorCode::InvalidParams,
+                format!("`{}` is not open", uri.as_str()),
+            )
+        })
     }
 
     fn hover(&self, p: lsp::HoverParams) -> Answer<Option<lsp::Hover>> {
@@ -427,6 +441,17 @@ impl Server {
             })
         });
         Ok(lsp::DocumentSymbolResponse::Nested(symbols.collect()))
+    }
+
+    /// The file's tokens by what they are, for the editor's colours.
+    fn highlight(&self, p: lsp::SemanticTokensParams) -> Answer<lsp::SemanticTokensResult> {
+        let doc = self.doc(&p.text_document.uri)?;
+        let (file, _) = srm_compiler::parse(&doc.text);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        Ok(lsp::SemanticTokensResult::Tokens(lsp::SemanticTokens {
+            result_id: None,
+            data: highlight::tokens(&doc.text, &file, &index),
+        }))
     }
 
     /// Quick fixes for the diagnostics in the range: the name a misspelt one
