@@ -375,4 +375,15 @@ fn garbage_is_an_error_not_a_panic() {
     // The input ends before `initialize`: an error too.
     let o = srmc(&["lsp"], Some(""));
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    // Or after it, without `shutdown`: the protocol's exit code 1, said so.
+    let init = r#"{"jsonrpc":"2.0","id":1,"method":"initialize","params":{"capabilities":{}}}"#;
+    let o = srmc(
+        &["lsp"],
+        Some(&format!("Content-Length: {}\r\n\r\n{init}", init.len())),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(
+        stderr(&o),
+        "error: srmc lsp: the editor closed the connection without `shutdown`\n"
+    );
 }

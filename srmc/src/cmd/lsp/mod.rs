@@ -47,9 +47,17 @@ pub struct Args {
 pub fn run(args: Args) -> ExitCode {
     let _ = args.stdio;
     let (connection, io_threads) = Connection::stdio();
-    if let Err(e) = serve(&connection) {
-        eprintln!("error: srmc lsp: {e}");
-        return ExitCode::from(1);
+    match serve(&connection) {
+        Ok(Ended::Shutdown) => {}
+        // The protocol's rule: exit code 1 when the input ends unannounced.
+        Ok(Ended::Closed) => {
+            eprintln!("error: srmc lsp: the editor closed the connection without `shutdown`");
+            return ExitCode::from(1);
+        }
+        Err(e) => {
+            eprintln!("error: srmc lsp: {e}");
+            return ExitCode::from(1);
+        }
     }
     drop(connection);
     match io_threads.join() {
@@ -66,9 +74,22 @@ type Failure = Box<dyn Error + Send + Sync>;
 /// A request's answer: its result, or the protocol's error code and a message.
 type Answer<R> = Result<R, (ErrorCode, String)>;
 
-/// Runs the protocol on `connection` until the client shuts it down.
-pub fn serve(connection: &Connection) -> Result<(), Failure> {
-    let (id, params) = connection.initialize_start()?;
+/// How a session ended without a fault.
+#[derive(Debug, PartialEq)]
+pub enum Ended {
+    /// The client asked for `shutdown`, then `exit`.
+    Shutdown,
+    /// The input ended first.
+    Closed,
+}
+
+/// Runs the protocol on `connection` until the client shuts it down or the
+/// input ends.
+pub fn serve(connection: &Connection) -> Result<Ended, Failure> {
+    let (id, params) = match connection.initialize_start() {
+        Err(e) if e.channel_is_disconnected() => return Ok(Ended::Closed),
+        started => started?,
+    };
     let params: lsp::InitializeParams = serde_json::from_value(params)?;
     let offered = params
         .capabilities
@@ -82,7 +103,10 @@ pub fn serve(connection: &Connection) -> Result<(), Failure> {
             version: Some(env!("CARGO_PKG_VERSION").to_string()),
         }),
     };
-    connection.initialize_finish(id, serde_json::to_value(result)?)?;
+    match connection.initialize_finish(id, serde_json::to_value(result)?) {
+        Err(e) if e.channel_is_disconnected() => return Ok(Ended::Closed),
+        finished => finished?,
+    }
     let mut server = Server {
         encoding,
         docs: BTreeMap::new(),
@@ -91,7 +115,7 @@ pub fn serve(connection: &Connection) -> Result<(), Failure> {
         match message {
             Message::Request(request) => {
                 if connection.handle_shutdown(&request)? {
-                    return Ok(());
+                    return Ok(Ended::Shutdown);
                 }
                 connection.sender.send(server.respond(request).into())?;
             }
@@ -103,7 +127,7 @@ pub fn serve(connection: &Connection) -> Result<(), Failure> {
             Message::Response(_) => {}
         }
     }
-    Ok(())
+    Ok(Ended::Closed)
 }
 
 fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
