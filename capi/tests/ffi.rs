@@ -248,6 +248,33 @@ fn a_message_is_cut_at_a_character_boundary() {
     }
 }
 
+#[test]
+fn a_name_with_a_nul_byte_cannot_be_a_c_string() {
+    use srm_runtime::{ActionInfo, Program, RuleSpec, Signature};
+    let signature = Signature {
+        sensors: vec![],
+        track_attrs: vec![],
+        actions: vec![ActionInfo {
+            name: "Go".into(),
+            params: vec![],
+        }],
+    };
+    let rule = RuleSpec {
+        name: "Bad\0Name".into(),
+        strength: 0.5,
+        action: 0,
+        params: vec![],
+        own: vec![],
+        groups: vec![],
+        witness: None,
+    };
+    let bytes = Program::build(1, signature, &[rule]).unwrap().to_bytes();
+    assert_eq!(
+        load(&bytes, 256).unwrap_err(),
+        "the program's name \"Bad\\0Name\" holds a NUL byte"
+    );
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 
