@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 use srm_runtime::Program;
 
-use crate::evaluate::{Episode, Evaluate};
+use crate::evaluate::{Episode, Evaluate, Evaluation};
 
 /// The mean and sample standard deviation of some rewards.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,17 +58,90 @@ pub fn rewards(
     seeds: &[u64],
     progress: &(dyn Fn() + Sync),
 ) -> Vec<f64> {
+    episodes(
+        evaluator,
+        n_scenarios,
+        program,
+        strengths,
+        seeds,
+        progress,
+        |_| (),
+    )
+    .0
+}
+
+/// How often each rule fired and matched, summed over episodes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Usage {
+    /// Per rule: robot-steps in which it fired.
+    pub fired: Vec<u64>,
+    /// Per rule: robot-steps in which it was active (matched).
+    pub active: Vec<u64>,
+}
+
+impl Usage {
+    fn of(e: &Evaluation) -> Usage {
+        Usage {
+            fired: e.fired.clone(),
+            active: e.active.clone(),
+        }
+    }
+
+    fn add(mut self, other: Usage) -> Usage {
+        let sum = |into: &mut Vec<u64>, from: Vec<u64>| {
+            into.resize(into.len().max(from.len()), 0);
+            into.iter_mut().zip(from).for_each(|(a, b)| *a += b);
+        };
+        sum(&mut self.fired, other.fired);
+        sum(&mut self.active, other.active);
+        self
+    }
+}
+
+/// As [`rewards`], and each rule's usage summed over the episodes.
+pub fn rewards_and_usage(
+    evaluator: &(dyn Evaluate + Sync),
+    n_scenarios: usize,
+    program: &Program,
+    strengths: &[f64],
+    seeds: &[u64],
+    progress: &(dyn Fn() + Sync),
+) -> (Vec<f64>, Usage) {
+    let (rewards, usages) = episodes(
+        evaluator,
+        n_scenarios,
+        program,
+        strengths,
+        seeds,
+        progress,
+        Usage::of,
+    );
+    let usage = usages.into_iter().fold(Usage::default(), Usage::add);
+    (rewards, usage)
+}
+
+/// Runs every (scenario, seed) episode in parallel: the rewards and what
+/// `keep` takes of each evaluation, scenario-major.
+fn episodes<T: Send>(
+    evaluator: &(dyn Evaluate + Sync),
+    n_scenarios: usize,
+    program: &Program,
+    strengths: &[f64],
+    seeds: &[u64],
+    progress: &(dyn Fn() + Sync),
+    keep: impl Fn(&Evaluation) -> T + Sync,
+) -> (Vec<f64>, Vec<T>) {
     let episodes: Vec<Episode> = (0..n_scenarios)
         .flat_map(|scenario| seeds.iter().map(move |&key| Episode { scenario, key }))
         .collect();
     episodes
         .par_iter()
         .map(|&e| {
-            let reward = evaluator.evaluate(program, strengths, e).reward;
+            let evaluation = evaluator.evaluate(program, strengths, e);
             progress();
-            reward
+            (evaluation.reward, keep(&evaluation))
         })
-        .collect()
+        .unzip()
 }
 
 #[cfg(test)]

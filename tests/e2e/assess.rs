@@ -128,3 +128,69 @@ fn a_rule_that_can_never_fire_changes_no_reward() {
     );
     assert!(out.contains(": +0.000 ("), "{out}");
 }
+
+#[test]
+fn usage_counts_each_rules_firings_and_matches() {
+    let dir = temp_dir("assess-usage");
+    // `Twin` matches exactly when `Wander` does but is weaker: it never
+    // fires; `Never` tests a reading no robot has with no track.
+    let rules = dir.join("rules.srm");
+    std::fs::write(
+        &rules,
+        "RULE Wander (strength = 0.5)\nTHEN Action = MoveStraight (Speed = 0.7)\n\n\
+         RULE Twin (strength = 0.4)\nTHEN Action = TurnLeft (Speed = 0.2, Turn_rate = 30)\n\n\
+         RULE Never (strength = 0.9)\nIF No_of_tracks = 0 AND EXIST ( Range < 4 )\n\
+         THEN Action = ConsumeTarget\n",
+    )
+    .unwrap();
+    let file = rules.to_str().unwrap();
+    let run = |threads: &str| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_srmc"))
+            .args(["assess", file, "--usage", "--seeds", "1"])
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        stdout(&o)
+    };
+    let out = run("2");
+    assert_eq!(out, run("1"), "the same whatever the thread count");
+    let table: Vec<&str> = out
+        .lines()
+        .skip_while(|l| !l.starts_with("rules of"))
+        .collect();
+    assert_eq!(
+        table[1].split_whitespace().collect::<Vec<_>>(),
+        ["strength", "fired", "share", "matched", "rule"]
+    );
+    let row = |name: &str| -> Vec<String> {
+        let line = table
+            .iter()
+            .find(|l| l.split_whitespace().nth(4) == Some(name))
+            .unwrap();
+        line.split_whitespace().map(str::to_string).collect()
+    };
+    let wander = row("Wander");
+    assert_eq!(wander[2], "100.0%", "{out}");
+    assert_eq!(
+        wander[1], wander[3],
+        "Wander fires whenever it matches: {out}"
+    );
+    let twin = row("Twin");
+    assert_eq!(
+        (twin[1].as_str(), twin[3].as_str()),
+        ("0", wander[3].as_str()),
+        "{out}"
+    );
+    assert!(
+        table
+            .iter()
+            .any(|l| l.contains("Twin  (never fired: a stronger rule always won)"))
+    );
+    assert_eq!(&row("Never")[1..4], ["0", "0.0%", "0"]);
+    assert!(table.iter().any(|l| l.contains("Never  (never matched)")));
+    assert_eq!(
+        *table.last().unwrap(),
+        "2 of 3 rules never fired, 1 never matched"
+    );
+}

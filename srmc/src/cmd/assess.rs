@@ -8,7 +8,7 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use srm_learn::assess::{Summary, rewards};
+use srm_learn::assess::{Summary, Usage, rewards_and_usage};
 use srm_learn::experiment::protocol::MAX_SEEDS;
 use srm_learn::experiment::stats::{Alternative, paired};
 use srm_learn::sim_eval::SimEvaluator;
@@ -37,6 +37,11 @@ pub struct Args {
     /// Run with the simulator's noise model (the stand-in for hardware).
     #[arg(long)]
     noise: bool,
+    /// Also print, per rule of each file, in how many robot-steps it fired
+    /// and matched in these episodes: which rules carry the behaviour, and
+    /// which never fire.
+    #[arg(long)]
+    usage: bool,
     /// Colour in diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
@@ -80,10 +85,10 @@ pub fn run(args: Args) -> ExitCode {
     let n = eval.n_scenarios();
     let total = (programs.len() * n * seeds.len()) as u64;
     let bar = crate::learning::episode_bar(total, "episodes", false);
-    let all: Vec<Vec<f64>> = programs
+    let (all, usages): (Vec<Vec<f64>>, Vec<Usage>) = programs
         .iter()
-        .map(|p| rewards(&eval, n, p, p.strengths(), &seeds, &|| bar.inc(1)))
-        .collect();
+        .map(|p| rewards_and_usage(&eval, n, p, p.strengths(), &seeds, &|| bar.inc(1)))
+        .unzip();
     bar.finish_and_clear();
     let setup = format!(
         "setup {}{}",
@@ -106,7 +111,54 @@ pub fn run(args: Args) -> ExitCode {
         print!("{}", comparison(&args.files, &all, seeds.len()));
         println!("{setup}, every rulebase on the same episodes, {over}");
     }
+    if args.usage {
+        for ((file, program), usage) in args.files.iter().zip(&programs).zip(&usages) {
+            print!("\n{}", usage_table(file, program, usage, n * seeds.len()));
+        }
+    }
     ExitCode::SUCCESS
+}
+
+/// Per rule, in file order: its strength, the robot-steps in which it fired
+/// (and its share of all firings) and in which it matched; then how many
+/// never fired or matched.
+fn usage_table(file: &str, program: &Program, usage: &Usage, episodes: usize) -> String {
+    let count = |v: &[u64], r: usize| v.get(r).copied().unwrap_or(0);
+    let all_fired: u64 = usage.fired.iter().sum();
+    let mut out = format!(
+        "rules of `{file}`, robot-steps in {episodes} episode{}:\n{:>8}  {:>9}  {:>6}  {:>9}  rule\n",
+        if episodes == 1 { "" } else { "s" },
+        "strength",
+        "fired",
+        "share",
+        "matched"
+    );
+    let (mut never_fired, mut never_matched) = (0, 0);
+    for r in 0..program.n_rules() {
+        let (fired, matched) = (count(&usage.fired, r), count(&usage.active, r));
+        never_fired += (fired == 0) as usize;
+        never_matched += (matched == 0) as usize;
+        let share = if all_fired == 0 {
+            0.0
+        } else {
+            100.0 * fired as f64 / all_fired as f64
+        };
+        let note = match (fired, matched) {
+            (_, 0) => "  (never matched)",
+            (0, _) => "  (never fired: a stronger rule always won)",
+            _ => "",
+        };
+        out.push_str(&format!(
+            "{:>8}  {fired:>9}  {share:>5.1}%  {matched:>9}  {}{note}\n",
+            format!("{:.3}", program.strengths()[r]),
+            program.rule_name(r)
+        ));
+    }
+    out.push_str(&format!(
+        "{never_fired} of {} rules never fired, {never_matched} never matched\n",
+        program.n_rules()
+    ));
+    out
 }
 
 /// The rewards of several rulebases (`all[i]`, scenario-major, `per`
