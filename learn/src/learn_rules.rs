@@ -55,6 +55,8 @@ pub(crate) enum Purpose {
     Final = 6,
     /// The pick among independent runs' results (`runs.rs`).
     Pick = 7,
+    /// The picked result scored once more, on episodes that chose nothing.
+    HeldOut = 8,
 }
 
 /// A seed for one purpose and position, from the master seed.

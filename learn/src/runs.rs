@@ -8,7 +8,9 @@
 //! run's result again on episodes of its own (`ga.final_episodes` per
 //! scenario, keyed by `S`, the same for every run and unlike any run's own
 //! episodes, which chose it), and the highest mean wins (the earliest run on
-//! a tie).
+//! a tie). That mean is the best of N and flatters the winner, so the winner
+//! is scored once more on as many episodes again, held out from every
+//! choice: an unbiased estimate of what it does.
 
 use crate::assess::Summary;
 use crate::choose::{Choice, best_of};
@@ -37,13 +39,16 @@ pub struct Pick {
     pub choice: Choice,
     /// Every run's mean ± std on those episodes, in run order.
     pub scores: Vec<Summary>,
+    /// The winner's mean ± std on further episodes, which chose nothing.
+    pub held_out: Summary,
 }
 
 impl Learner<'_> {
     /// Picks the best of `results`, the result of each run (rulebase and
     /// generation), in run order; `self` holds the configuration of run 0.
     /// `None` if there are none or `ga.final_episodes` is 0 (nothing to
-    /// compare them on). The same in any thread count.
+    /// compare them on). Runs `(results + 1) × final_episodes()` episodes.
+    /// The same in any thread count.
     pub fn pick(
         &self,
         results: &[(Rulebase, usize)],
@@ -51,10 +56,13 @@ impl Learner<'_> {
     ) -> Option<Pick> {
         let scored = self.score(results, Purpose::Pick, progress);
         let (run, choice) = best_of(results, &scored, self.final_episodes())?;
+        let winner = [(choice.rulebase.clone(), choice.generation)];
+        let held_out = self.score(&winner, Purpose::HeldOut, progress)[0].summary;
         Some(Pick {
             run,
             choice,
             scores: scored.iter().map(|s| s.summary).collect(),
+            held_out,
         })
     }
 }

@@ -193,7 +193,20 @@ fn the_pick_among_runs_scores_each_result_on_episodes_of_its_own() {
     assert_eq!(p.scores[1].n, 6);
     // The same noise for every run: the means differ by the strengths.
     assert!((p.scores[1].mean - p.scores[0].mean - 0.4).abs() < 1e-12);
-    assert_eq!(episodes.len(), 3 * 6);
+    assert_eq!(episodes.len(), 3 * 6 + 6, "and the winner once more");
+    assert_eq!(p.held_out.n, 6);
+    // Every run on the pick's 6 episodes, the winner alone on 6 others.
+    let mut times = std::collections::BTreeMap::new();
+    for e in &episodes {
+        *times.entry(e.key).or_insert(0) += 1;
+    }
+    let mut counts: Vec<i32> = times.into_values().collect();
+    counts.sort();
+    assert_eq!(
+        counts,
+        [1, 1, 1, 1, 1, 1, 3, 3, 3, 3, 3, 3],
+        "held out from the pick"
+    );
     // Not the episodes the final choice of run 0 (the same seed) ran.
     let (_, chosen_on) = choose(&c, &results[..1], 1);
     let keys = |es: &[Episode]| es.iter().map(|e| e.key).collect::<Vec<_>>();
@@ -202,6 +215,10 @@ fn the_pick_among_runs_scores_each_result_on_episodes_of_its_own() {
             .iter()
             .all(|k| !keys(&chosen_on).contains(k))
     );
+    // The fake evaluator's reward is the strength plus the episode's noise:
+    // on other episodes, the same rulebase scores otherwise.
+    assert_ne!(p.held_out.mean, p.choice.scored.mean);
+    assert!((p.held_out.mean - 0.8).abs() < 0.5, "{:?}", p.held_out);
 
     assert_eq!(
         with_learner(&config(0), 1, |l| l.pick(&results, &|_: Progress| {})).0,

@@ -59,6 +59,19 @@ fn each_run_is_the_single_run_of_its_seed_and_the_best_is_picked() {
     );
     assert!(best.contains(&line), "{line}\n{best}");
     assert!(best.contains("// The other runs: seed "), "{best}");
+    // The winner once more, on episodes that chose nothing.
+    let held_out = format!(
+        "held out from every choice: {:.4} ± {:.4}.",
+        picked[0][9].parse::<f64>().unwrap(),
+        picked[0][10].parse::<f64>().unwrap()
+    );
+    assert!(best.contains(&held_out), "{held_out}\n{best}");
+    assert!(
+        rows.iter()
+            .filter(|r| r[8] == "false")
+            .all(|r| r[9].is_empty()),
+        "{csv}"
+    );
 }
 
 #[test]

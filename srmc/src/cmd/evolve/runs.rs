@@ -3,7 +3,8 @@
 //! folder exactly as `srmc evolve --seed S --out OUT/seed-S` makes it (and
 //! started, resumed or reused as such). Then the pick (`srm_learn::runs`):
 //! each run's result scored again on the same fresh episodes, the best
-//! printed and written to `best.srm`, every run's figures to `runs.csv`.
+//! printed and written to `best.srm` (with its mean on further held-out
+//! episodes), every run's figures to `runs.csv`.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -75,7 +76,7 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
     let evaluator = learning::evaluator(base, &cx.dir, &cx.vocab)?;
     let learner = learner(cx, base, &evaluator);
     let bar = learning::episode_bar(
-        (n * learner.final_episodes()) as u64,
+        ((n + 1) * learner.final_episodes()) as u64,
         "episodes",
         cx.args.quiet,
     );
@@ -151,6 +152,14 @@ fn header(cx: &Context, runs: &[Run], pick: &Pick) -> Vec<String> {
         ),
         format!("The other runs: {}.", others.join(", ")),
         format!(
+            "That mean is the best of {} and flatters it; on {} further episodes, held out from \
+             every choice: {:.4} ± {:.4}.",
+            runs.len(),
+            pick.held_out.n,
+            pick.held_out.mean,
+            pick.held_out.std
+        ),
+        format!(
             "Rules by strength; counts are from those {} episodes.",
             s.episodes
         ),
@@ -160,21 +169,25 @@ fn header(cx: &Context, runs: &[Run], pick: &Pick) -> Vec<String> {
 /// `runs.csv`: a row per run.
 fn table(runs: &[Run], pick: &Pick) -> String {
     let mut csv = String::from(
-        "run,seed,generations,generation,fitness,chosen_mean,pick_mean,pick_std,picked\n",
+        "run,seed,generations,generation,fitness,chosen_mean,pick_mean,pick_std,picked,\
+         held_out_mean,held_out_std\n",
     );
     let figure = |x: Option<f64>| x.map(|x| format!("{x:.6}")).unwrap_or_default();
     for (k, (r, score)) in runs.iter().zip(&pick.scores).enumerate() {
         let Summary { mean, std, .. } = score;
+        let picked = k == pick.run;
+        let held_out = |x: f64| figure(picked.then_some(x));
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{mean:.6},{std:.6},{}",
+            "{},{},{},{},{},{},{mean:.6},{std:.6},{picked},{},{}",
             k + 1,
             r.seed,
             r.generations,
             r.generation,
             figure(r.fitness),
             figure(r.chosen),
-            k == pick.run
+            held_out(pick.held_out.mean),
+            held_out(pick.held_out.std),
         );
     }
     csv
