@@ -1,0 +1,224 @@
+//! The requests an editor makes of an open document: hover, completion,
+//! definition, outline, colours, quick fixes and formatting.
+
+use lsp_server::{ErrorCode, Request, Response};
+use lsp_types as lsp;
+use srm_compiler::ast::{self, Item};
+use srm_compiler::vocab::STANDARD_SOURCE;
+
+use super::server::{Document, Server, standard_file};
+use super::text::LineIndex;
+use super::{complete, definition, diagnostics, highlight, hover, uri};
+
+/// A request's answer: its result, or the protocol's error code and a message.
+type Answer<R> = Result<R, (ErrorCode, String)>;
+
+impl Server {
+    pub(super) fn respond(&self, request: Request) -> Response {
+        let id = request.id.clone();
+        let result = match request.method.as_str() {
+            "textDocument/hover" => self.handle(request, Self::hover),
+            "textDocument/completion" => self.handle(request, Self::complete),
+            "textDocument/formatting" => self.handle(request, Self::format),
+            "textDocument/codeAction" => self.handle(request, Self::fixes),
+            "textDocument/definition" => self.handle(request, Self::definition),
+            "textDocument/documentSymbol" => self.handle(request, Self::symbols),
+            "textDocument/semanticTokens/full" => self.handle(request, Self::highlight),
+            method => Err((
+                ErrorCode::MethodNotFound,
+                format!("srmc lsp does not do `{method}`"),
+            )),
+        };
+        match result {
+            Ok(value) => Response::new_ok(id, value),
+            Err((code, message)) => Response::new_err(id, code as i32, message),
+        }
+    }
+
+    /// Decodes the parameters, then answers with `f`.
+    fn handle<P: serde::de::DeserializeOwned, R: serde::Serialize>(
+        &self,
+        request: Request,
+        f: fn(&Self, P) -> Answer<R>,
+    ) -> Answer<serde_json::Value> {
+        let method = request.method.clone();
+        let (_, params) = request
+            .extract::<P>(&method)
+            .map_err(|e| (ErrorCode::InvalidParams, e.to_string()))?;
+        let result = f(self, params)?;
+        serde_json::to_value(result).map_err(|e| (ErrorCode::InternalError, e.to_string()))
+    }
+
+    fn doc(&self, uri: &lsp::Uri) -> Answer<&Document> {
+        self.docs.get(uri).ok_or_else(|| {
+            (
+                ErrorCode::InvalidParams,
+                format!("`{}` is not open", uri.as_str()),
+            )
+        })
+    }
+
+    fn hover(&self, p: lsp::HoverParams) -> Answer<Option<lsp::Hover>> {
+        let at = p.text_document_position_params;
+        let doc = self.doc(&at.text_document.uri)?;
+        let (file, checked, used) = self.check(doc);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        let mut sources = vec![doc.text.as_str()];
+        sources.extend(used.as_ref().map(|(_, text)| text.as_str()));
+        sources.push(STANDARD_SOURCE);
+        let found = hover::at(&file, &checked.vocab, &sources, index.offset(at.position));
+        Ok(found.map(|(span, text)| lsp::Hover {
+            contents: lsp::HoverContents::Markup(lsp::MarkupContent {
+                kind: lsp::MarkupKind::Markdown,
+                value: text,
+            }),
+            range: Some(index.range(&span)),
+        }))
+    }
+
+    fn complete(&self, p: lsp::CompletionParams) -> Answer<lsp::CompletionResponse> {
+        let at = p.text_document_position;
+        let doc = self.doc(&at.text_document.uri)?;
+        let (_, checked, _) = self.check(doc);
+        let offset = LineIndex::new(&doc.text, self.encoding).offset(at.position);
+        Ok(lsp::CompletionResponse::Array(complete::at(
+            &doc.text,
+            &checked.vocab,
+            offset,
+        )))
+    }
+
+    /// Where the name under the cursor is declared: this file, the used
+    /// vocabulary file, or the standard vocabulary's file when srmc runs
+    /// beside its source tree.
+    fn definition(&self, p: lsp::GotoDefinitionParams) -> Answer<Option<lsp::Location>> {
+        let at = p.text_document_position_params;
+        let doc = self.doc(&at.text_document.uri)?;
+        let (file, _, used) = self.check(doc);
+        let mut files = vec![definition::Declaring {
+            uri: Some(doc.uri.clone()),
+            text: doc.text.as_str(),
+        }];
+        if let Some((path, text)) = &used {
+            let uri = std::path::absolute(path)
+                .ok()
+                .and_then(|p| uri::from_path(&p));
+            files.push(definition::Declaring { uri, text });
+        }
+        let standard = standard_file();
+        if let Some((uri, text)) = &standard {
+            files.push(definition::Declaring {
+                uri: Some(uri.clone()),
+                text,
+            });
+        }
+        let offset = LineIndex::new(&doc.text, self.encoding).offset(at.position);
+        Ok(definition::at(&file, offset, &files).and_then(|(f, span)| {
+            let range = LineIndex::new(f.text, self.encoding).range(&span);
+            Some(lsp::Location::new(f.uri.clone()?, range))
+        }))
+    }
+
+    /// The file's items, for the editor's outline: rules with their
+    /// strength and action, and declarations.
+    fn symbols(&self, p: lsp::DocumentSymbolParams) -> Answer<lsp::DocumentSymbolResponse> {
+        let doc = self.doc(&p.text_document.uri)?;
+        let (file, _) = srm_compiler::parse(&doc.text);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        let symbol = |name: &ast::Ident, detail: String, kind, span: &ast::Span| {
+            #[allow(deprecated, reason = "`deprecated` is a field the type still requires")]
+            lsp::DocumentSymbol {
+                name: name.name.clone(),
+                detail: Some(detail),
+                kind,
+                tags: None,
+                deprecated: None,
+                range: index.range(span),
+                selection_range: index.range(&name.span),
+                children: None,
+            }
+        };
+        let symbols = file.items.iter().filter_map(|item| {
+            Some(match item {
+                Item::Rule(r) => symbol(
+                    &r.name,
+                    format!("{} → {}", r.strength.value, r.action.name.name),
+                    lsp::SymbolKind::FUNCTION,
+                    &r.span,
+                ),
+                Item::Sensor(d) => {
+                    symbol(&d.name, "sensor".into(), lsp::SymbolKind::FIELD, &d.span)
+                }
+                Item::Track(d) => symbol(
+                    &d.name,
+                    "track attribute".into(),
+                    lsp::SymbolKind::FIELD,
+                    &d.span,
+                ),
+                Item::Action(a) => {
+                    symbol(&a.name, "action".into(), lsp::SymbolKind::METHOD, &a.span)
+                }
+                Item::Platform(id) => {
+                    symbol(id, "platform".into(), lsp::SymbolKind::NAMESPACE, &id.span)
+                }
+                Item::Use(_) => return None,
+            })
+        });
+        Ok(lsp::DocumentSymbolResponse::Nested(symbols.collect()))
+    }
+
+    /// The file's tokens by what they are, for the editor's colours.
+    fn highlight(&self, p: lsp::SemanticTokensParams) -> Answer<lsp::SemanticTokensResult> {
+        let doc = self.doc(&p.text_document.uri)?;
+        let (file, _) = srm_compiler::parse(&doc.text);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        Ok(lsp::SemanticTokensResult::Tokens(lsp::SemanticTokens {
+            result_id: None,
+            data: highlight::tokens(&doc.text, &file, &index),
+        }))
+    }
+
+    /// Quick fixes for the diagnostics in the range: the name a misspelt one
+    /// was probably meant to be.
+    fn fixes(&self, p: lsp::CodeActionParams) -> Answer<Vec<lsp::CodeActionOrCommand>> {
+        let doc = self.doc(&p.text_document.uri)?;
+        let (_, checked, _) = self.check(doc);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        let (start, end) = (index.offset(p.range.start), index.offset(p.range.end));
+        let actions = checked.diagnostics.iter().filter_map(|d| {
+            let fix = d.fix.as_ref()?;
+            if fix.span.start > end || start > fix.span.end {
+                return None;
+            }
+            let edit = lsp::TextEdit::new(index.range(&fix.span), fix.replacement.clone());
+            #[allow(
+                clippy::mutable_key_type,
+                reason = "a `Uri` hashes and compares by its text, which never changes"
+            )]
+            let changes = [(doc.uri.clone(), vec![edit])].into_iter().collect();
+            Some(lsp::CodeActionOrCommand::CodeAction(lsp::CodeAction {
+                title: format!("Write `{}`", fix.replacement),
+                kind: Some(lsp::CodeActionKind::QUICKFIX),
+                diagnostics: Some(vec![diagnostics::to_lsp(d, &doc.uri, &index)]),
+                edit: Some(lsp::WorkspaceEdit {
+                    changes: Some(changes),
+                    ..Default::default()
+                }),
+                is_preferred: Some(true),
+                ..Default::default()
+            }))
+        });
+        Ok(actions.collect())
+    }
+
+    fn format(&self, p: lsp::DocumentFormattingParams) -> Answer<Vec<lsp::TextEdit>> {
+        let doc = self.doc(&p.text_document.uri)?;
+        let formatted = srm_compiler::format_source(&doc.text)
+            .map_err(|e| (ErrorCode::RequestFailed, format!("not formatted: {e}")))?;
+        if formatted == doc.text {
+            return Ok(vec![]);
+        }
+        let all = LineIndex::new(&doc.text, self.encoding).all();
+        Ok(vec![lsp::TextEdit::new(all, formatted)])
+    }
+}
