@@ -332,7 +332,10 @@ fn functions(text: &str, after: &str) -> std::collections::BTreeSet<String> {
 
 #[test]
 fn the_header_declares_every_exported_function() {
-    let rust = std::fs::read_to_string(workspace().join("capi/src/ffi.rs")).unwrap();
+    let rust: String = std::fs::read_dir(workspace().join("capi/src/ffi"))
+        .unwrap()
+        .map(|entry| std::fs::read_to_string(entry.unwrap().path()).unwrap())
+        .collect();
     let header = std::fs::read_to_string(workspace().join("capi/include/srm.h")).unwrap();
     let defined = functions(&rust, "extern \"C\" fn ");
     // Declarations only, not the usage in comments.
