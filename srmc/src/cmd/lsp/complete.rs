@@ -67,7 +67,9 @@ pub fn at(text: &str, vocab: &Vocabulary, offset: usize) -> Vec<CompletionItem> 
             .unwrap_or_default(),
         Context::AfterCondition => keywords(&["AND", "THEN"]).collect(),
         Context::RuleBody => keywords(&["IF", "THEN"]).collect(),
-        Context::Items => keywords(&["RULE", "USE", "SENSOR", "TRACK", "ACTION"]).collect(),
+        Context::Items => std::iter::once(new_rule())
+            .chain(keywords(&["RULE", "USE", "SENSOR", "TRACK", "ACTION"]))
+            .collect(),
         Context::Nothing => vec![],
     }
 }
@@ -182,6 +184,21 @@ fn action_context<'t>(after: &[lex::Token], word: &impl Fn(&lex::Token) -> &'t s
     }
 }
 
+/// A whole rule to fill in, laid out as `srmc fmt` lays rules out.
+fn new_rule() -> CompletionItem {
+    CompletionItem {
+        insert_text: Some(
+            "RULE Name (strength = 0.5)\nIF    Stall = false\nTHEN  Action = MoveStraight (Speed = 0.5)"
+                .to_string(),
+        ),
+        ..completion(
+            "RULE … IF … THEN …".to_string(),
+            CompletionItemKind::SNIPPET,
+            Some("a new rule".to_string()),
+        )
+    }
+}
+
 fn completion(label: String, kind: CompletionItemKind, detail: Option<String>) -> CompletionItem {
     CompletionItem {
         label,
@@ -284,12 +301,17 @@ mod tests {
             )),
             ["Turn_rate"]
         );
-        assert_eq!(labels("|")[0], "RULE");
+        assert_eq!(labels("|")[..2], ["RULE … IF … THEN …", "RULE"]);
         assert_eq!(labels("RULE R (strength = 0.5)\n|"), ["IF", "THEN"]);
         assert_eq!(
-            labels("RULE A (strength = 0.5)\nTHEN Action = ConsumeTarget\n\n|")[0],
+            labels("RULE A (strength = 0.5)\nTHEN Action = ConsumeTarget\n\n|")[1],
             "RULE"
         );
+        // The new rule's text is a rule that checks clean, as formatted.
+        let rule = new_rule().insert_text.unwrap() + "\n";
+        let (_, checked) = srm_compiler::check::check_source(&rule, &|p| Err(p.to_string()));
+        assert!(checked.diagnostics.is_empty(), "{:?}", checked.diagnostics);
+        assert_eq!(srm_compiler::format_source(&rule).unwrap(), rule);
         assert!(labels(&format!("{head}Range < |")).is_empty());
     }
 }

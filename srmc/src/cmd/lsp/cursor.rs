@@ -27,6 +27,12 @@ pub enum Target {
         param: String,
     },
     Use,
+    /// A number a sensor, track attribute or parameter (`of`) is tested
+    /// against or given.
+    Number {
+        value: f64,
+        of: Box<Target>,
+    },
 }
 
 /// One name: where it is, what it names, and whether this is where it is
@@ -70,15 +76,12 @@ pub fn names(file: &ast::File) -> Vec<Name> {
                 condition(&r.condition, false, &mut name);
                 name(&r.action.name, Target::Action(action.clone()), false);
                 for a in &r.action.args {
-                    let param = a.name.name.clone();
-                    name(
-                        &a.name,
-                        Target::Param {
-                            action: action.clone(),
-                            param,
-                        },
-                        false,
-                    );
+                    let param = Target::Param {
+                        action: action.clone(),
+                        param: a.name.name.clone(),
+                    };
+                    name(&a.name, param.clone(), false);
+                    number(&a.value, &param, &mut name);
                 }
             }
             Item::Sensor(d) | Item::Track(d) => {
@@ -137,6 +140,16 @@ pub fn names(file: &ast::File) -> Vec<Name> {
     out
 }
 
+/// A number written for `of`.
+fn number(n: &ast::Number, of: &Target, name: &mut impl FnMut(&Ident, Target, bool)) {
+    let at = Ident {
+        name: String::new(),
+        span: n.span.clone(),
+    };
+    let of = Box::new(of.clone());
+    name(&at, Target::Number { value: n.value, of }, false);
+}
+
 /// Within a condition: sensors at top level, track attributes inside
 /// `EXIST`, and the values they are tested against.
 fn condition(body: &[Conjunct], in_exist: bool, name: &mut impl FnMut(&Ident, Target, bool)) {
@@ -150,11 +163,19 @@ fn condition(body: &[Conjunct], in_exist: bool, name: &mut impl FnMut(&Ident, Ta
                 } else {
                     Target::Sensor(feature.clone())
                 };
-                name(&p.feature, target, false);
+                name(&p.feature, target.clone(), false);
                 let values = match &p.value {
                     Value::Ident(id) => std::slice::from_ref(id),
                     Value::Set { items, .. } => items.as_slice(),
-                    Value::Number(_) | Value::Interval { .. } => &[],
+                    Value::Number(n) => {
+                        number(n, &target, name);
+                        &[]
+                    }
+                    Value::Interval { lo, hi, .. } => {
+                        number(lo, &target, name);
+                        number(hi, &target, name);
+                        &[]
+                    }
                 };
                 for v in values {
                     let value = v.name.clone();
@@ -210,8 +231,13 @@ mod tests {
             action: "ApproachTarget".into(),
         };
         assert_eq!(at_word("Go"), Some(("Go", go)));
-        assert_eq!(at(&file, text.find("0.8").unwrap() + 1), None);
-        assert_eq!(names(&file).len(), 9, "{:?}", names(&file));
+        assert_eq!(at(&file, text.find("0.8").unwrap() + 1), None, "a strength");
+        let two = Target::Number {
+            value: 2.0,
+            of: Box::new(Target::Track("Range".into())),
+        };
+        assert_eq!(at_word("2 )"), Some(("2", two)));
+        assert_eq!(names(&file).len(), 11, "{:?}", names(&file));
     }
 
     #[test]

@@ -105,6 +105,7 @@ fn of(target: &Target) -> SemanticTokenType {
         Target::Action(_) => SemanticTokenType::METHOD,
         Target::Param { .. } => SemanticTokenType::PARAMETER,
         Target::Use => SemanticTokenType::KEYWORD,
+        Target::Number { .. } => SemanticTokenType::NUMBER,
     }
 }
 

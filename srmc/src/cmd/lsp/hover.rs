@@ -71,6 +71,32 @@ pub fn at(
                 code(&format!("{} : {}", p.name, describe::ty(p)))
             )
         }
+        Target::Number { value, of } => {
+            let (f, whose) = match *of {
+                Target::Sensor(name) => (vocab.sensors.iter().find(|f| f.name == name)?, "sensor"),
+                Target::Track(name) => (
+                    vocab.tracks.iter().find(|f| f.name == name)?,
+                    "track attribute",
+                ),
+                Target::Param { action: a, param } => (
+                    action(&a)?.params.iter().find(|p| p.name == param)?,
+                    "parameter",
+                ),
+                _ => return None,
+            };
+            let unit = f.unit.as_deref().map_or(String::new(), |u| format!(" {u}"));
+            let (lo, hi) = f.ty.range()?;
+            let fits = if (lo..=hi).contains(&value) {
+                "within"
+            } else {
+                "outside"
+            };
+            format!(
+                "{}\n\n`{}`{unit}, {fits} the {whose}'s declared range",
+                code(&format!("{} : {}", f.name, describe::ty(f))),
+                describe::num(value),
+            )
+        }
         Target::Use => format!(
             "vocabulary `{}`: {} sensors, {} track attributes, {} actions",
             vocab.platform,
@@ -208,6 +234,14 @@ mod tests {
         );
         assert!(hover("Speed", 0).contains("Speed : real [0, 0.7] m/s"));
         assert!(hover("Go", 0).starts_with("rule `Go`, strength 0.8"));
+        assert_eq!(
+            hover("2", 0).split("\n\n").nth(1),
+            Some("`2` m, within the track attribute's declared range")
+        );
+        assert_eq!(
+            hover("0.5", 0),
+            "```srm\nSpeed : real [0, 0.7] m/s\n```\n\n`0.5` m/s, within the parameter's declared range"
+        );
     }
 
     #[test]
