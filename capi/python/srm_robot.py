@@ -1,12 +1,13 @@
 """The srm rule engine for robot controllers in Python (ROS nodes, say).
 
 A thin ctypes wrapper of libsrm (``cargo build --release -p srm-capi``
-builds ``target/release/libsrm.so``); it needs nothing but the standard
-library. The decisions are the Rust engine's, tie breaks included::
+builds ``target/release/libsrm.so``, which the module finds when it sits in
+the source tree; else pass ``library=`` or set ``SRM_LIBRARY``); it needs
+nothing but the standard library. The decisions are the Rust engine's, tie breaks included::
 
     from srm_robot import Robot
 
-    robot = Robot("rules.srmb", seed=1, library="target/release/libsrm.so")
+    robot = Robot("rules.srmb", seed=1)  # libsrm from target/release, or library=...
     stall = robot.sensor("Stall")
     rng, identity = robot.track_attr("Range"), robot.track_attr("Identity")
     target = robot.track_value(identity, "Target")
@@ -29,6 +30,7 @@ with the loader's reason. A ``Robot`` is used by one thread at a time.
 
 import ctypes
 import os
+import sys
 from typing import NamedTuple, Optional, Sequence, Tuple
 
 __all__ = ["Robot", "Decision", "SrmError"]
@@ -92,9 +94,27 @@ _SIGNATURES = {
 }
 
 
+def _file_name() -> str:
+    """The library's file name on this platform."""
+    if sys.platform == "darwin":
+        return "libsrm.dylib"
+    return "srm.dll" if os.name == "nt" else "libsrm.so"
+
+
+def _find(path: Optional[str]) -> str:
+    """libsrm: `path`, else $SRM_LIBRARY, else the release build of the
+    source tree this module sits in (`cargo build --release -p srm-capi`),
+    else the name alone, for the loader's search path."""
+    if path or os.environ.get("SRM_LIBRARY"):
+        return path or os.environ["SRM_LIBRARY"]
+    here = os.path.dirname(os.path.abspath(__file__))
+    built = os.path.join(here, "..", "..", "target", "release", _file_name())
+    return built if os.path.exists(built) else _file_name()
+
+
 def _library(path: Optional[str]) -> ctypes.CDLL:
-    """libsrm: `path`, else $SRM_LIBRARY, else the loader's search path."""
-    lib = ctypes.CDLL(path or os.environ.get("SRM_LIBRARY") or "libsrm.so")
+    """libsrm (see `_find`), its functions typed."""
+    lib = ctypes.CDLL(_find(path))
     for name, (restype, argtypes) in _SIGNATURES.items():
         f = getattr(lib, name)
         f.restype, f.argtypes = restype, argtypes

@@ -304,6 +304,32 @@ fn cpp_decides_as_the_rust_engine() {
     decides_as_the_rust_engine(&dir, || Command::new(&exe));
 }
 
+/// Without `library=` or `SRM_LIBRARY`, the module takes the release build
+/// of the source tree it sits in.
+#[test]
+fn the_python_module_finds_the_release_build_beside_it() {
+    let dir = temp_dir("python-finds");
+    let python = dir.join("capi/python");
+    std::fs::create_dir_all(&python).unwrap();
+    std::fs::copy(
+        workspace().join("capi/python/srm_robot.py"),
+        python.join("srm_robot.py"),
+    )
+    .unwrap();
+    let release = dir.join("target/release");
+    std::fs::create_dir_all(&release).unwrap();
+    std::fs::copy(library("libsrm.so"), release.join("libsrm.so")).unwrap();
+    let rules = write_program(&apriori(), &dir);
+    let script = "import sys\nfrom srm_robot import Robot\nprint(Robot(sys.argv[1]).n_rules)\n";
+    let out = run(Command::new("python3")
+        .env("PYTHONPATH", &python)
+        .env_remove("SRM_LIBRARY")
+        .current_dir(&dir)
+        .args(["-c", script])
+        .arg(&rules));
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), "8\n");
+}
+
 #[test]
 fn python_decides_as_the_rust_engine() {
     let dir = temp_dir("replay-python");
