@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
@@ -233,14 +233,23 @@ pub fn episode_bar(len: u64, what: &str, quiet: bool) -> ProgressBar {
 }
 
 /// A progress bar over the episodes of a whole run, positioned after the
-/// generations `state` has done; hidden when `quiet`.
-pub fn progress_bar(learner: &Learner, state: &Checkpoint, quiet: bool) -> ProgressBar {
+/// generations `state` has done; hidden when `quiet`; one of `bars` when
+/// several runs go side by side.
+fn progress_bar(
+    learner: &Learner,
+    state: &Checkpoint,
+    quiet: bool,
+    bars: Option<&MultiProgress>,
+) -> ProgressBar {
     let done: usize = (1..=state.generation)
         .map(|g| learner.episodes_in_generation(g))
         .sum();
     let bar = episode_bar(learner.total_episodes() as u64, "episodes", quiet);
     bar.set_position(done as u64);
-    bar
+    match bars {
+        Some(bars) if !quiet => bars.add(bar),
+        _ => bar,
+    }
 }
 
 /// Runs LearnRules from `state` to the end, showing progress (a line per
@@ -253,10 +262,11 @@ pub fn run(
     checkpoint: &Path,
     quiet: bool,
     label: &str,
+    bars: Option<&MultiProgress>,
     write_outputs: &dyn Fn(&Checkpoint) -> Result<(), Failure>,
 ) -> Result<Checkpoint, Failure> {
     let generations = learner.config.ga.generations;
-    let bar = progress_bar(learner, &state, quiet);
+    let bar = progress_bar(learner, &state, quiet, bars);
     let on_progress = |p: Progress| match p {
         Progress::Episode => bar.inc(1),
         Progress::Generation {

@@ -123,6 +123,30 @@ fn the_pick_does_not_depend_on_the_thread_count() {
 }
 
 #[test]
+fn runs_side_by_side_give_the_same_results() {
+    let dir = temp_dir("runs-jobs");
+    let config = write_config(&dir, TINY);
+    let (apart, side) = (dir.join("apart"), dir.join("side"));
+    let one = evolve(&config, &apart, &["--runs", "3"]);
+    assert!(one.status.success(), "{}", stderr(&one));
+    let three = evolve(&config, &side, &["--runs", "3", "--jobs", "3"]);
+    assert!(three.status.success(), "{}", stderr(&three));
+    assert_eq!(stdout(&one), stdout(&three));
+    for file in [
+        "best.srm",
+        "runs.csv",
+        "seed-5/best.srm",
+        "seed-6/best.srm",
+        "seed-7/best.srm",
+    ] {
+        assert_eq!(read(&apart.join(file)), read(&side.join(file)), "{file}");
+    }
+    // `--jobs` means nothing without `--runs`.
+    let o = evolve(&config, &dir.join("alone"), &["--jobs", "2"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+#[test]
 fn folders_and_counts_it_cannot_use_are_refused() {
     let dir = temp_dir("runs-refuse");
     let config = write_config(&dir, TINY);

@@ -460,6 +460,7 @@ fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> 
         &out.join(CHECKPOINT),
         args.quiet,
         "",
+        None,
         &write_outputs,
     )
 }

@@ -9,6 +9,7 @@ mod runs;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use indicatif::MultiProgress;
 use srm_compiler::vocab::Vocabulary;
 use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, DEFAULT_TOML};
@@ -34,6 +35,12 @@ pub struct Args {
     /// episodes. Finished runs are reused, so a larger count adds runs.
     #[arg(long, default_value_t = 1, value_parser = runs::runs_arg())]
     runs: u16,
+    /// With --runs, how many runs go side by side, 1 to 64 (default 1, one
+    /// after another): on a machine with more cores than the population
+    /// (10 rulebases by default), side by side keeps them busy. Results do
+    /// not depend on it.
+    #[arg(long, default_value_t = 1, value_parser = runs::runs_arg(), requires = "runs")]
+    jobs: u16,
     /// Where the checkpoint, best.srm, log.csv and curve.svg go.
     #[arg(long, default_value = "srm-out")]
     out: PathBuf,
@@ -105,7 +112,7 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     if args.runs > 1 {
         return runs::evolve(&cx, args.runs.into());
     }
-    let state = one_run(&cx, &cx.config, &args.out, "")?;
+    let state = one_run(&cx, &cx.config, &args.out, "", None)?;
     print!("{}", outputs(&cx, &cx.config, &state)?.best);
     Ok(())
 }
@@ -122,8 +129,15 @@ fn learner<'a>(cx: &'a Context, config: &'a Config, evaluator: &'a SimEvaluator)
 
 /// One run of LearnRules under `config` in folder `out`: started, resumed
 /// or reused as the flags say, its outputs written after every generation;
-/// its last state. `label` heads its progress lines.
-fn one_run(cx: &Context, config: &Config, out: &Path, label: &str) -> Result<Checkpoint, Failure> {
+/// its last state. `label` heads its progress lines; `bars` holds its
+/// progress bar when runs go side by side.
+fn one_run(
+    cx: &Context,
+    config: &Config,
+    out: &Path,
+    label: &str,
+    bars: Option<&MultiProgress>,
+) -> Result<Checkpoint, Failure> {
     let evaluator = learning::evaluator(config, &cx.dir, &cx.vocab)?;
     let learner = learner(cx, config, &evaluator);
     std::fs::create_dir_all(out).map_err(|e| io("create", out, e))?;
@@ -151,6 +165,7 @@ fn one_run(cx: &Context, config: &Config, out: &Path, label: &str) -> Result<Che
         &ckpt_path,
         args.quiet,
         label,
+        bars,
         &write_outputs,
     )?;
     write_outputs(&state)?;

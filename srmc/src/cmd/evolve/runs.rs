@@ -1,5 +1,6 @@
 //! `srmc evolve --runs N`: N independent runs of the configuration, of seeds
-//! S, S + 1, …, one after another, each in folder `seed-S` of the output
+//! S, S + 1, …, one after another (or `--jobs` at a time), each in folder
+//! `seed-S` of the output
 //! folder exactly as `srmc evolve --seed S --out OUT/seed-S` makes it (and
 //! started, resumed or reused as such). Then the pick (`srm_learn::runs`):
 //! each run's result scored again on the same fresh episodes, the best
@@ -8,6 +9,9 @@
 
 use std::fmt::Write as _;
 use std::path::Path;
+
+use indicatif::MultiProgress;
+use rayon::prelude::*;
 
 use srm_learn::assess::Summary;
 use srm_learn::learn_rules::Progress;
@@ -49,28 +53,24 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
     let out = &cx.args.out;
     check_folder(out, cx.args.fresh)?;
 
+    // `--jobs` runs at a time, each learning on the shared thread pool.
+    let jobs = usize::from(cx.args.jobs).clamp(1, n);
+    let bars = (jobs > 1).then(MultiProgress::new);
+    let ks: Vec<usize> = (0..n).collect();
+    let finished: Vec<Result<(Run, (Rulebase, usize)), Failure>> = ks
+        .chunks(jobs)
+        .flat_map(|batch| {
+            let run = |&k: &usize| finish(cx, k, n, bars.as_ref());
+            batch.par_iter().map(run).collect::<Vec<_>>()
+        })
+        .collect();
     let mut runs = Vec::with_capacity(n);
     // Each run's result and the generation it is from, as the pick takes them.
     let mut results: Vec<(Rulebase, usize)> = Vec::with_capacity(n);
-    for k in 0..n {
-        let config = run_config(base, k);
-        let label = format!("seed {} (run {}/{n}): ", config.seed, k + 1);
-        let dir = out.join(format!("seed-{}", config.seed));
-        let state = one_run(cx, &config, &dir, &label)?;
-        let Some((rb, generation)) = state.result() else {
-            return Err(Failure::Input(format!(
-                "the run in {} completed no generation",
-                dir.display()
-            )));
-        };
-        runs.push(Run {
-            seed: config.seed,
-            generations: state.generation,
-            generation,
-            fitness: rb.fitness,
-            chosen: state.choice.as_ref().map(|c| c.scored.mean),
-        });
-        results.push((rb.clone(), generation));
+    for f in finished {
+        let (run, result) = f?;
+        runs.push(run);
+        results.push(result);
     }
 
     let evaluator = learning::evaluator(base, &cx.dir, &cx.vocab)?;
@@ -96,6 +96,34 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
     learning::write(&out.join("best.srm"), best.as_bytes())?;
     print!("{best}");
     Ok(())
+}
+
+/// Run `k` of `n`, started, resumed or reused: its row of the table and its
+/// result for the pick.
+fn finish(
+    cx: &Context,
+    k: usize,
+    n: usize,
+    bars: Option<&MultiProgress>,
+) -> Result<(Run, (Rulebase, usize)), Failure> {
+    let config = run_config(&cx.config, k);
+    let label = format!("seed {} (run {}/{n}): ", config.seed, k + 1);
+    let dir = cx.args.out.join(format!("seed-{}", config.seed));
+    let state = one_run(cx, &config, &dir, &label, bars)?;
+    let Some((rb, generation)) = state.result() else {
+        return Err(Failure::Input(format!(
+            "the run in {} completed no generation",
+            dir.display()
+        )));
+    };
+    let run = Run {
+        seed: config.seed,
+        generations: state.generation,
+        generation,
+        fitness: rb.fitness,
+        chosen: state.choice.as_ref().map(|c| c.scored.mean),
+    };
+    Ok((run, (rb.clone(), generation)))
 }
 
 /// Refuses an output folder that holds a single run, or a `best.srm` that
