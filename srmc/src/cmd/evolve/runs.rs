@@ -57,7 +57,7 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
     let jobs = usize::from(cx.args.jobs).clamp(1, n);
     let bars = (jobs > 1).then(MultiProgress::new);
     let ks: Vec<usize> = (0..n).collect();
-    let finished: Vec<Result<(Run, (Rulebase, usize)), Failure>> = ks
+    let finished: Vec<Result<Finished, Failure>> = ks
         .chunks(jobs)
         .flat_map(|batch| {
             let run = |&k: &usize| finish(cx, k, n, bars.as_ref());
@@ -98,14 +98,17 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Run `k` of `n`, started, resumed or reused: its row of the table and its
-/// result for the pick.
+/// A finished run: its row of the table, and its result (rulebase and the
+/// generation it is from) for the pick.
+type Finished = (Run, (Rulebase, usize));
+
+/// Run `k` of `n`, started, resumed or reused.
 fn finish(
     cx: &Context,
     k: usize,
     n: usize,
     bars: Option<&MultiProgress>,
-) -> Result<(Run, (Rulebase, usize)), Failure> {
+) -> Result<Finished, Failure> {
     let config = run_config(&cx.config, k);
     let label = format!("seed {} (run {}/{n}): ", config.seed, k + 1);
     let dir = cx.args.out.join(format!("seed-{}", config.seed));
