@@ -58,16 +58,7 @@ pub fn rewards(
     seeds: &[u64],
     progress: &(dyn Fn() + Sync),
 ) -> Vec<f64> {
-    episodes(
-        evaluator,
-        n_scenarios,
-        program,
-        strengths,
-        seeds,
-        progress,
-        |_| (),
-    )
-    .0
+    rewards_and_usage(evaluator, n_scenarios, program, strengths, seeds, progress).0
 }
 
 /// How often each rule fired and matched, summed over episodes.
@@ -80,10 +71,10 @@ pub struct Usage {
 }
 
 impl Usage {
-    fn of(e: &Evaluation) -> Usage {
+    fn of(e: Evaluation) -> Usage {
         Usage {
-            fired: e.fired.clone(),
-            active: e.active.clone(),
+            fired: e.fired,
+            active: e.active,
         }
     }
 
@@ -98,7 +89,8 @@ impl Usage {
     }
 }
 
-/// As [`rewards`], and each rule's usage summed over the episodes.
+/// As [`rewards`], and each rule's usage summed over the episodes (integer
+/// sums: the same whatever the order the threads finish in).
 pub fn rewards_and_usage(
     evaluator: &(dyn Evaluate + Sync),
     n_scenarios: usize,
@@ -107,41 +99,19 @@ pub fn rewards_and_usage(
     seeds: &[u64],
     progress: &(dyn Fn() + Sync),
 ) -> (Vec<f64>, Usage) {
-    let (rewards, usages) = episodes(
-        evaluator,
-        n_scenarios,
-        program,
-        strengths,
-        seeds,
-        progress,
-        Usage::of,
-    );
-    let usage = usages.into_iter().fold(Usage::default(), Usage::add);
-    (rewards, usage)
-}
-
-/// Runs every (scenario, seed) episode in parallel: the rewards and what
-/// `keep` takes of each evaluation, scenario-major.
-fn episodes<T: Send>(
-    evaluator: &(dyn Evaluate + Sync),
-    n_scenarios: usize,
-    program: &Program,
-    strengths: &[f64],
-    seeds: &[u64],
-    progress: &(dyn Fn() + Sync),
-    keep: impl Fn(&Evaluation) -> T + Sync,
-) -> (Vec<f64>, Vec<T>) {
     let episodes: Vec<Episode> = (0..n_scenarios)
         .flat_map(|scenario| seeds.iter().map(move |&key| Episode { scenario, key }))
         .collect();
-    episodes
+    let (rewards, usages): (Vec<f64>, Vec<Usage>) = episodes
         .par_iter()
         .map(|&e| {
             let evaluation = evaluator.evaluate(program, strengths, e);
             progress();
-            (evaluation.reward, keep(&evaluation))
+            (evaluation.reward, Usage::of(evaluation))
         })
-        .unzip()
+        .unzip();
+    let usage = usages.into_iter().fold(Usage::default(), Usage::add);
+    (rewards, usage)
 }
 
 #[cfg(test)]

@@ -35,6 +35,26 @@ pub enum Target {
     },
 }
 
+impl Target {
+    /// A sensor, or a track attribute if `in_exist`.
+    fn feature(name: &str, in_exist: bool) -> Target {
+        if in_exist {
+            Target::Track(name.to_string())
+        } else {
+            Target::Sensor(name.to_string())
+        }
+    }
+
+    /// Value `value` of that feature.
+    fn value(feature: &str, in_exist: bool, value: &Ident) -> Target {
+        Target::Value {
+            feature: feature.to_string(),
+            in_exist,
+            value: value.name.clone(),
+        }
+    }
+}
+
 /// One name: where it is, what it names, and whether this is where it is
 /// declared (a rule's or a declaration's own name).
 #[derive(Clone, Debug, PartialEq)]
@@ -86,25 +106,11 @@ pub fn names(file: &ast::File) -> Vec<Name> {
             }
             Item::Sensor(d) | Item::Track(d) => {
                 let in_exist = matches!(item, Item::Track(_));
-                let feature = d.name.name.clone();
-                let target = if in_exist {
-                    Target::Track(feature.clone())
-                } else {
-                    Target::Sensor(feature.clone())
-                };
-                name(&d.name, target, true);
+                let feature = &d.name.name;
+                name(&d.name, Target::feature(feature, in_exist), true);
                 if let TypeExpr::Enum { variants, .. } = &d.ty {
                     for v in variants {
-                        let value = v.name.clone();
-                        name(
-                            v,
-                            Target::Value {
-                                feature: feature.clone(),
-                                in_exist,
-                                value,
-                            },
-                            true,
-                        );
+                        name(v, Target::value(feature, in_exist, v), true);
                     }
                 }
             }
@@ -157,12 +163,8 @@ fn condition(body: &[Conjunct], in_exist: bool, name: &mut impl FnMut(&Ident, Ta
         match c {
             Conjunct::Exist(e) => condition(&e.body, true, name),
             Conjunct::Pred(p) => {
-                let feature = p.feature.name.clone();
-                let target = if in_exist {
-                    Target::Track(feature.clone())
-                } else {
-                    Target::Sensor(feature.clone())
-                };
+                let feature = &p.feature.name;
+                let target = Target::feature(feature, in_exist);
                 name(&p.feature, target.clone(), false);
                 let values = match &p.value {
                     Value::Ident(id) => std::slice::from_ref(id),
@@ -178,16 +180,7 @@ fn condition(body: &[Conjunct], in_exist: bool, name: &mut impl FnMut(&Ident, Ta
                     }
                 };
                 for v in values {
-                    let value = v.name.clone();
-                    name(
-                        v,
-                        Target::Value {
-                            feature: feature.clone(),
-                            in_exist,
-                            value,
-                        },
-                        false,
-                    );
+                    name(v, Target::value(feature, in_exist, v), false);
                 }
             }
         }
