@@ -29,6 +29,7 @@ fn main() {
             &seeds,
             &|| {},
         )
+        .0
     };
 
     let apriori = srm_learn::apriori_rules().expect("apriori checks");

@@ -47,20 +47,6 @@ impl std::fmt::Display for Summary {
     }
 }
 
-/// The reward of each (scenario, seed) pair, scenario-major, simulated in
-/// parallel, calling `progress` after each episode. The result does not
-/// depend on the number of threads.
-pub fn rewards(
-    evaluator: &(dyn Evaluate + Sync),
-    n_scenarios: usize,
-    program: &Program,
-    strengths: &[f64],
-    seeds: &[u64],
-    progress: &(dyn Fn() + Sync),
-) -> Vec<f64> {
-    rewards_and_usage(evaluator, n_scenarios, program, strengths, seeds, progress).0
-}
-
 /// How often each rule fired and matched, summed over episodes.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Usage {
@@ -89,9 +75,11 @@ impl Usage {
     }
 }
 
-/// As [`rewards`], and each rule's usage summed over the episodes (integer
-/// sums: the same whatever the order the threads finish in).
-pub fn rewards_and_usage(
+/// The reward of each (scenario, seed) pair, scenario-major, simulated in
+/// parallel, calling `progress` after each episode; and each rule's usage
+/// summed over the episodes. Neither depends on the number of threads (the
+/// usage is integer sums).
+pub fn rewards(
     evaluator: &(dyn Evaluate + Sync),
     n_scenarios: usize,
     program: &Program,

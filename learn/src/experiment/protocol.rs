@@ -540,7 +540,7 @@ impl JobResult {
             &rules.vocab,
         )?;
         let seeds = protocol.seed_list();
-        let all = rewards(
+        let (all, _) = rewards(
             &eval,
             eval.n_scenarios(),
             &rules.program,

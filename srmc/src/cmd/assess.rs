@@ -8,7 +8,7 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use srm_learn::assess::{Summary, Usage, rewards_and_usage};
+use srm_learn::assess::{Summary, Usage, rewards};
 use srm_learn::experiment::protocol::MAX_SEEDS;
 use srm_learn::experiment::stats::{Alternative, paired};
 use srm_learn::sim_eval::SimEvaluator;
@@ -87,7 +87,7 @@ pub fn run(args: Args) -> ExitCode {
     let bar = crate::learning::episode_bar(total, "episodes", false);
     let (all, usages): (Vec<Vec<f64>>, Vec<Usage>) = programs
         .iter()
-        .map(|p| rewards_and_usage(&eval, n, p, p.strengths(), &seeds, &|| bar.inc(1)))
+        .map(|p| rewards(&eval, n, p, p.strengths(), &seeds, &|| bar.inc(1)))
         .unzip();
     bar.finish_and_clear();
     let setup = format!(
