@@ -1,8 +1,7 @@
 //! `srmc evolve --runs N`: N independent runs of the configuration, of seeds
 //! S, S + 1, …, one after another (or `--jobs` at a time), each in folder
-//! `seed-S` of the output
-//! folder exactly as `srmc evolve --seed S --out OUT/seed-S` makes it (and
-//! started, resumed or reused as such). Then the pick (`srm_learn::runs`):
+//! `seed-S` of the output folder exactly as `srmc evolve --seed S --out
+//! OUT/seed-S` makes it (and started, resumed or reused as such). Then the pick (`srm_learn::runs`):
 //! each run's result scored again on the same fresh episodes, the best
 //! printed and written to `best.srm` (with its mean on further held-out
 //! episodes), every run's figures to `runs.csv`.
@@ -53,24 +52,24 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
     let out = &cx.args.out;
     check_folder(out, cx.args.fresh)?;
 
-    // `--jobs` runs at a time, each learning on the shared thread pool.
+    // `--jobs` runs at a time, each learning on the shared thread pool; a
+    // batch with a failed run is the last.
     let jobs = usize::from(cx.args.jobs).clamp(1, n);
     let bars = (jobs > 1).then(MultiProgress::new);
     let ks: Vec<usize> = (0..n).collect();
-    let finished: Vec<Result<Finished, Failure>> = ks
-        .chunks(jobs)
-        .flat_map(|batch| {
-            let run = |&k: &usize| finish(cx, k, n, bars.as_ref());
-            batch.par_iter().map(run).collect::<Vec<_>>()
-        })
-        .collect();
     let mut runs = Vec::with_capacity(n);
     // Each run's result and the generation it is from, as the pick takes them.
     let mut results: Vec<(Rulebase, usize)> = Vec::with_capacity(n);
-    for f in finished {
-        let (run, result) = f?;
-        runs.push(run);
-        results.push(result);
+    for batch in ks.chunks(jobs) {
+        let finished: Vec<Result<Finished, Failure>> = batch
+            .par_iter()
+            .map(|&k| finish(cx, k, n, bars.as_ref()))
+            .collect();
+        for f in finished {
+            let (run, result) = f?;
+            runs.push(run);
+            results.push(result);
+        }
     }
 
     let evaluator = learning::evaluator(base, &cx.dir, &cx.vocab)?;
