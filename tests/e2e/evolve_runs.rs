@@ -141,6 +141,28 @@ fn runs_side_by_side_give_the_same_results() {
     ] {
         assert_eq!(read(&apart.join(file)), read(&side.join(file)), "{file}");
     }
+    // A run that fails stops the runs after its batch: here run 2 (seed 6)
+    // finds another configuration's checkpoint, and seed 7 is never started.
+    let failing = dir.join("failing");
+    std::fs::create_dir_all(dir.join("other")).unwrap();
+    let other = write_config(
+        &dir.join("other"),
+        &TINY.replace("generations = 3", "generations = 2"),
+    );
+    assert!(
+        evolve(&other, &failing.join("seed-6"), &["--seed", "6"])
+            .status
+            .success()
+    );
+    let o = evolve(&config, &failing, &["--runs", "3"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("E708"), "{}", stderr(&o));
+    assert!(failing.join("seed-5/best.srm").exists());
+    assert!(
+        !failing.join("seed-7").exists(),
+        "no run after the failed one"
+    );
+
     // `--jobs` means nothing without `--runs`.
     let o = evolve(&config, &dir.join("alone"), &["--jobs", "2"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
