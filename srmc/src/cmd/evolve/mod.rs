@@ -30,9 +30,10 @@ pub struct Args {
     #[arg(long)]
     seed: Option<u64>,
     /// Independent runs, 1 to 64, of seeds SEED, SEED + 1, ..., one after
-    /// another (or `--jobs` at a time), each in its own folder `seed-S` of the output folder (as
-    /// `--seed S` would make it); the result is the best of theirs on fresh
-    /// episodes. Finished runs are reused, so a larger count adds runs.
+    /// another (or `--jobs` at a time), each in its own folder `seed-S` of
+    /// the output folder (as `--seed S` would make it); the result is the
+    /// best of theirs on fresh episodes. Finished runs are reused, so a
+    /// larger count adds runs.
     #[arg(long, default_value_t = 1, value_parser = runs::runs_arg())]
     runs: u16,
     /// With --runs, how many runs go side by side, 1 to 64 (default 1, one
