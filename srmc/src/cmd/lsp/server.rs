@@ -67,11 +67,11 @@ impl Server {
     pub(super) fn check(&self, doc: &Document) -> (ast::File, Checked, Option<(PathBuf, String)>) {
         let source = doc.source();
         let resolve = |path: &str| -> Result<String, String> {
-            let full = source.dir.join(path);
+            let full = lexical(&source.dir.join(path));
             let open = self
                 .docs
                 .values()
-                .find(|d| d.path().as_deref() == Some(&full));
+                .find(|d| d.path().map(|p| lexical(&p)) == Some(full.clone()));
             open.map_or_else(|| source.resolve(path), |d| Ok(d.text.clone()))
         };
         let (file, checked) = check_source(&doc.text, &resolve);
@@ -167,5 +167,38 @@ impl Server {
             "textDocument/didSave" => self.all_diagnostics(),
             _ => vec![],
         }
+    }
+}
+
+/// `path` with its `.` and `..` components resolved as text (no link is
+/// followed), so that `rules/../mine.srm` names the open `mine.srm`.
+fn lexical(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir if out.file_name().is_some() => {
+                out.pop();
+            }
+            // The root's parent is the root.
+            std::path::Component::ParentDir if out.has_root() && out.parent().is_none() => {}
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_compare_with_dots_resolved() {
+        assert_eq!(
+            lexical(Path::new("/a/b/../c/./d.srm")),
+            Path::new("/a/c/d.srm")
+        );
+        assert_eq!(lexical(Path::new("../x.srm")), Path::new("../x.srm"));
+        assert_eq!(lexical(Path::new("/../x.srm")), Path::new("/x.srm"));
     }
 }
