@@ -126,29 +126,16 @@ fn example_prints_the_decisions(name: &str, example: impl Fn(&Path) -> Command) 
 }
 
 #[test]
-fn the_c_example_controller_drives_by_the_apriori_rules() {
-    let exe = compile_c(
-        &workspace().join("capi/examples/robot.c"),
-        &temp_dir("build-c"),
-    );
-    example_prints_the_decisions("example-c", |rules| {
-        let mut c = Command::new(&exe);
-        c.arg(rules);
-        c
-    });
-}
-
-#[test]
-fn the_cpp_example_controller_prints_as_the_c_one() {
-    let exe = compile_c(
-        &workspace().join("capi/examples/robot.cpp"),
-        &temp_dir("build-cpp"),
-    );
-    example_prints_the_decisions("example-cpp", |rules| {
-        let mut c = Command::new(&exe);
-        c.arg(rules);
-        c
-    });
+fn the_c_and_cpp_example_controllers_drive_by_the_apriori_rules() {
+    for example in ["robot.c", "robot.cpp"] {
+        let source = workspace().join("capi/examples").join(example);
+        let exe = compile_c(&source, &temp_dir(&format!("build-{example}")));
+        example_prints_the_decisions(&format!("example-{example}"), |rules| {
+            let mut c = Command::new(&exe);
+            c.arg(rules);
+            c
+        });
+    }
 }
 
 #[test]
