@@ -486,13 +486,14 @@ fn action_decl(a: &ActionDecl) -> String {
         text.push_str(&format!(" ({})", params.join(", ")));
     }
     if let Some(needs) = &a.needs {
-        text.push_str(&format!(" NEEDS EXIST ({})", inline(needs)));
+        text.push_str(&format!(" NEEDS EXIST ({})", print_condition(needs)));
     }
     text
 }
 
-/// A condition on one line: `A = B AND EXIST (C < 1)`.
-fn inline(conjuncts: &[Conjunct]) -> String {
+/// A condition (or part of one) on one line, as a message quotes it:
+/// `A = B AND EXIST (C < 1)`.
+pub fn print_condition(conjuncts: &[Conjunct]) -> String {
     let parts: Vec<String> = conjuncts
         .iter()
         .map(|c| match c {
@@ -501,7 +502,7 @@ fn inline(conjuncts: &[Conjunct]) -> String {
                 format!(
                     "{}EXIST ({})",
                     if e.negated { "NOT " } else { "" },
-                    inline(&e.body)
+                    print_condition(&e.body)
                 )
             }
         })

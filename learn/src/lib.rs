@@ -15,6 +15,7 @@ pub mod delete;
 pub mod evaluate;
 pub mod experiment;
 pub mod learn_rules;
+pub mod prune;
 pub mod report;
 pub mod rl;
 pub mod rulebase;

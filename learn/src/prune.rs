@@ -1,0 +1,506 @@
+//! Pruning a rulebase: removing, one at a time, the rules and tests it does
+//! as well without (reduced-error pruning), so that what goes to a robot is
+//! no bigger than its behaviour needs.
+//!
+//! A pass tries each rule, least fired first: first the whole rule, then, if
+//! it stays, each of its conjuncts from last to first (a sensor test or a
+//! whole `[NOT] EXIST` group) and each test inside a group that stays. A
+//! removal is kept when the rulebase without it scores at least the
+//! original's score less the tolerance, so the loss over all kept removals
+//! is bounded by the tolerance on the scoring episodes. A removal whose rule
+//! no longer checks (an `ApproachTarget` rule losing the group that finds
+//! its target) is not tried. Passes repeat until one keeps nothing.
+//!
+//! Scoring is the caller's (simulated episodes, in `srmc prune`), as is
+//! keeping a record of the scores to resume from.
+
+use srm_compiler::ast::{Conjunct, File, Item, Rule};
+use srm_compiler::check::check_rule;
+use srm_compiler::print::print_condition;
+use srm_compiler::vocab::Vocabulary;
+
+/// How much a pruning may lose, and how long it goes on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// A removal is kept if the score stays at least the original's minus this.
+    pub tolerance: f64,
+    /// At most this many passes.
+    pub max_passes: usize,
+}
+
+/// What one removal takes away from a rule.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Removal {
+    /// The whole rule.
+    Rule,
+    /// Top-level conjunct `i`: a sensor test or a whole group.
+    Conjunct(usize),
+    /// Test `test` of the group that is top-level conjunct `group`.
+    InGroup { group: usize, test: usize },
+}
+
+/// One removal tried, its score, and whether it was kept.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    /// 1-based pass number.
+    pub pass: usize,
+    /// The rule it was tried on.
+    pub rule: String,
+    /// The test or group taken away, as written and quoted (`` `Stall =
+    /// false` ``, `` `Range < 1` in `EXIST (...)` ``); `None` for the whole
+    /// rule.
+    pub removed: Option<String>,
+    /// The score without it.
+    pub score: f64,
+    pub kept: bool,
+    /// Rules and tests the rulebase has after this step.
+    pub rules: usize,
+    pub tests: usize,
+}
+
+impl Step {
+    /// "rule X", "`Stall = false` of X", "`Range < 1` in `EXIST (...)` of X".
+    pub fn describe(&self) -> String {
+        match &self.removed {
+            None => format!("rule {}", self.rule),
+            Some(what) => format!("{what} of {}", self.rule),
+        }
+    }
+}
+
+/// Where a pruning is: `done` of the `of` removals its current pass tries
+/// at most (skipped ones count as done).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Progress {
+    pub pass: usize,
+    pub done: usize,
+    pub of: usize,
+}
+
+/// The result of a pruning.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pruned {
+    /// The file with the removals kept; its other items are untouched.
+    pub file: File,
+    /// Every removal tried, in order.
+    pub steps: Vec<Step>,
+    /// Passes made.
+    pub passes: usize,
+}
+
+impl Pruned {
+    /// The removals kept.
+    pub fn kept(&self) -> impl Iterator<Item = &Step> {
+        self.steps.iter().filter(|s| s.kept)
+    }
+}
+
+/// Prunes the rules of `file` (checked against `vocab`), whose score is
+/// `baseline` and whose rules fired `fired[i]` times (rule items in file
+/// order) when it was scored. `score` scores a candidate file (the `Step`
+/// says what it lacks); its error stops the pruning. `progress` hears of
+/// every removal tried or skipped.
+pub fn prune<E>(
+    file: File,
+    vocab: &Vocabulary,
+    baseline: f64,
+    fired: &[u64],
+    options: Options,
+    score: &mut dyn FnMut(&File, &Step) -> Result<f64, E>,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Pruned, E> {
+    let mut order: Vec<(u64, usize, String)> = rules(&file)
+        .enumerate()
+        .map(|(i, r)| (fired.get(i).copied().unwrap_or(0), i, r.name.name.clone()))
+        .collect();
+    order.sort();
+    let mut pruner = Pruner {
+        vocab,
+        threshold: baseline - options.tolerance,
+        score,
+        progress,
+        at: Progress {
+            pass: 0,
+            done: 0,
+            of: 0,
+        },
+        file,
+        steps: Vec::new(),
+    };
+    while pruner.at.pass < options.max_passes {
+        pruner.at = Progress {
+            pass: pruner.at.pass + 1,
+            done: 0,
+            of: removals(&pruner.file),
+        };
+        let before = pruner.steps.len();
+        for (_, _, name) in &order {
+            pruner.pass_over(name)?;
+        }
+        if !pruner.steps[before..].iter().any(|s| s.kept) {
+            break;
+        }
+    }
+    Ok(Pruned {
+        passes: pruner.at.pass,
+        file: pruner.file,
+        steps: pruner.steps,
+    })
+}
+
+/// A pruning under way.
+struct Pruner<'a, E> {
+    vocab: &'a Vocabulary,
+    /// The least score a kept removal has.
+    threshold: f64,
+    score: &'a mut dyn FnMut(&File, &Step) -> Result<f64, E>,
+    progress: &'a mut dyn FnMut(Progress),
+    at: Progress,
+    /// The file with the removals kept so far.
+    file: File,
+    steps: Vec<Step>,
+}
+
+impl<E> Pruner<'_, E> {
+    /// Tries the removals of one pass on rule `name`: the rule, then (if it
+    /// stays) its conjuncts from last to first, each group that stays
+    /// followed by its tests from last to first. Going backwards keeps the
+    /// positions of those not yet tried.
+    fn pass_over(&mut self, name: &str) -> Result<(), E> {
+        if find(&self.file, name).is_none() || self.attempt(name, Removal::Rule)? {
+            return Ok(());
+        }
+        let n = find(&self.file, name).map_or(0, |r| r.condition.len());
+        for group in (0..n).rev() {
+            if self.attempt(name, Removal::Conjunct(group))? {
+                continue;
+            }
+            let m = match find(&self.file, name).map(|r| &r.condition[group]) {
+                Some(Conjunct::Exist(e)) => e.body.len(),
+                _ => 0,
+            };
+            for test in (0..m).rev() {
+                self.attempt(name, Removal::InGroup { group, test })?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Scores the file without `removal` of rule `name`, keeping the
+    /// removal if it scores well enough; whether it did.
+    fn attempt(&mut self, name: &str, removal: Removal) -> Result<bool, E> {
+        self.at.done += 1;
+        (self.progress)(self.at);
+        let Some((candidate, removed)) = remove(&self.file, name, removal, self.vocab) else {
+            return Ok(false);
+        };
+        let mut step = Step {
+            pass: self.at.pass,
+            rule: name.to_string(),
+            removed,
+            score: f64::NAN,
+            kept: false,
+            rules: rules(&candidate).count(),
+            tests: tests(&candidate),
+        };
+        step.score = (self.score)(&candidate, &step)?;
+        step.kept = step.score >= self.threshold;
+        if step.kept {
+            self.file = candidate;
+        } else {
+            step.rules = rules(&self.file).count();
+            step.tests = tests(&self.file);
+        }
+        let kept = step.kept;
+        self.steps.push(step);
+        Ok(kept)
+    }
+}
+
+/// The rules of `file`, in order.
+pub fn rules(file: &File) -> impl Iterator<Item = &Rule> {
+    file.items.iter().filter_map(|i| match i {
+        Item::Rule(r) => Some(r),
+        _ => None,
+    })
+}
+
+/// The tests (sensor and track attribute predicates) of all rules of `file`.
+pub fn tests(file: &File) -> usize {
+    fn count(conjuncts: &[Conjunct]) -> usize {
+        conjuncts
+            .iter()
+            .map(|c| match c {
+                Conjunct::Pred(_) => 1,
+                Conjunct::Exist(e) => count(&e.body),
+            })
+            .sum()
+    }
+    rules(file).map(|r| count(&r.condition)).sum()
+}
+
+/// How many removals a pass over `file` tries at most: each rule, each
+/// conjunct and each test inside a group.
+fn removals(file: &File) -> usize {
+    rules(file)
+        .map(|r| {
+            1 + r
+                .condition
+                .iter()
+                .map(|c| match c {
+                    Conjunct::Exist(e) => 1 + e.body.len(),
+                    Conjunct::Pred(_) => 1,
+                })
+                .sum::<usize>()
+        })
+        .sum()
+}
+
+/// The rule called `name` in `file`.
+fn find<'f>(file: &'f File, name: &str) -> Option<&'f Rule> {
+    rules(file).find(|r| r.name.name == name)
+}
+
+/// `file` without `removal` of rule `name`, and the text of what went
+/// (`None` for the whole rule); `None` if there is no such part, if it is
+/// the only test of a group (a group needs one), or if the rule would no
+/// longer check.
+fn remove(
+    file: &File,
+    name: &str,
+    removal: Removal,
+    vocab: &Vocabulary,
+) -> Option<(File, Option<String>)> {
+    let at = file
+        .items
+        .iter()
+        .position(|i| matches!(i, Item::Rule(r) if r.name.name == name))?;
+    let mut out = file.clone();
+    if removal == Removal::Rule {
+        out.items.remove(at);
+        return Some((out, None));
+    }
+    let Item::Rule(rule) = &mut out.items[at] else {
+        return None;
+    };
+    let removed = match removal {
+        Removal::Conjunct(i) if i < rule.condition.len() => {
+            format!("`{}`", print_condition(&[rule.condition.remove(i)]))
+        }
+        Removal::InGroup { group, test } => {
+            let whole = print_condition(rule.condition.get(group..=group)?);
+            let Some(Conjunct::Exist(e)) = rule.condition.get_mut(group) else {
+                return None;
+            };
+            if test >= e.body.len() || e.body.len() < 2 {
+                return None;
+            }
+            format!("`{}` in `{whole}`", print_condition(&[e.body.remove(test)]))
+        }
+        _ => return None,
+    };
+    check_rule(rule, vocab).ok()?;
+    Some((out, Some(removed)))
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+    use srm_compiler::check::{check_source, standard_vocabulary};
+    use srm_compiler::print::print_file;
+
+    use super::*;
+    use crate::create::random_rule;
+
+    const RULES: &str = "
+RULE Keep (strength = 0.9)
+IF    Stall = false AND No_of_tracks > 0 AND
+EXIST ( Range < 2 AND Identity = Robot )
+THEN  Action = TurnLeft (Speed = 0, Turn_rate = 30)
+
+RULE Go (strength = 0.8)
+IF    Target_in_gripper = false AND
+EXIST ( Range < 3 AND Bearing = [-30, 30] AND Identity = Target )
+THEN  Action = ApproachTarget (Speed = 0.5)
+
+RULE Wander (strength = 0.1)
+THEN  Action = MoveStraight (Speed = 0.7)
+";
+
+    fn parsed(src: &str) -> File {
+        let (file, checked) = check_source(src, &|p| Err(format!("no {p}")));
+        assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+        file
+    }
+
+    fn run(
+        src: &str,
+        fired: &[u64],
+        options: Options,
+        score: &dyn Fn(&File) -> f64,
+    ) -> (Pruned, Vec<Progress>) {
+        let file = parsed(src);
+        let baseline = score(&file);
+        let mut seen = Vec::new();
+        let pruned = prune::<()>(
+            file,
+            &standard_vocabulary(),
+            baseline,
+            fired,
+            options,
+            &mut |f, _| Ok(score(f)),
+            &mut |p| seen.push(p),
+        )
+        .unwrap();
+        (pruned, seen)
+    }
+
+    const EXACT: Options = Options {
+        tolerance: 0.0,
+        max_passes: 5,
+    };
+
+    /// 1 while rule `name` is there and its condition has `test`, else 0.
+    fn needs(name: &'static str, test: &'static str) -> impl Fn(&File) -> f64 {
+        move |f| {
+            let holds = find(f, name).is_some_and(|r| print_condition(&r.condition).contains(test));
+            holds as u8 as f64
+        }
+    }
+
+    #[test]
+    fn what_the_score_does_not_need_goes() {
+        let (pruned, _) = run(RULES, &[], EXACT, &needs("Keep", "Stall = false"));
+        assert_eq!(
+            print_file(&pruned.file),
+            "RULE Keep (strength = 0.9)\nIF    Stall = false\nTHEN  Action = TurnLeft (Speed = 0, Turn_rate = 30)\n"
+        );
+        let kept: Vec<String> = pruned.kept().map(Step::describe).collect();
+        assert_eq!(
+            kept,
+            [
+                "`EXIST (Range < 2 AND Identity = Robot)` of Keep",
+                "`No_of_tracks > 0` of Keep",
+                "rule Go",
+                "rule Wander",
+            ]
+        );
+        // The second pass tries what is left, keeps nothing and ends it.
+        assert_eq!(pruned.passes, 2);
+        let last: Vec<String> = pruned.steps[6..].iter().map(Step::describe).collect();
+        assert_eq!(last, ["rule Keep", "`Stall = false` of Keep"]);
+        assert!(pruned.steps[6..].iter().all(|s| s.pass == 2 && !s.kept));
+    }
+
+    #[test]
+    fn a_removal_that_breaks_the_rule_is_not_tried() {
+        let (pruned, _) = run(RULES, &[], EXACT, &needs("Go", ""));
+        // ApproachTarget needs a group finding a target: that test and its
+        // group stay, though the score would do without them.
+        assert_eq!(
+            print_file(&pruned.file),
+            "RULE Go (strength = 0.8)\nIF    EXIST ( Identity = Target )\nTHEN  Action = ApproachTarget (Speed = 0.5)\n"
+        );
+        let tried: Vec<(String, bool)> = pruned
+            .steps
+            .iter()
+            .map(|s| (s.describe(), s.kept))
+            .collect();
+        let group = "`EXIST (Range < 3 AND Bearing = [-30, 30] AND Identity = Target)`";
+        assert_eq!(
+            tried,
+            [
+                ("rule Keep".to_string(), true),
+                ("rule Go".to_string(), false),
+                (format!("`Bearing = [-30, 30]` in {group} of Go"), true),
+                (
+                    "`Range < 3` in `EXIST (Range < 3 AND Identity = Target)` of Go".to_string(),
+                    true
+                ),
+                ("`Target_in_gripper = false` of Go".to_string(), true),
+                ("rule Wander".to_string(), true),
+                ("rule Go".to_string(), false),
+            ]
+        );
+        let last = &pruned.steps[5];
+        assert_eq!((last.rules, last.tests), (1, 1));
+    }
+
+    #[test]
+    fn the_loss_of_all_kept_removals_stays_within_the_tolerance() {
+        let src: String = (0..5)
+            .map(|i| {
+                format!("RULE R{i} (strength = 0.5)\nTHEN  Action = MoveStraight (Speed = 0.{i})\n")
+            })
+            .collect();
+        // Each rule gone costs 0.004; the least fired go first.
+        let score = |f: &File| 1.0 - 0.004 * (5 - rules(f).count()) as f64;
+        let options = Options {
+            tolerance: 0.01,
+            max_passes: 5,
+        };
+        let (pruned, _) = run(&src, &[5, 4, 3, 2, 1], options, &score);
+        let left: Vec<&str> = rules(&pruned.file).map(|r| r.name.name.as_str()).collect();
+        assert_eq!(left, ["R0", "R1", "R2"]);
+        let kept: Vec<String> = pruned.kept().map(Step::describe).collect();
+        assert_eq!(kept, ["rule R4", "rule R3"]);
+        assert_eq!((pruned.passes, pruned.steps.len()), (2, 8));
+        assert!(pruned.steps.iter().all(|s| s.kept == (s.score >= 0.99)));
+    }
+
+    #[test]
+    fn passes_stop_at_the_limit_and_progress_stays_within_its_pass() {
+        let options = Options {
+            tolerance: 0.0,
+            max_passes: 1,
+        };
+        let (pruned, seen) = run(RULES, &[], options, &needs("Keep", "Stall = false"));
+        assert_eq!(pruned.passes, 1);
+        assert!(!seen.is_empty());
+        assert!(
+            seen.iter()
+                .all(|p| p.pass == 1 && p.done >= 1 && p.done <= p.of)
+        );
+        assert!(seen.windows(2).all(|w| w[0].done < w[1].done));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Whatever the scores, the pruned file checks, its rules are the
+        /// original's in their order, and every kept step scored enough.
+        #[test]
+        fn any_pruning_leaves_rules_that_check(seed in any::<u64>(), n in 1usize..8, tolerance in 0.0f64..0.3) {
+            let vocab = standard_vocabulary();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let file = File {
+                items: (0..n)
+                    .map(|i| Item::Rule(random_rule(&vocab, &format!("R{i}"), 0.5, &mut rng)))
+                    .collect(),
+            };
+            // A score that is any function of the rules' text.
+            let score = |f: &File| {
+                let h = srm_runtime::hash(print_file(f).as_bytes()) ^ seed;
+                (h % 1000) as f64 / 1000.0
+            };
+            let baseline = score(&file);
+            let options = Options { tolerance, max_passes: 3 };
+            let pruned = prune::<()>(file.clone(), &vocab, baseline, &[], options, &mut |f, _| Ok(score(f)), &mut |_| {}).unwrap();
+            let text = print_file(&pruned.file);
+            let (_, checked) = check_source(&text, &|p| Err(format!("no {p}")));
+            prop_assert!(!checked.has_errors(), "{text}\n{:?}", checked.diagnostics);
+            let names = |f: &File| rules(f).map(|r| r.name.name.clone()).collect::<Vec<_>>();
+            let before = names(&file);
+            let after = names(&pruned.file);
+            prop_assert!(after.iter().all(|n| before.contains(n)));
+            prop_assert!(after.windows(2).all(|w| before.iter().position(|n| *n == w[0]) < before.iter().position(|n| *n == w[1])));
+            for s in &pruned.steps {
+                prop_assert_eq!(s.kept, s.score >= baseline - tolerance);
+            }
+            prop_assert!(tests(&pruned.file) <= tests(&file));
+            prop_assert!(pruned.passes <= 3);
+        }
+    }
+}
