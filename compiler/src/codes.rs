@@ -336,6 +336,21 @@ codes! {
          or a setup file it tests changed since the file was written (or it was written by \
          another version of srm), so the result does not belong to this run: remove it (the \
          job runs again), or start the experiment over with `--fresh`.";
+    /// A pruning journal that cannot be read.
+    JournalDamaged = "E711", Error, "prune journal not readable",
+        "`srmc prune -o PRUNED.srm` records every removal it tries, with its score, in \
+         `PRUNED.prune.csv` beside the output (rewritten whole after each), so that `--resume` \
+         continues an interrupted pruning without scoring those removals again and ends exactly \
+         as an uninterrupted one. This file does not have that format (its first line names the \
+         journal's format and key, its second the CSV columns), a line of it does not read, or \
+         its removals are not the ones this pruning tries (it was edited, or written by another \
+         version of srm). Start the pruning over with `--fresh`.";
+    /// A pruning journal of other rules, setup, seeds or options.
+    JournalForeign = "E712", Error, "prune journal of other inputs",
+        "A pruning journal carries the key of what it was computed from: the rule file's text, \
+         the setup's scenarios, the noise, the seeds, the tolerance and the passes. One of them \
+         changed since it was written, so its scores do not belong to this pruning: run with the \
+         inputs it was written for, give another `-o`, or start over with `--fresh`.";
 
     /// A configuration that is not TOML, or has an unknown key or a value of the wrong type.
     ConfigSyntax = "E801", Error, "configuration not readable",

@@ -95,20 +95,33 @@ impl Pruned {
     }
 }
 
+/// What a pruning asks of its caller.
+pub trait Scorer {
+    /// What stops the pruning.
+    type Error;
+    /// The score of `candidate`, the file as it would be without what
+    /// `step` describes (its `score` is not yet set).
+    fn score(&mut self, candidate: &File, step: &Step) -> Result<f64, Self::Error>;
+    /// `step` is done: scored, and kept or not.
+    fn stepped(&mut self, _step: &Step) -> Result<(), Self::Error> {
+        Ok(())
+    }
+    /// The pruning is at `at` (every removal tried or skipped).
+    fn progress(&mut self, _at: Progress) {}
+}
+
 /// Prunes the rules of `file` (checked against `vocab`), whose score is
 /// `baseline` and whose rules fired `fired[i]` times (rule items in file
-/// order) when it was scored. `score` scores a candidate file (the `Step`
-/// says what it lacks); its error stops the pruning. `progress` hears of
-/// every removal tried or skipped.
-pub fn prune<E>(
+/// order) when it was scored; `scorer` scores the candidates, and its error
+/// stops the pruning.
+pub fn prune<S: Scorer + ?Sized>(
     file: File,
     vocab: &Vocabulary,
     baseline: f64,
     fired: &[u64],
     options: Options,
-    score: &mut dyn FnMut(&File, &Step) -> Result<f64, E>,
-    progress: &mut dyn FnMut(Progress),
-) -> Result<Pruned, E> {
+    scorer: &mut S,
+) -> Result<Pruned, S::Error> {
     let mut order: Vec<(u64, usize, String)> = rules(&file)
         .enumerate()
         .map(|(i, r)| (fired.get(i).copied().unwrap_or(0), i, r.name.name.clone()))
@@ -117,8 +130,7 @@ pub fn prune<E>(
     let mut pruner = Pruner {
         vocab,
         threshold: baseline - options.tolerance,
-        score,
-        progress,
+        scorer,
         at: Progress {
             pass: 0,
             done: 0,
@@ -149,24 +161,23 @@ pub fn prune<E>(
 }
 
 /// A pruning under way.
-struct Pruner<'a, E> {
+struct Pruner<'a, S: ?Sized> {
     vocab: &'a Vocabulary,
     /// The least score a kept removal has.
     threshold: f64,
-    score: &'a mut dyn FnMut(&File, &Step) -> Result<f64, E>,
-    progress: &'a mut dyn FnMut(Progress),
+    scorer: &'a mut S,
     at: Progress,
     /// The file with the removals kept so far.
     file: File,
     steps: Vec<Step>,
 }
 
-impl<E> Pruner<'_, E> {
+impl<S: Scorer + ?Sized> Pruner<'_, S> {
     /// Tries the removals of one pass on rule `name`: the rule, then (if it
     /// stays) its conjuncts from last to first, each group that stays
     /// followed by its tests from last to first. Going backwards keeps the
     /// positions of those not yet tried.
-    fn pass_over(&mut self, name: &str) -> Result<(), E> {
+    fn pass_over(&mut self, name: &str) -> Result<(), S::Error> {
         if find(&self.file, name).is_none() || self.attempt(name, Removal::Rule)? {
             return Ok(());
         }
@@ -188,9 +199,9 @@ impl<E> Pruner<'_, E> {
 
     /// Scores the file without `removal` of rule `name`, keeping the
     /// removal if it scores well enough; whether it did.
-    fn attempt(&mut self, name: &str, removal: Removal) -> Result<bool, E> {
+    fn attempt(&mut self, name: &str, removal: Removal) -> Result<bool, S::Error> {
         self.at.done += 1;
-        (self.progress)(self.at);
+        self.scorer.progress(self.at);
         let Some((candidate, removed)) = remove(&self.file, name, removal, self.vocab) else {
             return Ok(false);
         };
@@ -203,7 +214,7 @@ impl<E> Pruner<'_, E> {
             rules: rules(&candidate).count(),
             tests: tests(&candidate),
         };
-        step.score = (self.score)(&candidate, &step)?;
+        step.score = self.scorer.score(&candidate, &step)?;
         step.kept = step.score >= self.threshold;
         if step.kept {
             self.file = candidate;
@@ -212,6 +223,7 @@ impl<E> Pruner<'_, E> {
             step.tests = tests(&self.file);
         }
         let kept = step.kept;
+        self.scorer.stepped(&step)?;
         self.steps.push(step);
         Ok(kept)
     }
@@ -343,18 +355,44 @@ THEN  Action = MoveStraight (Speed = 0.7)
     ) -> (Pruned, Vec<Progress>) {
         let file = parsed(src);
         let baseline = score(&file);
-        let mut seen = Vec::new();
-        let pruned = prune::<()>(
+        let mut by = By {
+            score,
+            seen: Vec::new(),
+            stepped: Vec::new(),
+        };
+        let pruned = prune(
             file,
             &standard_vocabulary(),
             baseline,
             fired,
             options,
-            &mut |f, _| Ok(score(f)),
-            &mut |p| seen.push(p),
+            &mut by,
         )
         .unwrap();
-        (pruned, seen)
+        assert_eq!(by.stepped, pruned.steps, "every step is reported once done");
+        (pruned, by.seen)
+    }
+
+    /// Scores by a function of the file, recording what it hears.
+    struct By<'a> {
+        score: &'a dyn Fn(&File) -> f64,
+        seen: Vec<Progress>,
+        stepped: Vec<Step>,
+    }
+
+    impl Scorer for By<'_> {
+        type Error = ();
+        fn score(&mut self, candidate: &File, step: &Step) -> Result<f64, ()> {
+            assert!(step.score.is_nan() && !step.kept);
+            Ok((self.score)(candidate))
+        }
+        fn stepped(&mut self, step: &Step) -> Result<(), ()> {
+            self.stepped.push(step.clone());
+            Ok(())
+        }
+        fn progress(&mut self, at: Progress) {
+            self.seen.push(at);
+        }
     }
 
     const EXACT: Options = Options {
@@ -487,7 +525,8 @@ THEN  Action = MoveStraight (Speed = 0.7)
             };
             let baseline = score(&file);
             let options = Options { tolerance, max_passes: 3 };
-            let pruned = prune::<()>(file.clone(), &vocab, baseline, &[], options, &mut |f, _| Ok(score(f)), &mut |_| {}).unwrap();
+            let mut by = By { score: &score, seen: Vec::new(), stepped: Vec::new() };
+            let pruned = prune(file.clone(), &vocab, baseline, &[], options, &mut by).unwrap();
             let text = print_file(&pruned.file);
             let (_, checked) = check_source(&text, &|p| Err(format!("no {p}")));
             prop_assert!(!checked.has_errors(), "{text}\n{:?}", checked.diagnostics);

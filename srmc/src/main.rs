@@ -44,6 +44,8 @@ enum Command {
     Fmt(cmd::fmt::Args),
     /// Serve editors: a language server for rule files (diagnostics, formatting, hover, completion) on standard input and output.
     Lsp(cmd::lsp::Args),
+    /// Remove the rules and tests a rulebase does as well without on a setup, and print what is left.
+    Prune(cmd::prune::Args),
     /// Write a setup file of scenarios generated on a layout file, to simulate, assess and learn on.
     Setup(cmd::setup::Args),
     /// Run one simulated episode with a rulebase and report the reward.
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Command::Explain(args) => cmd::explain::run(args),
         Command::Fmt(args) => cmd::fmt::run(args),
         Command::Lsp(args) => cmd::lsp::run(args),
+        Command::Prune(args) => cmd::prune::run(args),
         Command::Setup(args) => cmd::setup::run(args),
         Command::Sim(args) => cmd::sim::run(args),
     }

@@ -11,6 +11,7 @@ mod experiment;
 mod explain;
 mod fmt;
 mod lsp;
+mod prune;
 mod readme;
 mod setup;
 mod sim;

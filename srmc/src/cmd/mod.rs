@@ -12,5 +12,6 @@ pub mod experiment;
 pub mod explain;
 pub mod fmt;
 pub mod lsp;
+pub mod prune;
 pub mod setup;
 pub mod sim;

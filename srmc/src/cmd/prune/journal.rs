@@ -1,0 +1,297 @@
+//! The journal of a pruning (`PRUNED.prune.csv`): every removal tried, with
+//! its score, so that `--resume` replays them instead of scoring them again
+//! and ends exactly as an uninterrupted pruning.
+//!
+//! ```text
+//! # srmc prune journal 1, key 0123456789abcdef
+//! pass,score,kept,rules,tests,removal
+//! 1,0.6131666666666666,true,17,40,"rule Mutant_3_9_0"
+//! # done
+//! ```
+//!
+//! Scores are written in Rust's shortest round-trip form, so they read back
+//! to the same bits; the removal is a quoted CSV field (`""` is a quote).
+//! `# done` ends a finished pruning.
+
+use std::ops::Range;
+
+use srm_compiler::codes::Code;
+use srm_compiler::diag::Diagnostic;
+use srm_learn::prune::Step;
+
+const MAGIC: &str = "# srmc prune journal 1, key ";
+const COLUMNS: &str = "pass,score,kept,rules,tests,removal";
+const DONE: &str = "# done";
+
+/// One removal tried.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Entry {
+    pub pass: usize,
+    pub score: f64,
+    pub kept: bool,
+    pub rules: usize,
+    pub tests: usize,
+    /// [`Step::describe`].
+    pub removal: String,
+}
+
+impl Entry {
+    /// The entry of a finished step.
+    pub fn of(step: &Step) -> Entry {
+        Entry {
+            pass: step.pass,
+            score: step.score,
+            kept: step.kept,
+            rules: step.rules,
+            tests: step.tests,
+            removal: step.describe(),
+        }
+    }
+}
+
+/// A pruning's record.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Journal {
+    /// The key of the inputs it was written for.
+    pub key: u64,
+    pub entries: Vec<Entry>,
+    /// Whether the pruning finished.
+    pub done: bool,
+}
+
+/// A journal read from a file, with where each entry is in its text.
+#[derive(Debug)]
+pub struct Read {
+    pub journal: Journal,
+    pub spans: Vec<Range<usize>>,
+}
+
+impl Journal {
+    /// An empty journal for inputs of `key`.
+    pub fn new(key: u64) -> Journal {
+        Journal {
+            key,
+            entries: Vec::new(),
+            done: false,
+        }
+    }
+
+    /// The file's text.
+    pub fn text(&self) -> String {
+        let mut out = format!("{MAGIC}{:016x}\n{COLUMNS}\n", self.key);
+        for e in &self.entries {
+            out.push_str(&format!(
+                "{},{},{},{},{},\"{}\"\n",
+                e.pass,
+                e.score,
+                e.kept,
+                e.rules,
+                e.tests,
+                e.removal.replace('"', "\"\"")
+            ));
+        }
+        if self.done {
+            out.push_str(DONE);
+            out.push('\n');
+        }
+        out
+    }
+
+    /// Reads a journal's `text`, which must be for inputs of `key`: a fault
+    /// is `E711` (not a journal, or a line that does not read) or `E712`
+    /// (another key), labelled where it is.
+    pub fn parse(text: &str, key: u64) -> Result<Read, Diagnostic> {
+        let mut lines = lines(text);
+        let damaged = |span: Range<usize>, label: String| {
+            Diagnostic::new(Code::JournalDamaged, "not a pruning journal".to_string())
+                .primary(span, label)
+        };
+        let (first, at) = lines.next().unwrap_or(("", 0..0));
+        let found = first
+            .strip_prefix(MAGIC)
+            .filter(|k| k.len() == 16)
+            .and_then(|k| u64::from_str_radix(k, 16).ok())
+            .ok_or_else(|| {
+                damaged(
+                    at.clone(),
+                    format!("a pruning journal starts `{MAGIC}` and a 16-digit hex key"),
+                )
+            })?;
+        if found != key {
+            let span = at.start + MAGIC.len()..at.end;
+            return Err(Diagnostic::new(
+                Code::JournalForeign,
+                "this pruning journal is of other inputs".to_string(),
+            )
+            .primary(
+                span,
+                format!("written for inputs {found:016x}; these are {key:016x}"),
+            ));
+        }
+        match lines.next() {
+            Some((COLUMNS, _)) => {}
+            Some((_, at)) => return Err(damaged(at, format!("the columns are `{COLUMNS}`"))),
+            None => return Err(damaged(at.end..at.end, format!("`{COLUMNS}` follows"))),
+        }
+        let mut read = Read {
+            journal: Journal::new(key),
+            spans: Vec::new(),
+        };
+        for (line, at) in lines {
+            if read.journal.done {
+                return Err(damaged(at, "nothing follows `# done`".to_string()));
+            }
+            if line == DONE {
+                read.journal.done = true;
+                continue;
+            }
+            let entry = entry(line).map_err(|why| {
+                Diagnostic::new(Code::JournalDamaged, "a line of the journal does not read")
+                    .primary(at.clone(), why)
+            })?;
+            read.journal.entries.push(entry);
+            read.spans.push(at);
+        }
+        Ok(read)
+    }
+}
+
+/// The lines of `text` with their spans (without the line end).
+fn lines(text: &str) -> impl Iterator<Item = (&str, Range<usize>)> {
+    let mut start = 0;
+    text.split_inclusive('\n').map(move |raw| {
+        let line = raw.trim_end_matches('\n').trim_end_matches('\r');
+        let at = start..start + line.len();
+        start += raw.len();
+        (line, at)
+    })
+}
+
+/// One record line, or what is wrong with it.
+fn entry(line: &str) -> Result<Entry, String> {
+    let fields: Vec<&str> = line.splitn(6, ',').collect();
+    let [pass, score, kept, rules, tests, removal] = fields[..] else {
+        return Err(format!("a record has 6 fields, `{COLUMNS}`"));
+    };
+    let count = |what: &str, s: &str| {
+        s.parse::<usize>()
+            .map_err(|_| format!("`{s}` is not a count of {what}"))
+    };
+    let score = score
+        .parse::<f64>()
+        .ok()
+        .filter(|s| s.is_finite())
+        .ok_or_else(|| format!("`{score}` is not a score"))?;
+    let kept = match kept {
+        "true" => true,
+        "false" => false,
+        other => return Err(format!("`{other}` is neither `true` nor `false`")),
+    };
+    let removal = removal
+        .strip_prefix('"')
+        .and_then(|r| r.strip_suffix('"'))
+        .filter(|r| r.split("\"\"").all(|part| !part.contains('"')))
+        .ok_or_else(|| "the removal is a quoted field".to_string())?
+        .replace("\"\"", "\"");
+    Ok(Entry {
+        pass: count("passes", pass)?,
+        score,
+        kept,
+        rules: count("rules", rules)?,
+        tests: count("tests", tests)?,
+        removal,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    fn sample() -> Journal {
+        Journal {
+            key: 0xfeed_beef_0123_4567,
+            entries: vec![
+                Entry {
+                    pass: 1,
+                    score: 0.1 + 0.2,
+                    kept: true,
+                    rules: 3,
+                    tests: 7,
+                    removal: "rule Wander".to_string(),
+                },
+                Entry {
+                    pass: 2,
+                    score: 0.0,
+                    kept: false,
+                    rules: 2,
+                    tests: 7,
+                    removal: "`Identity = {Robot, Target}` of \"Go\"".to_string(),
+                },
+            ],
+            done: true,
+        }
+    }
+
+    #[test]
+    fn a_journal_reads_back_to_the_same_bits() {
+        let j = sample();
+        let text = j.text();
+        assert!(text.starts_with("# srmc prune journal 1, key feedbeef01234567\n"));
+        let read = Journal::parse(&text, j.key).unwrap();
+        assert_eq!(read.journal, j);
+        assert_eq!(
+            &text[read.spans[0].clone()],
+            "1,0.30000000000000004,true,3,7,\"rule Wander\""
+        );
+    }
+
+    #[test]
+    fn faults_are_coded_and_placed() {
+        let text = sample().text();
+        let e = Journal::parse(&text, 1).unwrap_err();
+        assert_eq!(e.code, Code::JournalForeign);
+        assert_eq!(&text[e.labels[0].span.clone()], "feedbeef01234567");
+        let cases = [
+            (
+                text.replace("# srmc prune", "# srm prune"),
+                "# srm prune journal",
+            ),
+            (text.replace("pass,score", "pass;score"), "pass;score"),
+            (text.replace("0.30000000000000004", "x"), "1,x,true"),
+            (text.replace(",true,", ",yes,"), "1,0.3"),
+            (text.replace("\"rule Wander\"", "rule Wander"), "1,0.3"),
+            (
+                format!("{text}1,0.5,true,1,1,\"late\"\n"),
+                "1,0.5,true,1,1,\"late\"",
+            ),
+        ];
+        for (bad, at) in cases {
+            let e = Journal::parse(&bad, 0xfeed_beef_0123_4567).unwrap_err();
+            assert_eq!(e.code, Code::JournalDamaged, "{bad}");
+            assert!(
+                bad[e.labels[0].span.clone()].starts_with(at),
+                "{bad}: {e:?}"
+            );
+        }
+    }
+
+    proptest! {
+        /// No text makes reading panic, and what reads prints back as read.
+        #[test]
+        fn any_text_reads_or_is_refused(text in "(# srmc prune journal 1, key 00000000000000ff\n)?(pass,score,kept,rules,tests,removal\n)?([0-9a-z,.\"# \n-]{0,40}\n){0,5}") {
+            if let Ok(read) = Journal::parse(&text, 0xff) {
+                prop_assert_eq!(Journal::parse(&read.journal.text(), 0xff).unwrap().journal, read.journal);
+            }
+        }
+
+        /// Any entries round-trip, whatever their removal's text.
+        #[test]
+        fn any_entries_round_trip(removals in proptest::collection::vec(".*", 0..5), score in -1e3f64..1e3, done in any::<bool>()) {
+            let entries = removals.into_iter().enumerate().map(|(i, removal)| Entry { pass: i, score, kept: i % 2 == 0, rules: i, tests: 2 * i, removal }).collect();
+            let j = Journal { key: 7, entries, done };
+            prop_assert_eq!(Journal::parse(&j.text(), 7).unwrap().journal, j);
+        }
+    }
+}

@@ -1,0 +1,177 @@
+//! `srmc prune`: a rule that never matches goes, the result checks and
+//! scores as reported; an interrupted pruning resumes to the same bytes
+//! whatever the threads; journals of other inputs, damaged or not following
+//! the pruning are coded diagnostics; nothing is written over unasked.
+
+use std::path::Path;
+
+use crate::util::{code, root, srmc, stderr, stdout, temp_dir};
+
+/// The a priori rules and one that never matches on setup 6.
+fn rules_with_a_dead_one(dir: &Path) -> String {
+    let apriori = std::fs::read_to_string(root().join("stdlib/apriori.srm")).unwrap();
+    let dead = "\nRULE Dead (strength = 0.9)\nIF    Stall = true AND No_of_tracks > 24\nTHEN  Action = TurnLeft (Speed = 0, Turn_rate = 30)\n";
+    let path = dir.join("rules.srm");
+    std::fs::write(&path, format!("{apriori}{dead}")).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+const SETUP: [&str; 6] = ["--setup", "6", "--seeds", "1", "--passes", "1"];
+
+fn prune(rules: &str, out: &Path, extra: &[&str]) -> std::process::Output {
+    let out = out.to_str().unwrap();
+    srmc(
+        &[&["prune", rules, "-o", out, "-q"][..], &SETUP, extra].concat(),
+        None,
+    )
+}
+
+/// The number after `label` in `text`.
+fn figure_after(text: &str, label: &str) -> f64 {
+    let at = text
+        .find(label)
+        .unwrap_or_else(|| panic!("no {label} in {text}"))
+        + label.len();
+    let digits: String = text[at..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || *c == '.')
+        .collect();
+    digits.trim_end_matches('.').parse().unwrap()
+}
+
+#[test]
+fn prune_keeps_what_matters_and_resumes_exactly() {
+    let dir = temp_dir("prune-resume");
+    let rules = rules_with_a_dead_one(&dir);
+    let out = dir.join("pruned.srm");
+    let o = prune(&rules, &out, &["--threads", "2"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let printed = stdout(&o);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), printed);
+    let journal = std::fs::read_to_string(dir.join("pruned.prune.csv")).unwrap();
+
+    // The dead rule fires least, is tried first, and goes: it never
+    // matched, so nothing changes without it.
+    let lines: Vec<&str> = journal.lines().collect();
+    assert_eq!(lines[1], "pass,score,kept,rules,tests,removal");
+    assert!(lines[2].ends_with(",true,8,15,\"rule Dead\""), "{journal}");
+    assert_eq!(lines.last(), Some(&"# done"));
+    assert!(!printed.contains("RULE Dead"), "{printed}");
+    assert!(printed.contains("// Rules removed: Dead"), "{printed}");
+
+    // The result checks, keeps within the tolerance, and scores as said.
+    let check = srmc(&["check", out.to_str().unwrap()], None);
+    assert_eq!(code(&check), 0, "{}", stderr(&check));
+    let label = "Mean reward in those 5 episodes: ";
+    let before = figure_after(&printed, label);
+    let after = figure_after(&printed, &format!("{label}{before:.4} -> "));
+    assert!(after >= before - 0.01, "{printed}");
+    let assess = srmc(
+        &[
+            "assess",
+            out.to_str().unwrap(),
+            "--setup",
+            "6",
+            "--seeds",
+            "1",
+        ],
+        None,
+    );
+    assert!(
+        stdout(&assess).contains(&format!("reward {after:.3} ± ")),
+        "{}",
+        stdout(&assess)
+    );
+
+    // Run again: the finished pruning is reprinted.
+    let again = prune(&rules, &out, &[]);
+    assert_eq!((code(&again), stdout(&again)), (0, printed.clone()));
+
+    // Cut short after three removals, as by an interruption: refused
+    // without --resume, and resumed on one thread to the same bytes.
+    let cut: String = lines[..5].iter().map(|l| format!("{l}\n")).collect();
+    std::fs::write(dir.join("pruned.prune.csv"), &cut).unwrap();
+    let refused = prune(&rules, &out, &[]);
+    assert_eq!(code(&refused), 1);
+    assert!(
+        stderr(&refused).contains("unfinished pruning") && stderr(&refused).contains("--resume"),
+        "{}",
+        stderr(&refused)
+    );
+    let resumed = prune(&rules, &out, &["--resume", "--threads", "1"]);
+    assert_eq!(code(&resumed), 0, "{}", stderr(&resumed));
+    assert_eq!(stdout(&resumed), printed);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("pruned.prune.csv")).unwrap(),
+        journal
+    );
+}
+
+#[test]
+fn prune_refuses_what_it_cannot_use() {
+    let dir = temp_dir("prune-refusals");
+    let rules = dir.join("go.srm");
+    std::fs::write(
+        &rules,
+        "RULE Go (strength = 0.5)\nIF    Stall = false\nTHEN  Action = MoveStraight (Speed = 0.5)\n",
+    )
+    .unwrap();
+    let rules = rules.to_str().unwrap();
+    let out = dir.join("go-pruned.srm");
+    let journal = dir.join("go-pruned.prune.csv");
+
+    // Nothing to resume, and an output no journal accounts for.
+    let o = prune(rules, &out, &["--resume"]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("nothing to resume"), "{}", stderr(&o));
+    std::fs::write(&out, "mine").unwrap();
+    let o = prune(rules, &out, &[]);
+    assert_eq!(code(&o), 1);
+    assert!(
+        stderr(&o).contains("no journal accounts for it"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "mine");
+    let o = prune(rules, &out, &["--fresh"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let written = std::fs::read_to_string(&journal).unwrap();
+
+    // Another tolerance is another pruning: its journal is foreign.
+    let o = prune(rules, &out, &["--tolerance", "0.2"]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).starts_with("[E712] Error: "), "{}", stderr(&o));
+
+    // A damaged line, and one that is not what this pruning tries.
+    let unfinished = written.replace("# done\n", "");
+    for (bad, says) in [
+        (
+            unfinished.replacen(",true,", ",maybe,", 1),
+            "neither `true` nor `false`",
+        ),
+        (
+            unfinished.replace("rule Go", "rule Went"),
+            "does not follow this pruning",
+        ),
+    ] {
+        std::fs::write(&journal, &bad).unwrap();
+        let o = prune(rules, &out, &["--resume"]);
+        assert_eq!(code(&o), 1, "{bad}");
+        assert!(stderr(&o).starts_with("[E711] Error: "), "{}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{}", stderr(&o));
+    }
+
+    // Programs have no syntax tree; flags are checked before any work.
+    let o = srmc(&["prune", "go.srmb"], None);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("compiled program"), "{}", stderr(&o));
+    for flags in [
+        &["--tolerance", "2"][..],
+        &["--passes", "0"],
+        &["--resume"],
+        &["--seeds", "0"],
+    ] {
+        let o = srmc(&[&["prune", rules][..], flags].concat(), None);
+        assert_eq!(code(&o), 2, "{flags:?}: {}", stderr(&o));
+    }
+}
