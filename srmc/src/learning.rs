@@ -392,7 +392,8 @@ pub fn result_text(best: &Rulebase, mut header: Vec<String>) -> String {
     let idle = best.rules.iter().filter(|r| r.stats.fired == 0).count();
     if idle > 0 {
         header.push(format!(
-            "{idle} of {} rules never fired in it: check them before they go to a robot.",
+            "{idle} of {} rules never fired in it: check them before they go to a robot \
+             (`srmc prune` removes the rules and tests the rulebase does as well without).",
             best.rules.len()
         ));
     }

@@ -118,18 +118,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         vocab: &vocab,
         seeds: (1..=args.seeds).collect(),
     };
-    let key = srm_runtime::hash(
-        format!(
-            "srmc prune 1\n{}\n{:016x}\n{}\n{}\n{}\n{}",
-            source.text,
-            eval.fingerprint(),
-            args.noise,
-            args.seeds,
-            args.tolerance,
-            args.passes
-        )
-        .as_bytes(),
-    );
+    let key = inputs_key(args, &source.text, &eval);
     let journal_path = args.output.as_ref().map(|o| o.with_extension("prune.csv"));
     let recorded = match &journal_path {
         Some(path) => earlier(args, path, key)?,
@@ -195,6 +184,20 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
     }
     print!("{text}");
     Ok(())
+}
+
+/// The key of what a pruning's scores depend on: the rules as written, the
+/// scenarios, the noise, the seeds, the tolerance and the passes.
+fn inputs_key(args: &Args, rules: &str, eval: &SimEvaluator) -> u64 {
+    let inputs = format!(
+        "srmc prune 1\n{rules}\n{:016x}\n{}\n{}\n{}\n{}",
+        eval.fingerprint(),
+        args.noise,
+        args.seeds,
+        args.tolerance,
+        args.passes
+    );
+    srm_runtime::hash(inputs.as_bytes())
 }
 
 /// The journal an earlier pruning left at `path` for inputs `key` (and its
