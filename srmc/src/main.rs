@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod byte_view;
+mod capture;
 mod cmd;
 mod decision_log;
 mod fsutil;

@@ -76,6 +76,43 @@ pub fn read(text: &str, format: Format, vocab: &Vocabulary) -> Result<State, Vec
     }
 }
 
+/// The TOML state file of `percept` against `vocab`, which [`read`] reads
+/// back to the same percept: `comments` first (a `# ` line each), the own
+/// sensors by name, then a `[[tracks]]` table per track, in order.
+pub fn to_toml(percept: &Percept, vocab: &Vocabulary, comments: &[String]) -> String {
+    let line = |f: &Feature, v: f64| format!("{} = {}\n", f.name, toml_value(&f.ty, v));
+    let mut out: String = comments.iter().map(|c| format!("# {c}\n")).collect();
+    for (f, &v) in vocab.sensors.iter().zip(&percept.sensors) {
+        out.push_str(&line(f, v));
+    }
+    if percept.n_tracks() == 0 {
+        out.push_str("tracks = []\n");
+    }
+    for t in 0..percept.n_tracks() {
+        out.push_str("\n[[tracks]]\n");
+        for (f, &v) in vocab.tracks.iter().zip(percept.track(t)) {
+            out.push_str(&line(f, v));
+        }
+    }
+    out
+}
+
+/// Run-time value `v` of a feature of type `ty` as a TOML value: a bool or
+/// an enum value by name, an integral int as an integer, else a float.
+fn toml_value(ty: &FeatureType, v: f64) -> toml::Value {
+    let index = (v.fract() == 0.0 && v >= 0.0).then_some(v as usize);
+    match (ty, index) {
+        (FeatureType::Bool, Some(i @ (0 | 1))) => toml::Value::Boolean(i == 1),
+        (FeatureType::Enum(names), Some(i)) if i < names.len() => {
+            toml::Value::String(names[i].clone())
+        }
+        (FeatureType::Int { .. }, _) if v.fract() == 0.0 && v.abs() < 2f64.powi(53) => {
+            toml::Value::Integer(v as i64)
+        }
+        _ => toml::Value::Float(v),
+    }
+}
+
 /// How `f`'s type reads: `bool`, `real [0, 4] m`, `enum {Robot, Target}`.
 pub fn type_text(f: &Feature) -> String {
     let unit = f.unit.as_ref().map(|u| format!(" {u}")).unwrap_or_default();
@@ -653,6 +690,35 @@ mod tests {
                     prop_assert!(located(&errors, &text), "{errors:?}\n{text}");
                 }
             }
+        }
+
+        /// A percept of the simulator's values (any numbers, within their
+        /// ranges or beyond) written by `to_toml` reads back to the same
+        /// bits.
+        #[test]
+        fn a_written_state_reads_back_to_the_same_percept(
+            flags in proptest::collection::vec(proptest::bool::ANY, 2),
+            count in -5i64..100,
+            tracks in proptest::collection::vec(
+                (-1e3f64..1e3, -720f64..720.0, proptest::num::f64::NORMAL | proptest::num::f64::ZERO, 0usize..4), 0..5),
+        ) {
+            let vocab = standard_vocabulary();
+            let mut percept = Percept::new(3, 4, tracks.len());
+            percept.sensors = vec![f64::from(flags[0]), f64::from(flags[1]), count as f64];
+            for &(range, bearing, orientation, identity) in &tracks {
+                percept.push_track(&[range, bearing, orientation, identity as f64]);
+            }
+            let comments = ["a \"state\"".to_string(), String::new()];
+            let text = to_toml(&percept, &vocab, &comments);
+            prop_assert!(text.starts_with("# a \"state\"\n#"));
+            let back = read(&text, Format::Toml, &vocab).map_err(|e| TestCaseError::fail(format!("{e:?}\n{text}")))?;
+            let bits = |p: &Percept| {
+                let mut all: Vec<u64> = p.sensors.iter().map(|v| v.to_bits()).collect();
+                all.extend((0..p.n_tracks()).flat_map(|t| p.track(t).iter().map(|v| v.to_bits()).collect::<Vec<_>>()));
+                all
+            };
+            prop_assert_eq!(back.percept.n_tracks(), percept.n_tracks());
+            prop_assert_eq!(bits(&back.percept), bits(&percept), "{}", text);
         }
 
         /// Any text at all: a state or located errors, never a panic.

@@ -297,3 +297,133 @@ fn on_layout(layout: &std::path::Path) -> std::process::Output {
         None,
     )
 }
+
+#[test]
+fn a_state_taken_from_an_episode_is_explained_as_the_robot_decided() {
+    let dir = temp_dir("sim_state_at");
+    let log = dir.join("d.csv");
+    let run = |extra: &[&str]| {
+        let args = ["sim", "stdlib/apriori.srm", "--setup", "6", "--decisions"];
+        srmc(&[&args[..], &[log.to_str().unwrap()], extra].concat(), None)
+    };
+    let o = run(&[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let steps = number(&stdout(&o), "time:") as usize;
+    let text = std::fs::read_to_string(&log).unwrap();
+    let rows: Vec<Vec<String>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    // The first decision, one that steers by a track, the most crowded one,
+    // and the last.
+    let picked = [
+        &rows[0],
+        rows.iter().find(|r| !r[9].is_empty()).unwrap(),
+        rows.iter()
+            .max_by_key(|r| r[5].parse::<usize>().unwrap())
+            .unwrap(),
+        rows.last().unwrap(),
+    ];
+    let mut extra = Vec::new();
+    for (k, row) in picked.iter().enumerate() {
+        extra.push("--state-at".to_string());
+        extra.push(format!("{}:{}", row[1], row[0]));
+        extra.push(dir.join(format!("s{k}.toml")).to_str().unwrap().to_string());
+    }
+    let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+    let o = run(&extra);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(&log).unwrap(),
+        text,
+        "the same episode"
+    );
+    for (k, row) in picked.iter().enumerate() {
+        let state = dir.join(format!("s{k}.toml"));
+        let e = srmc(
+            &[
+                "explain",
+                "stdlib/apriori.srm",
+                "--state",
+                state.to_str().unwrap(),
+            ],
+            None,
+        );
+        assert_eq!(code(&e), 0, "{}", stderr(&e));
+        let report = stdout(&e);
+        assert!(
+            report.contains(&format!("(the active set A(s)): {} of 8", row[5])),
+            "{row:?}\n{report}"
+        );
+        if !row[6].is_empty() {
+            assert!(
+                report.contains(&format!("fires: {} (", row[6])),
+                "{row:?}\n{report}"
+            );
+        }
+        if !row[9].is_empty() {
+            assert!(
+                report.contains(&format!("  witness: track {} (", row[9])),
+                "{row:?}\n{report}"
+            );
+        }
+    }
+
+    // Moments outside the episode, malformed ones, and clashing files.
+    let s = dir.join("s.toml");
+    let s = s.to_str().unwrap();
+    let beyond_robot = ["--state-at", "5:0", s];
+    let beyond_step = format!("0:{}", 1000.max(steps));
+    for (bad, says) in [
+        (&beyond_robot[..], "robots 0 to 4"),
+        (&["--state-at", &beyond_step, s][..], "steps 0 to"),
+        (&["--state-at", "0-3", s][..], "not ROBOT:STEP"),
+        (
+            &["--state-at", "0:3", log.to_str().unwrap()][..],
+            "name the same file",
+        ),
+    ] {
+        let o = run(bad);
+        assert_eq!(code(&o), 2, "{bad:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{bad:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn a_state_after_the_episode_ended_is_refused_and_the_rest_written() {
+    let dir = temp_dir("sim_state_after_end");
+    let (early, late) = (dir.join("early.toml"), dir.join("late.toml"));
+    // Scenario 4 of setup 1 is cleared in 569 of its 1000 steps.
+    let o = srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--setup",
+            "1",
+            "--scenario",
+            "4",
+            "--state-at",
+            "1:568",
+            early.to_str().unwrap(),
+            "--state-at",
+            "1:569",
+            late.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(number(&stdout(&o), "time:"), 569.0, "{}", stdout(&o));
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o)
+            .contains("robot 1 decided nothing at step 569: the episode ended after 569 steps"),
+        "{}",
+        stderr(&o)
+    );
+    let state = std::fs::read_to_string(&early).unwrap();
+    assert!(
+        state.starts_with("# Robot 1's percept at step 568 of setup 1 scenario 4, seed 0"),
+        "{state}"
+    );
+    assert!(!late.exists());
+}

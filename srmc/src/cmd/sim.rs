@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use srm_sim::{NoiseConfig, RuleController, Scenario, SimConfig, World};
 
+use crate::capture::{Capture, Moment};
 use crate::cmd::check::Color;
 use crate::decision_log::DecisionLog;
 use crate::fsutil::write_atomic;
@@ -68,6 +69,11 @@ pub struct Args {
     /// many rules were active, the rule that fired, its action and witness.
     #[arg(long, value_name = "FILE")]
     decisions: Option<PathBuf>,
+    /// Write robot ROBOT's percept at step STEP (both from 0) to FILE, the
+    /// state as its rule engine saw it, in the TOML that `srmc explain
+    /// --state FILE` reads; may be given several times.
+    #[arg(long, num_args = 2, value_names = ["ROBOT:STEP", "FILE"], action = clap::ArgAction::Append)]
+    state_at: Vec<String>,
     /// Colour in diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
@@ -121,10 +127,35 @@ fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
     }
 }
 
+/// The moments and files of `--state-at`, or why they are not.
+fn states(args: &Args) -> Result<Vec<(Moment, PathBuf)>, String> {
+    args.state_at
+        .chunks(2)
+        .map(|pair| match pair {
+            [moment, file] => Ok((moment.parse::<Moment>()?, PathBuf::from(file))),
+            _ => Err("--state-at takes ROBOT:STEP and FILE".to_string()),
+        })
+        .collect()
+}
+
 pub fn run(args: Args) -> ExitCode {
-    let outputs = [("--svg", &args.svg), ("--decisions", &args.decisions)];
-    for (flag, output) in outputs {
-        let Some(output) = output else { continue };
+    let states = match states(&args) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut outputs: Vec<(&str, &Path)> = [("--svg", &args.svg), ("--decisions", &args.decisions)]
+        .into_iter()
+        .filter_map(|(flag, output)| Some((flag, output.as_deref()?)))
+        .collect();
+    outputs.extend(
+        states
+            .iter()
+            .map(|(_, file)| ("--state-at", file.as_path())),
+    );
+    for &(flag, output) in &outputs {
         let mut inputs = std::iter::once(Path::new(&args.file)).chain(args.layout.as_deref());
         if inputs.any(|input| crate::fsutil::same_file(input, output)) {
             eprintln!(
@@ -145,13 +176,16 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(2);
         }
     }
-    if let (Some(svg), Some(log)) = (&args.svg, &args.decisions)
-        && svg == log
-    {
-        eprintln!("error: --svg and --decisions name the same file");
-        return ExitCode::from(2);
+    for (i, &(flag, output)) in outputs.iter().enumerate() {
+        if let Some((other, _)) = outputs[..i].iter().find(|(_, o)| *o == output) {
+            eprintln!(
+                "error: {other} and {flag} name the same file `{}`",
+                output.display()
+            );
+            return ExitCode::from(2);
+        }
     }
-    let (program, _) = match rulebase(&args.file, args.color) {
+    let (program, vocab) = match rulebase(&args.file, args.color) {
         Ok(r) => r,
         Err(code) => return code,
     };
@@ -159,6 +193,19 @@ pub fn run(args: Args) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
+    for (m, _) in &states {
+        if m.robot >= scenario.robots.len() || m.step >= scenario.max_steps {
+            eprintln!(
+                "error: --state-at {}:{}: {} has robots 0 to {} and steps 0 to {}",
+                m.robot,
+                m.step,
+                scenario.name,
+                scenario.robots.len() - 1,
+                scenario.max_steps.saturating_sub(1)
+            );
+            return ExitCode::from(2);
+        }
+    }
     let strengths = program.strengths().to_vec();
     let mut controller = match RuleController::new(&program, &strengths, scenario.robots.len()) {
         Ok(c) => c,
@@ -185,9 +232,16 @@ pub fn run(args: Args) -> ExitCode {
         .decisions
         .is_some()
         .then(|| DecisionLog::new(&mut controller, decisions));
-    let (out, log) = match log {
-        Some(mut log) => (world.run_episode(&mut log), Some(log)),
-        None => (world.run_episode(&mut controller), None),
+    let moments: Vec<Moment> = states.iter().map(|(m, _)| *m).collect();
+    let (out, log, seen) = match log {
+        Some(mut log) => {
+            let (out, seen) = capturing(&mut world, &mut log, &moments);
+            (out, Some(log), seen)
+        }
+        None => {
+            let (out, seen) = capturing(&mut world, &mut controller, &moments);
+            (out, None, seen)
+        }
     };
     println!(
         "{}, seed {}{}: {} robots, {} targets",
@@ -232,7 +286,54 @@ pub fn run(args: Args) -> ExitCode {
         }
         eprintln!("wrote the decisions to `{}`", path.display());
     }
+    for ((m, path), percept) in states.iter().zip(&seen) {
+        let Some(percept) = percept else {
+            eprintln!(
+                "error: robot {} decided nothing at step {}: the episode ended after {} steps",
+                m.robot, m.step, out.steps
+            );
+            return ExitCode::from(2);
+        };
+        let comments = [
+            format!(
+                "Robot {}'s percept at step {} of {}, seed {}{}, as its rule engine saw it (srmc sim).",
+                m.robot,
+                m.step,
+                scenario.name,
+                args.seed,
+                if args.noise { ", noise on" } else { "" }
+            ),
+            format!(
+                "`srmc explain {} --state {}` shows what the rules make of it.",
+                args.file,
+                path.display()
+            ),
+        ];
+        let text = crate::state::to_toml(percept, &vocab, &comments);
+        if let Err(e) = write_atomic(path, text.as_bytes()) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return ExitCode::from(2);
+        }
+        eprintln!(
+            "wrote robot {}'s state at step {} to `{}`",
+            m.robot,
+            m.step,
+            path.display()
+        );
+    }
     ExitCode::SUCCESS
+}
+
+/// Runs `world`'s episode with `inner` deciding, keeping the percepts of
+/// `moments`.
+fn capturing(
+    world: &mut World,
+    inner: &mut dyn srm_sim::Controller,
+    moments: &[Moment],
+) -> (srm_sim::Outcome, Vec<Option<srm_runtime::Percept>>) {
+    let mut capture = Capture::new(inner, moments);
+    let out = world.run_episode(&mut capture);
+    (out, capture.seen)
 }
 
 /// Whether the run keeps every pose (for the drawing or the decisions).
