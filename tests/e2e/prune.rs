@@ -175,3 +175,40 @@ fn prune_refuses_what_it_cannot_use() {
         assert_eq!(code(&o), 2, "{flags:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn several_setups_are_scored_together() {
+    let dir = temp_dir("prune-setups");
+    let rules = dir.join("go.srm");
+    std::fs::write(
+        &rules,
+        "RULE Go (strength = 0.5)\nIF    Stall = false\nTHEN  Action = MoveStraight (Speed = 0.5)\n",
+    )
+    .unwrap();
+    let rules = rules.to_str().unwrap();
+    let o = srmc(
+        &[
+            "prune", rules, "--setup", "6", "--setup", "4c", "--seeds", "1", "-q",
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let printed = stdout(&o);
+    assert!(
+        printed.starts_with(&format!(
+            "// Pruned by srmc prune from {rules}: setups 6, 4c, 11 scenarios x 1 seed,"
+        )),
+        "{printed}"
+    );
+    // The original's mean is over both setups' episodes, as assess has them.
+    let mean = |setup: &str| {
+        let a = srmc(&["assess", rules, "--setup", setup, "--seeds", "1"], None);
+        figure_after(&stdout(&a), "reward ")
+    };
+    let both = (5.0 * mean("6") + 6.0 * mean("4c")) / 11.0;
+    let before = figure_after(&printed, "Mean reward in those 11 episodes: ");
+    assert!(
+        (before - both).abs() < 0.001,
+        "{before} vs {both}\n{printed}"
+    );
+}

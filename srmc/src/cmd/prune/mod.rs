@@ -1,5 +1,5 @@
-//! `srmc prune RULES.srm --setup ID`: the rules and tests a rulebase does as
-//! well without, removed one at a time while its reward on a setup's
+//! `srmc prune RULES.srm --setup ID...`: the rules and tests a rulebase does
+//! as well without, removed one at a time while its reward on the setups'
 //! episodes stays within a tolerance (`srm_learn::prune`); then the pruned
 //! and the original rules are compared on episodes that chose nothing. With
 //! `-o`, a journal of every removal tried lets `--resume` continue an
@@ -44,8 +44,10 @@ pub struct Args {
     file: String,
     /// The Table 1 setup scored on: 1, 2, 3 (or 3-15 .. 3-35), 4a, 4b, 4c,
     /// 5a, 5b, 5c, 6; or a setup file (FILE.toml, as `srmc setup` writes).
-    #[arg(long, default_value = "1")]
-    setup: String,
+    /// Given several times, the scenarios of all of them: a rulebase pruned
+    /// on one setup may lose what it needs on another.
+    #[arg(long, default_value = "1", action = clap::ArgAction::Append)]
+    setup: Vec<String>,
     /// Episodes per scenario that score each removal (seeds 1..=N); as many
     /// more (seeds N+1..=2N) compare the result with the original.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=MAX_SEEDS))]
@@ -108,10 +110,14 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
     simulated(&source, &checked, args.color).map_err(Failure::Reported)?;
     let (file, _) = source.check();
     let vocab = checked.vocab.clone();
-    let setup = world_files::setup(&args.setup, Path::new(""))
+    let setups = args
+        .setup
+        .iter()
+        .map(|id| world_files::setup(id, Path::new("")))
+        .collect::<Result<Vec<_>, _>>()
         .map_err(|f| Failure::Reported(f.report(args.color)))?;
     learning::start_threads(args.threads)?;
-    let eval = SimEvaluator::from_setups(&[setup], None, args.noise, ASSESS_SEED, &vocab)
+    let eval = SimEvaluator::from_setups(&setups, None, args.noise, ASSESS_SEED, &vocab)
         .map_err(Failure::Io)?;
     let episodes = Episodes {
         eval: &eval,
@@ -418,9 +424,14 @@ impl Report<'_> {
         let kept = self.pruned.kept().count();
         let mut header = vec![
             format!(
-                "Pruned by srmc prune from {}: setup {}{}, {}, tolerance {}.",
+                "Pruned by srmc prune from {}: {} {}{}, {}, tolerance {}.",
                 self.source,
-                a.setup,
+                if a.setup.len() == 1 {
+                    "setup"
+                } else {
+                    "setups"
+                },
+                a.setup.join(", "),
                 if a.noise { " with noise" } else { "" },
                 plural(scenarios, "scenario") + " x " + &plural(a.seeds as usize, "seed"),
                 a.tolerance
