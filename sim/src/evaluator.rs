@@ -59,6 +59,10 @@ impl Outcome {
 pub struct Evaluator {
     pub detected: Vec<bool>,
     pub cleared: Vec<bool>,
+    /// Per target, the step in which it was first detected, if it was.
+    pub detected_at: Vec<Option<usize>>,
+    /// Per target, the step in which it was cleared, if it was.
+    pub cleared_at: Vec<Option<usize>>,
     n_detected: usize,
     n_cleared: usize,
 }
@@ -68,6 +72,8 @@ impl Evaluator {
         Evaluator {
             detected: vec![false; targets],
             cleared: vec![false; targets],
+            detected_at: vec![None; targets],
+            cleared_at: vec![None; targets],
             n_detected: 0,
             n_cleared: 0,
         }
@@ -77,25 +83,30 @@ impl Evaluator {
     pub fn reset(&mut self) {
         self.detected.fill(false);
         self.cleared.fill(false);
+        self.detected_at.fill(None);
+        self.cleared_at.fill(None);
         self.n_detected = 0;
         self.n_cleared = 0;
     }
 
-    /// A fiducial sensed target `k`.
-    pub fn detect(&mut self, k: usize) {
+    /// A fiducial sensed target `k` in step `t`.
+    pub fn detect(&mut self, k: usize, t: usize) {
         if !self.detected[k] {
             self.detected[k] = true;
+            self.detected_at[k] = Some(t);
             self.n_detected += 1;
         }
     }
 
-    /// Target `k` was consumed (and so detected); `false` if it already was.
-    pub fn clear(&mut self, k: usize) -> bool {
+    /// Target `k` was consumed (and so detected) in step `t`; `false` if it
+    /// already was.
+    pub fn clear(&mut self, k: usize, t: usize) -> bool {
         if self.cleared[k] {
             return false;
         }
-        self.detect(k);
+        self.detect(k, t);
         self.cleared[k] = true;
+        self.cleared_at[k] = Some(t);
         self.n_cleared += 1;
         true
     }
@@ -148,11 +159,14 @@ mod tests {
     #[test]
     fn the_evaluator_counts_detections_and_clearances_once() {
         let mut e = Evaluator::new(3);
-        e.detect(0);
-        e.detect(0);
-        assert!(e.clear(1));
-        assert!(!e.clear(1));
+        e.detect(0, 4);
+        e.detect(0, 9);
+        assert!(e.clear(1, 7));
+        assert!(!e.clear(1, 8));
         assert_eq!((e.n_detected(), e.n_cleared()), (2, 1));
+        // The first step of each counts.
+        assert_eq!(e.detected_at, [Some(4), Some(7), None]);
+        assert_eq!(e.cleared_at, [None, Some(7), None]);
         let o = Outcome::new(e.n_cleared(), e.n_detected(), 3, 1000, 1000);
         assert_eq!(o.reward, reward(1, 1, 3, 1000, 1000));
         e.reset();
@@ -160,5 +174,6 @@ mod tests {
             (e.n_detected(), e.n_cleared(), e.all_cleared()),
             (0, 0, false)
         );
+        assert_eq!(e.detected_at, [None; 3]);
     }
 }

@@ -35,6 +35,7 @@
 //!   or clock seed anywhere, and a step allocates nothing.
 
 pub mod action;
+pub mod animation;
 pub mod control;
 pub mod error;
 pub mod evaluator;

@@ -188,7 +188,7 @@ impl World {
                 |k| seen.push(k),
             );
             for &k in &self.seen {
-                self.evaluator.detect(k);
+                self.evaluator.detect(k, self.t);
             }
             self.grippers[i] = sensed.gripper;
             let command = controller.decide(i, self.t, &self.percept, &mut self.decide_rngs[i]);
@@ -212,7 +212,7 @@ impl World {
             if m.consume
                 && let Some(k) = self.grippers[i]
             {
-                self.evaluator.clear(k);
+                self.evaluator.clear(k, self.t);
             }
             self.advance(i, m);
         }
@@ -295,6 +295,12 @@ impl World {
     /// Which targets are detected and cleared.
     pub fn evaluator(&self) -> &Evaluator {
         &self.evaluator
+    }
+
+    /// The evaluator, to stage what a drawing shows in tests.
+    #[cfg(test)]
+    pub(crate) fn evaluator_mut(&mut self) -> &mut Evaluator {
+        &mut self.evaluator
     }
 
     /// With `trace` on: robot `i`'s pose after every step, the start first.

@@ -86,6 +86,19 @@ impl<'c, 'p> DecisionLog<'c, 'p> {
     }
 }
 
+impl DecisionLog<'_, '_> {
+    /// Per robot (of `robots`), per step from 0: the rule that fired.
+    pub fn fired(&self, robots: usize) -> Vec<Vec<Option<usize>>> {
+        let mut fired = vec![Vec::new(); robots];
+        for r in &self.rows {
+            let steps = &mut fired[r.robot];
+            steps.resize(steps.len().max(r.step + 1), None);
+            steps[r.step] = r.decision.map(|d| d.rule);
+        }
+        fired
+    }
+}
+
 impl Controller for DecisionLog<'_, '_> {
     fn decide(
         &mut self,

@@ -427,3 +427,59 @@ fn a_state_after_the_episode_ended_is_refused_and_the_rest_written() {
     );
     assert!(!late.exists());
 }
+
+#[test]
+fn the_animation_moves_every_robot_and_names_the_rules_that_fired() {
+    let dir = temp_dir("sim_animate");
+    let (svg, log) = (dir.join("a.svg"), dir.join("d.csv"));
+    let o = srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--setup",
+            "6",
+            "--animate",
+            svg.to_str().unwrap(),
+            "--speed",
+            "20",
+            "--decisions",
+            log.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.ends_with("</svg>\n"));
+    // 5 robots, 1000 steps of 0.1 s at 20x: 5 s.
+    assert_eq!(text.matches(r#"type="translate""#).count(), 5);
+    let durations: Vec<&str> = text.split("dur=\"").skip(1).collect();
+    assert!(durations.len() > 10);
+    assert!(durations.iter().all(|d| d.starts_with("5.000s\"")));
+    // Every rule the decisions name is in the legend.
+    let decisions = std::fs::read_to_string(&log).unwrap();
+    let fired: std::collections::BTreeSet<&str> = decisions
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.split(',').nth(6))
+        .filter(|r| !r.is_empty())
+        .collect();
+    assert!(!fired.is_empty());
+    for rule in fired {
+        assert!(
+            text.contains(&format!(r#"font-size="12">{rule}</text>"#)),
+            "{rule} missing from the legend"
+        );
+    }
+    for bad in [&["--speed", "0"][..], &["--speed", "nan"]] {
+        let args = [
+            &["sim", "stdlib/apriori.srm", "--animate", "x.svg"][..],
+            bad,
+        ]
+        .concat();
+        let o = srmc(&args, None);
+        assert_eq!(code(&o), 2, "{bad:?}");
+        assert!(stderr(&o).contains("from 0.01 to 1000"), "{}", stderr(&o));
+    }
+    let o = srmc(&["sim", "stdlib/apriori.srm", "--speed", "5"], None);
+    assert_eq!(code(&o), 2, "--speed needs --animate");
+}

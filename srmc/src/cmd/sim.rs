@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
+use srm_sim::animation::Labels;
 use srm_sim::{NoiseConfig, RuleController, Scenario, SimConfig, World};
 
 use crate::capture::{Capture, Moment};
@@ -21,7 +22,7 @@ const MAX_ROBOTS: u64 = 1000;
 const MAX_TARGETS: u64 = 1000;
 /// The most steps `--steps` takes (a day of simulated time is 864000).
 const MAX_STEPS: u64 = 1_000_000;
-/// With `--svg` or `--decisions`, the most robot poses kept (24 bytes each).
+/// With `--svg`, `--decisions` or `--animate`, the most robot poses kept (24 bytes each).
 const MAX_TRACED: usize = 10_000_000;
 
 /// Run one simulated episode with a rulebase and report the reward.
@@ -54,7 +55,7 @@ pub struct Args {
     #[arg(long, default_value_t = 10, requires = "layout",
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_TARGETS))]
     targets: usize,
-    /// With `--layout`: the most steps (t_max), 1 to 1000000; with `--svg` or `--decisions`,
+    /// With `--layout`: the most steps (t_max), 1 to 1000000; with `--svg`, `--decisions` or `--animate`,
     /// robots x steps at most 10000000 (every pose is kept).
     #[arg(long, default_value_t = 1000, requires = "layout",
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_STEPS))]
@@ -69,6 +70,15 @@ pub struct Args {
     /// many rules were active, the rule that fired, its action and witness.
     #[arg(long, value_name = "FILE")]
     decisions: Option<PathBuf>,
+    /// Write the episode as an animated SVG to FILE: the robots move along
+    /// their trajectories, each coloured by the rule it fires, and targets
+    /// change colour when detected and cleared (plays in a browser).
+    #[arg(long, value_name = "FILE")]
+    animate: Option<PathBuf>,
+    /// With --animate: how many times faster than simulated time it plays
+    /// (from 0.01 to 1000; 1000 steps of 0.1 s take 10 s at 10).
+    #[arg(long, default_value_t = 10.0, requires = "animate", value_parser = speed)]
+    speed: f64,
     /// Write robot ROBOT's percept at step STEP (both from 0) to FILE, the
     /// state as its rule engine saw it, in the TOML that `srmc explain
     /// --state FILE` reads; may be given several times.
@@ -103,7 +113,7 @@ fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
     if let Some(path) = &args.layout {
         if traced(args) && args.robots.saturating_mul(args.steps) > MAX_TRACED {
             eprintln!(
-                "error: with --svg or --decisions, --robots times --steps must be at most \
+                "error: with --svg, --decisions or --animate, --robots times --steps must be at most \
                  {MAX_TRACED} (every pose is kept), not {} x {}",
                 args.robots, args.steps
             );
@@ -146,10 +156,14 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let mut outputs: Vec<(&str, &Path)> = [("--svg", &args.svg), ("--decisions", &args.decisions)]
-        .into_iter()
-        .filter_map(|(flag, output)| Some((flag, output.as_deref()?)))
-        .collect();
+    let mut outputs: Vec<(&str, &Path)> = [
+        ("--svg", &args.svg),
+        ("--decisions", &args.decisions),
+        ("--animate", &args.animate),
+    ]
+    .into_iter()
+    .filter_map(|(flag, output)| Some((flag, output.as_deref()?)))
+    .collect();
     outputs.extend(
         states
             .iter()
@@ -228,9 +242,7 @@ pub fn run(args: Args) -> ExitCode {
     world.reset(args.seed, 0);
     // Room for a whole episode of the paper's size; a longer one grows.
     let decisions = (scenario.max_steps * scenario.robots.len()).min(1 << 16);
-    let log = args
-        .decisions
-        .is_some()
+    let log = (args.decisions.is_some() || args.animate.is_some())
         .then(|| DecisionLog::new(&mut controller, decisions));
     let moments: Vec<Moment> = states.iter().map(|(m, _)| *m).collect();
     let (out, log, seen) = match log {
@@ -278,6 +290,22 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(2);
         }
         eprintln!("drew `{}`", path.display());
+    }
+    if let (Some(path), Some(log)) = (&args.animate, &log) {
+        let names: Vec<String> = (0..program.n_rules())
+            .map(|r| program.rule_name(r).to_string())
+            .collect();
+        let fired = log.fired(scenario.robots.len());
+        let labels = Labels {
+            names: &names,
+            fired: &fired,
+        };
+        let svg = srm_sim::animation::animate(&world, Some(&labels), args.speed);
+        if let Err(e) = write_atomic(path, svg.as_bytes()) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return ExitCode::from(2);
+        }
+        eprintln!("animated `{}`", path.display());
     }
     if let (Some(path), Some(log)) = (&args.decisions, log) {
         if let Err(e) = write_atomic(path, log.csv(&world, &program).as_bytes()) {
@@ -336,9 +364,17 @@ fn capturing(
     (out, capture.seen)
 }
 
-/// Whether the run keeps every pose (for the drawing or the decisions).
+/// Whether the run keeps every pose (for a drawing or the decisions).
 fn traced(args: &Args) -> bool {
-    args.svg.is_some() || args.decisions.is_some()
+    args.svg.is_some() || args.decisions.is_some() || args.animate.is_some()
+}
+
+/// `--speed`: a number from 0.01 to 1000.
+fn speed(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.01..=1000.0).contains(&x) => Ok(x),
+        _ => Err(format!("`{s}` is not a number from 0.01 to 1000")),
+    }
 }
 
 #[cfg(test)]
