@@ -1,0 +1,179 @@
+//! What `srmc prune` tells: a line per pass, and the pruned rules with a
+//! header of figures and a comment per rule.
+
+use srm_compiler::ast::{File, Item};
+use srm_compiler::print::print_file_annotated;
+use srm_learn::assess::{Summary, Usage};
+use srm_learn::experiment::stats::{Alternative, paired};
+use srm_learn::prune::{self, Pruned, Step};
+
+use super::Args;
+
+/// A line per pass: removals tried and kept, and where the rules stand.
+pub fn pass_lines(pruned: &Pruned, baseline: f64) -> Vec<String> {
+    let mut score = baseline;
+    let (mut rules, mut tests) = (0, 0);
+    (1..=pruned.passes)
+        .map(|pass| {
+            let steps: Vec<&Step> = pruned.steps.iter().filter(|s| s.pass == pass).collect();
+            let kept = steps.iter().filter(|s| s.kept).count();
+            if let Some(last) = steps.last() {
+                (rules, tests) = (last.rules, last.tests);
+            }
+            if let Some(last_kept) = steps.iter().rev().find(|s| s.kept) {
+                score = last_kept.score;
+            }
+            format!(
+                "pass {pass}: {kept} of {} removals kept; {rules} rules, {tests} tests, reward {score:.4} (original {baseline:.4})",
+                steps.len(),
+            )
+        })
+        .collect()
+}
+
+/// What `srmc prune` prints: the pruned rules, with a header of figures and
+/// a comment per rule.
+pub struct Report<'a> {
+    pub args: &'a Args,
+    pub source: &'a str,
+    pub file: &'a File,
+    pub pruned: &'a Pruned,
+    /// Rewards on the scoring episodes, before and after.
+    pub before: Summary,
+    pub after: Summary,
+    /// The pruned rules' usage on the scoring episodes.
+    pub usage: &'a Usage,
+    /// Rewards of the original and the pruned rules on the held-out episodes.
+    pub check: &'a [Vec<f64>; 2],
+    /// Seeds per scenario there.
+    pub per: usize,
+}
+
+impl Report<'_> {
+    pub fn text(&self) -> String {
+        let a = self.args;
+        let count = |f: &File| (prune::rules(f).count(), prune::tests(f));
+        let ((r0, t0), (r1, t1)) = (count(self.file), count(&self.pruned.file));
+        let n = self.before.n;
+        let scenarios = n / a.seeds as usize;
+        let tried = self.pruned.steps.len();
+        let kept = self.pruned.kept().count();
+        let mut header = vec![
+            format!(
+                "Pruned by srmc prune from {}: {} {}{}, {}, tolerance {}.",
+                self.source,
+                if a.setup.len() == 1 {
+                    "setup"
+                } else {
+                    "setups"
+                },
+                a.setup.join(", "),
+                if a.noise { " with noise" } else { "" },
+                plural(scenarios, "scenario") + " x " + &plural(a.seeds as usize, "seed"),
+                a.tolerance
+            ),
+            format!(
+                "{r0} -> {r1} rules, {t0} -> {t1} tests: {kept} of {tried} removals kept in {}.",
+                plural(self.pruned.passes, "pass")
+            ),
+            format!(
+                "Mean reward in those {}: {:.4} -> {:.4}.",
+                plural(n, "episode"),
+                self.before.mean,
+                self.after.mean
+            ),
+            self.held_out(),
+        ];
+        let gone: Vec<&str> = self
+            .pruned
+            .kept()
+            .filter(|s| s.removed.is_none())
+            .map(|s| s.rule.as_str())
+            .collect();
+        if !gone.is_empty() {
+            header.push(format!("Rules removed: {}.", gone.join(", ")));
+        }
+        // The ordinal of each item that is a rule.
+        let ordinals: Vec<Option<usize>> = self
+            .pruned
+            .file
+            .items
+            .iter()
+            .scan(0, |next, item| {
+                Some(matches!(item, Item::Rule(_)).then(|| {
+                    *next += 1;
+                    *next - 1
+                }))
+            })
+            .collect();
+        let annotate = |i: usize| {
+            let mut lines = if i == 0 { header.clone() } else { Vec::new() };
+            if let (Some(r), Item::Rule(rule)) = (ordinals[i], &self.pruned.file.items[i]) {
+                lines.push(self.rule_comment(r, &rule.name.name));
+            }
+            lines
+        };
+        if self.pruned.file.items.is_empty() {
+            return header.iter().map(|l| format!("// {l}\n")).collect();
+        }
+        print_file_annotated(&self.pruned.file, &annotate)
+    }
+
+    /// The comparison on the held-out episodes.
+    fn held_out(&self) -> String {
+        let means = |r: &Vec<f64>| -> Vec<f64> {
+            r.chunks(self.per).map(|c| Summary::of(c).mean).collect()
+        };
+        let [before, after] = [means(&self.check[0]), means(&self.check[1])];
+        let (b, p) = (Summary::of(&self.check[0]), Summary::of(&self.check[1]));
+        let test = match paired(&after, &before, Alternative::TwoSided) {
+            Some(t) => format!(
+                "paired t test on the {} scenario means: p = {:.3}",
+                after.len(),
+                t.p
+            ),
+            None => "one scenario: no test".to_string(),
+        };
+        let seeds = match self.args.seeds {
+            1 => "seed 2".to_string(),
+            s => format!("seeds {} to {}", s + 1, 2 * s),
+        };
+        format!(
+            "In {} that chose nothing ({seeds}): {:.4} -> {:.4}, {:+.4} ({test}).",
+            plural(b.n, "episode"),
+            b.mean,
+            p.mean,
+            p.mean - b.mean
+        )
+    }
+
+    /// "fired 264 times, active in 279 robot-steps; pruned: `Stall = false`".
+    fn rule_comment(&self, r: usize, name: &str) -> String {
+        let at = |v: &[u64]| v.get(r).copied().unwrap_or(0);
+        let fired = at(&self.usage.fired);
+        let mut line = format!(
+            "fired {}, active in {} robot-steps",
+            plural(fired as usize, "time"),
+            at(&self.usage.active)
+        );
+        let removed: Vec<&str> = self
+            .pruned
+            .kept()
+            .filter(|s| s.rule == name)
+            .filter_map(|s| s.removed.as_deref())
+            .collect();
+        if !removed.is_empty() {
+            line.push_str(&format!("; pruned: {}", removed.join(", ")));
+        }
+        line
+    }
+}
+
+/// "1 seed", "3 seeds", "2 passes".
+fn plural(n: usize, what: &str) -> String {
+    match (n, what.ends_with('s')) {
+        (1, _) => format!("1 {what}"),
+        (_, true) => format!("{n} {what}es"),
+        _ => format!("{n} {what}s"),
+    }
+}

@@ -1,0 +1,142 @@
+//! Scoring a pruning's candidates on simulated episodes, or replaying the
+//! scores an earlier pruning recorded in its journal, and recording each
+//! removal tried.
+
+use std::ops::Range;
+use std::path::Path;
+
+use indicatif::ProgressBar;
+use srm_compiler::ast::File;
+use srm_compiler::check::check_rule;
+use srm_compiler::codes::Code;
+use srm_compiler::diag::Diagnostic;
+use srm_compiler::lower::lower;
+use srm_compiler::render;
+use srm_compiler::vocab::Vocabulary;
+use srm_learn::assess::{Summary, Usage, rewards};
+use srm_learn::prune::{self, Progress, Scorer, Step};
+use srm_learn::sim_eval::SimEvaluator;
+use srm_runtime::Program;
+
+use super::journal::{Entry, Journal};
+use crate::cmd::check::Color;
+use crate::learning::{self, Failure};
+
+/// The episodes rulebases are scored on.
+pub struct Episodes<'a> {
+    pub eval: &'a SimEvaluator,
+    pub vocab: &'a Vocabulary,
+    pub seeds: Vec<u64>,
+}
+
+impl Episodes<'_> {
+    /// The rewards of the rules of `file` (scenario-major) and their usage.
+    pub fn rewards(&self, file: &File) -> (Vec<f64>, Usage) {
+        let program = compile(file, self.vocab);
+        let n = self.eval.n_scenarios();
+        rewards(
+            self.eval,
+            n,
+            &program,
+            program.strengths(),
+            &self.seeds,
+            &|| {},
+        )
+    }
+}
+
+/// The program of the rules of `file`, every one of which checks.
+pub fn compile(file: &File, vocab: &Vocabulary) -> Program {
+    let checked: Vec<_> = prune::rules(file)
+        .map(|r| check_rule(r, vocab).expect("pruning keeps rules that check"))
+        .collect();
+    lower(&checked, vocab)
+}
+
+/// Scores removals on the episodes, or replays them from a journal, and
+/// records each in the journal.
+pub struct Scoring<'a> {
+    pub episodes: &'a Episodes<'a>,
+    pub bar: ProgressBar,
+    /// What this pruning has done, written after every step when it has a path.
+    pub journal: Journal,
+    /// The earlier journal this pruning replays.
+    pub replay: Option<Replay>,
+    pub path: Option<&'a Path>,
+    pub color: Color,
+}
+
+/// An earlier pruning's journal: its entries, where each is in its text.
+pub struct Replay {
+    pub entries: Vec<Entry>,
+    pub spans: Vec<Range<usize>>,
+    pub text: String,
+}
+
+impl Scorer for Scoring<'_> {
+    type Error = Failure;
+
+    fn score(&mut self, candidate: &File, step: &Step) -> Result<f64, Failure> {
+        let k = self.journal.entries.len();
+        if let Some(replay) = &self.replay
+            && let Some(e) = replay.entries.get(k)
+        {
+            if e.pass != step.pass || e.removal != step.describe() {
+                return Err(self.diverged(replay.spans[k].clone(), e, step));
+            }
+            return Ok(e.score);
+        }
+        Ok(Summary::of(&self.episodes.rewards(candidate).0).mean)
+    }
+
+    fn stepped(&mut self, step: &Step) -> Result<(), Failure> {
+        self.journal.entries.push(Entry::of(step));
+        let replayed = self
+            .replay
+            .as_ref()
+            .is_some_and(|r| r.entries.len() >= self.journal.entries.len());
+        self.bar.set_message(format!(
+            "pass {}, {} rules, {} tests",
+            step.pass, step.rules, step.tests
+        ));
+        match self.path {
+            Some(path) if !replayed => learning::write(path, self.journal.text().as_bytes()),
+            _ => Ok(()),
+        }
+    }
+
+    fn progress(&mut self, at: Progress) {
+        self.bar.set_length(at.of as u64);
+        self.bar.set_position(at.done as u64);
+    }
+}
+
+impl Scoring<'_> {
+    /// `E711`: the journal's entry `e` (at `span`) is not `step`.
+    fn diverged(&self, span: Range<usize>, e: &Entry, step: &Step) -> Failure {
+        let (Some(path), Some(replay)) = (self.path, &self.replay) else {
+            unreachable!("only a journal read from a file is replayed")
+        };
+        let d = Diagnostic::new(
+            Code::JournalDamaged,
+            "the journal does not follow this pruning",
+        )
+        .primary(
+            span,
+            format!(
+                "records {} in pass {}; this pruning tries {} in pass {}",
+                e.removal,
+                e.pass,
+                step.describe(),
+                step.pass
+            ),
+        )
+        .help("`--fresh` starts the pruning over");
+        Failure::Report(render::to_text(
+            &[d],
+            &path.display().to_string(),
+            &replay.text,
+            self.color.enabled(),
+        ))
+    }
+}
