@@ -3,7 +3,7 @@
 
 use std::io::{Read, Write};
 use std::ops::Range;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The largest input srmc reads (rules, programs, states, configurations,
 /// layouts, checkpoints, job files): far beyond any real one, small enough
@@ -152,4 +152,18 @@ mod tests {
         assert_eq!(names, vec![std::ffi::OsString::from("a.txt")]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
+}
+
+/// `path` as the file `file` names it: relative to `file`'s folder where
+/// both can be made absolute, else as given.
+pub fn relative_to_file(path: &Path, file: &Path) -> PathBuf {
+    let folder = file
+        .parent()
+        .filter(|f| !f.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let (Ok(path_abs), Ok(folder_abs)) = (std::path::absolute(path), std::path::absolute(folder))
+    else {
+        return path.to_path_buf();
+    };
+    pathdiff::diff_paths(&path_abs, &folder_abs).unwrap_or(path_abs)
 }

@@ -212,3 +212,31 @@ fn several_setups_are_scored_together() {
         "{before} vs {both}\n{printed}"
     );
 }
+
+#[test]
+fn the_pruned_rules_find_their_vocabulary_from_where_they_are_written() {
+    let dir = temp_dir("prune-use");
+    std::fs::create_dir_all(dir.join("rules/vocab")).unwrap();
+    std::fs::create_dir_all(dir.join("out")).unwrap();
+    std::fs::copy(
+        root().join("stdlib/pioneer3at.srm"),
+        dir.join("rules/vocab/robot.srm"),
+    )
+    .unwrap();
+    let rules = dir.join("rules/go.srm");
+    std::fs::write(
+        &rules,
+        "USE \"vocab/robot.srm\"\n\nRULE Go (strength = 0.5)\nIF    Stall = false\nTHEN  Action = MoveStraight (Speed = 0.5)\n",
+    )
+    .unwrap();
+    let out = dir.join("out/go.srm");
+    let o = prune(rules.to_str().unwrap(), &out, &[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let printed = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        printed.contains("USE \"../rules/vocab/robot.srm\"\n"),
+        "{printed}"
+    );
+    let check = srmc(&["check", out.to_str().unwrap()], None);
+    assert_eq!(code(&check), 0, "{}", stderr(&check));
+}

@@ -4,13 +4,13 @@
 //! can be simulated, assessed and learned on it: `--setup SETUP.toml`, or
 //! `setup = "SETUP.toml"` in a learning configuration.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use srm_sim::generate::{SetupKeys, scenarios, setup_text};
 
 use crate::cmd::check::Color;
-use crate::fsutil::{same_file, write_atomic};
+use crate::fsutil::{relative_to_file, same_file, write_atomic};
 use crate::world_files::{self, Fault};
 
 /// The most robots or targets a scenario takes (as `srmc sim --layout`).
@@ -136,18 +136,4 @@ pub fn run(args: Args) -> ExitCode {
         args.scenarios, args.robots, args.targets
     );
     ExitCode::SUCCESS
-}
-
-/// `path` as the file `file` names it: relative to `file`'s folder where
-/// both can be made absolute, else as given.
-fn relative_to_file(path: &Path, file: &Path) -> PathBuf {
-    let folder = file
-        .parent()
-        .filter(|f| !f.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let (Ok(path_abs), Ok(folder_abs)) = (std::path::absolute(path), std::path::absolute(folder))
-    else {
-        return path.to_path_buf();
-    };
-    pathdiff::diff_paths(&path_abs, &folder_abs).unwrap_or(path_abs)
 }

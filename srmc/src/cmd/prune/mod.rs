@@ -12,6 +12,7 @@ mod scoring;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use srm_compiler::ast::{File, Item, UseDecl, UseTarget};
 use srm_compiler::render;
 use srm_learn::assess::Summary;
 use srm_learn::evaluate::Evaluate;
@@ -25,6 +26,7 @@ use self::scoring::{Episodes, Replay, Scoring};
 use crate::cmd::assess::ASSESS_SEED;
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
+use crate::fsutil::relative_to_file;
 use crate::learning::{self, Failure, io};
 use crate::program_file::simulated;
 use crate::world_files;
@@ -101,7 +103,10 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
     }
     let (source, checked) = checked_rules(&args.file, args.color).map_err(Failure::Reported)?;
     simulated(&source, &checked, args.color).map_err(Failure::Reported)?;
-    let (file, _) = source.check();
+    let (mut file, _) = source.check();
+    if let Some(output) = &args.output {
+        use_from(&mut file, Path::new(&args.file), output);
+    }
     let vocab = checked.vocab.clone();
     let setups = args
         .setup
@@ -183,6 +188,29 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
     }
     print!("{text}");
     Ok(())
+}
+
+/// Names the vocabulary file that `file` (read from `input`) uses by a
+/// relative path from `output` instead, so that the pruned rules written
+/// there find it.
+fn use_from(file: &mut File, input: &Path, output: &Path) {
+    let input = if input == Path::new("-") {
+        Path::new("stdin")
+    } else {
+        input
+    };
+    let folder = input.parent().unwrap_or(Path::new(""));
+    for item in &mut file.items {
+        if let Item::Use(UseDecl {
+            target: UseTarget::Path { path, .. },
+            ..
+        }) = item
+            && Path::new(path.as_str()).is_relative()
+        {
+            let moved = relative_to_file(&folder.join(path.as_str()), output);
+            *path = moved.to_string_lossy().into_owned();
+        }
+    }
 }
 
 /// The key of what a pruning's scores depend on: the rules as written, the
