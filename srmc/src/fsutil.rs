@@ -105,6 +105,20 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     result
 }
 
+/// `path` as the file `file` names it: relative to `file`'s folder where
+/// both can be made absolute, else as given.
+pub fn relative_to_file(path: &Path, file: &Path) -> PathBuf {
+    let folder = file
+        .parent()
+        .filter(|f| !f.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let (Ok(path_abs), Ok(folder_abs)) = (std::path::absolute(path), std::path::absolute(folder))
+    else {
+        return path.to_path_buf();
+    };
+    pathdiff::diff_paths(&path_abs, &folder_abs).unwrap_or(path_abs)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -152,18 +166,4 @@ mod tests {
         assert_eq!(names, vec![std::ffi::OsString::from("a.txt")]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
-}
-
-/// `path` as the file `file` names it: relative to `file`'s folder where
-/// both can be made absolute, else as given.
-pub fn relative_to_file(path: &Path, file: &Path) -> PathBuf {
-    let folder = file
-        .parent()
-        .filter(|f| !f.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let (Ok(path_abs), Ok(folder_abs)) = (std::path::absolute(path), std::path::absolute(folder))
-    else {
-        return path.to_path_buf();
-    };
-    pathdiff::diff_paths(&path_abs, &folder_abs).unwrap_or(path_abs)
 }
