@@ -194,3 +194,81 @@ fn usage_counts_each_rules_firings_and_matches() {
         "2 of 3 rules never fired, 1 never matched"
     );
 }
+
+#[test]
+fn ablation_scores_the_rules_without_each_on_the_same_episodes() {
+    let dir = temp_dir("assess-ablate");
+    let apriori = std::fs::read_to_string(root().join("stdlib/apriori.srm")).unwrap();
+    let dead = "\nRULE Dead (strength = 0.9)\nIF    Stall = true AND No_of_tracks > 24\nTHEN  Action = TurnLeft (Speed = 0, Turn_rate = 30)\n";
+    let rules = dir.join("rules.srm");
+    std::fs::write(&rules, format!("{apriori}{dead}")).unwrap();
+    let rules = rules.to_str().unwrap();
+    let setup = ["--setup", "6", "--seeds", "2"];
+    let o = srmc(&[&["assess", rules, "--ablate"][..], &setup].concat(), None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    let table: Vec<&str> = out
+        .lines()
+        .skip_while(|l| !l.starts_with("rules of "))
+        .skip(2)
+        .take_while(|l| !l.starts_with('('))
+        .collect();
+    assert_eq!(table.len(), 9, "a row per rule:\n{out}");
+    // Most costly absence first.
+    let change = |row: &str| {
+        row.split_whitespace()
+            .nth(2)
+            .unwrap()
+            .parse::<f64>()
+            .unwrap()
+    };
+    assert!(
+        table.windows(2).all(|w| change(w[0]) <= change(w[1])),
+        "{out}"
+    );
+    // A rule that never matches changes no episode.
+    let dead_row = table.iter().find(|r| r.starts_with("Dead ")).unwrap();
+    assert!(
+        dead_row.contains(" +0.000 ") && dead_row.contains(" same "),
+        "{dead_row}"
+    );
+    // Leaving Wander out scores as the file without it does.
+    let wanderless = dir.join("wanderless.srm");
+    let cut = apriori.find("RULE Wander").unwrap();
+    std::fs::write(&wanderless, format!("{}{dead}", &apriori[..cut])).unwrap();
+    let alone = srmc(
+        &[&["assess", wanderless.to_str().unwrap()][..], &setup].concat(),
+        None,
+    );
+    let reward = |text: &str| {
+        let last = text
+            .lines()
+            .find(|l| l.starts_with("setup 6: reward "))
+            .unwrap()
+            .to_string();
+        last["setup 6: reward ".len()..]
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    let wander_row = table.iter().find(|r| r.starts_with("Wander ")).unwrap();
+    assert_eq!(
+        wander_row.split_whitespace().nth(1).unwrap(),
+        reward(&stdout(&alone)),
+        "{out}"
+    );
+    // One rule file as written.
+    for bad in [
+        &["assess", rules, rules, "--ablate"][..],
+        &["assess", "x.srmb", "--ablate"],
+    ] {
+        let o = srmc(bad, None);
+        assert_eq!(code(&o), 2, "{bad:?}");
+        assert!(
+            stderr(&o).contains("--ablate takes one rule file"),
+            "{}",
+            stderr(&o)
+        );
+    }
+}

@@ -5,6 +5,8 @@
 //! on scenario means (the unit of EXPERIMENTS.md: in the noiseless
 //! simulator, seeds only redraw tie breaks).
 
+mod ablate;
+
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -15,7 +17,10 @@ use srm_learn::sim_eval::SimEvaluator;
 use srm_runtime::Program;
 
 use crate::cmd::check::Color;
-use crate::program_file::rulebase;
+use srm_compiler::check::Checked;
+
+use crate::cmd::build::checked_rules;
+use crate::program_file::{rulebase, simulated};
 use crate::world_files;
 
 /// Score rulebases on a Table 1 setup: mean ± std of equation (2), and
@@ -42,6 +47,10 @@ pub struct Args {
     /// which never fire.
     #[arg(long)]
     usage: bool,
+    /// Also score the rules with each one left out in turn, on the same
+    /// episodes: what each rule contributes (one rule file, as written).
+    #[arg(long)]
+    ablate: bool,
     /// Colour in diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
@@ -56,9 +65,24 @@ pub fn run(args: Args) -> ExitCode {
         eprintln!("error: standard input (`-`) can be read only once");
         return ExitCode::from(2);
     }
+    if args.ablate && (args.files.len() != 1 || args.files[0].ends_with(".srmb")) {
+        eprintln!("error: --ablate takes one rule file (.srm), whose rules it leaves out in turn");
+        return ExitCode::from(2);
+    }
     let mut programs: Vec<Program> = Vec::with_capacity(args.files.len());
     let mut vocab = None;
-    for file in &args.files {
+    let mut ablated = None;
+    if args.ablate {
+        match ablatable(&args.files[0], args.color) {
+            Ok((program, checked)) => {
+                programs.push(program);
+                vocab = Some(checked.vocab.clone());
+                ablated = Some(checked.rules);
+            }
+            Err(code) => return code,
+        }
+    }
+    for file in args.files.iter().skip(programs.len()) {
         match rulebase(file, args.color) {
             Ok((program, v)) => {
                 programs.push(program);
@@ -83,12 +107,16 @@ pub fn run(args: Args) -> ExitCode {
     };
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let n = eval.n_scenarios();
-    let total = (programs.len() * n * seeds.len()) as u64;
+    let runs = programs.len() + ablated.as_ref().map_or(0, Vec::len);
+    let total = (runs * n * seeds.len()) as u64;
     let bar = crate::learning::episode_bar(total, "episodes", false);
     let (all, usages): (Vec<Vec<f64>>, Vec<Usage>) = programs
         .iter()
         .map(|p| rewards(&eval, n, p, p.strengths(), &seeds, &|| bar.inc(1)))
         .unzip();
+    let without = ablated
+        .as_ref()
+        .map(|rules| ablate::without_each(rules, &vocab, &eval, &seeds, &|| bar.inc(1)));
     bar.finish_and_clear();
     let setup = format!(
         "setup {}{}",
@@ -116,7 +144,36 @@ pub fn run(args: Args) -> ExitCode {
             print!("\n{}", usage_table(file, program, usage, n * seeds.len()));
         }
     }
+    if let Some(without) = &without {
+        let names: Vec<&str> = (0..programs[0].n_rules())
+            .map(|r| programs[0].rule_name(r))
+            .collect();
+        let table = ablate::table(
+            &args.files[0],
+            &names,
+            &all[0],
+            without,
+            &usages[0],
+            seeds.len(),
+        );
+        print!("\n{table}");
+    }
     ExitCode::SUCCESS
+}
+
+/// The program of rule file `file` for the simulated robots, and its
+/// checked rules to leave out in turn; diagnostics reported, the error is
+/// the exit code.
+fn ablatable(file: &str, color: Color) -> Result<(Program, Checked), ExitCode> {
+    let (source, checked) = checked_rules(file, color)?;
+    let program = simulated(&source, &checked, color)?;
+    Ok((program, checked))
+}
+
+/// The mean reward per scenario of `rewards` (scenario-major, `per` seeds
+/// per scenario).
+fn scenario_means(rewards: &[f64], per: usize) -> Vec<f64> {
+    rewards.chunks(per).map(|c| Summary::of(c).mean).collect()
 }
 
 /// Per rule, in file order: its strength, the robot-steps in which it fired
@@ -165,10 +222,7 @@ fn usage_table(file: &str, program: &Program, usage: &Usage, episodes: usize) ->
 /// seeds per scenario) side by side: per scenario, then in all, then each
 /// against the first.
 fn comparison(files: &[String], all: &[Vec<f64>], per: usize) -> String {
-    let means: Vec<Vec<f64>> = all
-        .iter()
-        .map(|r| r.chunks(per).map(|c| Summary::of(c).mean).collect())
-        .collect();
+    let means: Vec<Vec<f64>> = all.iter().map(|r| scenario_means(r, per)).collect();
     let summaries: Vec<String> = all.iter().map(|r| Summary::of(r).to_string()).collect();
     let width = files
         .iter()
