@@ -304,19 +304,11 @@ fn targets(s: &mut String, world: &World, frame: &Frame, dur: &str, time: &dyn F
 mod tests {
     use super::*;
     use crate::control::Constant;
-    use crate::world::SimConfig;
 
     /// Setup 6's first scenario after `steps` steps of robots that move
     /// straight on (some into walls), traced.
     fn world(steps: usize) -> World {
-        let scenario = crate::builtin_setup("6").unwrap().scenarios[0].clone();
-        let mut world = World::new(
-            &scenario,
-            &SimConfig {
-                trace: true,
-                ..SimConfig::default()
-            },
-        );
+        let mut world = crate::svg::tests::traced_world();
         world.reset(0, 0);
         let mut on = Constant(Some(crate::ActionKind::MoveStraight { speed: 0.5 }));
         for _ in 0..steps {

@@ -187,21 +187,27 @@ pub(crate) fn escape(text: &str) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::control::Constant;
     use crate::world::SimConfig;
 
-    #[test]
-    fn the_drawing_has_the_plan_every_robot_and_every_target() {
+    /// Setup 6's first scenario, traced, before its first step.
+    pub(crate) fn traced_world() -> World {
         let scenario = crate::builtin_setup("6").unwrap().scenarios[0].clone();
-        let mut world = World::new(
+        World::new(
             &scenario,
             &SimConfig {
                 trace: true,
                 ..SimConfig::default()
             },
-        );
+        )
+    }
+
+    #[test]
+    fn the_drawing_has_the_plan_every_robot_and_every_target() {
+        let mut world = traced_world();
+        let scenario = world.scenario().clone();
         let mut still = Constant(None);
         for _ in 0..3 {
             world.step(&mut still);

@@ -16,6 +16,17 @@ fn rules_with_a_dead_one(dir: &Path) -> String {
     path.to_str().unwrap().to_string()
 }
 
+/// One rule with one test, in `dir/go.srm`: quick to prune.
+fn go_rules(dir: &Path) -> String {
+    let path = dir.join("go.srm");
+    std::fs::write(
+        &path,
+        "RULE Go (strength = 0.5)\nIF    Stall = false\nTHEN  Action = MoveStraight (Speed = 0.5)\n",
+    )
+    .unwrap();
+    path.to_str().unwrap().to_string()
+}
+
 const SETUP: [&str; 6] = ["--setup", "6", "--seeds", "1", "--passes", "1"];
 
 fn prune(rules: &str, out: &Path, extra: &[&str]) -> std::process::Output {
@@ -110,13 +121,8 @@ fn prune_keeps_what_matters_and_resumes_exactly() {
 #[test]
 fn prune_refuses_what_it_cannot_use() {
     let dir = temp_dir("prune-refusals");
-    let rules = dir.join("go.srm");
-    std::fs::write(
-        &rules,
-        "RULE Go (strength = 0.5)\nIF    Stall = false\nTHEN  Action = MoveStraight (Speed = 0.5)\n",
-    )
-    .unwrap();
-    let rules = rules.to_str().unwrap();
+    let rules = go_rules(&dir);
+    let rules = rules.as_str();
     let out = dir.join("go-pruned.srm");
     let journal = dir.join("go-pruned.prune.csv");
 
@@ -179,13 +185,8 @@ fn prune_refuses_what_it_cannot_use() {
 #[test]
 fn several_setups_are_scored_together() {
     let dir = temp_dir("prune-setups");
-    let rules = dir.join("go.srm");
-    std::fs::write(
-        &rules,
-        "RULE Go (strength = 0.5)\nIF    Stall = false\nTHEN  Action = MoveStraight (Speed = 0.5)\n",
-    )
-    .unwrap();
-    let rules = rules.to_str().unwrap();
+    let rules = go_rules(&dir);
+    let rules = rules.as_str();
     let o = srmc(
         &[
             "prune", rules, "--setup", "6", "--setup", "4c", "--seeds", "1", "-q",
