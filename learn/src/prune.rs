@@ -229,6 +229,58 @@ impl<S: Scorer + ?Sized> Pruner<'_, S> {
     }
 }
 
+/// Gives the rules of `file` strengths of the fewest decimals (two at
+/// least) that keep their order and their ties, which changes no decision:
+/// the engine fires the strongest active rule and draws among equals, so
+/// only the order of strengths matters. Each distinct strength moves to
+/// the shortest decimal nearer to it than to its neighbours (0.560289 to
+/// 0.56; 0.494916 beside 0.495294 to 0.495).
+pub fn round_strengths(file: &mut File) {
+    let mut distinct: Vec<f64> = rules(file).map(|r| r.strength.value).collect();
+    distinct.sort_by(|a, b| b.total_cmp(a));
+    distinct.dedup();
+    let rounded = readable(&distinct);
+    for item in &mut file.items {
+        if let Item::Rule(r) = item
+            && let Some(i) = distinct.iter().position(|&s| s == r.strength.value)
+        {
+            r.strength.value = rounded[i];
+        }
+    }
+}
+
+/// For distinct strengths in [0, 1], strongest first: the shortest decimal
+/// (two decimals at least) inside each one's cell, the values nearer to it
+/// than to its neighbours (up to 1 above the first, down to 0 below the
+/// last).
+fn readable(distinct: &[f64]) -> Vec<f64> {
+    let n = distinct.len();
+    (0..n)
+        .map(|i| {
+            let v = distinct[i];
+            let hi = if i == 0 {
+                1.0
+            } else {
+                (distinct[i - 1] + v) / 2.0
+            };
+            let lo = if i + 1 == n {
+                0.0
+            } else {
+                (v + distinct[i + 1]) / 2.0
+            };
+            let inside =
+                |c: f64| (c < hi || (i == 0 && c <= hi)) && (c > lo || (i + 1 == n && c >= lo));
+            (2..=15)
+                .map(|d| {
+                    let scale = 10f64.powi(d);
+                    (v * scale).round() / scale
+                })
+                .find(|&c| inside(c))
+                .unwrap_or(v)
+        })
+        .collect()
+}
+
 /// The rules of `file`, in order.
 pub fn rules(file: &File) -> impl Iterator<Item = &Rule> {
     file.items.iter().filter_map(|i| match i {
@@ -504,8 +556,48 @@ THEN  Action = MoveStraight (Speed = 0.7)
         assert!(seen.windows(2).all(|w| w[0].done < w[1].done));
     }
 
+    #[test]
+    fn strengths_get_the_fewest_digits_that_keep_their_order() {
+        let src: String = [
+            0.887226, 0.560289, 0.495294, 0.494916, 0.485541, 0.472518, 0.472518, 0.1,
+        ]
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            format!("RULE R{i} (strength = {s})\nTHEN  Action = MoveStraight (Speed = 0.5)\n")
+        })
+        .collect();
+        let mut file = parsed(&src);
+        round_strengths(&mut file);
+        let strengths: Vec<f64> = rules(&file).map(|r| r.strength.value).collect();
+        assert_eq!(strengths, [0.89, 0.56, 0.5, 0.495, 0.49, 0.47, 0.47, 0.1]);
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Rounded strengths stay in [0, 1], keep every order and every tie,
+        /// and each stays nearer its own value than any other's.
+        #[test]
+        fn rounding_keeps_the_order_of_strengths(mut raw in proptest::collection::vec(0.0f64..=1.0, 1..12), ties in proptest::collection::vec(any::<proptest::sample::Index>(), 0..4)) {
+            for t in &ties {
+                let (a, b) = (t.index(raw.len()), t.index(raw.len()).saturating_sub(1));
+                raw[a] = raw[b];
+            }
+            let mut distinct = raw.clone();
+            distinct.sort_by(|a, b| b.total_cmp(a));
+            distinct.dedup();
+            let rounded = readable(&distinct);
+            prop_assert!(rounded.iter().all(|r| (0.0..=1.0).contains(r)));
+            prop_assert!(rounded.windows(2).all(|w| w[0] > w[1]), "{distinct:?} -> {rounded:?}");
+            for (i, (&r, &v)) in rounded.iter().zip(&distinct).enumerate() {
+                for (j, &w) in distinct.iter().enumerate() {
+                    if i != j {
+                        prop_assert!((r - v).abs() < (r - w).abs(), "{v} -> {r}, nearer {w}");
+                    }
+                }
+            }
+        }
 
         /// Whatever the scores, the pruned file checks, its rules are the
         /// original's in their order, and every kept step scored enough.

@@ -77,6 +77,17 @@ fn prune_keeps_what_matters_and_resumes_exactly() {
     let before = figure_after(&printed, label);
     let after = figure_after(&printed, &format!("{label}{before:.4} -> "));
     assert!(after >= before - 0.01, "{printed}");
+    // Its strengths may be rounded, and it scores as the last removal kept.
+    let last_kept: f64 = lines
+        .iter()
+        .filter(|l| l.contains(",true,"))
+        .last()
+        .map_or(before, |l| l.split(',').nth(1).unwrap().parse().unwrap());
+    assert_eq!(
+        format!("{after:.4}"),
+        format!("{last_kept:.4}"),
+        "{printed}"
+    );
     let assess = srmc(
         &[
             "assess",

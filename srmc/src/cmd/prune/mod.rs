@@ -149,7 +149,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         path: journal_path.as_deref(),
         color: args.color,
     };
-    let pruned = prune::prune(
+    let mut pruned = prune::prune(
         file.clone(),
         &vocab,
         baseline,
@@ -158,6 +158,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         &mut scorer,
     )?;
     scorer.bar.finish_and_clear();
+    prune::round_strengths(&mut pruned.file);
     if !args.quiet {
         for line in pass_lines(&pruned, baseline) {
             eprintln!("{line}");

@@ -90,6 +90,10 @@ impl Report<'_> {
             .filter(|s| s.removed.is_none())
             .map(|s| s.rule.as_str())
             .collect();
+        header.push(
+            "Strengths have the fewest digits that keep their order and ties, which changes no decision."
+                .to_string(),
+        );
         if !gone.is_empty() {
             header.push(format!("Rules removed: {}.", gone.join(", ")));
         }
