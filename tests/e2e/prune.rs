@@ -80,8 +80,7 @@ fn prune_keeps_what_matters_and_resumes_exactly() {
     // Its strengths may be rounded, and it scores as the last removal kept.
     let last_kept: f64 = lines
         .iter()
-        .filter(|l| l.contains(",true,"))
-        .last()
+        .rfind(|l| l.contains(",true,"))
         .map_or(before, |l| l.split(',').nth(1).unwrap().parse().unwrap());
     assert_eq!(
         format!("{after:.4}"),
