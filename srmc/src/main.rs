@@ -4,7 +4,7 @@
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 
 mod byte_view;
 mod capture;
@@ -32,6 +32,8 @@ enum Command {
     /// Compile a rule file to bytecode (`.srmb`), after checking it.
     Build(cmd::build::Args),
     Check(cmd::check::Args),
+    /// Print the completion script of a shell (bash, zsh, fish, elvish, powershell) for srmc.
+    Completions(cmd::completions::Args),
     /// Print a compiled program (`.srmb`) as a table, after validating it.
     Disasm(cmd::disasm::Args),
     /// Score rulebases on a Table 1 setup: mean ± std of equation (2); several are compared with the first on the same episodes.
@@ -58,6 +60,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Build(args) => cmd::build::run(args),
         Command::Check(args) => cmd::check::run(args),
+        Command::Completions(args) => cmd::completions::run(args, &mut Cli::command()),
         Command::Disasm(args) => cmd::disasm::run(args),
         Command::Assess(args) => cmd::assess::run(args),
         Command::Evolve(args) => cmd::evolve::run(args),

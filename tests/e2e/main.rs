@@ -4,6 +4,7 @@
 mod assess;
 mod build;
 mod check;
+mod completions;
 mod disasm;
 mod evolve;
 mod evolve_runs;

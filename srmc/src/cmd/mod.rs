@@ -6,6 +6,7 @@
 pub mod assess;
 pub mod build;
 pub mod check;
+pub mod completions;
 pub mod disasm;
 pub mod evolve;
 pub mod experiment;
