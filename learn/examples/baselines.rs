@@ -16,7 +16,7 @@ fn main() {
         .map_or(5, |s| s.parse().expect("SEEDS is a number"));
     let seeds: Vec<u64> = (1..=n_seeds).collect();
     let vocab = standard_vocabulary();
-    let eval = SimEvaluator::for_setup(&setup, None, false, 0xA55E55, &vocab).expect("setup");
+    let eval = SimEvaluator::for_setup(&setup, None, None, 0xA55E55, &vocab).expect("setup");
     // The rewards of checked rules over every scenario and seed.
     let score = |rules: &[CheckedRule]| {
         let program = srm_compiler::lower::lower(rules, &vocab);

@@ -48,20 +48,20 @@ impl SimEvaluator {
         Self::from_setups(
             &setups,
             Some(&config.scenarios),
-            config.noise,
+            config.noise.then(NoiseConfig::default),
             config.seed,
             vocab,
         )
     }
 
     /// The evaluator for built-in setup `setup`: the scenarios listed (all
-    /// when `None`), noise on or off, random streams keyed by `seed` and each
+    /// when `None`), with `noise` or none, random streams keyed by `seed` and each
     /// episode's key. Fails if the setup cannot be loaded or if `vocab` is
     /// not what the simulator fills in.
     pub fn for_setup(
         setup: &str,
         scenarios: Option<&[usize]>,
-        noise: bool,
+        noise: Option<NoiseConfig>,
         seed: u64,
         vocab: &Vocabulary,
     ) -> Result<Self, String> {
@@ -74,7 +74,7 @@ impl SimEvaluator {
     pub fn from_setups(
         setups: &[Setup],
         scenarios: Option<&[usize]>,
-        noise: bool,
+        noise: Option<NoiseConfig>,
         seed: u64,
         vocab: &Vocabulary,
     ) -> Result<Self, String> {
@@ -97,7 +97,7 @@ impl SimEvaluator {
         let empty = srm_compiler::lower::lower(&[], vocab);
         srm_sim::rules::check_signature(empty.signature())?;
         let sim = SimConfig {
-            noise: noise.then(NoiseConfig::default),
+            noise,
             ..SimConfig::default()
         };
         Ok(SimEvaluator {
@@ -160,7 +160,7 @@ mod tests {
 
     fn fingerprint(setup: &str, scenarios: Option<&[usize]>) -> u64 {
         let vocab = srm_compiler::check::standard_vocabulary();
-        SimEvaluator::for_setup(setup, scenarios, false, 1, &vocab)
+        SimEvaluator::for_setup(setup, scenarios, None, 1, &vocab)
             .unwrap()
             .fingerprint()
     }

@@ -62,6 +62,21 @@ fn gauss(rng: &mut ChaCha8Rng, sd: f64) -> f64 {
 }
 
 impl NoiseConfig {
+    /// This noise `factor` times as strong: every standard deviation times
+    /// `factor`, every probability too (at most 1). Factor 0 is no noise.
+    pub fn scaled(&self, factor: f64) -> NoiseConfig {
+        let p = |x: f64| (x * factor).clamp(0.0, 1.0);
+        NoiseConfig {
+            range_sd: self.range_sd * factor,
+            bearing_sd: self.bearing_sd * factor,
+            miss: p(self.miss),
+            false_detection: p(self.false_detection),
+            speed_sd: self.speed_sd * factor,
+            turn_sd: self.turn_sd * factor,
+            slip: p(self.slip),
+        }
+    }
+
     /// Perturbs one track (`Range`, `Bearing`, `Orientation`, `Identity`)
     /// sensed up to `max_range`; `false` if the track is missed.
     pub(crate) fn track(&self, rng: &mut ChaCha8Rng, track: &mut [f64; 4], max_range: f64) -> bool {

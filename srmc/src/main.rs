@@ -13,6 +13,7 @@ mod decision_log;
 mod fsutil;
 mod learning;
 mod load;
+mod noise_args;
 mod program_file;
 mod rule_file;
 mod state;

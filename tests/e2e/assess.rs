@@ -272,3 +272,50 @@ fn ablation_scores_the_rules_without_each_on_the_same_episodes() {
         );
     }
 }
+
+#[test]
+fn noise_scaled_by_0_is_no_noise_and_by_1_is_the_noise_model() {
+    let run = |flags: &[&str]| {
+        let o = srmc(
+            &[
+                &[
+                    "assess",
+                    "stdlib/apriori.srm",
+                    "--setup",
+                    "6",
+                    "--seeds",
+                    "2",
+                ][..],
+                flags,
+            ]
+            .concat(),
+            None,
+        );
+        assert_eq!(code(&o), 0, "{flags:?}: {}", stderr(&o));
+        stdout(&o)
+    };
+    let scenarios = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter(|l| l.starts_with("scenario "))
+            .map(String::from)
+            .collect()
+    };
+    let (quiet, noisy) = (run(&[]), run(&["--noise"]));
+    assert_ne!(
+        scenarios(&quiet),
+        scenarios(&noisy),
+        "the noise changes episodes"
+    );
+    let zero = run(&["--noise-scale", "0"]);
+    assert_eq!(scenarios(&zero), scenarios(&quiet));
+    assert!(zero.contains("setup 6 with noise x0: reward "), "{zero}");
+    assert_eq!(scenarios(&run(&["--noise-scale", "1"])), scenarios(&noisy));
+    for bad in ["-1", "11", "x"] {
+        let o = srmc(
+            &["assess", "stdlib/apriori.srm", "--noise-scale", bad],
+            None,
+        );
+        assert_eq!(code(&o), 2, "{bad}");
+        assert!(stderr(&o).contains("from 0 to 10"), "{}", stderr(&o));
+    }
+}

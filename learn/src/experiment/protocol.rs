@@ -535,7 +535,7 @@ impl JobResult {
         let eval = SimEvaluator::from_setups(
             std::slice::from_ref(setup),
             None,
-            job.test.noise,
+            job.test.noise.then(srm_sim::NoiseConfig::default),
             protocol.seed,
             &rules.vocab,
         )?;

@@ -7,12 +7,13 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use srm_sim::animation::Labels;
-use srm_sim::{NoiseConfig, RuleController, Scenario, SimConfig, World};
+use srm_sim::{RuleController, Scenario, SimConfig, World};
 
 use crate::capture::{Capture, Moment};
 use crate::cmd::check::Color;
 use crate::decision_log::DecisionLog;
 use crate::fsutil::write_atomic;
+use crate::noise_args::NoiseArgs;
 use crate::program_file::rulebase;
 use crate::world_files::{self, Fault};
 
@@ -60,9 +61,8 @@ pub struct Args {
     #[arg(long, default_value_t = 1000, requires = "layout",
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_STEPS))]
     steps: usize,
-    /// Turn on the noise model (the stand-in for real hardware).
-    #[arg(long)]
-    noise: bool,
+    #[command(flatten)]
+    noise: NoiseArgs,
     /// Draw the floor plan, start poses, trajectories and targets to FILE.
     #[arg(long, value_name = "FILE")]
     svg: Option<PathBuf>,
@@ -234,7 +234,7 @@ pub fn run(args: Args) -> ExitCode {
         }
     };
     let config = SimConfig {
-        noise: args.noise.then(NoiseConfig::default),
+        noise: args.noise.config(),
         trace: traced(&args),
         ..SimConfig::default()
     };
@@ -259,7 +259,9 @@ pub fn run(args: Args) -> ExitCode {
         "{}, seed {}{}: {} robots, {} targets",
         scenario.name,
         args.seed,
-        if args.noise { ", noise on" } else { "" },
+        args.noise
+            .name()
+            .map_or(String::new(), |n| format!(", {n} on")),
         scenario.robots.len(),
         out.total
     );
@@ -329,7 +331,9 @@ pub fn run(args: Args) -> ExitCode {
                 m.step,
                 scenario.name,
                 args.seed,
-                if args.noise { ", noise on" } else { "" }
+                args.noise
+                    .name()
+                    .map_or(String::new(), |n| format!(", {n} on"))
             ),
             format!(
                 "`srmc explain {} --state {}` shows what the rules make of it.",

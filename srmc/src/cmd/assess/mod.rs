@@ -20,6 +20,7 @@ use crate::cmd::check::Color;
 use srm_compiler::check::Checked;
 
 use crate::cmd::build::checked_rules;
+use crate::noise_args::NoiseArgs;
 use crate::program_file::{rulebase, simulated};
 use crate::world_files;
 
@@ -39,9 +40,8 @@ pub struct Args {
     /// at most 10000 (as in an experiment protocol).
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=MAX_SEEDS))]
     seeds: u64,
-    /// Run with the simulator's noise model (the stand-in for hardware).
-    #[arg(long)]
-    noise: bool,
+    #[command(flatten)]
+    noise: NoiseArgs,
     /// Also print, per rule of each file, in how many robot-steps it fired
     /// and matched in these episodes: which rules carry the behaviour, and
     /// which never fire.
@@ -98,13 +98,14 @@ pub fn run(args: Args) -> ExitCode {
         Ok(s) => s,
         Err(f) => return f.report(args.color),
     };
-    let eval = match SimEvaluator::from_setups(&[setup], None, args.noise, ASSESS_SEED, &vocab) {
-        Ok(e) => e,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    let eval =
+        match SimEvaluator::from_setups(&[setup], None, args.noise.config(), ASSESS_SEED, &vocab) {
+            Ok(e) => e,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let n = eval.n_scenarios();
     let runs = programs.len() + ablated.as_ref().map_or(0, Vec::len);
@@ -121,7 +122,9 @@ pub fn run(args: Args) -> ExitCode {
     let setup = format!(
         "setup {}{}",
         args.setup,
-        if args.noise { " with noise" } else { "" }
+        args.noise
+            .name()
+            .map_or(String::new(), |n| format!(" with {n}"))
     );
     let plural = |k: usize| if k == 1 { "" } else { "s" };
     let over = format!(

@@ -28,6 +28,7 @@ use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
 use crate::fsutil::relative_to_file;
 use crate::learning::{self, Failure, io};
+use crate::noise_args::NoiseArgs;
 use crate::program_file::simulated;
 use crate::world_files;
 
@@ -55,9 +56,8 @@ pub struct Args {
     /// earlier when one removes nothing.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u16).range(1..=20))]
     passes: u16,
-    /// Score with the simulator's noise model (the stand-in for hardware).
-    #[arg(long)]
-    noise: bool,
+    #[command(flatten)]
+    noise: NoiseArgs,
     /// Also write the pruned rules here, and beside it the journal of every
     /// removal tried (`PRUNED.prune.csv`), which `--resume` continues from.
     #[arg(long, short)]
@@ -115,7 +115,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|f| Failure::Reported(f.report(args.color)))?;
     learning::start_threads(args.threads)?;
-    let eval = SimEvaluator::from_setups(&setups, None, args.noise, ASSESS_SEED, &vocab)
+    let eval = SimEvaluator::from_setups(&setups, None, args.noise.config(), ASSESS_SEED, &vocab)
         .map_err(Failure::Io)?;
     let episodes = Episodes {
         eval: &eval,
@@ -218,9 +218,9 @@ fn use_from(file: &mut File, input: &Path, output: &Path) {
 /// scenarios, the noise, the seeds, the tolerance and the passes.
 fn inputs_key(args: &Args, rules: &str, eval: &SimEvaluator) -> u64 {
     let inputs = format!(
-        "srmc prune 1\n{rules}\n{:016x}\n{}\n{}\n{}\n{}",
+        "srmc prune 1\n{rules}\n{:016x}\n{:?}\n{}\n{}\n{}",
         eval.fingerprint(),
-        args.noise,
+        args.noise.config(),
         args.seeds,
         args.tolerance,
         args.passes

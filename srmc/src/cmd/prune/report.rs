@@ -68,7 +68,9 @@ impl Report<'_> {
                     "setups"
                 },
                 a.setup.join(", "),
-                if a.noise { " with noise" } else { "" },
+                a.noise
+                    .name()
+                    .map_or(String::new(), |n| format!(" with {n}")),
                 plural(scenarios, "scenario") + " x " + &plural(a.seeds as usize, "seed"),
                 a.tolerance
             ),
