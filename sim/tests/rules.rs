@@ -91,3 +91,50 @@ fn programs_for_another_vocabulary_are_refused() {
     let e = RuleController::new(&program, &strengths, 1).err().unwrap();
     assert!(e.starts_with("the simulator fills the sensors"), "{e}");
 }
+
+/// Scenario 4 of setup 1, cleared by the a priori rules before its end:
+/// the animation's targets change colour in the steps the evaluator
+/// recorded, and every target cleared ends green.
+#[test]
+fn an_animated_episode_shows_each_target_cleared_when_it_was() {
+    let program = compile("stdlib/apriori.srm", true);
+    let strengths = program.strengths().to_vec();
+    let scenario = builtin_setup("1").unwrap().scenarios[4].clone();
+    let config = SimConfig {
+        trace: true,
+        ..SimConfig::default()
+    };
+    let mut world = World::new(&scenario, &config);
+    let mut c = RuleController::new(&program, &strengths, scenario.robots.len()).unwrap();
+    let out = world.run_episode(&mut c);
+    assert_eq!(out.cleared, out.total, "scenario 4 is cleared");
+    let svg = srm_sim::animation::animate(&world, None, 10.0);
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let targets: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("animate") && n.attribute("attributeName") == Some("fill"))
+        .filter(|n| {
+            n.attribute("values")
+                .is_some_and(|v| v.starts_with("none;"))
+        })
+        .collect();
+    assert_eq!(targets.len(), out.total, "every target changes colour");
+    let e = world.evaluator();
+    for (k, a) in targets.iter().enumerate() {
+        let at = |step: usize| format!("{:.4}", ((step + 1) as f64 / out.steps as f64).min(1.0));
+        let times: Vec<&str> = a.attribute("keyTimes").unwrap().split(';').collect();
+        let cleared = e.cleared_at[k].unwrap();
+        assert_eq!(
+            times.last().copied(),
+            Some(at(cleared).as_str()),
+            "target {k}"
+        );
+        assert!(
+            a.attribute("values").unwrap().ends_with("#2a9d4b"),
+            "target {k} ends cleared"
+        );
+        if e.detected_at[k] != e.cleared_at[k] {
+            assert_eq!(times[1], at(e.detected_at[k].unwrap()), "target {k}");
+        }
+    }
+}

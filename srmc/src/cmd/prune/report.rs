@@ -75,7 +75,9 @@ impl Report<'_> {
                 a.tolerance
             ),
             format!(
-                "{r0} -> {r1} rules, {t0} -> {t1} tests: {kept} of {tried} removals kept in {}.",
+                "{r0} -> {}, {t0} -> {}: {kept} of {tried} removals kept in {}.",
+                plural(r1, "rule"),
+                plural(t1, "test"),
                 plural(self.pruned.passes, "pass")
             ),
             format!(
