@@ -182,15 +182,16 @@ impl<S: Scorer + ?Sized> Pruner<'_, S> {
             return Ok(());
         }
         let n = find(&self.file, name).map_or(0, |r| r.condition.len());
-        for group in (0..n).rev() {
-            if self.attempt(name, Removal::Conjunct(group))? {
+        for conjunct in (0..n).rev() {
+            if self.attempt(name, Removal::Conjunct(conjunct))? {
                 continue;
             }
-            let m = match find(&self.file, name).map(|r| &r.condition[group]) {
+            let m = match find(&self.file, name).map(|r| &r.condition[conjunct]) {
                 Some(Conjunct::Exist(e)) => e.body.len(),
                 _ => 0,
             };
             for test in (0..m).rev() {
+                let group = conjunct;
                 self.attempt(name, Removal::InGroup { group, test })?;
             }
         }
