@@ -149,93 +149,49 @@ fn states(args: &Args) -> Result<Vec<(Moment, PathBuf)>, String> {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    let states = match states(&args) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let mut outputs: Vec<(&str, &Path)> = [
-        ("--svg", &args.svg),
-        ("--decisions", &args.decisions),
-        ("--animate", &args.animate),
-    ]
-    .into_iter()
-    .filter_map(|(flag, output)| Some((flag, output.as_deref()?)))
-    .collect();
-    outputs.extend(
-        states
-            .iter()
-            .map(|(_, file)| ("--state-at", file.as_path())),
-    );
-    for &(flag, output) in &outputs {
-        let mut inputs = std::iter::once(Path::new(&args.file)).chain(args.layout.as_deref());
-        if inputs.any(|input| crate::fsutil::same_file(input, output)) {
-            eprintln!(
-                "error: `{}` is an input of this run: give another `{flag} FILE`",
-                output.display()
-            );
-            return ExitCode::from(2);
-        }
-        // Checked before the episode, not after it.
-        if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
-            && !dir.is_dir()
-        {
-            eprintln!(
-                "error: `{flag} {}`: no folder `{}`",
-                output.display(),
-                dir.display()
-            );
-            return ExitCode::from(2);
-        }
+    match simulate(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(code) => code,
     }
-    for (i, &(flag, output)) in outputs.iter().enumerate() {
-        if let Some((other, _)) = outputs[..i].iter().find(|(_, o)| *o == output) {
-            eprintln!(
-                "error: {other} and {flag} name the same file `{}`",
-                output.display()
-            );
-            return ExitCode::from(2);
-        }
-    }
-    let (program, vocab) = match rulebase(&args.file, args.color) {
-        Ok(r) => r,
-        Err(code) => return code,
-    };
-    let scenario = match scenario(&args) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
+}
+
+/// A usage error: the message on standard error, exit code 2.
+fn usage(message: String) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::from(2)
+}
+
+fn simulate(args: &Args) -> Result<(), ExitCode> {
+    let states = states(args).map_err(usage)?;
+    check_outputs(args, &states)?;
+    let (program, vocab) = rulebase(&args.file, args.color)?;
+    let scenario = scenario(args)?;
     for (m, _) in &states {
         if m.robot >= scenario.robots.len() || m.step >= scenario.max_steps {
-            eprintln!(
-                "error: --state-at {}:{}: {} has robots 0 to {} and steps 0 to {}",
+            return Err(usage(format!(
+                "--state-at {}:{}: {} has robots 0 to {} and steps 0 to {}",
                 m.robot,
                 m.step,
                 scenario.name,
                 scenario.robots.len() - 1,
                 scenario.max_steps.saturating_sub(1)
-            );
-            return ExitCode::from(2);
+            )));
         }
     }
     let strengths = program.strengths().to_vec();
-    let mut controller = match RuleController::new(&program, &strengths, scenario.robots.len()) {
-        Ok(c) => c,
-        Err(e) => {
+    let mut controller =
+        RuleController::new(&program, &strengths, scenario.robots.len()).map_err(|e| {
             let name = if args.file == "-" {
                 "<stdin>"
             } else {
                 &args.file
             };
             eprintln!("error: `{name}` cannot drive the simulated robots: {e}");
-            return ExitCode::from(1);
-        }
-    };
+            ExitCode::from(1)
+        })?;
     let config = SimConfig {
         noise: args.noise.config(),
-        trace: traced(&args),
+        trace: traced(args),
         ..SimConfig::default()
     };
     let mut world = World::new(&scenario, &config);
@@ -255,13 +211,108 @@ pub fn run(args: Args) -> ExitCode {
             (out, None, seen)
         }
     };
+    let noise = args
+        .noise
+        .name()
+        .map_or(String::new(), |n| format!(", {n} on"));
+    print_outcome(
+        &scenario,
+        &out,
+        config.dt,
+        &format!("seed {}{noise}", args.seed),
+    );
+    if let Some(path) = &args.svg {
+        write(path, &srm_sim::svg::render(&world), "drew")?;
+    }
+    if let (Some(path), Some(log)) = (&args.animate, &log) {
+        let names: Vec<String> = (0..program.n_rules())
+            .map(|r| program.rule_name(r).to_string())
+            .collect();
+        let fired = log.fired(scenario.robots.len());
+        let labels = Labels {
+            names: &names,
+            fired: &fired,
+        };
+        let svg = srm_sim::animation::animate(&world, Some(&labels), args.speed);
+        write(path, &svg, "animated")?;
+    }
+    if let (Some(path), Some(log)) = (&args.decisions, log) {
+        write(path, &log.csv(&world, &program), "wrote the decisions to")?;
+    }
+    for ((m, path), percept) in states.iter().zip(&seen) {
+        let percept = percept.as_ref().ok_or_else(|| {
+            usage(format!(
+                "robot {} decided nothing at step {}: the episode ended after {} steps",
+                m.robot, m.step, out.steps
+            ))
+        })?;
+        let comments = [
+            format!(
+                "Robot {}'s percept at step {} of {}, seed {}{noise}, as its rule engine saw it (srmc sim).",
+                m.robot, m.step, scenario.name, args.seed
+            ),
+            format!(
+                "`srmc explain {} --state {}` shows what the rules make of it.",
+                args.file,
+                path.display()
+            ),
+        ];
+        let text = crate::state::to_toml(percept, &vocab, &comments);
+        let done = format!("wrote robot {}'s state at step {} to", m.robot, m.step);
+        write(path, &text, &done)?;
+    }
+    Ok(())
+}
+
+/// Refuses, before the episode, outputs that are inputs of the run, that
+/// are in no folder, or that two flags name.
+fn check_outputs(args: &Args, states: &[(Moment, PathBuf)]) -> Result<(), ExitCode> {
+    let mut outputs: Vec<(&str, &Path)> = [
+        ("--svg", &args.svg),
+        ("--decisions", &args.decisions),
+        ("--animate", &args.animate),
+    ]
+    .into_iter()
+    .filter_map(|(flag, output)| Some((flag, output.as_deref()?)))
+    .collect();
+    outputs.extend(
+        states
+            .iter()
+            .map(|(_, file)| ("--state-at", file.as_path())),
+    );
+    for (i, &(flag, output)) in outputs.iter().enumerate() {
+        let mut inputs = std::iter::once(Path::new(&args.file)).chain(args.layout.as_deref());
+        if inputs.any(|input| crate::fsutil::same_file(input, output)) {
+            return Err(usage(format!(
+                "`{}` is an input of this run: give another `{flag} FILE`",
+                output.display()
+            )));
+        }
+        if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty())
+            && !dir.is_dir()
+        {
+            return Err(usage(format!(
+                "`{flag} {}`: no folder `{}`",
+                output.display(),
+                dir.display()
+            )));
+        }
+        if let Some((other, _)) = outputs[..i].iter().find(|(_, o)| *o == output) {
+            return Err(usage(format!(
+                "{other} and {flag} name the same file `{}`",
+                output.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// What the team achieved in the episode of `scenario` (`run`: its seed
+/// and noise), on standard output.
+fn print_outcome(scenario: &Scenario, out: &srm_sim::Outcome, dt: f64, run: &str) {
     println!(
-        "{}, seed {}{}: {} robots, {} targets",
+        "{}, {run}: {} robots, {} targets",
         scenario.name,
-        args.seed,
-        args.noise
-            .name()
-            .map_or(String::new(), |n| format!(", {n} on")),
         scenario.robots.len(),
         out.total
     );
@@ -274,7 +325,7 @@ pub fn run(args: Args) -> ExitCode {
         "time:     {} of {} steps ({:.1} s simulated)",
         out.steps,
         out.t_max,
-        out.steps as f64 * config.dt
+        out.steps as f64 * dt
     );
     println!(
         "reward:   {:.3} (baseline {:.2}: {})",
@@ -286,74 +337,17 @@ pub fn run(args: Args) -> ExitCode {
             "not above"
         }
     );
-    if let Some(path) = &args.svg {
-        if let Err(e) = write_atomic(path, srm_sim::svg::render(&world).as_bytes()) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
-            return ExitCode::from(2);
-        }
-        eprintln!("drew `{}`", path.display());
-    }
-    if let (Some(path), Some(log)) = (&args.animate, &log) {
-        let names: Vec<String> = (0..program.n_rules())
-            .map(|r| program.rule_name(r).to_string())
-            .collect();
-        let fired = log.fired(scenario.robots.len());
-        let labels = Labels {
-            names: &names,
-            fired: &fired,
-        };
-        let svg = srm_sim::animation::animate(&world, Some(&labels), args.speed);
-        if let Err(e) = write_atomic(path, svg.as_bytes()) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
-            return ExitCode::from(2);
-        }
-        eprintln!("animated `{}`", path.display());
-    }
-    if let (Some(path), Some(log)) = (&args.decisions, log) {
-        if let Err(e) = write_atomic(path, log.csv(&world, &program).as_bytes()) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
-            return ExitCode::from(2);
-        }
-        eprintln!("wrote the decisions to `{}`", path.display());
-    }
-    for ((m, path), percept) in states.iter().zip(&seen) {
-        let Some(percept) = percept else {
-            eprintln!(
-                "error: robot {} decided nothing at step {}: the episode ended after {} steps",
-                m.robot, m.step, out.steps
-            );
-            return ExitCode::from(2);
-        };
-        let comments = [
-            format!(
-                "Robot {}'s percept at step {} of {}, seed {}{}, as its rule engine saw it (srmc sim).",
-                m.robot,
-                m.step,
-                scenario.name,
-                args.seed,
-                args.noise
-                    .name()
-                    .map_or(String::new(), |n| format!(", {n} on"))
-            ),
-            format!(
-                "`srmc explain {} --state {}` shows what the rules make of it.",
-                args.file,
-                path.display()
-            ),
-        ];
-        let text = crate::state::to_toml(percept, &vocab, &comments);
-        if let Err(e) = write_atomic(path, text.as_bytes()) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
-            return ExitCode::from(2);
-        }
-        eprintln!(
-            "wrote robot {}'s state at step {} to `{}`",
-            m.robot,
-            m.step,
-            path.display()
-        );
-    }
-    ExitCode::SUCCESS
+}
+
+/// Writes `text` to `path` atomically and says so ("drew `run.svg`"), or
+/// the I/O error (exit code 2).
+fn write(path: &Path, text: &str, done: &str) -> Result<(), ExitCode> {
+    write_atomic(path, text.as_bytes()).map_err(|e| {
+        eprintln!("error: cannot write `{}`: {e}", path.display());
+        ExitCode::from(2)
+    })?;
+    eprintln!("{done} `{}`", path.display());
+    Ok(())
 }
 
 /// Runs `world`'s episode with `inner` deciding, keeping the percepts of
