@@ -71,7 +71,21 @@ impl Controller for Capture<'_> {
 
 #[cfg(test)]
 mod tests {
+    use proptest::prelude::*;
+
     use super::*;
+
+    proptest! {
+        /// Any text is a moment or a message, never a panic; a moment reads
+        /// back from `ROBOT:STEP`.
+        #[test]
+        fn any_text_is_a_moment_or_refused(text in "\\PC{0,12}", robot in any::<usize>(), step in any::<usize>()) {
+            if let Ok(m) = text.parse::<Moment>() {
+                prop_assert_eq!(format!("{}:{}", m.robot, m.step).parse::<Moment>(), Ok(m));
+            }
+            prop_assert_eq!(format!("{robot}:{step}").parse::<Moment>(), Ok(Moment { robot, step }));
+        }
+    }
 
     #[test]
     fn moments_read_as_robot_colon_step() {
