@@ -483,3 +483,29 @@ fn the_animation_moves_every_robot_and_names_the_rules_that_fired() {
     let o = srmc(&["sim", "stdlib/apriori.srm", "--speed", "5"], None);
     assert_eq!(code(&o), 2, "--speed needs --animate");
 }
+
+#[test]
+fn the_animation_in_docs_is_what_srmc_sim_makes() {
+    let dir = temp_dir("sim_docs_animation");
+    let made = dir.join("episode.svg");
+    let o = srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--setup",
+            "1",
+            "--scenario",
+            "1",
+            "--animate",
+            made.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let committed =
+        std::fs::read_to_string(root().join("docs/figures/episode_apriori_setup1.svg")).unwrap();
+    assert!(
+        std::fs::read_to_string(&made).unwrap() == committed,
+        "docs/figures/episode_apriori_setup1.svg is stale: run the command in README.md again"
+    );
+}
