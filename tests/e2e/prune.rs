@@ -251,3 +251,30 @@ fn the_pruned_rules_find_their_vocabulary_from_where_they_are_written() {
     let check = srmc(&["check", out.to_str().unwrap()], None);
     assert_eq!(code(&check), 0, "{}", stderr(&check));
 }
+
+#[test]
+fn a_learning_configuration_names_what_to_prune_on() {
+    let dir = temp_dir("prune-config");
+    let rules = go_rules(&dir);
+    let config = dir.join("learn.toml");
+    std::fs::write(&config, "setup = \"6\"\nscenarios = [0, 2]\nnoise = true\n").unwrap();
+    let config = config.to_str().unwrap();
+    let o = srmc(
+        &["prune", &rules, "--config", config, "--seeds", "1", "-q"],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stdout(&o).starts_with(&format!(
+            "// Pruned by srmc prune from {rules}: setup 6 of {config} with noise, 2 scenarios x 1 seed,"
+        )),
+        "{}",
+        stdout(&o)
+    );
+    let o = srmc(&["prune", &rules, "--config", config, "--setup", "1"], None);
+    assert_eq!(code(&o), 2, "--config or --setup");
+    std::fs::write(dir.join("learn.toml"), "setup = \"77\"\n").unwrap();
+    let o = srmc(&["prune", &rules, "--config", config], None);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("E802"), "{}", stderr(&o));
+}

@@ -19,6 +19,7 @@ use srm_learn::evaluate::Evaluate;
 use srm_learn::experiment::protocol::MAX_SEEDS;
 use srm_learn::prune::{self, Options};
 use srm_learn::sim_eval::SimEvaluator;
+use srm_sim::{NoiseConfig, Setup};
 
 use self::journal::{Journal, Read};
 use self::report::{Report, pass_lines};
@@ -58,6 +59,11 @@ pub struct Args {
     passes: u16,
     #[command(flatten)]
     noise: NoiseArgs,
+    /// Score on the setups, scenarios and noise of this learning
+    /// configuration, as `srmc evolve CONFIG` learned on them, instead of
+    /// --setup and --noise.
+    #[arg(long, value_name = "CONFIG", conflicts_with_all = ["setup", "noise", "noise_scale"])]
+    config: Option<PathBuf>,
     /// Also write the pruned rules here, and beside it the journal of every
     /// removal tried (`PRUNED.prune.csv`), which `--resume` continues from.
     #[arg(long, short)]
@@ -108,21 +114,22 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         use_from(&mut file, Path::new(&args.file), output);
     }
     let vocab = checked.vocab.clone();
-    let setups = args
-        .setup
-        .iter()
-        .map(|id| world_files::setup(id, Path::new("")))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|f| Failure::Reported(f.report(args.color)))?;
+    let scoring = scoring_on(args)?;
     learning::start_threads(args.threads)?;
-    let eval = SimEvaluator::from_setups(&setups, None, args.noise.config(), ASSESS_SEED, &vocab)
-        .map_err(Failure::Io)?;
+    let eval = SimEvaluator::from_setups(
+        &scoring.setups,
+        scoring.scenarios.as_deref(),
+        scoring.noise.clone(),
+        ASSESS_SEED,
+        &vocab,
+    )
+    .map_err(Failure::Io)?;
     let episodes = Episodes {
         eval: &eval,
         vocab: &vocab,
         seeds: (1..=args.seeds).collect(),
     };
-    let key = inputs_key(args, &source.text, &eval);
+    let key = inputs_key(args, &source.text, &eval, &scoring.noise);
     let journal_path = args.output.as_ref().map(|o| o.with_extension("prune.csv"));
     let recorded = match &journal_path {
         Some(path) => earlier(args, path, key)?,
@@ -172,6 +179,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
     let check = [held_out.rewards(&file).0, held_out.rewards(&pruned.file).0];
     let report = Report {
         args,
+        scored_on: &scoring.label,
         source: &source.name,
         file: &file,
         pruned: &pruned,
@@ -189,6 +197,53 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
     }
     print!("{text}");
     Ok(())
+}
+
+/// What a pruning scores on, from `--setup` and `--noise` or from a
+/// learning configuration.
+struct ScoredOn {
+    setups: Vec<Setup>,
+    /// The scenarios of those setups (all when `None`).
+    scenarios: Option<Vec<usize>>,
+    noise: Option<NoiseConfig>,
+    /// How the report names it: "setup 1", "setups 1, 4b of my.toml with noise".
+    label: String,
+}
+
+/// The setups, scenarios and noise `args` ask to score on.
+fn scoring_on(args: &Args) -> Result<ScoredOn, Failure> {
+    let with = |noise: Option<String>| noise.map_or(String::new(), |n| format!(" with {n}"));
+    let setups_named = |ids: &[String]| {
+        let word = if ids.len() == 1 { "setup" } else { "setups" };
+        format!("{word} {}", ids.join(", "))
+    };
+    let load = |ids: &[String], dir: &Path| {
+        ids.iter()
+            .map(|id| world_files::setup(id, dir))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|f| Failure::Reported(f.report(args.color)))
+    };
+    let Some(path) = &args.config else {
+        return Ok(ScoredOn {
+            setups: load(&args.setup, Path::new(""))?,
+            scenarios: None,
+            noise: args.noise.config(),
+            label: setups_named(&args.setup) + &with(args.noise.name()),
+        });
+    };
+    let name = path.display().to_string();
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let config = learning::parse_config(&learning::read_config(path)?, &name, dir)?;
+    Ok(ScoredOn {
+        setups: load(&config.setups, dir)?,
+        scenarios: Some(config.scenarios.clone()),
+        noise: config.noise.then(NoiseConfig::default),
+        label: format!(
+            "{} of {name}{}",
+            setups_named(&config.setups),
+            with(config.noise.then(|| "noise".to_string()))
+        ),
+    })
 }
 
 /// Names the vocabulary file that `file` (read from `input`) uses by a
@@ -216,11 +271,11 @@ fn use_from(file: &mut File, input: &Path, output: &Path) {
 
 /// The key of what a pruning's scores depend on: the rules as written, the
 /// scenarios, the noise, the seeds, the tolerance and the passes.
-fn inputs_key(args: &Args, rules: &str, eval: &SimEvaluator) -> u64 {
+fn inputs_key(args: &Args, rules: &str, eval: &SimEvaluator, noise: &Option<NoiseConfig>) -> u64 {
     let inputs = format!(
         "srmc prune 1\n{rules}\n{:016x}\n{:?}\n{}\n{}\n{}",
         eval.fingerprint(),
-        args.noise.config(),
+        noise,
         args.seeds,
         args.tolerance,
         args.passes

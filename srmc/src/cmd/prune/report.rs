@@ -35,6 +35,8 @@ pub fn pass_lines(pruned: &Pruned, baseline: f64) -> Vec<String> {
 /// a comment per rule.
 pub struct Report<'a> {
     pub args: &'a Args,
+    /// What it was scored on: "setup 1 with noise".
+    pub scored_on: &'a str,
     pub source: &'a str,
     pub file: &'a File,
     pub pruned: &'a Pruned,
@@ -60,17 +62,9 @@ impl Report<'_> {
         let kept = self.pruned.kept().count();
         let mut header = vec![
             format!(
-                "Pruned by srmc prune from {}: {} {}{}, {}, tolerance {}.",
+                "Pruned by srmc prune from {}: {}, {}, tolerance {}.",
                 self.source,
-                if a.setup.len() == 1 {
-                    "setup"
-                } else {
-                    "setups"
-                },
-                a.setup.join(", "),
-                a.noise
-                    .name()
-                    .map_or(String::new(), |n| format!(" with {n}")),
+                self.scored_on,
                 plural(scenarios, "scenario") + " x " + &plural(a.seeds as usize, "seed"),
                 a.tolerance
             ),
