@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use srm_compiler::check::{Checked, check_source};
 use srm_compiler::codes::Code;
+use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
 
 /// Checks the fixture at `path`, reading its vocabulary files beside it.
@@ -142,18 +143,27 @@ fn every_fix_fixes_its_diagnostic() {
                 fix.replacement,
                 d.code.as_str()
             );
+            let of_its_kind =
+                |all: &[Diagnostic]| all.iter().filter(|a| a.is_error() == d.is_error()).count();
+            assert!(
+                of_its_kind(&after) < of_its_kind(&before),
+                "{name}: the fix `{}` leaves as many {}",
+                fix.replacement,
+                if d.is_error() { "errors" } else { "warnings" }
+            );
             assert!(
                 after.iter().filter(|a| a.is_error()).count()
-                    < before.iter().filter(|b| b.is_error()).count(),
-                "{name}: the fix `{}` leaves as many errors",
+                    <= before.iter().filter(|b| b.is_error()).count(),
+                "{name}: the fix `{}` makes errors",
                 fix.replacement
             );
             fixed.insert(d.code.as_str());
         }
     }
-    // Misspelt sensors, track attributes, values, actions, parameters and vocabularies.
+    // Misspelt sensors, track attributes, values, actions, parameters and
+    // vocabularies; rules that repeat another or never fire.
     assert_eq!(
         fixed.into_iter().collect::<Vec<_>>(),
-        ["E201", "E202", "E203", "E204", "E205"],
+        ["E201", "E202", "E203", "E204", "E205", "W403", "W404"],
     );
 }

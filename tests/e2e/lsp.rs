@@ -387,3 +387,29 @@ fn garbage_is_an_error_not_a_panic() {
         "error: srmc lsp: the editor closed the connection without `shutdown`\n"
     );
 }
+
+#[test]
+fn a_rule_that_never_fires_has_a_quick_fix_deleting_it() {
+    let dir = temp_dir("lsp-shadowed");
+    let uri = format!("file://{}", dir.join("rules.srm").display());
+    let text = "RULE Wide (strength = 0.9)\nIF    EXIST ( Range < 2 )\nTHEN  Action = TurnLeft (Speed = 0, Turn_rate = 30)\n\nRULE Narrow (strength = 0.5)\nIF    EXIST ( Range < 1 )\nTHEN  Action = TurnRight (Speed = 0, Turn_rate = 30)\n";
+    let mut client = Client::start();
+    initialize(&mut client);
+    open(&mut client, &uri, text);
+    let diags = client.diagnostics(&uri);
+    assert_eq!(diags.len(), 1, "{diags:?}");
+    assert_eq!(diags[0]["code"], "W404");
+    let fixes = client.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": uri}, "range": diags[0]["range"],
+               "context": {"diagnostics": diags}}),
+    );
+    let fix = &fixes["result"][0];
+    assert_eq!(fix["title"], "Delete `RULE Narrow (strength = 0.5)`");
+    let edit = &fix["edit"]["changes"][&uri][0];
+    assert_eq!(edit["newText"], "");
+    assert_eq!(
+        edit["range"],
+        json!({"start": {"line": 4, "character": 0}, "end": {"line": 6, "character": 52}})
+    );
+}

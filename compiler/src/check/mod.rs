@@ -121,6 +121,26 @@ pub fn check_source(src: &str, resolve: Resolver) -> (ast::File, Checked) {
     (file, checked)
 }
 
+/// A W403 (duplicate) or W404 (never fires) with its fix: deleting the
+/// rule it is about, after which every state gets the action it got (a
+/// shadowed rule never fires; a duplicate's twin does what it did).
+fn with_deletion(d: Diagnostic, file: &ast::File) -> Diagnostic {
+    if !matches!(d.code, Code::DuplicateRuleBody | Code::Shadowed) {
+        return d;
+    }
+    let Some(at) = d.labels.iter().find(|l| l.primary).map(|l| l.span.clone()) else {
+        return d;
+    };
+    let rule = file.items.iter().find_map(|i| match i {
+        Item::Rule(r) if r.name.span == at => Some(r.span.clone()),
+        _ => None,
+    });
+    match rule {
+        Some(span) => d.fix(span, ""),
+        None => d,
+    }
+}
+
 /// What the items that did not parse would have declared, read from the
 /// token stream.
 #[derive(Default)]
@@ -232,7 +252,11 @@ fn check_with(file: &ast::File, resolve: Resolver, unparsed: Unparsed) -> Checke
         }
     }
     diags.extend(duplicates.into_iter().map(|(_, d)| d));
-    diags.extend(lint(&rules, &vocab));
+    diags.extend(
+        lint(&rules, &vocab)
+            .into_iter()
+            .map(|d| with_deletion(d, file)),
+    );
     tidy(&mut diags);
     Checked {
         vocab,

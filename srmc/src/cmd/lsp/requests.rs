@@ -179,7 +179,8 @@ impl Server {
     }
 
     /// Quick fixes for the diagnostics in the range: the name a misspelt one
-    /// was probably meant to be.
+    /// was probably meant to be, the deletion of a rule that never fires or
+    /// repeats another.
     fn fixes(&self, p: lsp::CodeActionParams) -> Answer<Vec<lsp::CodeActionOrCommand>> {
         let doc = self.doc(&p.text_document.uri)?;
         let (_, checked, _) = self.check(doc);
@@ -196,8 +197,17 @@ impl Server {
                 reason = "a `Uri` hashes and compares by its text, which never changes"
             )]
             let changes = [(doc.uri.clone(), vec![edit])].into_iter().collect();
+            let title = if fix.replacement.is_empty() {
+                let gone = doc.text[fix.span.clone()]
+                    .lines()
+                    .next()
+                    .unwrap_or_default();
+                format!("Delete `{}`", gone.trim())
+            } else {
+                format!("Write `{}`", fix.replacement)
+            };
             Some(lsp::CodeActionOrCommand::CodeAction(lsp::CodeAction {
-                title: format!("Write `{}`", fix.replacement),
+                title,
                 kind: Some(lsp::CodeActionKind::QUICKFIX),
                 diagnostics: Some(vec![diagnostics::to_lsp(d, &doc.uri, &index)]),
                 edit: Some(lsp::WorkspaceEdit {
