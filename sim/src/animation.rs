@@ -34,6 +34,9 @@ pub struct Labels<'a> {
     pub names: &'a [String],
     /// Per robot, per step from 0: the index of the rule that fired, if any.
     pub fired: &'a [Vec<Option<usize>>],
+    /// Per robot, per step from 0: the range (m) and bearing (degrees, to
+    /// the left) of the track the fired rule steered by, if any.
+    pub witness: &'a [Vec<Option<(f64, f64)>>],
 }
 
 /// `world`'s episode, run with `SimConfig::trace` on, as an animated SVG
@@ -74,10 +77,17 @@ pub fn animate(world: &World, labels: Option<&Labels>, speed: f64) -> String {
     let n = world.robots().len();
     for k in 0..n {
         let color = robot_color(k, n);
-        let points: Vec<(f64, f64)> = world.trajectory(k).map(|p| frame.px(p.position)).collect();
-        let path: Vec<String> = points
-            .iter()
-            .map(|(x, y)| format!("{x:.1},{y:.1}"))
+        let points: Vec<[f64; 2]> = world
+            .trajectory(k)
+            .map(|p| {
+                let (x, y) = frame.px(p.position);
+                [x, y]
+            })
+            .collect();
+        // A faint line: a third of a pixel off is not seen.
+        let path: Vec<String> = paced(&points, 0.3)
+            .into_iter()
+            .map(|i| format!("{:.1},{:.1}", points[i][0], points[i][1]))
             .collect();
         let _ = writeln!(
             s,
@@ -89,17 +99,17 @@ pub fn animate(world: &World, labels: Option<&Labels>, speed: f64) -> String {
     for k in 0..n {
         let color = robot_color(k, n);
         let poses: Vec<_> = world.trajectory(k).collect();
-        let moves: Vec<String> = poses
+        let places: Vec<[f64; 2]> = poses
             .iter()
             .map(|p| {
                 let (x, y) = frame.px(p.position);
-                format!("{x:.1},{y:.1}")
+                [x, y]
             })
             .collect();
         // Screen angles turn clockwise; unwrapped so that a turn through
         // ±180° goes the short way.
         let mut angle = 0.0;
-        let turns: Vec<String> = poses
+        let angles: Vec<[f64; 1]> = poses
             .iter()
             .enumerate()
             .map(|(i, p)| {
@@ -109,23 +119,34 @@ pub fn animate(world: &World, labels: Option<&Labels>, speed: f64) -> String {
                 } else {
                     angle + (a - angle + 180.0).rem_euclid(360.0) - 180.0
                 };
-                format!("{angle:.1}")
+                [angle]
             })
             .collect();
+        let (start, moves) = motion("translate", &places, &dur);
+        let (heading, turns) = motion("rotate", &angles, &dur);
         let (fill, recolor) = match (labels, &colors) {
             (Some(l), Some(c)) => {
-                rule_fill(l.fired.get(k).map_or(&[], Vec::as_slice), c, &dur, &time)
+                let fired = l.fired.get(k).map_or(&[][..], Vec::as_slice);
+                let (first, animation) =
+                    stepwise("fill", rule_colors_by_step(fired, c), &dur, &time);
+                (
+                    if first.is_empty() {
+                        NONE.to_string()
+                    } else {
+                        first
+                    },
+                    animation,
+                )
             }
             _ => (color.clone(), String::new()),
         };
+        let steer = labels
+            .and_then(|l| l.witness.get(k))
+            .map_or(String::new(), |w| witness_line(w, &color, &dur, &time));
         let r = RADIUS * SCALE;
         let _ = writeln!(
             s,
-            r#"<g transform="translate({})"><animateTransform attributeName="transform" type="translate" values="{}" dur="{dur}" repeatCount="indefinite"/><g transform="rotate({})"><animateTransform attributeName="transform" type="rotate" values="{}" dur="{dur}" repeatCount="indefinite"/><circle r="{r:.1}" stroke="{color}" stroke-width="2.5" fill="{fill}">{recolor}</circle><line x1="0" y1="0" x2="{:.1}" y2="0" stroke="{color}" stroke-width="2"/></g></g>"#,
-            moves.first().map_or("0,0", String::as_str),
-            moves.join(";"),
-            turns.first().map_or("0", String::as_str),
-            turns.join(";"),
+            r#"<g transform="translate({start})">{moves}<g transform="rotate({heading})">{turns}{steer}<circle r="{r:.1}" stroke="{color}" stroke-width="2.5" fill="{fill}">{recolor}</circle><line x1="0" y1="0" x2="{:.1}" y2="0" stroke="{color}" stroke-width="2"/></g></g>"#,
             r * 1.6
         );
     }
@@ -184,7 +205,7 @@ fn rules_legend(
     let top = frame.plan_bottom() + LEGEND_LINE;
     let _ = writeln!(
         s,
-        r#"<text x="8" y="{top:.0}" font-size="12">Robots are coloured by the rule they fire:</text>"#
+        r#"<text x="8" y="{top:.0}" font-size="12">Robots are coloured by the rule they fire; a dashed line goes to the track it steers by:</text>"#
     );
     for (k, row) in rows.iter().enumerate() {
         let y = top + (k + 1) as f64 * LEGEND_LINE;
@@ -217,40 +238,138 @@ fn rule_colors(labels: &Labels) -> Vec<(usize, &'static str)> {
     fired.into_iter().zip(colors).collect()
 }
 
-/// A robot's first fill colour, and the discrete animation of the rule
-/// colours of `fired` (per step), changing only where the colour does.
-fn rule_fill(
-    fired: &[Option<usize>],
-    colors: &[(usize, &'static str)],
+/// The value of `attribute` in the first step, and its discrete animation
+/// through `per_step` (a value per step), changing only where the value
+/// does; no animation if it never changes.
+fn stepwise(
+    attribute: &str,
+    per_step: impl Iterator<Item = String>,
     dur: &str,
     time: &dyn Fn(usize) -> f64,
 ) -> (String, String) {
-    let color_of = |rule: Option<usize>| match rule {
-        None => NONE,
-        Some(r) => colors
-            .iter()
-            .find(|(c, _)| *c == r)
-            .map_or(OTHER, |(_, color)| *color),
-    };
-    let mut changes: Vec<(f64, &str)> = Vec::new();
-    for (step, &rule) in fired.iter().enumerate() {
-        let color = color_of(rule);
-        if changes.last().is_none_or(|(_, last)| *last != color) {
-            changes.push((time(step), color));
+    let mut changes: Vec<(f64, String)> = Vec::new();
+    for (step, value) in per_step.enumerate() {
+        if changes.last().is_none_or(|(_, last)| *last != value) {
+            changes.push((time(step), value));
         }
     }
-    let first = changes.first().map_or(NONE, |(_, c)| *c).to_string();
+    let first = changes.first().map_or(String::new(), |(_, v)| v.clone());
     if changes.len() < 2 {
         return (first, String::new());
     }
-    let values: Vec<&str> = changes.iter().map(|(_, c)| *c).collect();
+    let values: Vec<&str> = changes.iter().map(|(_, v)| v.as_str()).collect();
     let times: Vec<String> = changes.iter().map(|(t, _)| format!("{t:.4}")).collect();
     let animation = format!(
-        r#"<animate attributeName="fill" values="{}" keyTimes="{}" calcMode="discrete" dur="{dur}" repeatCount="indefinite"/>"#,
+        r#"<animate attributeName="{attribute}" values="{}" keyTimes="{}" calcMode="discrete" dur="{dur}" repeatCount="indefinite"/>"#,
         values.join(";"),
         times.join(";")
     );
     (first, animation)
+}
+
+/// The first value of a transform of `kind` (`translate`, `rotate`) and its
+/// animation through `path` (a value after every step, the start first),
+/// linear in between. Points on the straight line at even pace between
+/// their neighbours kept (to a twentieth of a pixel or degree) are left
+/// out, with key times for the rest: a robot standing still or driving
+/// straight at one speed costs two values, not one per step.
+fn motion<const N: usize>(kind: &str, path: &[[f64; N]], dur: &str) -> (String, String) {
+    let text = |p: &[f64; N]| {
+        let parts: Vec<String> = p.iter().map(|v| format!("{v:.1}")).collect();
+        parts.join(",")
+    };
+    let first = path.first().map_or("0".to_string(), text);
+    if path.len() < 2 {
+        return (first, String::new());
+    }
+    let last = path.len() - 1;
+    let kept = paced(path, 0.05);
+    let values: Vec<String> = kept.iter().map(|&i| text(&path[i])).collect();
+    // Enough decimals that no two key times are written the same.
+    let decimals = (last as f64).log10().ceil() as usize + 2;
+    let times: Vec<String> = kept
+        .iter()
+        .map(|&i| format!("{:.decimals$}", i as f64 / last as f64))
+        .collect();
+    let animation = format!(
+        r#"<animateTransform attributeName="transform" type="{kind}" values="{}" keyTimes="{}" dur="{dur}" repeatCount="indefinite"/>"#,
+        values.join(";"),
+        times.join(";")
+    );
+    (first, animation)
+}
+
+/// The indices of the points of `path` to keep so that, between each two
+/// kept, the points left out lie within `tolerance` of the straight line
+/// at even pace from one to the other: the first and last always.
+fn paced<const N: usize>(path: &[[f64; N]], tolerance: f64) -> Vec<usize> {
+    let Some(last) = path.len().checked_sub(1) else {
+        return Vec::new();
+    };
+    let mut kept = vec![0];
+    for i in 1..last {
+        let from = *kept.last().expect("the start is kept");
+        // Would every point from `from` to `i` lie on the line to `i + 1`?
+        let on_line = (from + 1..=i).all(|j| {
+            let t = (j - from) as f64 / (i + 1 - from) as f64;
+            (0..N).all(|d| {
+                let between = path[from][d] + t * (path[i + 1][d] - path[from][d]);
+                (between - path[j][d]).abs() <= tolerance
+            })
+        });
+        if !on_line {
+            kept.push(i);
+        }
+    }
+    if last > 0 {
+        kept.push(last);
+    }
+    kept
+}
+
+/// A dashed line, in the robot's frame (x ahead), from the robot to the
+/// track its rule steered by in each step (`witness`), of no length when
+/// none; whole pixels, so that a steady target changes nothing.
+fn witness_line(
+    witness: &[Option<(f64, f64)>],
+    color: &str,
+    dur: &str,
+    time: &dyn Fn(usize) -> f64,
+) -> String {
+    if witness.iter().all(Option::is_none) {
+        return String::new();
+    }
+    let end = |w: &Option<(f64, f64)>, y: bool| match *w {
+        Some((range, bearing)) => {
+            let (sin, cos) = bearing.to_radians().sin_cos();
+            let v = if y { -range * sin } else { range * cos };
+            // `+ 0.0` makes -0 print as 0.
+            format!("{:.0}", (v * SCALE).round() + 0.0)
+        }
+        None => "0".to_string(),
+    };
+    let (x0, ax) = stepwise("x2", witness.iter().map(|w| end(w, false)), dur, time);
+    let (y0, ay) = stepwise("y2", witness.iter().map(|w| end(w, true)), dur, time);
+    format!(
+        r#"<line x1="0" y1="0" x2="{x0}" y2="{y0}" stroke="{color}" stroke-width="1.5" stroke-dasharray="4,3">{ax}{ay}</line>"#
+    )
+}
+
+/// A robot's colour in each step: that of the rule it fired.
+fn rule_colors_by_step<'a>(
+    fired: &'a [Option<usize>],
+    colors: &'a [(usize, &'static str)],
+) -> impl Iterator<Item = String> + 'a {
+    fired.iter().map(|rule| {
+        let color = match rule {
+            None => NONE,
+            Some(r) => colors
+                .iter()
+                .find(|(c, _)| c == r)
+                .map_or(OTHER, |(_, color)| *color),
+        };
+        color.to_string()
+    })
 }
 
 /// Each target, its colour changing when it is detected and when cleared.
@@ -303,16 +422,42 @@ fn targets(s: &mut String, world: &World, frame: &Frame, dur: &str, time: &dyn F
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::Constant;
+    use crate::ActionKind;
 
-    /// Setup 6's first scenario after `steps` steps of robots that move
-    /// straight on (some into walls), traced.
+    /// Setup 6's first scenario after `steps` steps of robots that drive
+    /// straight on, turn left or turn right, changing every 10 steps (some
+    /// run into walls and stand), traced.
     fn world(steps: usize) -> World {
+        struct Mixed;
+        impl crate::Controller for Mixed {
+            fn decide(
+                &mut self,
+                robot: usize,
+                t: usize,
+                _: &srm_runtime::Percept,
+                _: &mut rand_chacha::ChaCha8Rng,
+            ) -> Option<crate::Command> {
+                let action = match (robot + t / 10) % 3 {
+                    0 => ActionKind::MoveStraight { speed: 0.5 },
+                    1 => ActionKind::TurnLeft {
+                        speed: 0.3,
+                        turn_rate: 20.0,
+                    },
+                    _ => ActionKind::TurnRight {
+                        speed: 0.2,
+                        turn_rate: 30.0,
+                    },
+                };
+                Some(crate::Command {
+                    action,
+                    witness: None,
+                })
+            }
+        }
         let mut world = crate::svg::tests::traced_world();
         world.reset(0, 0);
-        let mut on = Constant(Some(crate::ActionKind::MoveStraight { speed: 0.5 }));
         for _ in 0..steps {
-            world.step(&mut on);
+            world.step(&mut Mixed);
         }
         world
     }
@@ -323,6 +468,22 @@ mod tests {
     }
 
     #[test]
+    fn points_on_a_line_at_even_pace_are_left_out() {
+        let line: Vec<[f64; 1]> = (0..10).map(|i| [2.0 * i as f64]).collect();
+        assert_eq!(paced(&line, 0.05), [0, 9]);
+        // A stop after step 4, then on again at another pace.
+        let stop: Vec<[f64; 1]> = [0.0, 1.0, 2.0, 3.0, 4.0, 4.0, 4.0, 7.0, 10.0]
+            .map(|x| [x])
+            .to_vec();
+        assert_eq!(paced(&stop, 0.05), [0, 4, 6, 8]);
+        let corner: Vec<[f64; 2]> =
+            vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [2.0, 2.0]];
+        assert_eq!(paced(&corner, 0.05), [0, 2, 4]);
+        assert_eq!(paced::<1>(&[], 0.05), Vec::<usize>::new());
+        assert_eq!(paced(&[[3.0]], 0.05), [0]);
+    }
+
+    #[test]
     fn rules_beyond_the_palette_share_one_colour() {
         let names: Vec<String> = (0..12).map(|r| format!("R{r}")).collect();
         // Rule r fires r + 1 times; rule 12 is no rule of the file.
@@ -330,6 +491,7 @@ mod tests {
         let colors = rule_colors(&Labels {
             names: &names,
             fired: &fired,
+            witness: &[],
         });
         let order: Vec<usize> = colors.iter().map(|(r, _)| *r).collect();
         assert_eq!(order, [11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0]);
@@ -361,14 +523,48 @@ mod tests {
             .filter(|a| a.attribute("type") == Some("translate"))
             .collect();
         assert_eq!(moves.len(), world.robots().len());
+        let frame = Frame::of(&world, HEADER, 0.0);
         for (k, m) in moves.iter().enumerate() {
-            let values: Vec<&str> = attr(**m, "values").split(';').collect();
-            assert_eq!(values.len(), 41, "the start and a pose per step");
-            let end = world.robots()[k].pose.position;
-            let (x, y) = Frame::of(&world, HEADER, 0.0).px(end);
-            assert_eq!(values[40], format!("{x:.1},{y:.1}"));
+            // Played back, the animation puts the robot where it was after
+            // every step, though it keeps only some of the poses.
+            let path: Vec<[f64; 2]> = world
+                .trajectory(k)
+                .map(|p| {
+                    let (x, y) = frame.px(p.position);
+                    [x, y]
+                })
+                .collect();
+            for (i, at) in path.iter().enumerate() {
+                let shown = played(**m, i as f64 / 40.0);
+                assert!(
+                    (shown[0] - at[0]).abs() < 0.1 && (shown[1] - at[1]).abs() < 0.1,
+                    "robot {k} at step {i}: {shown:?} for {at:?}"
+                );
+            }
         }
-        // Turns never jump by more than half a turn between steps.
+        let values = |kind: &str| -> usize {
+            anims
+                .iter()
+                .filter(|a| a.attribute("type") == Some(kind))
+                .map(|a| attr(*a, "values").split(';').count())
+                .sum()
+        };
+        assert!(
+            values("translate") < 41 * moves.len(),
+            "poses on a line are left out"
+        );
+        let turns: Vec<_> = anims
+            .iter()
+            .filter(|a| a.attribute("type") == Some("rotate"))
+            .collect();
+        for (k, r) in turns.iter().enumerate() {
+            for (i, pose) in world.trajectory(k).enumerate() {
+                let shown = played(**r, i as f64 / 40.0)[0];
+                let off = (shown + pose.heading.to_degrees()).rem_euclid(360.0);
+                assert!(off.min(360.0 - off) < 0.1, "robot {k} at step {i}: {shown}");
+            }
+        }
+        // Turns never jump by more than half a turn between key times.
         for r in anims
             .iter()
             .filter(|a| a.attribute("type") == Some("rotate"))
@@ -379,6 +575,28 @@ mod tests {
                 .collect();
             assert!(angles.windows(2).all(|w| (w[1] - w[0]).abs() <= 180.0));
         }
+    }
+
+    /// What a linear `animateTransform` shows at fraction `t` of its time.
+    pub(crate) fn played(a: roxmltree::Node, t: f64) -> Vec<f64> {
+        let point = |v: &str| -> Vec<f64> { v.split(',').map(|x| x.parse().unwrap()).collect() };
+        let values: Vec<Vec<f64>> = attr(a, "values").split(';').map(point).collect();
+        let times: Vec<f64> = attr(a, "keyTimes")
+            .split(';')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert_eq!(values.len(), times.len());
+        assert!(times[0] == 0.0 && *times.last().unwrap() == 1.0);
+        assert!(times.windows(2).all(|w| w[0] < w[1]), "key times increase");
+        let j = times
+            .iter()
+            .rposition(|&k| k <= t)
+            .unwrap()
+            .min(times.len() - 2);
+        let f = (t - times[j]) / (times[j + 1] - times[j]);
+        (0..values[j].len())
+            .map(|d| values[j][d] + f * (values[j + 1][d] - values[j][d]))
+            .collect()
     }
 
     #[test]
@@ -400,9 +618,23 @@ mod tests {
                     .collect()
             })
             .collect();
+        // Robot 1 steers by a track 1 m to its left in steps 10 to 19, and
+        // by one 2 m ahead from step 20.
+        let witness: Vec<Vec<Option<(f64, f64)>>> = (0..n)
+            .map(|k| {
+                (0..30)
+                    .map(|t| match (k, t) {
+                        (1, 10..20) => Some((1.0, 90.0)),
+                        (1, 20..) => Some((2.0, 0.0)),
+                        _ => None,
+                    })
+                    .collect()
+            })
+            .collect();
         let labels = Labels {
             names: &names,
             fired: &fired,
+            witness: &witness,
         };
         let svg = animate(&world, Some(&labels), 5.0);
         let doc = roxmltree::Document::parse(&svg).expect("well-formed XML");
@@ -446,5 +678,20 @@ mod tests {
         assert_eq!(attr(*target, "keyTimes"), "0.0000;0.3333;0.6667");
         // The other robots never change: a plain fill, no animation.
         assert_eq!(fills.len(), 2, "{svg}");
+        // Robot 1's dashed line: none, 40 px to its left, 80 px ahead.
+        let lines: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("line") && n.attribute("stroke-dasharray").is_some())
+            .collect();
+        assert_eq!(lines.len(), 1, "only robot 1 steers by a track");
+        let end = |name: &str| {
+            let a = lines[0]
+                .children()
+                .find(|a| a.attribute("attributeName") == Some(name))
+                .unwrap();
+            (attr(a, "values"), attr(a, "keyTimes"))
+        };
+        assert_eq!(end("x2"), ("0;80", "0.0000;0.6667"));
+        assert_eq!(end("y2"), ("0;-40;0", "0.0000;0.3333;0.6667"));
     }
 }

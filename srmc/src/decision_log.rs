@@ -87,15 +87,20 @@ impl<'c, 'p> DecisionLog<'c, 'p> {
 }
 
 impl DecisionLog<'_, '_> {
-    /// Per robot (of `robots`), per step from 0: the rule that fired.
-    pub fn fired(&self, robots: usize) -> Vec<Vec<Option<usize>>> {
-        let mut fired = vec![Vec::new(); robots];
+    /// Per robot (of `robots`), per step from 0: what `of` makes of its
+    /// decision there.
+    pub fn by_robot<T: Clone + Default>(
+        &self,
+        robots: usize,
+        of: impl Fn(Option<Decision>, Option<(f64, f64)>) -> T,
+    ) -> Vec<Vec<T>> {
+        let mut out = vec![Vec::new(); robots];
         for r in &self.rows {
-            let steps = &mut fired[r.robot];
-            steps.resize(steps.len().max(r.step + 1), None);
-            steps[r.step] = r.decision.map(|d| d.rule);
+            let steps = &mut out[r.robot];
+            steps.resize(steps.len().max(r.step + 1), T::default());
+            steps[r.step] = of(r.decision, r.witness_at);
         }
-        fired
+        out
     }
 }
 

@@ -228,10 +228,13 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
         let names: Vec<String> = (0..program.n_rules())
             .map(|r| program.rule_name(r).to_string())
             .collect();
-        let fired = log.fired(scenario.robots.len());
+        let robots = scenario.robots.len();
+        let fired = log.by_robot(robots, |d, _| d.map(|d| d.rule));
+        let witness = log.by_robot(robots, |_, at| at);
         let labels = Labels {
             names: &names,
             fired: &fired,
+            witness: &witness,
         };
         let svg = srm_sim::animation::animate(&world, Some(&labels), args.speed);
         write(path, &svg, "animated")?;
