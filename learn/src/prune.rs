@@ -106,7 +106,8 @@ pub trait Scorer {
     fn stepped(&mut self, _step: &Step) -> Result<(), Self::Error> {
         Ok(())
     }
-    /// The pruning is at `at` (every removal tried or skipped).
+    /// The pruning is at `at`: at the start of each pass, and after every
+    /// removal tried or skipped.
     fn progress(&mut self, _at: Progress) {}
 }
 
@@ -145,6 +146,7 @@ pub fn prune<S: Scorer + ?Sized>(
             done: 0,
             of: removals(&pruner.file),
         };
+        pruner.scorer.progress(pruner.at);
         let before = pruner.steps.len();
         for (_, _, name) in &order {
             pruner.pass_over(name)?;
@@ -549,11 +551,8 @@ THEN  Action = MoveStraight (Speed = 0.7)
         };
         let (pruned, seen) = run(RULES, &[], options, &needs("Keep", "Stall = false"));
         assert_eq!(pruned.passes, 1);
-        assert!(!seen.is_empty());
-        assert!(
-            seen.iter()
-                .all(|p| p.pass == 1 && p.done >= 1 && p.done <= p.of)
-        );
+        assert_eq!(seen[0].done, 0, "the pass's start is reported");
+        assert!(seen.iter().all(|p| p.pass == 1 && p.done <= p.of));
         assert!(seen.windows(2).all(|w| w[0].done < w[1].done));
     }
 

@@ -199,11 +199,21 @@ fn several_setups_are_scored_together() {
     let rules = rules.as_str();
     let o = srmc(
         &[
-            "prune", rules, "--setup", "6", "--setup", "4c", "--seeds", "1", "-q",
+            "prune", rules, "--setup", "6", "--setup", "4c", "--seeds", "1",
         ],
         None,
     );
     assert_eq!(code(&o), 0, "{}", stderr(&o));
+    // Each pass ends with a line on standard error.
+    let passes: Vec<String> = stderr(&o)
+        .lines()
+        .filter(|l| l.starts_with("pass "))
+        .map(String::from)
+        .collect();
+    assert!(
+        passes[0].starts_with("pass 1: 1 of 1 removals kept; 0 rules, 0 tests, reward "),
+        "{passes:?}"
+    );
     let printed = stdout(&o);
     assert!(
         printed.starts_with(&format!(

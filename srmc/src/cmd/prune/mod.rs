@@ -22,7 +22,7 @@ use srm_learn::sim_eval::SimEvaluator;
 use srm_sim::{NoiseConfig, Setup};
 
 use self::journal::{Journal, Read};
-use self::report::{Report, pass_lines};
+use self::report::Report;
 use self::scoring::{Episodes, Replay, Scoring};
 use crate::cmd::assess::ASSESS_SEED;
 use crate::cmd::build::checked_rules;
@@ -155,6 +155,9 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         }),
         path: journal_path.as_deref(),
         color: args.color,
+        passes: (!args.quiet)
+            .then(|| (baseline, (prune::rules(&file).count(), prune::tests(&file)))),
+        pass: 0,
     };
     let mut pruned = prune::prune(
         file.clone(),
@@ -164,13 +167,9 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         options,
         &mut scorer,
     )?;
+    scorer.pass_ended();
     scorer.bar.finish_and_clear();
     prune::round_strengths(&mut pruned.file);
-    if !args.quiet {
-        for line in pass_lines(&pruned, baseline) {
-            eprintln!("{line}");
-        }
-    }
     let held_out = Episodes {
         seeds: (args.seeds + 1..=2 * args.seeds).collect(),
         ..episodes

@@ -5,30 +5,29 @@ use srm_compiler::ast::{File, Item};
 use srm_compiler::print::print_file_annotated;
 use srm_learn::assess::{Summary, Usage};
 use srm_learn::experiment::stats::{Alternative, paired};
-use srm_learn::prune::{self, Pruned, Step};
+use srm_learn::prune::{self, Pruned};
+
+use super::journal::Entry;
 
 use super::Args;
 
-/// A line per pass: removals tried and kept, and where the rules stand.
-pub fn pass_lines(pruned: &Pruned, baseline: f64) -> Vec<String> {
-    let mut score = baseline;
-    let (mut rules, mut tests) = (0, 0);
-    (1..=pruned.passes)
-        .map(|pass| {
-            let steps: Vec<&Step> = pruned.steps.iter().filter(|s| s.pass == pass).collect();
-            let kept = steps.iter().filter(|s| s.kept).count();
-            if let Some(last) = steps.last() {
-                (rules, tests) = (last.rules, last.tests);
-            }
-            if let Some(last_kept) = steps.iter().rev().find(|s| s.kept) {
-                score = last_kept.score;
-            }
-            format!(
-                "pass {pass}: {kept} of {} removals kept; {rules} rules, {tests} tests, reward {score:.4} (original {baseline:.4})",
-                steps.len(),
-            )
-        })
-        .collect()
+/// The line of pass `pass` (from 1), from the `entries` of the journal so
+/// far: removals tried and kept in it, and where the rules stand after it
+/// (`start`: the original's rules and tests; `baseline` its reward).
+pub fn pass_line(entries: &[Entry], pass: usize, baseline: f64, start: (usize, usize)) -> String {
+    let upto: Vec<&Entry> = entries.iter().filter(|e| e.pass <= pass).collect();
+    let (rules, tests) = upto.last().map_or(start, |e| (e.rules, e.tests));
+    let score = upto
+        .iter()
+        .rev()
+        .find(|e| e.kept)
+        .map_or(baseline, |e| e.score);
+    let this: Vec<&&Entry> = upto.iter().filter(|e| e.pass == pass).collect();
+    let kept = this.iter().filter(|e| e.kept).count();
+    format!(
+        "pass {pass}: {kept} of {} removals kept; {rules} rules, {tests} tests, reward {score:.4} (original {baseline:.4})",
+        this.len()
+    )
 }
 
 /// What `srmc prune` prints: the pruned rules, with a header of figures and

@@ -19,6 +19,7 @@ use srm_learn::sim_eval::SimEvaluator;
 use srm_runtime::Program;
 
 use super::journal::{Entry, Journal};
+use super::report::pass_line;
 use crate::cmd::check::Color;
 use crate::learning::{self, Failure};
 
@@ -64,6 +65,11 @@ pub struct Scoring<'a> {
     pub replay: Option<Replay>,
     pub path: Option<&'a Path>,
     pub color: Color,
+    /// Whether to say how each pass ended, and what to say it against:
+    /// the original's reward and its rules and tests.
+    pub passes: Option<(f64, (usize, usize))>,
+    /// The pass under way.
+    pub pass: usize,
 }
 
 /// An earlier pruning's journal: its entries, where each is in its text.
@@ -106,12 +112,25 @@ impl Scorer for Scoring<'_> {
     }
 
     fn progress(&mut self, at: Progress) {
+        if at.pass != self.pass {
+            self.pass_ended();
+            self.pass = at.pass;
+        }
         self.bar.set_length(at.of as u64);
         self.bar.set_position(at.done as u64);
     }
 }
 
 impl Scoring<'_> {
+    /// Says, above the bar, how the pass under way ended (if there is one,
+    /// and unless quiet).
+    pub fn pass_ended(&self) {
+        if let (Some((baseline, start)), 1..) = (self.passes, self.pass) {
+            let line = pass_line(&self.journal.entries, self.pass, baseline, start);
+            self.bar.suspend(|| eprintln!("{line}"));
+        }
+    }
+
     /// `E711`: the journal's entry `e` (at `span`) is not `step`.
     fn diverged(&self, span: Range<usize>, e: &Entry, step: &Step) -> Failure {
         let (Some(path), Some(replay)) = (self.path, &self.replay) else {
