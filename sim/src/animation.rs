@@ -75,17 +75,22 @@ pub fn animate(world: &World, labels: Option<&Labels>, speed: f64) -> String {
         frame.width
     );
     let n = world.robots().len();
-    for k in 0..n {
+    // Each robot's position after every step, in pixels.
+    let paths: Vec<Vec<[f64; 2]>> = (0..n)
+        .map(|k| {
+            world
+                .trajectory(k)
+                .map(|p| {
+                    let (x, y) = frame.px(p.position);
+                    [x, y]
+                })
+                .collect()
+        })
+        .collect();
+    for (k, points) in paths.iter().enumerate() {
         let color = robot_color(k, n);
-        let points: Vec<[f64; 2]> = world
-            .trajectory(k)
-            .map(|p| {
-                let (x, y) = frame.px(p.position);
-                [x, y]
-            })
-            .collect();
         // A faint line: a third of a pixel off is not seen.
-        let path: Vec<String> = paced(&points, 0.3)
+        let path: Vec<String> = paced(points, 0.3)
             .into_iter()
             .map(|i| format!("{:.1},{:.1}", points[i][0], points[i][1]))
             .collect();
@@ -96,21 +101,13 @@ pub fn animate(world: &World, labels: Option<&Labels>, speed: f64) -> String {
         );
     }
     targets(&mut s, world, &frame, &dur, &time);
-    for k in 0..n {
+    for (k, places) in paths.iter().enumerate() {
         let color = robot_color(k, n);
-        let poses: Vec<_> = world.trajectory(k).collect();
-        let places: Vec<[f64; 2]> = poses
-            .iter()
-            .map(|p| {
-                let (x, y) = frame.px(p.position);
-                [x, y]
-            })
-            .collect();
         // Screen angles turn clockwise; unwrapped so that a turn through
         // ±180° goes the short way.
         let mut angle = 0.0;
-        let angles: Vec<[f64; 1]> = poses
-            .iter()
+        let angles: Vec<[f64; 1]> = world
+            .trajectory(k)
             .enumerate()
             .map(|(i, p)| {
                 let a = -p.heading.to_degrees();
@@ -122,7 +119,7 @@ pub fn animate(world: &World, labels: Option<&Labels>, speed: f64) -> String {
                 [angle]
             })
             .collect();
-        let (start, moves) = motion("translate", &places, &dur);
+        let (start, moves) = motion("translate", places, &dur);
         let (heading, turns) = motion("rotate", &angles, &dur);
         let (fill, recolor) = match (labels, &colors) {
             (Some(l), Some(c)) => {
