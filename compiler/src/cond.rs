@@ -303,6 +303,29 @@ pub struct CheckedRule {
     pub witness: Option<usize>,
 }
 
+impl CheckedRule {
+    /// Whether the two rules hold in the same states (provably: each
+    /// condition subsumes the other) and do the same thing, whatever their
+    /// names and strengths.
+    pub fn alike(&self, other: &CheckedRule) -> bool {
+        self.action == other.action
+            && self.params == other.params
+            && subsumes(&self.condition, &other.condition)
+            && subsumes(&other.condition, &self.condition)
+    }
+
+    /// The action and its parameters as a hashable key (`-0` is `0`): rules
+    /// [`alike`](CheckedRule::alike) have the same key.
+    pub fn call_key(&self) -> (usize, Vec<u64>) {
+        let bits = self
+            .params
+            .iter()
+            .map(|v| if *v == 0.0 { 0 } else { v.to_bits() })
+            .collect();
+        (self.action, bits)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -22,5 +22,6 @@ pub use diag::{Diagnostic, Severity};
 pub use fmt::{FormatError, format_source};
 pub use parse::parse;
 pub mod cond;
+pub mod diff;
 pub mod render;
 pub mod vocab;

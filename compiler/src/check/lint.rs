@@ -11,15 +11,6 @@ use crate::vocab::Vocabulary;
 
 use super::describe;
 
-/// Whether two rules hold in the same states (each condition subsumes the
-/// other) and do the same thing, whatever their names and strengths.
-fn same(a: &CheckedRule, b: &CheckedRule) -> bool {
-    a.action == b.action
-        && a.params == b.params
-        && subsumes(&a.condition, &b.condition)
-        && subsumes(&b.condition, &a.condition)
-}
-
 /// Facts about a condition that are necessary for `subsumes(a, b)`, cheap to
 /// compare, so that most pairs of rules are never handed to it.
 struct Shape {
@@ -50,16 +41,6 @@ impl Shape {
     fn may_subsume(&self, b: &Shape) -> bool {
         self.own & !b.own == 0 && (!self.exist || b.exist) && (!self.not_exist || b.not_exist)
     }
-}
-
-/// The action and parameters of a rule, as a hashable key (`-0` is `0`).
-fn call_key(r: &CheckedRule) -> (usize, Vec<u64>) {
-    let bits = r
-        .params
-        .iter()
-        .map(|v| if *v == 0.0 { 0 } else { v.to_bits() })
-        .collect();
-    (r.action, bits)
 }
 
 /// `TurnLeft (Speed = 0, Turn_rate = 30)`.
@@ -98,8 +79,8 @@ pub fn lint(rules: &[CheckedRule], vocab: &Vocabulary) -> Vec<Diagnostic> {
         if shapes[j].never {
             continue;
         }
-        let earlier = calls.entry(call_key(b)).or_default();
-        let duplicate = earlier.iter().map(|&i| &rules[i]).find(|a| same(a, b));
+        let earlier = calls.entry(b.call_key()).or_default();
+        let duplicate = earlier.iter().map(|&i| &rules[i]).find(|a| a.alike(b));
         earlier.push(j);
         if let Some(a) = duplicate {
             out.push(
