@@ -9,6 +9,7 @@
 pub mod assess;
 pub mod checkpoint;
 pub mod choose;
+pub mod compare;
 pub mod config;
 pub mod create;
 pub mod delete;

@@ -111,6 +111,13 @@ impl SimEvaluator {
     pub fn n_scenarios(&self) -> usize {
         self.scenarios.len()
     }
+
+    /// The world of `episode`, at its start.
+    pub fn world(&self, episode: Episode) -> World {
+        let mut world = World::new(&self.scenarios[episode.scenario], &self.sim);
+        world.reset(self.seed, episode.key);
+        world
+    }
 }
 
 /// Built-in setup `id` (Table 1), or why there is none.
@@ -125,10 +132,8 @@ impl Evaluate for SimEvaluator {
     }
 
     fn evaluate(&self, program: &Program, strengths: &[f64], episode: Episode) -> Evaluation {
-        let scenario = &self.scenarios[episode.scenario];
-        let mut world = World::new(scenario, &self.sim);
-        world.reset(self.seed, episode.key);
-        let controller = RuleController::new(program, strengths, scenario.robots.len())
+        let mut world = self.world(episode);
+        let controller = RuleController::new(program, strengths, world.robots().len())
             .expect("the vocabulary was checked against the simulator when the evaluator was made");
         let mut pool = controller.new_pool(SAMPLED_STATES);
         pool.clear(self.seed, episode.key);

@@ -109,17 +109,15 @@ fn rate(deg_per_s: f64) -> f64 {
     }
 }
 
-/// The witness track, else the nearest track passing `want`.
+/// The witness track's index, else the nearest track passing `want`.
 fn track_or_nearest(
     percept: &Percept,
     witness: Option<usize>,
     want: impl Fn(&[f64]) -> bool,
-) -> Option<&[f64]> {
+) -> Option<usize> {
     match witness {
-        Some(w) if w < percept.n_tracks() => Some(percept.track(w)),
-        _ => (0..percept.n_tracks())
-            .map(|i| percept.track(i))
-            .find(|t| want(t)),
+        Some(w) if w < percept.n_tracks() => Some(w),
+        _ => (0..percept.n_tracks()).find(|&i| want(percept.track(i))),
     }
 }
 
@@ -134,13 +132,39 @@ fn steer(bearing: f64, v: f64, dt: f64) -> Motion {
 }
 
 impl Command {
+    /// The index in `percept` of the track this command steers by: for
+    /// `AvoidObstacle`, `ApproachTarget` and `ApproachOpening` the witness
+    /// track, else the nearest track they take; `None` for the other
+    /// actions, or when there is no such track.
+    pub fn steers_by(&self, percept: &Percept) -> Option<usize> {
+        let is = |id: f64| move |t: &[f64]| t[ATTR_IDENTITY] == id;
+        match self.action {
+            ActionKind::AvoidObstacle { .. } => track_or_nearest(percept, self.witness, |_| true),
+            ActionKind::ApproachTarget { .. } => {
+                track_or_nearest(percept, self.witness, is(ID_TARGET))
+            }
+            ActionKind::ApproachOpening { .. } => {
+                track_or_nearest(percept, self.witness, is(ID_OPENING))
+            }
+            _ => None,
+        }
+    }
+
+    /// Whether this command and `other`, decided on `percept`, ask for the
+    /// same thing: the same action and parameters, steering by the same
+    /// track (the witness track of an action that steers by none does not
+    /// matter).
+    pub fn does_as(&self, other: &Command, percept: &Percept) -> bool {
+        self.action == other.action && self.steers_by(percept) == other.steers_by(percept)
+    }
+
     /// The motion this command asks for, given the percept it was decided on,
     /// the step length `dt` in seconds, and the sign of the robot's avoiding
     /// turn in the previous step (0 if it did not avoid).
     pub fn resolve(&self, percept: &Percept, dt: f64, avoiding: f64) -> Motion {
         use ActionKind::*;
+        let track = self.steers_by(percept).map(|i| percept.track(i));
         let bearing = |t: &[f64]| t[ATTR_BEARING].to_radians();
-        let is = |id: f64| move |t: &[f64]| t[ATTR_IDENTITY] == id;
         match self.action {
             ConsumeTarget => Motion {
                 speed: 0.0,
@@ -151,7 +175,7 @@ impl Command {
                 speed: v,
                 turn_rate,
             } => {
-                let turn = match track_or_nearest(percept, self.witness, |_| true) {
+                let turn = match track {
                     _ if avoiding != 0.0 => avoiding.signum() * rate(turn_rate),
                     Some(t) if bearing(t) >= 0.0 => -rate(turn_rate),
                     Some(_) => rate(turn_rate),
@@ -163,18 +187,14 @@ impl Command {
                     consume: false,
                 }
             }
-            ApproachTarget { speed: v } => {
-                match track_or_nearest(percept, self.witness, is(ID_TARGET)) {
-                    Some(t) => steer(bearing(t), v, dt),
-                    None => Motion::default(),
-                }
-            }
-            ApproachOpening { speed: v } => {
-                match track_or_nearest(percept, self.witness, is(ID_OPENING)) {
-                    Some(t) => steer(bearing(t), v, dt),
-                    None => Motion::default(),
-                }
-            }
+            ApproachTarget { speed: v } => match track {
+                Some(t) => steer(bearing(t), v, dt),
+                None => Motion::default(),
+            },
+            ApproachOpening { speed: v } => match track {
+                Some(t) => steer(bearing(t), v, dt),
+                None => Motion::default(),
+            },
             TurnLeft {
                 speed: v,
                 turn_rate,
@@ -277,6 +297,33 @@ mod tests {
                 .resolve(&p, 0.1, 0.0)
                 .consume
         );
+    }
+
+    #[test]
+    fn commands_do_alike_when_they_steer_by_the_same_track() {
+        let p = percept(&[[0.5, 20.0, 0.0, ID_OBSTACLE], [1.0, -40.0, 0.0, ID_TARGET]]);
+        let approach = ActionKind::ApproachTarget { speed: 0.4 };
+        assert_eq!(
+            cmd(approach, None).steers_by(&p),
+            Some(1),
+            "the nearest target"
+        );
+        assert!(cmd(approach, None).does_as(&cmd(approach, Some(1)), &p));
+        assert!(!cmd(approach, Some(0)).does_as(&cmd(approach, Some(1)), &p));
+        let faster = ActionKind::ApproachTarget { speed: 0.5 };
+        assert!(!cmd(approach, None).does_as(&cmd(faster, None), &p));
+        let straight = ActionKind::MoveStraight { speed: 0.3 };
+        assert_eq!(cmd(straight, Some(0)).steers_by(&p), None);
+        assert!(
+            cmd(straight, Some(0)).does_as(&cmd(straight, None), &p),
+            "moving straight steers by no track"
+        );
+        let avoid = ActionKind::AvoidObstacle {
+            speed: 0.1,
+            turn_rate: 30.0,
+        };
+        assert!(cmd(avoid, None).does_as(&cmd(avoid, Some(0)), &p));
+        assert!(!cmd(avoid, None).does_as(&cmd(avoid, Some(1)), &p));
     }
 
     #[test]

@@ -15,9 +15,10 @@
 //! | [`evaluator`] | detection, clearing, equation (2), [`BASELINE`] |
 //! | [`experience`] | the experience pool the learner reads |
 //! | [`rules`], [`control`] | controllers: a compiled rulebase, or scripted ones for tests |
+//! | [`shadow`] | one rulebase drives, another is asked what it would do, decisions tallied |
 //! | [`noise`], [`streams`] | the seeded noise model; random streams keyed by (seed, episode, robot) |
 //! | [`spatial`] | buckets so that sensing and collisions cost what is near, not the team size |
-//! | [`svg`] | drawing an episode |
+//! | [`svg`], [`animation`] | drawing an episode; playing it as an animated SVG |
 //!
 //! Choices (see each module for details):
 //! - A step is 0.1 s (Stage's 10 Hz, [`world::DEFAULT_DT`]); speeds and turn
@@ -48,6 +49,7 @@ pub mod robot;
 pub mod rules;
 pub mod scenario;
 pub mod sensing;
+pub mod shadow;
 pub mod spatial;
 pub mod streams;
 pub mod svg;

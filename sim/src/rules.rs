@@ -125,6 +125,11 @@ impl<'a> RuleController<'a> {
         )
     }
 
+    /// The number of rules of the program.
+    pub fn n_rules(&self) -> usize {
+        self.program.n_rules()
+    }
+
     /// Robot `robot`'s last decision: the rule that fired, its action and
     /// its witness track (`None` if no rule was active).
     pub fn last_decision(&self, robot: usize) -> Option<Decision> {

@@ -1,0 +1,185 @@
+//! Two rulebases compared on the same episodes: each drives the robots in
+//! turn while the other is asked, every robot-step, what it would have done
+//! ([`srm_sim::shadow`]). Besides the rewards, how often they decide alike
+//! in the states each one leads the robots into, and where they do not.
+
+use rayon::prelude::*;
+use srm_runtime::Program;
+use srm_sim::RuleController;
+use srm_sim::shadow::{Shadow, Tally};
+
+use crate::evaluate::Episode;
+use crate::sim_eval::SimEvaluator;
+
+/// A rulebase with the strengths it fires by.
+#[derive(Clone, Copy)]
+pub struct Rules<'a> {
+    pub program: &'a Program,
+    pub strengths: &'a [f64],
+}
+
+/// The episodes one rulebase drove, with the other in its shadow.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Driven {
+    /// The reward of each (scenario, seed) episode, scenario-major: the
+    /// same as the driver's alone.
+    pub rewards: Vec<f64>,
+    /// Its decisions against the shadow's, summed over the episodes.
+    pub tally: Tally,
+}
+
+/// The comparison of rulebases `a` and `b`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// `a` drove, `b` was asked.
+    pub a_drives: Driven,
+    /// `b` drove, `a` was asked.
+    pub b_drives: Driven,
+}
+
+/// Runs every (scenario, seed) episode of `eval` twice, once with each
+/// rulebase driving, in parallel, calling `progress` after each run. The
+/// result does not depend on the number of threads.
+///
+/// # Panics
+/// If a program was not compiled against the simulator's vocabulary (which
+/// [`SimEvaluator`] checks its vocabulary against) or its strengths do not
+/// fit it.
+pub fn compare<'a>(
+    eval: &SimEvaluator,
+    a: Rules<'a>,
+    b: Rules<'a>,
+    seeds: &[u64],
+    progress: &(dyn Fn() + Sync),
+) -> Comparison {
+    let episodes: Vec<Episode> = (0..eval.n_scenarios())
+        .flat_map(|scenario| seeds.iter().map(move |&key| Episode { scenario, key }))
+        .collect();
+    let drive = |driver: Rules<'a>, shadow: Rules<'a>| {
+        let runs: Vec<(f64, Tally)> = episodes
+            .par_iter()
+            .map(|&e| {
+                let mut world = eval.world(e);
+                let robots = world.robots().len();
+                let controller = |r: Rules<'a>| {
+                    RuleController::new(r.program, r.strengths, robots)
+                        .expect("a program of the simulator's vocabulary")
+                };
+                let mut shadowed = Shadow::new(controller(driver), controller(shadow));
+                let reward = world.run_episode(&mut shadowed).reward;
+                progress();
+                (reward, shadowed.tally)
+            })
+            .collect();
+        let empty = Tally::new(driver.program.n_rules(), shadow.program.n_rules());
+        Driven {
+            rewards: runs.iter().map(|r| r.0).collect(),
+            tally: runs.iter().fold(empty, |sum, r| sum.add(&r.1)),
+        }
+    };
+    Comparison {
+        a_drives: drive(a, b),
+        b_drives: drive(b, a),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assess::rewards;
+    use srm_compiler::check::{check_source, standard_vocabulary};
+    use srm_compiler::lower::lower;
+
+    fn program(src: &str) -> Program {
+        let (_, checked) = check_source(src, &|p| Err(format!("no file {p}")));
+        assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+        lower(&checked.rules, &checked.vocab)
+    }
+
+    const APPROACH: &str = "
+RULE Consume (strength = 0.9) IF Target_in_gripper = true THEN Action = ConsumeTarget
+RULE Approach (strength = 0.5) IF EXIST (Identity = Target) THEN Action = ApproachTarget (Speed = 0.4)
+RULE Avoid (strength = 0.3) IF EXIST (Range < 0.8) THEN Action = AvoidObstacle (Speed = 0.1, Turn_rate = 30)
+RULE Wander (strength = 0.1) THEN Action = MoveStraight (Speed = 0.5)
+";
+
+    /// `APPROACH` without approaching, renamed and reordered.
+    const NO_APPROACH: &str = "
+RULE Roam (strength = 0.1) THEN Action = MoveStraight (Speed = 0.5)
+RULE Dodge (strength = 0.3) IF EXIST (Range < 0.8) THEN Action = AvoidObstacle (Speed = 0.1, Turn_rate = 30)
+RULE Consume (strength = 0.9) IF Target_in_gripper = true THEN Action = ConsumeTarget
+";
+
+    fn evaluator() -> SimEvaluator {
+        let vocab = standard_vocabulary();
+        SimEvaluator::for_setup("1", Some(&[0, 3]), None, 7, &vocab).unwrap()
+    }
+
+    fn rules(p: &Program) -> Rules<'_> {
+        Rules {
+            program: p,
+            strengths: p.strengths(),
+        }
+    }
+
+    #[test]
+    fn a_rulebase_decides_like_itself_and_rewards_are_the_drivers() {
+        let eval = evaluator();
+        let p = program(APPROACH);
+        let c = compare(&eval, rules(&p), rules(&p), &[1, 2], &|| {});
+        let (alone, _) = rewards(&eval, 2, &p, p.strengths(), &[1, 2], &|| {});
+        assert_eq!(c.a_drives.rewards, alone);
+        assert_eq!(c.a_drives, c.b_drives);
+        let t = &c.a_drives.tally;
+        assert_eq!(t.same, t.steps);
+        assert!(t.steps >= 2 * 2 * 10, "{} robot-steps", t.steps);
+        assert!(t.differences().is_empty());
+    }
+
+    #[test]
+    fn differences_name_the_rules_and_rewards_each_drivers() {
+        let eval = evaluator();
+        let (p, q) = (program(APPROACH), program(NO_APPROACH));
+        let c = compare(&eval, rules(&p), rules(&q), &[1], &|| {});
+        assert_eq!(
+            c.a_drives.rewards,
+            rewards(&eval, 2, &p, p.strengths(), &[1], &|| {}).0
+        );
+        assert_eq!(
+            c.b_drives.rewards,
+            rewards(&eval, 2, &q, q.strengths(), &[1], &|| {}).0
+        );
+        let t = &c.a_drives.tally;
+        assert!(t.same > 0 && t.same < t.steps, "{} of {}", t.same, t.steps);
+        let differences = t.differences();
+        assert_eq!(
+            differences.iter().map(|d| d.steps).sum::<u64>(),
+            t.steps - t.same
+        );
+        // Only approaching differs: where `APPROACH` approaches, the other
+        // dodges or roams (its rules 1 and 0).
+        for d in &differences {
+            assert_eq!(d.driver, Some(1), "{d:?}");
+            assert!(matches!(d.shadow, Some(0 | 1)), "{d:?}");
+        }
+        // Where the other drives, `APPROACH` would approach instead.
+        for d in c.b_drives.tally.differences() {
+            assert!(matches!(d.driver, Some(0 | 1)), "{d:?}");
+            assert_eq!(d.shadow, Some(1), "{d:?}");
+        }
+    }
+
+    #[test]
+    fn the_comparison_does_not_depend_on_the_threads() {
+        let eval = evaluator();
+        let (p, q) = (program(APPROACH), program(NO_APPROACH));
+        let run = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| compare(&eval, rules(&p), rules(&q), &[1, 2], &|| {}))
+        };
+        assert_eq!(run(1), run(3));
+    }
+}
