@@ -74,7 +74,10 @@ pub fn compare<'a>(
         let empty = Tally::new(driver.program.n_rules(), shadow.program.n_rules());
         Driven {
             rewards: runs.iter().map(|r| r.0).collect(),
-            tally: runs.iter().fold(empty, |sum, r| sum.add(&r.1)),
+            tally: runs.iter().fold(empty, |mut sum, r| {
+                sum.merge(&r.1);
+                sum
+            }),
         }
     };
     Comparison {

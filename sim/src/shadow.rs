@@ -64,11 +64,11 @@ impl Tally {
         }
     }
 
-    /// The sum of two tallies of the same rulebases.
+    /// Adds `other`, a tally of the same rulebases, to this one.
     ///
     /// # Panics
-    /// If they are of rulebases of other sizes.
-    pub fn add(mut self, other: &Tally) -> Tally {
+    /// If it is of rulebases of other sizes.
+    pub fn merge(&mut self, other: &Tally) {
         assert_eq!(
             (self.driver_rules, self.shadow_rules),
             (other.driver_rules, other.shadow_rules),
@@ -80,7 +80,6 @@ impl Tally {
             .iter_mut()
             .zip(&other.differ)
             .for_each(|(a, b)| *a += b);
-        self
     }
 
     /// The pairs of rules that differed, most robot-steps first (ties by
@@ -157,7 +156,8 @@ mod tests {
         a.count(None, Some(0), false);
         let mut b = Tally::new(2, 1);
         b.count(Some(1), None, false);
-        let sum = a.add(&b);
+        let mut sum = a;
+        sum.merge(&b);
         assert_eq!((sum.steps, sum.same), (4, 1));
         assert_eq!(
             sum.differences(),
