@@ -23,15 +23,14 @@ pub struct RuleDiff {
 }
 
 impl RuleDiff {
-    /// Pairs `new`'s rules with `old`'s: first alike rules of the same name,
-    /// then alike rules of other names (a rename, strongest first on both
-    /// sides), then the remaining rules
-    /// of the same name (a change); what is left was removed or added. Rules
-    /// are alike as [`CheckedRule::alike`] proves it, so two conditions that
-    /// hold in the same states but cannot be proved to count as a change.
+    /// Pairs `new`'s rules with `old`'s: first by name (alike, or else
+    /// changed), then the rest by logic (renamed: alike rules of other
+    /// names); what is left was removed or added. Rules are alike as
+    /// [`CheckedRule::alike`] proves it, so two conditions that hold in the
+    /// same states but cannot be proved to count as a change.
     pub fn of(old: &[CheckedRule], new: &[CheckedRule]) -> RuleDiff {
-        let mut old_of: Vec<Option<usize>> = vec![None; new.len()];
-        let mut taken = vec![false; old.len()];
+        let mut p = Pairing::new(old.len(), new.len());
+        let mut changed: Vec<Option<usize>> = vec![None; new.len()];
         let by_name: HashMap<&str, usize> = old
             .iter()
             .enumerate()
@@ -40,66 +39,27 @@ impl RuleDiff {
             .collect();
         for (j, b) in new.iter().enumerate() {
             if let Some(&i) = by_name.get(b.name.as_str())
-                && !taken[i]
-                && old[i].alike(b)
+                && !p.taken[i]
             {
-                old_of[j] = Some(i);
-                taken[i] = true;
+                p.taken[i] = true;
+                if old[i].alike(b) {
+                    p.old_of[j] = Some(i);
+                } else {
+                    changed[j] = Some(i);
+                }
             }
         }
-        // Renames, strongest first on both sides: of rules alike among
-        // themselves, the k-th strongest new one gets the k-th strongest old
-        // one, so that a map of the strengths keeping their order is seen
-        // as one.
-        let mut by_call: HashMap<(usize, Vec<u64>), Vec<usize>> = HashMap::new();
-        for i in strongest_first(old) {
-            by_call.entry(old[i].call_key()).or_default().push(i);
-        }
-        for j in strongest_first(new) {
-            let b = &new[j];
-            if old_of[j].is_some() {
-                continue;
-            }
-            let candidates = by_call.get(&b.call_key()).map_or(&[][..], Vec::as_slice);
-            if let Some(&i) = candidates.iter().find(|&&i| !taken[i] && old[i].alike(b)) {
-                old_of[j] = Some(i);
-                taken[i] = true;
-            }
-        }
+        p.pair_alike(old, new, &changed);
         let mut diff = RuleDiff::default();
-        for (j, b) in new.iter().enumerate() {
-            match old_of[j] {
-                Some(i) => diff.alike.push((i, j)),
-                None => match by_name.get(b.name.as_str()) {
-                    Some(&i) if !taken[i] => {
-                        taken[i] = true;
-                        diff.changed.push((i, j));
-                    }
-                    _ => diff.added.push(j),
-                },
+        for (j, (&alike, &changed)) in p.old_of.iter().zip(&changed).enumerate() {
+            match (alike, changed) {
+                (Some(i), _) => diff.alike.push((i, j)),
+                (None, Some(i)) => diff.changed.push((i, j)),
+                (None, None) => diff.added.push(j),
             }
         }
-        diff.removed = (0..old.len()).filter(|&i| !taken[i]).collect();
+        diff.removed = (0..old.len()).filter(|&i| !p.taken[i]).collect();
         diff
-    }
-
-    /// Whether the two rulebases choose among the same actions in every
-    /// state: every rule has an alike counterpart, and the strengths of
-    /// those pairs are in the same order with the same ties (the engine
-    /// fires the strongest active rule and draws among equals, so only the
-    /// order matters). Names may differ.
-    pub fn decides_alike(&self, old: &[CheckedRule], new: &[CheckedRule]) -> bool {
-        if !self.changed.is_empty() || !self.removed.is_empty() || !self.added.is_empty() {
-            return false;
-        }
-        let order = |rules: &[CheckedRule], x: usize, y: usize| {
-            rules[x].strength.total_cmp(&rules[y].strength)
-        };
-        self.alike.iter().enumerate().all(|(k, &(i, j))| {
-            self.alike[k + 1..]
-                .iter()
-                .all(|&(i2, j2)| order(old, i, i2) == order(new, j, j2))
-        })
     }
 
     /// The alike pairs whose strengths differ.
@@ -112,6 +72,81 @@ impl RuleDiff {
             .iter()
             .copied()
             .filter(|&(i, j)| old[i].strength.total_cmp(&new[j].strength) != Ordering::Equal)
+    }
+}
+
+/// Whether two rulebases choose among the same actions in every state:
+/// each rule has an alike counterpart, whatever its name, and the strengths
+/// of those pairs are in the same order with the same ties (the engine fires
+/// the strongest active rule and draws among equals, so only the order
+/// matters). A sufficient test: rules alike but not provably so make it
+/// `false`.
+pub fn decide_alike(old: &[CheckedRule], new: &[CheckedRule]) -> bool {
+    if old.len() != new.len() {
+        return false;
+    }
+    let mut p = Pairing::new(old.len(), new.len());
+    p.pair_alike(old, new, &vec![None; new.len()]);
+    let pairs: Option<Vec<(usize, usize)>> = p
+        .old_of
+        .iter()
+        .enumerate()
+        .map(|(j, i)| i.map(|i| (i, j)))
+        .collect();
+    let Some(pairs) = pairs else {
+        return false;
+    };
+    let order =
+        |rules: &[CheckedRule], x: usize, y: usize| rules[x].strength.total_cmp(&rules[y].strength);
+    pairs.iter().enumerate().all(|(k, &(i, j))| {
+        pairs[k + 1..]
+            .iter()
+            .all(|&(i2, j2)| order(old, i, i2) == order(new, j, j2))
+    })
+}
+
+/// New rules paired with old ones, as far as it has gone.
+struct Pairing {
+    /// Per new rule, its alike old counterpart.
+    old_of: Vec<Option<usize>>,
+    /// Per old rule, whether it is paired (or changed into a new one).
+    taken: Vec<bool>,
+}
+
+impl Pairing {
+    fn new(old: usize, new: usize) -> Pairing {
+        Pairing {
+            old_of: vec![None; new],
+            taken: vec![false; old],
+        }
+    }
+
+    /// Pairs the new rules still free (and not in `changed`) with free old
+    /// rules alike to them, strongest first on both sides: of rules alike
+    /// among themselves, the k-th strongest new one gets the k-th strongest
+    /// old one, so that a map of the strengths keeping their order is seen
+    /// as one.
+    fn pair_alike(&mut self, old: &[CheckedRule], new: &[CheckedRule], changed: &[Option<usize>]) {
+        let mut by_call: HashMap<(usize, Vec<u64>), Vec<usize>> = HashMap::new();
+        for i in strongest_first(old) {
+            if !self.taken[i] {
+                by_call.entry(old[i].call_key()).or_default().push(i);
+            }
+        }
+        for j in strongest_first(new) {
+            if self.old_of[j].is_some() || changed[j].is_some() {
+                continue;
+            }
+            let b = &new[j];
+            let candidates = by_call.get(&b.call_key()).map_or(&[][..], Vec::as_slice);
+            if let Some(&i) = candidates
+                .iter()
+                .find(|&&i| !self.taken[i] && old[i].alike(b))
+            {
+                self.old_of[j] = Some(i);
+                self.taken[i] = true;
+            }
+        }
     }
 }
 
@@ -159,7 +194,7 @@ RULE Keep (strength = 0.95) IF Target_in_gripper = true THEN Action = ConsumeTar
             d.restrengthened(&old, &new).collect::<Vec<_>>(),
             [(1, 2), (0, 3)]
         );
-        assert!(!d.decides_alike(&old, &new));
+        assert!(!decide_alike(&old, &new));
     }
 
     #[test]
@@ -177,6 +212,30 @@ RULE Keep (strength = 0.95) IF Target_in_gripper = true THEN Action = ConsumeTar
     }
 
     #[test]
+    fn a_name_pairs_before_logic_but_the_verdict_is_blind_to_names() {
+        let old = rules(
+            "RULE A (strength = 0.5) IF Target_in_gripper = true THEN Action = ConsumeTarget
+             RULE B (strength = 0.4) IF EXIST (Identity = Target) THEN Action = ApproachTarget (Speed = 0.4)",
+        );
+        // `B` pruned down to what `A` was: `B` changed, `A` removed.
+        let pruned = rules(
+            "RULE B (strength = 0.4) IF Target_in_gripper = true THEN Action = ConsumeTarget",
+        );
+        let d = RuleDiff::of(&old, &pruned);
+        assert_eq!(
+            (d.alike.len(), &d.changed[..], &d.removed[..]),
+            (0, &[(1, 0)][..], &[0][..])
+        );
+        // Names swapped: both changed under their names, yet they decide alike.
+        let swapped = rules(
+            "RULE B (strength = 0.5) IF Target_in_gripper = true THEN Action = ConsumeTarget
+             RULE A (strength = 0.4) IF EXIST (Identity = Target) THEN Action = ApproachTarget (Speed = 0.4)",
+        );
+        assert_eq!(RuleDiff::of(&old, &swapped).changed, [(1, 0), (0, 1)]);
+        assert!(decide_alike(&old, &swapped));
+    }
+
+    #[test]
     fn only_the_order_of_strengths_decides() {
         let old = rules(
             "RULE A (strength = 0.5) IF Target_in_gripper = true THEN Action = ConsumeTarget
@@ -189,7 +248,7 @@ RULE Keep (strength = 0.95) IF Target_in_gripper = true THEN Action = ConsumeTar
              RULE B (strength = 0.25) IF EXIST (Identity = Target) THEN Action = ApproachTarget (Speed = 0.4)",
         );
         let d = RuleDiff::of(&old, &same_order);
-        assert!(d.decides_alike(&old, &same_order), "{d:?}");
+        assert!(decide_alike(&old, &same_order), "{d:?}");
         let tie_broken = same_order
             .iter()
             .cloned()
@@ -200,7 +259,7 @@ RULE Keep (strength = 0.95) IF Target_in_gripper = true THEN Action = ConsumeTar
                 r
             })
             .collect::<Vec<_>>();
-        assert!(!RuleDiff::of(&old, &tie_broken).decides_alike(&old, &tie_broken));
+        assert!(!decide_alike(&old, &tie_broken));
         let swapped = same_order
             .iter()
             .cloned()
@@ -211,7 +270,7 @@ RULE Keep (strength = 0.95) IF Target_in_gripper = true THEN Action = ConsumeTar
                 r
             })
             .collect::<Vec<_>>();
-        assert!(!RuleDiff::of(&old, &swapped).decides_alike(&old, &swapped));
+        assert!(!decide_alike(&old, &swapped));
     }
 
     #[test]
@@ -219,7 +278,7 @@ RULE Keep (strength = 0.95) IF Target_in_gripper = true THEN Action = ConsumeTar
         let old = rules(OLD);
         let d = RuleDiff::of(&old, &old);
         assert_eq!(d.alike, [(0, 0), (1, 1), (2, 2), (3, 3)]);
-        assert!(d.decides_alike(&old, &old));
+        assert!(decide_alike(&old, &old));
         assert_eq!(d.restrengthened(&old, &old).count(), 0);
     }
 }

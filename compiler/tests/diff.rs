@@ -1,6 +1,8 @@
-//! `RuleDiff` on random type-correct rulebases and edits of them: every rule
-//! lands in exactly one class, the classes count the edits made, and when
-//! the diff says two rulebases decide alike the engine offers the same
+//! `RuleDiff` on random type-correct rulebases and edits of them (shuffled,
+//! renamed, names passed round, rules dropped and added, strengths mapped):
+//! every rule lands in exactly one class, the classes count the edits made,
+//! an edit keeping every rule and the strengths' order decides alike, and
+//! when `decide_alike` says two rulebases decide alike the engine offers the same
 //! choices (actions, parameters and witness tracks of the strongest active
 //! rules) in random percepts.
 
@@ -16,7 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use srm_compiler::ast::Rule;
 use srm_compiler::check::{check_rule, standard_vocabulary};
 use srm_compiler::cond::CheckedRule;
-use srm_compiler::diff::RuleDiff;
+use srm_compiler::diff::{RuleDiff, decide_alike};
 use srm_compiler::lower::lower;
 use srm_compiler::vocab::Vocabulary;
 use srm_runtime::{Percept, Program, Scratch, match_rules, witness};
@@ -28,6 +30,8 @@ struct Edit {
     added: usize,
     /// The strengths went through a map that keeps their order and ties.
     order_kept: bool,
+    /// The names were passed round among the rules.
+    names_rotated: bool,
 }
 
 fn checked(rules: &[Rule], vocab: &Vocabulary) -> Vec<CheckedRule> {
@@ -55,6 +59,14 @@ fn edit(rng: &mut ChaCha8Rng, vocab: &Vocabulary, old: &[Rule]) -> (Vec<Rule>, E
             r.name.name.push_str("_renamed");
         }
         r.strength.value = 0.25 + r.strength.value / 2.0;
+    }
+    if new.len() > 1 && rng.random_bool(0.2) {
+        let first = new[0].name.clone();
+        for k in 1..new.len() {
+            new[k - 1].name = new[k].name.clone();
+        }
+        new.last_mut().unwrap().name = first;
+        e.names_rotated = true;
     }
     if rng.random_bool(0.5) {
         e.added = rng.random_range(1..=4);
@@ -117,16 +129,18 @@ fn run(seed: u64, n_rules: usize) -> Result<bool, TestCaseError> {
         sorted(news.chain(d.added.iter().copied()).collect()),
         (0..new.len()).collect::<Vec<_>>()
     );
-    prop_assert!(d.changed.is_empty(), "no rule was changed under its name");
-    // An added random rule may be alike to a dropped one; never to more.
-    prop_assert!(d.alike.len() >= old.len() - e.dropped);
-    prop_assert!(d.alike.len() <= old.len() - e.dropped + e.added);
-    prop_assert_eq!(d.removed.len() + d.alike.len(), old.len());
+    if !e.names_rotated {
+        prop_assert!(d.changed.is_empty(), "no rule was changed under its name");
+        // An added random rule may be alike to a dropped one; never to more.
+        prop_assert!(d.alike.len() >= old.len() - e.dropped);
+        prop_assert!(d.alike.len() <= old.len() - e.dropped + e.added);
+        prop_assert_eq!(d.removed.len() + d.alike.len(), old.len());
+    }
     if e.dropped == 0 && e.added == 0 && e.order_kept {
-        prop_assert!(d.decides_alike(&old, &new), "{:?}", d);
+        prop_assert!(decide_alike(&old, &new), "{:?}", d);
     }
 
-    let alike = d.decides_alike(&old, &new);
+    let alike = decide_alike(&old, &new);
     if alike {
         let (p, q) = (lower(&old, &vocab), lower(&new, &vocab));
         let (mut sp, mut sq) = (Scratch::new(&p), Scratch::new(&q));

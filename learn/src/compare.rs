@@ -18,6 +18,16 @@ pub struct Rules<'a> {
     pub strengths: &'a [f64],
 }
 
+impl<'a> Rules<'a> {
+    /// A program firing by the strengths it was compiled with.
+    pub fn of(program: &'a Program) -> Rules<'a> {
+        Rules {
+            program,
+            strengths: program.strengths(),
+        }
+    }
+}
+
 /// The episodes one rulebase drove, with the other in its shadow.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Driven {
@@ -118,18 +128,11 @@ RULE Consume (strength = 0.9) IF Target_in_gripper = true THEN Action = ConsumeT
         SimEvaluator::for_setup("1", Some(&[0, 3]), None, 7, &vocab).unwrap()
     }
 
-    fn rules(p: &Program) -> Rules<'_> {
-        Rules {
-            program: p,
-            strengths: p.strengths(),
-        }
-    }
-
     #[test]
     fn a_rulebase_decides_like_itself_and_rewards_are_the_drivers() {
         let eval = evaluator();
         let p = program(APPROACH);
-        let c = compare(&eval, rules(&p), rules(&p), &[1, 2], &|| {});
+        let c = compare(&eval, Rules::of(&p), Rules::of(&p), &[1, 2], &|| {});
         let (alone, _) = rewards(&eval, 2, &p, p.strengths(), &[1, 2], &|| {});
         assert_eq!(c.a_drives.rewards, alone);
         assert_eq!(c.a_drives, c.b_drives);
@@ -143,7 +146,7 @@ RULE Consume (strength = 0.9) IF Target_in_gripper = true THEN Action = ConsumeT
     fn differences_name_the_rules_and_rewards_each_drivers() {
         let eval = evaluator();
         let (p, q) = (program(APPROACH), program(NO_APPROACH));
-        let c = compare(&eval, rules(&p), rules(&q), &[1], &|| {});
+        let c = compare(&eval, Rules::of(&p), Rules::of(&q), &[1], &|| {});
         assert_eq!(
             c.a_drives.rewards,
             rewards(&eval, 2, &p, p.strengths(), &[1], &|| {}).0
@@ -181,7 +184,7 @@ RULE Consume (strength = 0.9) IF Target_in_gripper = true THEN Action = ConsumeT
                 .num_threads(threads)
                 .build()
                 .unwrap()
-                .install(|| compare(&eval, rules(&p), rules(&q), &[1, 2], &|| {}))
+                .install(|| compare(&eval, Rules::of(&p), Rules::of(&q), &[1, 2], &|| {}))
         };
         assert_eq!(run(1), run(3));
     }

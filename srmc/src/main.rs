@@ -35,6 +35,8 @@ enum Command {
     Check(cmd::check::Args),
     /// Print the completion script of a shell (bash, zsh, fish, elvish, powershell) for srmc.
     Completions(cmd::completions::Args),
+    /// Compare two rulebases: rules alike, changed, removed and added; with --setup, how often they decide alike on the simulated robots.
+    Diff(cmd::diff::Args),
     /// Print a compiled program (`.srmb`) as a table, after validating it.
     Disasm(cmd::disasm::Args),
     /// Score rulebases on a Table 1 setup: mean ± std of equation (2); several are compared with the first on the same episodes.
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Command::Build(args) => cmd::build::run(args),
         Command::Check(args) => cmd::check::run(args),
         Command::Completions(args) => cmd::completions::run(args, &mut Cli::command()),
+        Command::Diff(args) => cmd::diff::run(args),
         Command::Disasm(args) => cmd::disasm::run(args),
         Command::Assess(args) => cmd::assess::run(args),
         Command::Evolve(args) => cmd::evolve::run(args),

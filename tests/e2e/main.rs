@@ -5,6 +5,7 @@ mod assess;
 mod build;
 mod check;
 mod completions;
+mod diff;
 mod disasm;
 mod evolve;
 mod evolve_runs;

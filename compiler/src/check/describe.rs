@@ -1,7 +1,7 @@
-//! Types, numbers and normal-form tests as diagnostics show them.
+//! Types, numbers, normal-form tests and actions as diagnostics show them.
 
-use crate::cond::{Conj, Interval, ValueSet};
-use crate::vocab::{Feature, FeatureType};
+use crate::cond::{CheckedRule, Conj, Interval, ValueSet};
+use crate::vocab::{Feature, FeatureType, Vocabulary};
 
 /// A number as a user would write it: `4`, `0.7`, `-15`, `1e300`.
 pub fn num(v: f64) -> String {
@@ -102,6 +102,24 @@ pub fn conj(c: &Conj, features: &[Feature]) -> String {
         })
         .collect::<Vec<_>>()
         .join(" AND ")
+}
+
+/// A rule's action with its arguments, as written:
+/// `TurnLeft (Speed = 0, Turn_rate = 30)`.
+pub fn call(r: &CheckedRule, vocab: &Vocabulary) -> String {
+    let Some(a) = vocab.actions.get(r.action) else {
+        return format!("action #{}", r.action);
+    };
+    if a.params.is_empty() {
+        return a.name.clone();
+    }
+    let args: Vec<String> = a
+        .params
+        .iter()
+        .zip(&r.params)
+        .map(|(p, v)| format!("{} = {}", p.name, num(*v)))
+        .collect();
+    format!("{} ({})", a.name, args.join(", "))
 }
 
 #[cfg(test)]

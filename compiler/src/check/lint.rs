@@ -43,23 +43,6 @@ impl Shape {
     }
 }
 
-/// `TurnLeft (Speed = 0, Turn_rate = 30)`.
-fn call(r: &CheckedRule, vocab: &Vocabulary) -> String {
-    let Some(a) = vocab.actions.get(r.action) else {
-        return format!("action #{}", r.action);
-    };
-    if a.params.is_empty() {
-        return a.name.clone();
-    }
-    let args: Vec<String> = a
-        .params
-        .iter()
-        .zip(&r.params)
-        .map(|(p, v)| format!("{} = {}", p.name, describe::num(*v)))
-        .collect();
-    format!("{} ({})", a.name, args.join(", "))
-}
-
 /// Warnings about `rules` as a whole, in rule order: W403 for a rule that
 /// repeats an earlier one, W404 for a rule that never fires because a rule
 /// of strictly higher strength holds whenever it holds (the strongest such
@@ -91,7 +74,10 @@ pub fn lint(rules: &[CheckedRule], vocab: &Vocabulary) -> Vec<Diagnostic> {
                 .primary(b.name_span.clone(), "this rule")
                 .secondary(
                     a.name_span.clone(),
-                    format!("has the same condition and action, {}", call(a, vocab)),
+                    format!(
+                        "has the same condition and action, {}",
+                        describe::call(a, vocab)
+                    ),
                 )
                 .help("delete one of the two"),
             );

@@ -7,6 +7,7 @@ pub mod assess;
 pub mod build;
 pub mod check;
 pub mod completions;
+pub mod diff;
 pub mod disasm;
 pub mod evolve;
 pub mod experiment;

@@ -224,7 +224,7 @@ fn usage_table(file: &str, program: &Program, usage: &Usage, episodes: usize) ->
 /// The rewards of several rulebases (`all[i]`, scenario-major, `per`
 /// seeds per scenario) side by side: per scenario, then in all, then each
 /// against the first.
-fn comparison(files: &[String], all: &[Vec<f64>], per: usize) -> String {
+pub fn comparison(files: &[String], all: &[Vec<f64>], per: usize) -> String {
     let means: Vec<Vec<f64>> = all.iter().map(|r| scenario_means(r, per)).collect();
     let summaries: Vec<String> = all.iter().map(|r| Summary::of(r).to_string()).collect();
     let width = files

@@ -1,0 +1,237 @@
+//! `srmc diff`: the rule-by-rule report of an edit of the a priori rules
+//! (snapshot), the verdict and `--exit-code`, the simulated comparison
+//! (each rulebase's rewards as `srmc assess` gives them, the same whatever
+//! the thread count), and bad input.
+
+use crate::util::{code, srmc, stderr, stdout, temp_dir};
+
+/// `stdlib/apriori.srm` edited: `AvoidNearWall` loses a test, `UnstallTurn`
+/// is gone, `ConsumeInGripper` is renamed, `Wander` is weaker, `Spin` is new.
+const EDITED: &str = "USE Pioneer3AT
+RULE Consume (strength = 0.95) IF Target_in_gripper = true THEN Action = ConsumeTarget
+RULE AvoidNearWall (strength = 0.85)
+IF EXIST (Range < 0.6 AND Identity = Obstacle) THEN Action = AvoidObstacle (Speed = 0, Turn_rate = 30)
+RULE AvoidNearRobot (strength = 0.8)
+IF EXIST (Bearing = [-30, 30] AND Range < 1 AND Identity = Robot) THEN Action = AvoidObstacle (Speed = 0.1, Turn_rate = 30)
+RULE ApproachSeenTarget (strength = 0.75) IF EXIST (Identity = Target) THEN Action = ApproachTarget (Speed = 0.5)
+RULE GoThroughDoorway (strength = 0.6)
+IF EXIST (Range < 3 AND Bearing = [-60, 60] AND Identity = Opening) THEN Action = ApproachOpening (Speed = 0.6)
+RULE TurnBeforeWall (strength = 0.5)
+IF EXIST (Range < 1.2 AND Bearing = [-20, 20] AND Identity = Obstacle) THEN Action = TurnRight (Speed = 0.2, Turn_rate = 30)
+RULE Wander (strength = 0.05) THEN Action = MoveStraight (Speed = 0.7)
+RULE Spin (strength = 0.2) IF Stall = true THEN Action = TurnLeft (Speed = 0, Turn_rate = 30)
+";
+
+#[test]
+fn the_report_names_each_change_rule_by_rule() {
+    let o = srmc(
+        &["diff", "stdlib/apriori.srm", "-", "--exit-code"],
+        Some(EDITED),
+    );
+    assert_eq!(code(&o), 1, "they differ: {}", stderr(&o));
+    assert_eq!(stderr(&o), "");
+    insta::assert_snapshot!(stdout(&o));
+}
+
+#[test]
+fn renames_and_strengths_in_the_same_order_decide_alike() {
+    let apriori = std::fs::read_to_string(crate::util::root().join("stdlib/apriori.srm")).unwrap();
+    let same = srmc(
+        &[
+            "diff",
+            "stdlib/apriori.srm",
+            "stdlib/apriori.srm",
+            "--exit-code",
+        ],
+        None,
+    );
+    assert_eq!(code(&same), 0, "{}", stderr(&same));
+    assert!(
+        stdout(&same).contains("8 alike, 0 changed, 0 removed, 0 added\nThey choose among the same actions in every state.\n"),
+        "{}",
+        stdout(&same)
+    );
+    // Halved strengths keep the order; a renamed rule is the same rule.
+    let mut halved = apriori.replace("RULE Wander", "RULE Roam");
+    for s in ["0.95", "0.9", "0.85", "0.8", "0.75", "0.6", "0.5", "0.1"] {
+        let half = s.parse::<f64>().unwrap() / 2.0;
+        halved = halved.replace(
+            &format!("(strength = {s})"),
+            &format!("(strength = {half})"),
+        );
+    }
+    let o = srmc(
+        &["diff", "stdlib/apriori.srm", "-", "--exit-code"],
+        Some(&halved),
+    );
+    let out = stdout(&o);
+    assert_eq!(code(&o), 0, "{out}{}", stderr(&o));
+    assert!(
+        out.contains("8 alike (1 renamed, 8 of another strength)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("They choose among the same actions in every state."),
+        "{out}"
+    );
+    assert!(
+        out.contains("  Wander -> Roam  strength 0.1 -> 0.05\n"),
+        "{out}"
+    );
+    // `Wander` above `TurnBeforeWall`: the same rules in another order.
+    let swapped = apriori.replace(
+        "RULE Wander (strength = 0.1)",
+        "RULE Wander (strength = 0.55)",
+    );
+    let o = srmc(
+        &["diff", "stdlib/apriori.srm", "-", "--exit-code"],
+        Some(&swapped),
+    );
+    assert_eq!(code(&o), 1, "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains(
+            "Every rule has an alike counterpart, but their strengths are in another order"
+        ),
+        "{}",
+        stdout(&o)
+    );
+    // Without --exit-code a difference is no failure.
+    let o = srmc(&["diff", "stdlib/apriori.srm", "-"], Some(&swapped));
+    assert_eq!(code(&o), 0);
+}
+
+/// `srmc diff ... --setup 6 --seeds 1` with `threads` threads.
+fn simulated(new: &str, threads: &str) -> String {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_srmc"))
+        .args([
+            "diff",
+            "stdlib/apriori.srm",
+            new,
+            "--setup",
+            "6",
+            "--seeds",
+            "1",
+        ])
+        .current_dir(crate::util::root())
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .unwrap();
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    stdout(&o)
+}
+
+/// The reward column of a file's row in an `assess` table.
+fn reward_of(out: &str, file: &str) -> String {
+    let row = out
+        .lines()
+        .find(|l| l.starts_with(&format!("{file} ")))
+        .unwrap_or_else(|| panic!("no row of {file} in\n{out}"));
+    row[file.len()..]
+        .split_whitespace()
+        .take(5)
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+#[test]
+fn the_simulated_comparison_runs_each_rulebase_as_assess_does() {
+    let dir = temp_dir("diff-simulated");
+    let edited = dir.join("edited.srm");
+    std::fs::write(&edited, EDITED).unwrap();
+    let edited = edited.to_str().unwrap();
+    let out = simulated(edited, "2");
+    assert_eq!(
+        out,
+        simulated(edited, "1"),
+        "the same whatever the thread count"
+    );
+    let o = srmc(
+        &[
+            "assess",
+            "stdlib/apriori.srm",
+            edited,
+            "--setup",
+            "6",
+            "--seeds",
+            "1",
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let assessed = stdout(&o);
+    for file in ["stdlib/apriori.srm", edited] {
+        assert_eq!(reward_of(&out, file), reward_of(&assessed, file), "{out}");
+    }
+    // Where `AvoidNearWall` has lost its bearing test, it fires at walls
+    // beside the robot, where the a priori rules would do something else.
+    let shares: Vec<&str> = out
+        .lines()
+        .filter(|l| l.starts_with("where the "))
+        .collect();
+    assert_eq!(shares.len(), 2, "{out}");
+    assert!(
+        shares[0].starts_with("where the old rules drive, the new would do otherwise in "),
+        "{out}"
+    );
+    assert!(!shares[0].contains(" in 0 of "), "{out}");
+    let beside = out
+        .lines()
+        .skip_while(|l| !l.starts_with("where the new"))
+        .find(|l| l.contains("AvoidNearWall: AvoidObstacle (Speed = 0, Turn_rate = 30)"));
+    assert!(beside.is_some(), "{out}");
+    // A rulebase against itself never differs, and scores the same.
+    let itself = simulated("stdlib/apriori.srm", "2");
+    assert!(
+        itself.contains("the new would do otherwise in 0 of "),
+        "{itself}"
+    );
+    assert!(itself.contains(": +0.000 ("), "{itself}");
+}
+
+#[test]
+fn bad_input_is_refused_clearly() {
+    let o = srmc(&["diff", "-", "-"], Some(""));
+    assert_eq!(
+        (code(&o), stderr(&o).as_str()),
+        (2, "error: standard input (`-`) can be read only once\n")
+    );
+    let o = srmc(
+        &["diff", "stdlib/apriori.srm", "-"],
+        Some("RULE A (strength = 2) THEN Action = Fly\n"),
+    );
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    assert!(err.contains("error: `<stdin>` has 2 errors"), "{err}");
+    assert_eq!(stdout(&o), "", "nothing is compared");
+    let own = "SENSOR Light : real [0, 1]\nACTION Beep\nRULE B (strength = 0.5) IF Light > 0.5 THEN Action = Beep\n";
+    let o = srmc(&["diff", "stdlib/apriori.srm", "-"], Some(own));
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("are over different vocabularies"),
+        "{}",
+        stderr(&o)
+    );
+    // Rules of a vocabulary of their own compare, but cannot drive the
+    // simulated robots.
+    let dir = temp_dir("diff-own");
+    let file = dir.join("own.srm");
+    std::fs::write(&file, own).unwrap();
+    let file = file.to_str().unwrap();
+    let o = srmc(&["diff", file, "-", "--exit-code"], Some(own));
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let o = srmc(&["diff", file, "-", "--setup", "1"], Some(own));
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("[E805]"), "{}", stderr(&o));
+    let o = srmc(
+        &[
+            "diff",
+            "stdlib/apriori.srm",
+            "stdlib/apriori.srm",
+            "--seeds",
+            "3",
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 2, "--seeds needs --setup");
+    assert!(stderr(&o).contains("--setup"), "{}", stderr(&o));
+}
