@@ -236,6 +236,21 @@ RULE Keep (strength = 0.95) IF Target_in_gripper = true THEN Action = ConsumeTar
     }
 
     #[test]
+    fn a_test_written_another_way_is_alike() {
+        let old = rules(
+            "RULE A (strength = 0.5) IF EXIST (Bearing = [-20, 20] AND Identity = Robot) THEN Action = MoveStraight (Speed = 0.1)",
+        );
+        let new = rules(
+            "RULE A (strength = 0.5) IF EXIST (Identity = Robot AND Bearing >= -20 AND Bearing <= 20) THEN Action = MoveStraight (Speed = 0.1)",
+        );
+        assert_eq!(RuleDiff::of(&old, &new).alike, [(0, 0)]);
+        let wider = rules(
+            "RULE A (strength = 0.5) IF EXIST (Identity = Robot AND Bearing >= -20) THEN Action = MoveStraight (Speed = 0.1)",
+        );
+        assert_eq!(RuleDiff::of(&old, &wider).changed, [(0, 0)]);
+    }
+
+    #[test]
     fn only_the_order_of_strengths_decides() {
         let old = rules(
             "RULE A (strength = 0.5) IF Target_in_gripper = true THEN Action = ConsumeTarget
