@@ -343,14 +343,16 @@ codes! {
          continues an interrupted pruning without scoring those removals again and ends exactly \
          as an uninterrupted one. This file does not have that format (its first line names the \
          journal's format and key, its second the CSV columns), a line of it does not read, or \
-         its removals are not the ones this pruning tries (it was edited, or written by another \
-         version of srm). Start the pruning over with `--fresh`.";
+         its removals are not the ones this pruning tries, or it lacks an agreement this pruning \
+         measured (it was edited, or written by another version of srm). Start the pruning over \
+         with `--fresh`.";
     /// A pruning journal of other rules, setup, seeds or options.
     JournalForeign = "E712", Error, "prune journal of other inputs",
         "A pruning journal carries the key of what it was computed from: the rule file's text, \
-         the setup's scenarios, the noise, the seeds, the tolerance and the passes. One of them \
-         changed since it was written, so its scores do not belong to this pruning: run with the \
-         inputs it was written for, give another `-o`, or start over with `--fresh`.";
+         the setup's scenarios, the noise, the seeds, the tolerance, the agreement bound and the \
+         passes. One of them changed since it was written (or an earlier srm wrote it, in a \
+         format without the agreement column), so its scores do not belong to this pruning: run \
+         with the inputs it was written for, give another `-o`, or start over with `--fresh`.";
 
     /// A configuration that is not TOML, or has an unknown key or a value of the wrong type.
     ConfigSyntax = "E801", Error, "configuration not readable",

@@ -52,9 +52,7 @@ pub struct Comparison {
 /// result does not depend on the number of threads.
 ///
 /// # Panics
-/// If a program was not compiled against the simulator's vocabulary (which
-/// [`SimEvaluator`] checks its vocabulary against) or its strengths do not
-/// fit it.
+/// As [`drive`].
 pub fn compare<'a>(
     eval: &SimEvaluator,
     a: Rules<'a>,
@@ -62,37 +60,52 @@ pub fn compare<'a>(
     seeds: &[u64],
     progress: &(dyn Fn() + Sync),
 ) -> Comparison {
+    Comparison {
+        a_drives: drive(eval, a, b, seeds, progress),
+        b_drives: drive(eval, b, a, seeds, progress),
+    }
+}
+
+/// Runs every (scenario, seed) episode of `eval` with `driver` driving and
+/// `shadow` asked, in parallel, calling `progress` after each episode. The
+/// result does not depend on the number of threads.
+///
+/// # Panics
+/// If a program was not compiled against the simulator's vocabulary (which
+/// [`SimEvaluator`] checks its vocabulary against) or its strengths do not
+/// fit it.
+pub fn drive<'a>(
+    eval: &SimEvaluator,
+    driver: Rules<'a>,
+    shadow: Rules<'a>,
+    seeds: &[u64],
+    progress: &(dyn Fn() + Sync),
+) -> Driven {
     let episodes: Vec<Episode> = (0..eval.n_scenarios())
         .flat_map(|scenario| seeds.iter().map(move |&key| Episode { scenario, key }))
         .collect();
-    let drive = |driver: Rules<'a>, shadow: Rules<'a>| {
-        let runs: Vec<(f64, Tally)> = episodes
-            .par_iter()
-            .map(|&e| {
-                let mut world = eval.world(e);
-                let robots = world.robots().len();
-                let controller = |r: Rules<'a>| {
-                    RuleController::new(r.program, r.strengths, robots)
-                        .expect("a program of the simulator's vocabulary")
-                };
-                let mut shadowed = Shadow::new(controller(driver), controller(shadow));
-                let reward = world.run_episode(&mut shadowed).reward;
-                progress();
-                (reward, shadowed.tally)
-            })
-            .collect();
-        let empty = Tally::new(driver.program.n_rules(), shadow.program.n_rules());
-        Driven {
-            rewards: runs.iter().map(|r| r.0).collect(),
-            tally: runs.iter().fold(empty, |mut sum, r| {
-                sum.merge(&r.1);
-                sum
-            }),
-        }
-    };
-    Comparison {
-        a_drives: drive(a, b),
-        b_drives: drive(b, a),
+    let runs: Vec<(f64, Tally)> = episodes
+        .par_iter()
+        .map(|&e| {
+            let mut world = eval.world(e);
+            let robots = world.robots().len();
+            let controller = |r: Rules<'a>| {
+                RuleController::new(r.program, r.strengths, robots)
+                    .expect("a program of the simulator's vocabulary")
+            };
+            let mut shadowed = Shadow::new(controller(driver), controller(shadow));
+            let reward = world.run_episode(&mut shadowed).reward;
+            progress();
+            (reward, shadowed.tally)
+        })
+        .collect();
+    let empty = Tally::new(driver.program.n_rules(), shadow.program.n_rules());
+    Driven {
+        rewards: runs.iter().map(|r| r.0).collect(),
+        tally: runs.iter().fold(empty, |mut sum, r| {
+            sum.merge(&r.1);
+            sum
+        }),
     }
 }
 

@@ -7,7 +7,10 @@
 //! whole `[NOT] EXIST` group) and each test inside a group that stays. A
 //! removal is kept when the rulebase without it scores at least the
 //! original's score less the tolerance, so the loss over all kept removals
-//! is bounded by the tolerance on the scoring episodes. A removal whose rule
+//! is bounded by the tolerance on the scoring episodes; and, if asked, when
+//! it still decides as the original does in a given share of the states
+//! the original leads the robots into (its agreement), so that all kept
+//! removals together change at most that share of the decisions. A removal whose rule
 //! no longer checks (an `ApproachTarget` rule losing the group that finds
 //! its target) is not tried. Passes repeat until one keeps nothing.
 //!
@@ -26,6 +29,10 @@ pub struct Options {
     pub tolerance: f64,
     /// At most this many passes.
     pub max_passes: usize,
+    /// If set, a removal is also kept only if the rulebase without it
+    /// decides as the original does in at least this share of robot-steps
+    /// ([`Scorer::agreement`]).
+    pub agreement: Option<f64>,
 }
 
 /// What one removal takes away from a rule.
@@ -52,6 +59,9 @@ pub struct Step {
     pub removed: Option<String>,
     /// The score without it.
     pub score: f64,
+    /// Its agreement with the original, when it was asked for: only with
+    /// [`Options::agreement`], and only if the score was enough.
+    pub agreement: Option<f64>,
     pub kept: bool,
     /// Rules and tests the rulebase has after this step.
     pub rules: usize,
@@ -102,6 +112,10 @@ pub trait Scorer {
     /// The score of `candidate`, the file as it would be without what
     /// `step` describes (its `score` is not yet set).
     fn score(&mut self, candidate: &File, step: &Step) -> Result<f64, Self::Error>;
+    /// The share of decisions in which `candidate` does what the original
+    /// does, in the states the original leads the robots into; asked only
+    /// with [`Options::agreement`], after [`Scorer::score`] was enough.
+    fn agreement(&mut self, candidate: &File, step: &Step) -> Result<f64, Self::Error>;
     /// `step` is done: scored, and kept or not.
     fn stepped(&mut self, _step: &Step) -> Result<(), Self::Error> {
         Ok(())
@@ -131,6 +145,7 @@ pub fn prune<S: Scorer + ?Sized>(
     let mut pruner = Pruner {
         vocab,
         threshold: baseline - options.tolerance,
+        min_agreement: options.agreement,
         scorer,
         at: Progress {
             pass: 0,
@@ -167,6 +182,8 @@ struct Pruner<'a, S: ?Sized> {
     vocab: &'a Vocabulary,
     /// The least score a kept removal has.
     threshold: f64,
+    /// The least agreement a kept removal has, if any.
+    min_agreement: Option<f64>,
     scorer: &'a mut S,
     at: Progress,
     /// The file with the removals kept so far.
@@ -213,12 +230,20 @@ impl<S: Scorer + ?Sized> Pruner<'_, S> {
             rule: name.to_string(),
             removed,
             score: f64::NAN,
+            agreement: None,
             kept: false,
             rules: rules(&candidate).count(),
             tests: tests(&candidate),
         };
         step.score = self.scorer.score(&candidate, &step)?;
-        step.kept = step.score >= self.threshold;
+        let enough = step.score >= self.threshold;
+        if let (true, Some(min)) = (enough, self.min_agreement) {
+            let agreement = self.scorer.agreement(&candidate, &step)?;
+            step.agreement = Some(agreement);
+            step.kept = agreement >= min;
+        } else {
+            step.kept = enough;
+        }
         if step.kept {
             self.file = candidate;
         } else {
@@ -408,10 +433,21 @@ THEN  Action = MoveStraight (Speed = 0.7)
         options: Options,
         score: &dyn Fn(&File) -> f64,
     ) -> (Pruned, Vec<Progress>) {
+        run_agreeing(src, fired, options, score, &|_| 1.0)
+    }
+
+    fn run_agreeing(
+        src: &str,
+        fired: &[u64],
+        options: Options,
+        score: &dyn Fn(&File) -> f64,
+        agreement: &dyn Fn(&File) -> f64,
+    ) -> (Pruned, Vec<Progress>) {
         let file = parsed(src);
         let baseline = score(&file);
         let mut by = By {
             score,
+            agreement,
             seen: Vec::new(),
             stepped: Vec::new(),
         };
@@ -431,6 +467,7 @@ THEN  Action = MoveStraight (Speed = 0.7)
     /// Scores by a function of the file, recording what it hears.
     struct By<'a> {
         score: &'a dyn Fn(&File) -> f64,
+        agreement: &'a dyn Fn(&File) -> f64,
         seen: Vec<Progress>,
         stepped: Vec<Step>,
     }
@@ -440,6 +477,10 @@ THEN  Action = MoveStraight (Speed = 0.7)
         fn score(&mut self, candidate: &File, step: &Step) -> Result<f64, ()> {
             assert!(step.score.is_nan() && !step.kept);
             Ok((self.score)(candidate))
+        }
+        fn agreement(&mut self, candidate: &File, step: &Step) -> Result<f64, ()> {
+            assert!(step.score.is_finite() && step.agreement.is_none() && !step.kept);
+            Ok((self.agreement)(candidate))
         }
         fn stepped(&mut self, step: &Step) -> Result<(), ()> {
             self.stepped.push(step.clone());
@@ -453,6 +494,7 @@ THEN  Action = MoveStraight (Speed = 0.7)
     const EXACT: Options = Options {
         tolerance: 0.0,
         max_passes: 5,
+        agreement: None,
     };
 
     /// 1 while rule `name` is there and its condition has `test`, else 0.
@@ -533,6 +575,7 @@ THEN  Action = MoveStraight (Speed = 0.7)
         let options = Options {
             tolerance: 0.01,
             max_passes: 5,
+            agreement: None,
         };
         let (pruned, _) = run(&src, &[5, 4, 3, 2, 1], options, &score);
         let left: Vec<&str> = rules(&pruned.file).map(|r| r.name.name.as_str()).collect();
@@ -544,10 +587,55 @@ THEN  Action = MoveStraight (Speed = 0.7)
     }
 
     #[test]
+    fn an_agreement_bound_keeps_only_removals_that_decide_alike_enough() {
+        // The score needs nothing; each rule gone changes 3% of decisions,
+        // `Keep`'s group 20%.
+        let agreement = |f: &File| {
+            let gone = 3 - rules(f).count();
+            let group =
+                find(f, "Keep").is_some_and(|r| !print_condition(&r.condition).contains("EXIST"));
+            1.0 - 0.03 * gone as f64 - if group { 0.2 } else { 0.0 }
+        };
+        let options = Options {
+            agreement: Some(0.95),
+            ..EXACT
+        };
+        let (pruned, _) = run_agreeing(RULES, &[], options, &|_| 1.0, &agreement);
+        let kept: Vec<String> = pruned.kept().map(Step::describe).collect();
+        assert_eq!(
+            kept[..2],
+            [
+                "rule Keep",
+                "`Bearing = [-30, 30]` in `EXIST (Range < 3 AND Bearing = [-30, 30] AND Identity = Target)` of Go"
+            ]
+        );
+        assert_eq!(
+            rules(&pruned.file).count(),
+            2,
+            "one rule gone: 97%; two: 94%"
+        );
+        for s in &pruned.steps {
+            let a = s
+                .agreement
+                .expect("asked of every candidate that scored enough");
+            assert_eq!(s.kept, a >= 0.95, "{s:?}");
+        }
+        // A score that is not enough is not asked for its agreement.
+        let (pruned, _) = run_agreeing(RULES, &[], options, &needs("Keep", "Stall"), &agreement);
+        assert!(
+            pruned
+                .steps
+                .iter()
+                .all(|s| s.agreement.is_some() == (s.score >= 1.0))
+        );
+    }
+
+    #[test]
     fn passes_stop_at_the_limit_and_progress_stays_within_its_pass() {
         let options = Options {
             tolerance: 0.0,
             max_passes: 1,
+            agreement: None,
         };
         let (pruned, seen) = run(RULES, &[], options, &needs("Keep", "Stall = false"));
         assert_eq!(pruned.passes, 1);
@@ -616,8 +704,8 @@ THEN  Action = MoveStraight (Speed = 0.7)
                 (h % 1000) as f64 / 1000.0
             };
             let baseline = score(&file);
-            let options = Options { tolerance, max_passes: 3 };
-            let mut by = By { score: &score, seen: Vec::new(), stepped: Vec::new() };
+            let options = Options { tolerance, max_passes: 3, agreement: None };
+            let mut by = By { score: &score, agreement: &|_| 1.0, seen: Vec::new(), stepped: Vec::new() };
             let pruned = prune(file.clone(), &vocab, baseline, &[], options, &mut by).unwrap();
             let text = print_file(&pruned.file);
             let (_, checked) = check_source(&text, &|p| Err(format!("no {p}")));

@@ -49,6 +49,16 @@ impl Tally {
         }
     }
 
+    /// The share of robot-steps in which both asked for the same thing (1
+    /// when none were decided).
+    pub fn agreement(&self) -> f64 {
+        if self.steps == 0 {
+            1.0
+        } else {
+            self.same as f64 / self.steps as f64
+        }
+    }
+
     fn cell(&self, driver: Option<usize>, shadow: Option<usize>) -> usize {
         driver.unwrap_or(self.driver_rules) * (self.shadow_rules + 1)
             + shadow.unwrap_or(self.shadow_rules)
@@ -159,6 +169,8 @@ mod tests {
         let mut sum = a;
         sum.merge(&b);
         assert_eq!((sum.steps, sum.same), (4, 1));
+        assert_eq!(sum.agreement(), 0.25);
+        assert_eq!(Tally::new(2, 1).agreement(), 1.0);
         assert_eq!(
             sum.differences(),
             [

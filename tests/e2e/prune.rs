@@ -64,7 +64,7 @@ fn prune_keeps_what_matters_and_resumes_exactly() {
     // The dead rule fires least, is tried first, and goes: it never
     // matched, so nothing changes without it.
     let lines: Vec<&str> = journal.lines().collect();
-    assert_eq!(lines[1], "pass,score,kept,rules,tests,removal");
+    assert_eq!(lines[1], "pass,score,agreement,kept,rules,tests,removal");
     assert!(lines[2].ends_with(",true,8,15,\"rule Dead\""), "{journal}");
     assert_eq!(lines.last(), Some(&"# done"));
     assert!(!printed.contains("RULE Dead"), "{printed}");
@@ -125,6 +125,99 @@ fn prune_keeps_what_matters_and_resumes_exactly() {
     assert_eq!(
         std::fs::read_to_string(dir.join("pruned.prune.csv")).unwrap(),
         journal
+    );
+}
+
+#[test]
+fn an_agreement_bound_keeps_the_decisions_and_resumes_exactly() {
+    let dir = temp_dir("prune-agreement");
+    let rules = rules_with_a_dead_one(&dir);
+    let out = dir.join("pruned.srm");
+    let o = prune(&rules, &out, &["--agreement", "1"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let printed = stdout(&o);
+    assert!(
+        printed.contains(", tolerance 0.01, agreement at least 1.\n"),
+        "{printed}"
+    );
+    // No decision changed where the original drove: the dead rule goes.
+    assert!(
+        printed.contains("; the pruned rules decide as the original in 100.00% of the robot-steps it drives.\n// In 5 episodes"),
+        "{printed}"
+    );
+    assert!(printed.contains("// Rules removed: Dead"), "{printed}");
+    let journal = std::fs::read_to_string(dir.join("pruned.prune.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = journal
+        .lines()
+        .skip(2)
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.splitn(7, ',').collect())
+        .collect();
+    // Every removal that scored enough was measured; only those that
+    // changed no decision were kept.
+    assert!(rows.len() > 3, "{journal}");
+    for r in &rows {
+        let kept = r[3] == "true";
+        if kept {
+            assert_eq!(r[2], "1", "{journal}");
+        } else if !r[2].is_empty() {
+            assert!(r[2].parse::<f64>().unwrap() < 1.0, "{journal}");
+        }
+    }
+    assert!(
+        rows.iter().any(|r| r[3] == "false" && !r[2].is_empty()),
+        "some removal scored enough but changed decisions: {journal}"
+    );
+
+    // Without the bound the same rules keep the removal that changed
+    // decisions: they lose as many tests or more, and decide otherwise.
+    let free = prune(&rules, &dir.join("free.srm"), &[]);
+    assert_eq!(code(&free), 0, "{}", stderr(&free));
+    let unbounded = stdout(&free);
+    let tests = |t: &str| figure_after(t, " rules, 17 -> ");
+    assert!(
+        tests(&unbounded) <= tests(&printed),
+        "{unbounded}\n{printed}"
+    );
+    let alike = |t: &str| figure_after(t, "; the pruned rules decide as the original in ");
+    assert!(alike(&unbounded) < 100.0, "{unbounded}");
+
+    // Cut short and resumed on one thread: the same bytes, agreements
+    // replayed from the journal.
+    let lines: Vec<&str> = journal.lines().collect();
+    let cut: String = lines[..5].iter().map(|l| format!("{l}\n")).collect();
+    std::fs::write(dir.join("pruned.prune.csv"), &cut).unwrap();
+    let resumed = prune(
+        &rules,
+        &out,
+        &["--agreement", "1", "--resume", "--threads", "1"],
+    );
+    assert_eq!(code(&resumed), 0, "{}", stderr(&resumed));
+    assert_eq!(stdout(&resumed), printed);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("pruned.prune.csv")).unwrap(),
+        journal
+    );
+    // The journal is of other inputs for a pruning without the bound, and
+    // one that lost a measured agreement does not follow this pruning.
+    let o = prune(&rules, &out, &["--resume"]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("[E712]"), "{}", stderr(&o));
+    let measured = 2 + lines[2..]
+        .iter()
+        .position(|l| l.split(',').nth(2).is_some_and(|a| !a.is_empty()))
+        .unwrap();
+    let mut damaged: Vec<String> = lines[..=measured].iter().map(|l| l.to_string()).collect();
+    let mut fields: Vec<&str> = lines[measured].splitn(7, ',').collect();
+    fields[2] = "";
+    damaged[measured] = fields.join(",");
+    std::fs::write(dir.join("pruned.prune.csv"), damaged.join("\n") + "\n").unwrap();
+    let o = prune(&rules, &out, &["--agreement", "1", "--resume"]);
+    assert_eq!(code(&o), 1);
+    assert!(
+        stderr(&o).contains("[E711]") && stderr(&o).contains("records no agreement"),
+        "{}",
+        stderr(&o)
     );
 }
 

@@ -3,15 +3,19 @@
 //! and ends exactly as an uninterrupted pruning.
 //!
 //! ```text
-//! # srmc prune journal 1, key 0123456789abcdef
-//! pass,score,kept,rules,tests,removal
-//! 1,0.6131666666666666,true,17,40,"rule Mutant_3_9_0"
+//! # srmc prune journal 2, key 0123456789abcdef
+//! pass,score,agreement,kept,rules,tests,removal
+//! 1,0.6131666666666666,,true,17,40,"rule Mutant_3_9_0"
+//! 1,0.6140833333333333,0.9962,false,17,40,"`Stall = false` of Wander"
 //! # done
 //! ```
 //!
-//! Scores are written in Rust's shortest round-trip form, so they read back
-//! to the same bits; the removal is a quoted CSV field (`""` is a quote).
-//! `# done` ends a finished pruning.
+//! Scores and agreements are written in Rust's shortest round-trip form, so
+//! they read back to the same bits; the agreement is empty when it was not
+//! measured (no `--agreement`, or a score not enough); the removal is a
+//! quoted CSV field (`""` is a quote). `# done` ends a finished pruning.
+//! Format 1 (before `--agreement`) had no agreement column: such a journal
+//! is refused as of other inputs.
 
 use std::ops::Range;
 
@@ -19,8 +23,10 @@ use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_learn::prune::Step;
 
-const MAGIC: &str = "# srmc prune journal 1, key ";
-const COLUMNS: &str = "pass,score,kept,rules,tests,removal";
+const MAGIC: &str = "# srmc prune journal 2, key ";
+/// The first line of a journal of format 1.
+const MAGIC_1: &str = "# srmc prune journal 1, key ";
+const COLUMNS: &str = "pass,score,agreement,kept,rules,tests,removal";
 const DONE: &str = "# done";
 
 /// One removal tried.
@@ -28,6 +34,8 @@ const DONE: &str = "# done";
 pub struct Entry {
     pub pass: usize,
     pub score: f64,
+    /// [`Step::agreement`].
+    pub agreement: Option<f64>,
     pub kept: bool,
     pub rules: usize,
     pub tests: usize,
@@ -41,6 +49,7 @@ impl Entry {
         Entry {
             pass: step.pass,
             score: step.score,
+            agreement: step.agreement,
             kept: step.kept,
             rules: step.rules,
             tests: step.tests,
@@ -81,9 +90,10 @@ impl Journal {
         let mut out = format!("{MAGIC}{:016x}\n{COLUMNS}\n", self.key);
         for e in &self.entries {
             out.push_str(&format!(
-                "{},{},{},{},{},\"{}\"\n",
+                "{},{},{},{},{},{},\"{}\"\n",
                 e.pass,
                 e.score,
+                e.agreement.map_or(String::new(), |a| a.to_string()),
                 e.kept,
                 e.rules,
                 e.tests,
@@ -107,6 +117,16 @@ impl Journal {
                 .primary(span, label)
         };
         let (first, at) = lines.next().unwrap_or(("", 0..0));
+        if first.starts_with(MAGIC_1) {
+            return Err(Diagnostic::new(
+                Code::JournalForeign,
+                "this pruning journal is of an earlier srmc".to_string(),
+            )
+            .primary(
+                at,
+                "format 1, before `--agreement`: its scores cannot be replayed",
+            ));
+        }
         let found = first
             .strip_prefix(MAGIC)
             .filter(|k| k.len() == 16)
@@ -169,9 +189,9 @@ fn lines(text: &str) -> impl Iterator<Item = (&str, Range<usize>)> {
 
 /// One record line, or what is wrong with it.
 fn entry(line: &str) -> Result<Entry, String> {
-    let fields: Vec<&str> = line.splitn(6, ',').collect();
-    let [pass, score, kept, rules, tests, removal] = fields[..] else {
-        return Err(format!("a record has 6 fields, `{COLUMNS}`"));
+    let fields: Vec<&str> = line.splitn(7, ',').collect();
+    let [pass, score, agreement, kept, rules, tests, removal] = fields[..] else {
+        return Err(format!("a record has 7 fields, `{COLUMNS}`"));
     };
     let count = |what: &str, s: &str| {
         s.parse::<usize>()
@@ -182,6 +202,15 @@ fn entry(line: &str) -> Result<Entry, String> {
         .ok()
         .filter(|s| s.is_finite())
         .ok_or_else(|| format!("`{score}` is not a score"))?;
+    let agreement = match agreement {
+        "" => None,
+        a => Some(
+            a.parse::<f64>()
+                .ok()
+                .filter(|a| (0.0..=1.0).contains(a))
+                .ok_or_else(|| format!("`{a}` is not an agreement from 0 to 1"))?,
+        ),
+    };
     let kept = match kept {
         "true" => true,
         "false" => false,
@@ -196,6 +225,7 @@ fn entry(line: &str) -> Result<Entry, String> {
     Ok(Entry {
         pass: count("passes", pass)?,
         score,
+        agreement,
         kept,
         rules: count("rules", rules)?,
         tests: count("tests", tests)?,
@@ -216,6 +246,7 @@ mod tests {
                 Entry {
                     pass: 1,
                     score: 0.1 + 0.2,
+                    agreement: None,
                     kept: true,
                     rules: 3,
                     tests: 7,
@@ -224,6 +255,7 @@ mod tests {
                 Entry {
                     pass: 2,
                     score: 0.0,
+                    agreement: Some(0.7 + 0.1),
                     kept: false,
                     rules: 2,
                     tests: 7,
@@ -238,12 +270,16 @@ mod tests {
     fn a_journal_reads_back_to_the_same_bits() {
         let j = sample();
         let text = j.text();
-        assert!(text.starts_with("# srmc prune journal 1, key feedbeef01234567\n"));
+        assert!(text.starts_with("# srmc prune journal 2, key feedbeef01234567\n"));
         let read = Journal::parse(&text, j.key).unwrap();
         assert_eq!(read.journal, j);
         assert_eq!(
             &text[read.spans[0].clone()],
-            "1,0.30000000000000004,true,3,7,\"rule Wander\""
+            "1,0.30000000000000004,,true,3,7,\"rule Wander\""
+        );
+        assert!(
+            text.contains("\n2,0,0.7999999999999999,false,2,7,"),
+            "{text}"
         );
     }
 
@@ -253,18 +289,23 @@ mod tests {
         let e = Journal::parse(&text, 1).unwrap_err();
         assert_eq!(e.code, Code::JournalForeign);
         assert_eq!(&text[e.labels[0].span.clone()], "feedbeef01234567");
+        let older = text.replace("journal 2,", "journal 1,");
+        let e = Journal::parse(&older, 0xfeed_beef_0123_4567).unwrap_err();
+        assert_eq!(e.code, Code::JournalForeign);
+        assert!(e.message.contains("earlier srmc"), "{e:?}");
         let cases = [
             (
                 text.replace("# srmc prune", "# srm prune"),
                 "# srm prune journal",
             ),
             (text.replace("pass,score", "pass;score"), "pass;score"),
-            (text.replace("0.30000000000000004", "x"), "1,x,true"),
+            (text.replace("0.30000000000000004", "x"), "1,x,,true"),
+            (text.replace("0.7999999999999999", "1.5"), "2,0,1.5"),
             (text.replace(",true,", ",yes,"), "1,0.3"),
             (text.replace("\"rule Wander\"", "rule Wander"), "1,0.3"),
             (
-                format!("{text}1,0.5,true,1,1,\"late\"\n"),
-                "1,0.5,true,1,1,\"late\"",
+                format!("{text}1,0.5,,true,1,1,\"late\"\n"),
+                "1,0.5,,true,1,1,\"late\"",
             ),
         ];
         for (bad, at) in cases {
@@ -280,7 +321,7 @@ mod tests {
     proptest! {
         /// No text makes reading panic, and what reads prints back as read.
         #[test]
-        fn any_text_reads_or_is_refused(text in "(# srmc prune journal 1, key 00000000000000ff\n)?(pass,score,kept,rules,tests,removal\n)?([0-9a-z,.\"# \n-]{0,40}\n){0,5}") {
+        fn any_text_reads_or_is_refused(text in "(# srmc prune journal 2, key 00000000000000ff\n)?(pass,score,agreement,kept,rules,tests,removal\n)?([0-9a-z,.\"# \n-]{0,40}\n){0,5}") {
             if let Ok(read) = Journal::parse(&text, 0xff) {
                 prop_assert_eq!(Journal::parse(&read.journal.text(), 0xff).unwrap().journal, read.journal);
             }
@@ -288,8 +329,8 @@ mod tests {
 
         /// Any entries round-trip, whatever their removal's text.
         #[test]
-        fn any_entries_round_trip(removals in proptest::collection::vec(".*", 0..5), score in -1e3f64..1e3, done in any::<bool>()) {
-            let entries = removals.into_iter().enumerate().map(|(i, removal)| Entry { pass: i, score, kept: i % 2 == 0, rules: i, tests: 2 * i, removal }).collect();
+        fn any_entries_round_trip(removals in proptest::collection::vec(".*", 0..5), score in -1e3f64..1e3, agreement in proptest::option::of(0.0f64..=1.0), done in any::<bool>()) {
+            let entries = removals.into_iter().enumerate().map(|(i, removal)| Entry { pass: i, score, agreement, kept: i % 2 == 0, rules: i, tests: 2 * i, removal }).collect();
             let j = Journal { key: 7, entries, done };
             prop_assert_eq!(Journal::parse(&j.text(), 7).unwrap().journal, j);
         }

@@ -51,8 +51,14 @@ pub struct Args {
     seeds: u64,
     /// A removal is kept while the mean reward stays at least the
     /// original's minus this (so all removals together lose at most this).
-    #[arg(long, default_value_t = 0.01, value_parser = tolerance)]
+    #[arg(long, default_value_t = 0.01, value_parser = share)]
     tolerance: f64,
+    /// Also keep a removal only if, with the original rules driving the
+    /// scoring episodes, the rules without it would decide as they do in at
+    /// least this share of robot-steps (0 to 1; 1: no decision may change
+    /// there). Without it, any behaviour that scores as well will do.
+    #[arg(long, value_parser = share)]
+    agreement: Option<f64>,
     /// At most this many passes over the rules (1 to 20); passes stop
     /// earlier when one removes nothing.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u16).range(1..=20))]
@@ -85,8 +91,8 @@ pub struct Args {
     color: Color,
 }
 
-/// `--tolerance`: a number from 0 to 1.
-fn tolerance(s: &str) -> Result<f64, String> {
+/// `--tolerance`, `--agreement`: a number from 0 to 1.
+fn share(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(t) if (0.0..=1.0).contains(&t) => Ok(t),
         _ => Err(format!("`{s}` is not a number from 0 to 1")),
@@ -108,7 +114,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         )));
     }
     let (source, checked) = checked_rules(&args.file, args.color).map_err(Failure::Reported)?;
-    simulated(&source, &checked, args.color).map_err(Failure::Reported)?;
+    let program = simulated(&source, &checked, args.color).map_err(Failure::Reported)?;
     let (mut file, _) = source.check();
     if let Some(output) = &args.output {
         use_from(&mut file, Path::new(&args.file), output);
@@ -143,9 +149,11 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
     let options = Options {
         tolerance: args.tolerance,
         max_passes: args.passes as usize,
+        agreement: args.agreement,
     };
     let mut scorer = Scoring {
         episodes: &episodes,
+        original: &program,
         bar: learning::episode_bar(0, "removals", args.quiet),
         journal: Journal::new(key),
         replay: recorded.map(|(read, text)| Replay {
@@ -176,6 +184,10 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
     };
     let (after, usage) = episodes.rewards(&pruned.file);
     let check = [held_out.rewards(&file).0, held_out.rewards(&pruned.file).0];
+    let agreement = [
+        episodes.agreement(&program, &pruned.file),
+        held_out.agreement(&program, &pruned.file),
+    ];
     let report = Report {
         args,
         scored_on: &scoring.label,
@@ -186,6 +198,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         after: Summary::of(&after),
         usage: &usage,
         check: &check,
+        agreement,
         per: held_out.seeds.len(),
     };
     let text = report.text();
@@ -269,14 +282,16 @@ fn use_from(file: &mut File, input: &Path, output: &Path) {
 }
 
 /// The key of what a pruning's scores depend on: the rules as written, the
-/// scenarios, the noise, the seeds, the tolerance and the passes.
+/// scenarios, the noise, the seeds, the tolerance, the agreement and the
+/// passes.
 fn inputs_key(args: &Args, rules: &str, eval: &SimEvaluator, noise: &Option<NoiseConfig>) -> u64 {
     let inputs = format!(
-        "srmc prune 1\n{rules}\n{:016x}\n{:?}\n{}\n{}\n{}",
+        "srmc prune 2\n{rules}\n{:016x}\n{:?}\n{}\n{}\n{:?}\n{}",
         eval.fingerprint(),
         noise,
         args.seeds,
         args.tolerance,
+        args.agreement,
         args.passes
     );
     srm_runtime::hash(inputs.as_bytes())

@@ -46,6 +46,9 @@ pub struct Report<'a> {
     pub usage: &'a Usage,
     /// Rewards of the original and the pruned rules on the held-out episodes.
     pub check: &'a [Vec<f64>; 2],
+    /// The pruned rules' agreement with the original (driving) on the
+    /// scoring and on the held-out episodes.
+    pub agreement: [f64; 2],
     /// Seeds per scenario there.
     pub per: usize,
 }
@@ -61,11 +64,13 @@ impl Report<'_> {
         let kept = self.pruned.kept().count();
         let mut header = vec![
             format!(
-                "Pruned by srmc prune from {}: {}, {}, tolerance {}.",
+                "Pruned by srmc prune from {}: {}, {}, tolerance {}{}.",
                 self.source,
                 self.scored_on,
                 plural(scenarios, "scenario") + " x " + &plural(a.seeds as usize, "seed"),
-                a.tolerance
+                a.tolerance,
+                a.agreement
+                    .map_or(String::new(), |x| format!(", agreement at least {x}"))
             ),
             format!(
                 "{r0} -> {}, {t0} -> {}: {kept} of {tried} removals kept in {}.",
@@ -74,12 +79,13 @@ impl Report<'_> {
                 plural(self.pruned.passes, "pass")
             ),
             format!(
-                "Mean reward in those {}: {:.4} -> {:.4}.",
+                "Mean reward in those {}: {:.4} -> {:.4}; {}.",
                 plural(n, "episode"),
                 self.before.mean,
-                self.after.mean
+                self.after.mean,
+                decided_alike(self.agreement[0])
             ),
-            self.held_out(),
+            format!("{} {}.", self.held_out(), decided_alike(self.agreement[1])),
         ];
         let gone: Vec<&str> = self
             .pruned
@@ -140,7 +146,7 @@ impl Report<'_> {
             s => format!("seeds {} to {}", s + 1, 2 * s),
         };
         format!(
-            "In {} that chose nothing ({seeds}): {:.4} -> {:.4}, {:+.4} ({test}).",
+            "In {} that chose nothing ({seeds}): {:.4} -> {:.4}, {:+.4} ({test});",
             plural(b.n, "episode"),
             b.mean,
             p.mean,
@@ -168,6 +174,14 @@ impl Report<'_> {
         }
         line
     }
+}
+
+/// "the pruned rules decide as the original in 97.31% of its robot-steps".
+fn decided_alike(agreement: f64) -> String {
+    format!(
+        "the pruned rules decide as the original in {:.2}% of the robot-steps it drives",
+        100.0 * agreement
+    )
 }
 
 /// "1 seed", "3 seeds", "2 passes".

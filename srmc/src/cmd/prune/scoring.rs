@@ -14,6 +14,7 @@ use srm_compiler::lower::lower;
 use srm_compiler::render;
 use srm_compiler::vocab::Vocabulary;
 use srm_learn::assess::{Summary, Usage, rewards};
+use srm_learn::compare::{Rules, drive};
 use srm_learn::prune::{self, Progress, Scorer, Step};
 use srm_learn::sim_eval::SimEvaluator;
 use srm_runtime::Program;
@@ -46,6 +47,23 @@ impl Episodes<'_> {
     }
 }
 
+impl Episodes<'_> {
+    /// The share of robot-steps in which the rules of `file` would do what
+    /// `original` does, with `original` driving.
+    pub fn agreement(&self, original: &Program, file: &File) -> f64 {
+        let program = compile(file, self.vocab);
+        drive(
+            self.eval,
+            Rules::of(original),
+            Rules::of(&program),
+            &self.seeds,
+            &|| {},
+        )
+        .tally
+        .agreement()
+    }
+}
+
 /// The program of the rules of `file`, every one of which checks.
 pub fn compile(file: &File, vocab: &Vocabulary) -> Program {
     let checked: Vec<_> = prune::rules(file)
@@ -58,6 +76,8 @@ pub fn compile(file: &File, vocab: &Vocabulary) -> Program {
 /// records each in the journal.
 pub struct Scoring<'a> {
     pub episodes: &'a Episodes<'a>,
+    /// The original rules, which candidates' agreement is measured against.
+    pub original: &'a Program,
     pub bar: ProgressBar,
     /// What this pruning has done, written after every step when it has a path.
     pub journal: Journal,
@@ -93,6 +113,22 @@ impl Scorer for Scoring<'_> {
             return Ok(e.score);
         }
         Ok(Summary::of(&self.episodes.rewards(candidate).0).mean)
+    }
+
+    fn agreement(&mut self, candidate: &File, _: &Step) -> Result<f64, Failure> {
+        let k = self.journal.entries.len();
+        if let Some(replay) = &self.replay
+            && let Some(e) = replay.entries.get(k)
+        {
+            return e.agreement.ok_or_else(|| {
+                let why = format!(
+                    "records no agreement for {}, which scored enough to need one",
+                    e.removal
+                );
+                self.damaged(replay.spans[k].clone(), why)
+            });
+        }
+        Ok(self.episodes.agreement(self.original, candidate))
     }
 
     fn stepped(&mut self, step: &Step) -> Result<(), Failure> {
@@ -133,6 +169,19 @@ impl Scoring<'_> {
 
     /// `E711`: the journal's entry `e` (at `span`) is not `step`.
     fn diverged(&self, span: Range<usize>, e: &Entry, step: &Step) -> Failure {
+        let why = format!(
+            "records {} in pass {}; this pruning tries {} in pass {}",
+            e.removal,
+            e.pass,
+            step.describe(),
+            step.pass
+        );
+        self.damaged(span, why)
+    }
+
+    /// `E711`: the journal's entry at `span` is not what this pruning did,
+    /// for the reason `why`.
+    fn damaged(&self, span: Range<usize>, why: String) -> Failure {
         let (Some(path), Some(replay)) = (self.path, &self.replay) else {
             unreachable!("only a journal read from a file is replayed")
         };
@@ -140,16 +189,7 @@ impl Scoring<'_> {
             Code::JournalDamaged,
             "the journal does not follow this pruning",
         )
-        .primary(
-            span,
-            format!(
-                "records {} in pass {}; this pruning tries {} in pass {}",
-                e.removal,
-                e.pass,
-                step.describe(),
-                step.pass
-            ),
-        )
+        .primary(span, why)
         .help("`--fresh` starts the pruning over");
         Failure::Report(render::to_text(
             &[d],
