@@ -262,30 +262,17 @@ RULE Keep (strength = 0.95) IF Target_in_gripper = true THEN Action = ConsumeTar
              RULE A (strength = 0.9) IF Target_in_gripper = true THEN Action = ConsumeTarget
              RULE B (strength = 0.25) IF EXIST (Identity = Target) THEN Action = ApproachTarget (Speed = 0.4)",
         );
-        let d = RuleDiff::of(&old, &same_order);
-        assert!(decide_alike(&old, &same_order), "{d:?}");
-        let tie_broken = same_order
-            .iter()
-            .cloned()
-            .map(|mut r| {
-                if r.name == "B" {
-                    r.strength = 0.26;
-                }
-                r
-            })
-            .collect::<Vec<_>>();
-        assert!(!decide_alike(&old, &tie_broken));
-        let swapped = same_order
-            .iter()
-            .cloned()
-            .map(|mut r| {
-                if r.name == "A" {
-                    r.strength = 0.1;
-                }
-                r
-            })
-            .collect::<Vec<_>>();
-        assert!(!decide_alike(&old, &swapped));
+        assert!(decide_alike(&old, &same_order));
+        let with = |name: &str, strength: f64| -> Vec<CheckedRule> {
+            let mut rules = same_order.clone();
+            rules
+                .iter_mut()
+                .filter(|r| r.name == name)
+                .for_each(|r| r.strength = strength);
+            rules
+        };
+        assert!(!decide_alike(&old, &with("B", 0.26)), "a tie broken");
+        assert!(!decide_alike(&old, &with("A", 0.1)), "an order swapped");
     }
 
     #[test]
