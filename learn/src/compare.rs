@@ -68,7 +68,8 @@ pub fn compare<'a>(
 
 /// Runs every (scenario, seed) episode of `eval` with `driver` driving and
 /// `shadow` asked, in parallel, calling `progress` after each episode. The
-/// result does not depend on the number of threads.
+/// tally's moments number the episodes scenario-major from 0, as the
+/// rewards are. The result does not depend on the number of threads.
 ///
 /// # Panics
 /// If a program was not compiled against the simulator's vocabulary (which
@@ -86,14 +87,15 @@ pub fn drive<'a>(
         .collect();
     let runs: Vec<(f64, Tally)> = episodes
         .par_iter()
-        .map(|&e| {
+        .enumerate()
+        .map(|(k, &e)| {
             let mut world = eval.world(e);
             let robots = world.robots().len();
             let controller = |r: Rules<'a>| {
                 RuleController::new(r.program, r.strengths, robots)
                     .expect("a program of the simulator's vocabulary")
             };
-            let mut shadowed = Shadow::new(controller(driver), controller(shadow));
+            let mut shadowed = Shadow::new(controller(driver), controller(shadow), k);
             let reward = world.run_episode(&mut shadowed).reward;
             progress();
             (reward, shadowed.tally)
@@ -177,9 +179,20 @@ RULE Consume (strength = 0.9) IF Target_in_gripper = true THEN Action = ConsumeT
         );
         // Only approaching differs: where `APPROACH` approaches, the other
         // dodges or roams (its rules 1 and 0).
+        // The first moment of each is one where they decide so (the
+        // strengths have no ties: no draw decides), in one of the episodes.
+        let fires = |p: &Program, percept| {
+            let mut scratch = srm_runtime::Scratch::new(p);
+            let mut rng = rand::SeedableRng::seed_from_u64(0);
+            let rng: &mut rand_chacha::ChaCha8Rng = &mut rng;
+            srm_runtime::decide(p, percept, rng, &mut scratch).map(|d| d.rule)
+        };
         for d in &differences {
             assert_eq!(d.driver, Some(1), "{d:?}");
             assert!(matches!(d.shadow, Some(0 | 1)), "{d:?}");
+            assert!(d.first.episode < 2 && d.first.robot < 10, "{:?}", d.first);
+            assert_eq!(fires(&p, &d.first.percept), d.driver);
+            assert_eq!(fires(&q, &d.first.percept), d.shadow);
         }
         // Where the other drives, `APPROACH` would approach instead.
         for d in c.b_drives.tally.differences() {

@@ -1,7 +1,8 @@
 //! Two rulebases on the same percepts: one drives the robots, the other is
 //! asked each step what it would have done, with the same random draw, and
-//! the two decisions are tallied. The episode is exactly the driver's
-//! alone: the shadow draws from a copy of the robot's stream.
+//! the two decisions are tallied, with the first moment each pair of rules
+//! differed. The episode is exactly the driver's alone: the shadow draws
+//! from a copy of the robot's stream.
 
 use rand_chacha::ChaCha8Rng;
 use srm_runtime::Percept;
@@ -12,7 +13,7 @@ use crate::rules::RuleController;
 
 /// How the decisions of a driving and a shadowing rulebase compare, over
 /// robot-steps.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Tally {
     /// Rules of the driver and of the shadow; index `n` stands for "no rule
     /// fired".
@@ -26,15 +27,28 @@ pub struct Tally {
     /// Per (driver's rule, shadow's rule), row-major: robot-steps in which
     /// they asked for different things.
     differ: Vec<u64>,
+    /// Per cell of `differ`, the first moment they differed so.
+    first: Vec<Option<Moment>>,
 }
 
-/// A cell of [`Tally::differences`]: the rule each fired (`None`: none) and
-/// in how many robot-steps they differed so.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Difference {
+/// A robot-step: the episode (the caller's number for it), the robot, the
+/// step, and what the robot perceived.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Moment {
+    pub episode: usize,
+    pub robot: usize,
+    pub step: usize,
+    pub percept: Percept,
+}
+
+/// A cell of [`Tally::differences`]: the rule each fired (`None`: none), in
+/// how many robot-steps they differed so, and the first of those.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Difference<'t> {
     pub driver: Option<usize>,
     pub shadow: Option<usize>,
     pub steps: u64,
+    pub first: &'t Moment,
 }
 
 impl Tally {
@@ -46,6 +60,7 @@ impl Tally {
             steps: 0,
             same: 0,
             differ: vec![0; (driver_rules + 1) * (shadow_rules + 1)],
+            first: vec![None; (driver_rules + 1) * (shadow_rules + 1)],
         }
     }
 
@@ -64,17 +79,29 @@ impl Tally {
             + shadow.unwrap_or(self.shadow_rules)
     }
 
-    fn count(&mut self, driver: Option<usize>, shadow: Option<usize>, same: bool) {
+    /// Counts a robot-step; `at` gives the moment, asked for (and its
+    /// percept copied) only the first time a pair of rules differs.
+    fn count(
+        &mut self,
+        driver: Option<usize>,
+        shadow: Option<usize>,
+        same: bool,
+        at: impl FnOnce() -> Moment,
+    ) {
         self.steps += 1;
         if same {
             self.same += 1;
-        } else {
-            let k = self.cell(driver, shadow);
-            self.differ[k] += 1;
+            return;
+        }
+        let k = self.cell(driver, shadow);
+        self.differ[k] += 1;
+        if self.first[k].is_none() {
+            self.first[k] = Some(at());
         }
     }
 
-    /// Adds `other`, a tally of the same rulebases, to this one.
+    /// Adds `other`, a tally of the same rulebases, to this one; of two
+    /// first moments, this one's is kept (merge in episode order).
     ///
     /// # Panics
     /// If it is of rulebases of other sizes.
@@ -90,21 +117,29 @@ impl Tally {
             .iter_mut()
             .zip(&other.differ)
             .for_each(|(a, b)| *a += b);
+        for (a, b) in self.first.iter_mut().zip(&other.first) {
+            if a.is_none() {
+                a.clone_from(b);
+            }
+        }
     }
 
     /// The pairs of rules that differed, most robot-steps first (ties by
     /// the driver's rule, then the shadow's, none last).
-    pub fn differences(&self) -> Vec<Difference> {
+    pub fn differences(&self) -> Vec<Difference<'_>> {
         let rule = |k: usize, n: usize| (k < n).then_some(k);
         let mut out: Vec<Difference> = self
             .differ
             .iter()
+            .zip(&self.first)
             .enumerate()
-            .filter(|&(_, &steps)| steps > 0)
-            .map(|(k, &steps)| Difference {
-                driver: rule(k / (self.shadow_rules + 1), self.driver_rules),
-                shadow: rule(k % (self.shadow_rules + 1), self.shadow_rules),
-                steps,
+            .filter_map(|(k, (&steps, first))| {
+                Some(Difference {
+                    driver: rule(k / (self.shadow_rules + 1), self.driver_rules),
+                    shadow: rule(k % (self.shadow_rules + 1), self.shadow_rules),
+                    steps,
+                    first: first.as_ref()?,
+                })
             })
             .collect();
         out.sort_by_key(|d| std::cmp::Reverse(d.steps));
@@ -116,16 +151,20 @@ impl Tally {
 pub struct Shadow<'a> {
     driver: RuleController<'a>,
     shadow: RuleController<'a>,
+    /// The caller's number for the episode, kept in the moments.
+    episode: usize,
     pub tally: Tally,
 }
 
 impl<'a> Shadow<'a> {
-    /// Both controllers must be for the same robots.
-    pub fn new(driver: RuleController<'a>, shadow: RuleController<'a>) -> Self {
+    /// Both controllers must be for the same robots; `episode` is the
+    /// caller's number for the episode, kept in the tally's moments.
+    pub fn new(driver: RuleController<'a>, shadow: RuleController<'a>, episode: usize) -> Self {
         let tally = Tally::new(driver.n_rules(), shadow.n_rules());
         Shadow {
             driver,
             shadow,
+            episode,
             tally,
         }
     }
@@ -148,8 +187,18 @@ impl Controller for Shadow<'_> {
             _ => false,
         };
         let rule = |c: &RuleController, robot| c.last_decision(robot).map(|d| d.rule);
-        self.tally
-            .count(rule(&self.driver, robot), rule(&self.shadow, robot), same);
+        let episode = self.episode;
+        self.tally.count(
+            rule(&self.driver, robot),
+            rule(&self.shadow, robot),
+            same,
+            || Moment {
+                episode,
+                robot,
+                step: t,
+                percept: percept.clone(),
+            },
+        );
         driven
     }
 }
@@ -160,31 +209,39 @@ mod tests {
 
     #[test]
     fn tallies_add_and_list_differences_most_first() {
+        let at = |episode: usize, step: usize| {
+            move || Moment {
+                episode,
+                robot: 0,
+                step,
+                percept: Percept::new(1, 1, 1),
+            }
+        };
         let mut a = Tally::new(2, 1);
-        a.count(Some(0), Some(0), true);
-        a.count(Some(1), None, false);
-        a.count(None, Some(0), false);
+        a.count(Some(0), Some(0), true, at(0, 0));
+        a.count(Some(1), None, false, at(0, 1));
+        a.count(None, Some(0), false, at(0, 2));
         let mut b = Tally::new(2, 1);
-        b.count(Some(1), None, false);
+        b.count(Some(1), None, false, at(1, 0));
+        b.count(Some(0), None, false, at(1, 1));
         let mut sum = a;
         sum.merge(&b);
-        assert_eq!((sum.steps, sum.same), (4, 1));
-        assert_eq!(sum.agreement(), 0.25);
+        assert_eq!((sum.steps, sum.same), (5, 1));
+        assert_eq!(sum.agreement(), 0.2);
         assert_eq!(Tally::new(2, 1).agreement(), 1.0);
+        let d = sum.differences();
+        let brief: Vec<_> = d
+            .iter()
+            .map(|d| (d.driver, d.shadow, d.steps, d.first.episode, d.first.step))
+            .collect();
         assert_eq!(
-            sum.differences(),
+            brief,
             [
-                Difference {
-                    driver: Some(1),
-                    shadow: None,
-                    steps: 2
-                },
-                Difference {
-                    driver: None,
-                    shadow: Some(0),
-                    steps: 1
-                },
-            ]
+                (Some(1), None, 2, 0, 1),
+                (Some(0), None, 1, 1, 1),
+                (None, Some(0), 1, 0, 2),
+            ],
+            "most first, ties by rule; the first moment of the earlier episode"
         );
     }
 }

@@ -179,6 +179,69 @@ fn the_simulated_comparison_runs_each_rulebase_as_assess_does() {
         .skip_while(|l| !l.starts_with("where the new"))
         .find(|l| l.contains("AvoidNearWall: AvoidObstacle (Speed = 0, Turn_rate = 30)"));
     assert!(beside.is_some(), "{out}");
+    // The states where each listed pair first differed: `srmc explain`
+    // finds there what the table says each rulebase fires.
+    let states = dir.join("states");
+    let o = srmc(
+        &[
+            "diff",
+            "stdlib/apriori.srm",
+            edited,
+            "--setup",
+            "6",
+            "--seeds",
+            "1",
+            "--states",
+            states.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stdout(&o).contains("first seen in"), "{}", stdout(&o));
+    let mut written: Vec<String> = std::fs::read_dir(&states)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    written.sort();
+    assert!(
+        written.len() >= 4 && written.contains(&"old-drives-1.toml".to_string()),
+        "{written:?}"
+    );
+    let mut explained = 0;
+    for name in &written {
+        let path = states.join(name);
+        let file = path.to_str().unwrap();
+        assert!(stdout(&o).contains(file), "{file} is in the table");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let said = text.lines().nth(1).unwrap();
+        // "# the old rules fire A: ...; the new would fire B: ..."
+        let fired = |after: &str| {
+            said.split(after)
+                .nth(1)
+                .and_then(|r| r.split(':').next())
+                .map(str::to_string)
+        };
+        let (driver, shadow) = if name.starts_with("old") {
+            ("stdlib/apriori.srm", edited)
+        } else {
+            (edited, "stdlib/apriori.srm")
+        };
+        for (rules, after) in [(driver, " rules fire "), (shadow, " would fire ")] {
+            let Some(rule) = fired(after).filter(|r| !r.starts_with("no rule")) else {
+                continue;
+            };
+            let e = srmc(&["explain", rules, "--state", file], None);
+            assert_eq!(code(&e), 0, "{}", stderr(&e));
+            assert!(
+                stdout(&e).contains(&format!("\nfires: {rule} (")),
+                "{file}: {said}\n{}",
+                stdout(&e)
+            );
+            explained += 1;
+        }
+    }
+    assert!(explained >= 8, "{explained}");
+
     // A rulebase against itself never differs, and scores the same.
     let itself = simulated("stdlib/apriori.srm", "2");
     assert!(

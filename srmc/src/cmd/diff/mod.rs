@@ -8,7 +8,7 @@
 mod decisions;
 mod rules;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use srm_compiler::ast::{File, Item, Rule};
@@ -17,10 +17,12 @@ use srm_compiler::diff::{RuleDiff, decide_alike};
 use srm_learn::compare::{Rules, compare};
 use srm_learn::experiment::protocol::MAX_SEEDS;
 use srm_learn::sim_eval::SimEvaluator;
+use srm_runtime::Program;
 
 use crate::cmd::assess::ASSESS_SEED;
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
+use crate::load::Source;
 use crate::noise_args::NoiseArgs;
 use crate::program_file::simulated;
 use crate::world_files;
@@ -39,6 +41,11 @@ pub struct Args {
     /// their rewards on the same episodes.
     #[arg(long, value_name = "ID")]
     setup: Option<String>,
+    /// With --setup: write, for each pair of rules listed, the state where
+    /// it first happened into this folder (`old-drives-1.toml`, ...), for
+    /// `srmc explain`.
+    #[arg(long, value_name = "DIR", requires = "setup")]
+    states: Option<PathBuf>,
     /// With --setup: episodes per scenario (seeds 1..=N), at most 10000.
     #[arg(long, default_value_t = 5, requires = "setup",
           value_parser = clap::value_parser!(u64).range(1..=MAX_SEEDS))]
@@ -61,18 +68,25 @@ pub struct Side {
     name: String,
     written: Vec<Rule>,
     checked: Checked,
+    source: Source,
 }
 
 impl Side {
-    fn read(file: &str, color: Color) -> Result<(Side, crate::load::Source), ExitCode> {
+    /// Reads and checks rule file `file`, reporting its diagnostics.
+    fn read(file: &str, color: Color) -> Result<Side, ExitCode> {
         let (source, checked) = checked_rules(file, color)?;
         let (ast, _) = source.check();
-        let side = Side {
+        Ok(Side {
             name: source.name.clone(),
             written: written_rules(&ast, &checked),
             checked,
-        };
-        Ok((side, source))
+            source,
+        })
+    }
+
+    /// The program the simulated robots run; `E805` if they cannot.
+    fn program(&self, color: Color) -> Result<Program, ExitCode> {
+        simulated(&self.source, &self.checked, color)
     }
 }
 
@@ -95,12 +109,10 @@ pub fn run(args: Args) -> ExitCode {
         eprintln!("error: standard input (`-`) can be read only once");
         return ExitCode::from(2);
     }
-    let (old, old_source) = match Side::read(&args.old, args.color) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    let (new, new_source) = match Side::read(&args.new, args.color) {
-        Ok(s) => s,
+    let (old, new) = match Side::read(&args.old, args.color)
+        .and_then(|old| Side::read(&args.new, args.color).map(|new| (old, new)))
+    {
+        Ok(sides) => sides,
         Err(code) => return code,
     };
     if old.checked.vocab.hash() != new.checked.vocab.hash() {
@@ -112,45 +124,10 @@ pub fn run(args: Args) -> ExitCode {
     }
     let diff = RuleDiff::of(&old.checked.rules, &new.checked.rules);
     print!("{}", rules::report(&old, &new, &diff));
-    if let Some(setup) = &args.setup {
-        let programs = simulated(&old_source, &old.checked, args.color)
-            .and_then(|p| simulated(&new_source, &new.checked, args.color).map(|q| (p, q)));
-        let (p, q) = match programs {
-            Ok(pq) => pq,
-            Err(code) => return code,
-        };
-        let setup_file = match world_files::setup(setup, Path::new("")) {
-            Ok(s) => s,
-            Err(f) => return f.report(args.color),
-        };
-        let eval = match SimEvaluator::from_setups(
-            &[setup_file],
-            None,
-            args.noise.config(),
-            ASSESS_SEED,
-            &old.checked.vocab,
-        ) {
-            Ok(e) => e,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
-            }
-        };
-        let seeds: Vec<u64> = (1..=args.seeds).collect();
-        let total = (2 * eval.n_scenarios() * seeds.len()) as u64;
-        let bar = crate::learning::episode_bar(total, "episodes", false);
-        let c = compare(&eval, Rules::of(&p), Rules::of(&q), &seeds, &|| bar.inc(1));
-        bar.finish_and_clear();
-        let on = format!(
-            "setup {setup}{}",
-            args.noise
-                .name()
-                .map_or(String::new(), |n| format!(" with {n}"))
-        );
-        print!(
-            "\n{}",
-            decisions::report(&old, &new, &c, &on, eval.n_scenarios(), seeds.len())
-        );
+    if let Some(setup) = &args.setup
+        && let Err(code) = simulate(&args, setup, &old, &new)
+    {
+        return code;
     }
     let differ = !decide_alike(&old.checked.rules, &new.checked.rules);
     if args.exit_code && differ {
@@ -158,4 +135,57 @@ pub fn run(args: Args) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// Writes each state file into `dir` (made if need be).
+fn write_states(dir: &Path, states: &[(PathBuf, String)]) -> Result<(), ExitCode> {
+    let failed = |what: &Path, e: std::io::Error| {
+        eprintln!("error: cannot write `{}`: {e}", what.display());
+        ExitCode::from(2)
+    };
+    std::fs::create_dir_all(dir).map_err(|e| failed(dir, e))?;
+    for (path, text) in states {
+        crate::fsutil::write_atomic(path, text.as_bytes()).map_err(|e| failed(path, e))?;
+    }
+    Ok(())
+}
+
+/// Runs both rulebases on `setup`, each driving in turn, and prints how
+/// their decisions and rewards compare (writing `--states`).
+fn simulate(args: &Args, setup: &str, old: &Side, new: &Side) -> Result<(), ExitCode> {
+    let (p, q) = (old.program(args.color)?, new.program(args.color)?);
+    let setup_file = world_files::setup(setup, Path::new("")).map_err(|f| f.report(args.color))?;
+    let eval = SimEvaluator::from_setups(
+        &[setup_file],
+        None,
+        args.noise.config(),
+        ASSESS_SEED,
+        &old.checked.vocab,
+    )
+    .map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })?;
+    let seeds: Vec<u64> = (1..=args.seeds).collect();
+    let total = (2 * eval.n_scenarios() * seeds.len()) as u64;
+    let bar = crate::learning::episode_bar(total, "episodes", false);
+    let c = compare(&eval, Rules::of(&p), Rules::of(&q), &seeds, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let on = format!(
+        "setup {setup}{}",
+        args.noise
+            .name()
+            .map_or(String::new(), |n| format!(" with {n}"))
+    );
+    let episodes = decisions::Episodes {
+        on: &on,
+        scenarios: eval.n_scenarios(),
+        per: seeds.len(),
+    };
+    let report = decisions::report(old, new, &c, &episodes, args.states.as_deref());
+    if let Some(dir) = &args.states {
+        write_states(dir, &report.states)?;
+    }
+    print!("\n{}", report.text);
+    Ok(())
 }
