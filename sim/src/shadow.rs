@@ -4,6 +4,8 @@
 //! differed. The episode is exactly the driver's alone: the shadow draws
 //! from a copy of the robot's stream.
 
+use std::collections::BTreeMap;
+
 use rand_chacha::ChaCha8Rng;
 use srm_runtime::Percept;
 
@@ -24,11 +26,17 @@ pub struct Tally {
     /// Robot-steps in which both asked for the same thing
     /// ([`Command::does_as`]), standing still included.
     pub same: u64,
-    /// Per (driver's rule, shadow's rule), row-major: robot-steps in which
-    /// they asked for different things.
-    differ: Vec<u64>,
-    /// Per cell of `differ`, the first moment they differed so.
-    first: Vec<Option<Moment>>,
+    /// Per (driver's rule, shadow's rule) that asked for different things:
+    /// in how many robot-steps, and the first. Only pairs seen are kept, so
+    /// the memory grows with the pairs, not with the rulebases' sizes.
+    differ: BTreeMap<(usize, usize), Cell>,
+}
+
+/// A pair of rules that differed: how often, and first where.
+#[derive(Clone, Debug, PartialEq)]
+struct Cell {
+    steps: u64,
+    first: Moment,
 }
 
 /// A robot-step: the episode (the caller's number for it), the robot, the
@@ -41,8 +49,8 @@ pub struct Moment {
     pub percept: Percept,
 }
 
-/// A cell of [`Tally::differences`]: the rule each fired (`None`: none), in
-/// how many robot-steps they differed so, and the first of those.
+/// An entry of [`Tally::differences`]: the rule each fired (`None`: none),
+/// in how many robot-steps they differed so, and the first of those.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Difference<'t> {
     pub driver: Option<usize>,
@@ -59,8 +67,7 @@ impl Tally {
             shadow_rules,
             steps: 0,
             same: 0,
-            differ: vec![0; (driver_rules + 1) * (shadow_rules + 1)],
-            first: vec![None; (driver_rules + 1) * (shadow_rules + 1)],
+            differ: BTreeMap::new(),
         }
     }
 
@@ -72,11 +79,6 @@ impl Tally {
         } else {
             self.same as f64 / self.steps as f64
         }
-    }
-
-    fn cell(&self, driver: Option<usize>, shadow: Option<usize>) -> usize {
-        driver.unwrap_or(self.driver_rules) * (self.shadow_rules + 1)
-            + shadow.unwrap_or(self.shadow_rules)
     }
 
     /// Counts a robot-step; `at` gives the moment, asked for (and its
@@ -93,11 +95,17 @@ impl Tally {
             self.same += 1;
             return;
         }
-        let k = self.cell(driver, shadow);
-        self.differ[k] += 1;
-        if self.first[k].is_none() {
-            self.first[k] = Some(at());
-        }
+        let key = (
+            driver.unwrap_or(self.driver_rules),
+            shadow.unwrap_or(self.shadow_rules),
+        );
+        self.differ
+            .entry(key)
+            .or_insert_with(|| Cell {
+                steps: 0,
+                first: at(),
+            })
+            .steps += 1;
     }
 
     /// Adds `other`, a tally of the same rulebases, to this one; of two
@@ -113,14 +121,14 @@ impl Tally {
         );
         self.steps += other.steps;
         self.same += other.same;
-        self.differ
-            .iter_mut()
-            .zip(&other.differ)
-            .for_each(|(a, b)| *a += b);
-        for (a, b) in self.first.iter_mut().zip(&other.first) {
-            if a.is_none() {
-                a.clone_from(b);
-            }
+        for (key, cell) in &other.differ {
+            self.differ
+                .entry(*key)
+                .or_insert_with(|| Cell {
+                    steps: 0,
+                    first: cell.first.clone(),
+                })
+                .steps += cell.steps;
         }
     }
 
@@ -131,15 +139,11 @@ impl Tally {
         let mut out: Vec<Difference> = self
             .differ
             .iter()
-            .zip(&self.first)
-            .enumerate()
-            .filter_map(|(k, (&steps, first))| {
-                Some(Difference {
-                    driver: rule(k / (self.shadow_rules + 1), self.driver_rules),
-                    shadow: rule(k % (self.shadow_rules + 1), self.shadow_rules),
-                    steps,
-                    first: first.as_ref()?,
-                })
+            .map(|(&(d, s), cell)| Difference {
+                driver: rule(d, self.driver_rules),
+                shadow: rule(s, self.shadow_rules),
+                steps: cell.steps,
+                first: &cell.first,
             })
             .collect();
         out.sort_by_key(|d| std::cmp::Reverse(d.steps));
