@@ -248,4 +248,25 @@ mod tests {
             "most first, ties by rule; the first moment of the earlier episode"
         );
     }
+
+    #[test]
+    fn a_tally_holds_only_the_pairs_seen() {
+        // A matrix of every pair of a million rules each would be 10^12 cells.
+        let mut t = Tally::new(1 << 20, 1 << 20);
+        let at = || Moment {
+            episode: 0,
+            robot: 0,
+            step: 0,
+            percept: Percept::new(1, 1, 1),
+        };
+        t.count(Some(1 << 19), None, false, at);
+        t.count(Some(1 << 19), None, false, at);
+        t.count(None, Some(7), false, at);
+        let d = t.differences();
+        assert_eq!(d.len(), 2);
+        assert_eq!(
+            (d[0].driver, d[0].shadow, d[0].steps),
+            (Some(1 << 19), None, 2)
+        );
+    }
 }
