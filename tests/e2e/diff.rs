@@ -297,4 +297,7 @@ fn bad_input_is_refused_clearly() {
     );
     assert_eq!(code(&o), 2, "--seeds needs --setup");
     assert!(stderr(&o).contains("--setup"), "{}", stderr(&o));
+    let o = srmc(&["diff", "stdlib/apriori.srm", "stdlib/apriori.srm", "--noise"], None);
+    assert_eq!(code(&o), 2, "--noise needs --setup");
+    assert!(stderr(&o).contains("--setup"), "{}", stderr(&o));
 }

@@ -109,6 +109,10 @@ pub fn run(args: Args) -> ExitCode {
         eprintln!("error: standard input (`-`) can be read only once");
         return ExitCode::from(2);
     }
+    if args.setup.is_none() && args.noise.config().is_some() {
+        eprintln!("error: --noise and --noise-scale need --setup: without it nothing is simulated");
+        return ExitCode::from(2);
+    }
     let (old, new) = match Side::read(&args.old, args.color)
         .and_then(|old| Side::read(&args.new, args.color).map(|new| (old, new)))
     {
