@@ -1,7 +1,9 @@
 //! `srmc prune RULES.srm --setup ID...`: the rules and tests a rulebase does
 //! as well without, removed one at a time while its reward on the setups'
-//! episodes stays within a tolerance (`srm_learn::prune`); then the pruned
-//! and the original rules are compared on episodes that chose nothing. With
+//! episodes stays within a tolerance (`srm_learn::prune`) and, with
+//! `--agreement`, while it decides as the original in a share of the
+//! original's robot-steps; then the pruned and the original rules are
+//! compared on episodes that chose nothing. With
 //! `-o`, a journal of every removal tried lets `--resume` continue an
 //! interrupted pruning (`journal.rs`).
 
