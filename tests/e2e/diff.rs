@@ -252,6 +252,77 @@ fn the_simulated_comparison_runs_each_rulebase_as_assess_does() {
 }
 
 #[test]
+fn the_json_report_says_what_the_text_says() {
+    let o = srmc(
+        &["diff", "stdlib/apriori.srm", "-", "--format", "json"],
+        Some(EDITED),
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["old"]["rules"], 8);
+    assert_eq!(v["decide_alike"], false);
+    assert_eq!(v["alike"].as_array().unwrap().len(), 6);
+    assert_eq!(v["alike"][0]["old"], "ConsumeInGripper");
+    assert_eq!(v["alike"][0]["new"], "Consume");
+    assert_eq!(
+        v["changed"],
+        serde_json::json!([{"old": "AvoidNearWall", "new": "AvoidNearWall"}])
+    );
+    assert_eq!(v["removed"], serde_json::json!(["UnstallTurn"]));
+    assert_eq!(v["added"], serde_json::json!(["Spin"]));
+    assert!(v.get("simulated").is_none());
+
+    let dir = temp_dir("diff-json");
+    let edited = dir.join("edited.srm");
+    std::fs::write(&edited, EDITED).unwrap();
+    let edited = edited.to_str().unwrap();
+    let args = [
+        "diff",
+        "stdlib/apriori.srm",
+        edited,
+        "--setup",
+        "6",
+        "--seeds",
+        "1",
+    ];
+    let o = srmc(&[&args[..], &["--format", "json"]].concat(), None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let text = stdout(&srmc(&args, None));
+    for (drives, says) in [
+        ("old_drives", "where the old rules drive"),
+        ("new_drives", "where the new rules drive"),
+    ] {
+        let d = &v["simulated"][drives];
+        let (steps, same) = (
+            d["robot_steps"].as_u64().unwrap(),
+            d["same"].as_u64().unwrap(),
+        );
+        let line = format!("{says}, the ");
+        let at = text.find(&line).unwrap();
+        assert!(
+            text[at..].contains(&format!(
+                " otherwise in {} of {steps} robot-steps",
+                steps - same
+            )),
+            "{text}"
+        );
+        let listed: u64 = d["differences"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x["robot_steps"].as_u64().unwrap())
+            .sum();
+        assert_eq!(listed, steps - same, "every difference is listed");
+        assert_eq!(d["rewards"].as_array().unwrap().len(), 5);
+    }
+    assert_eq!(
+        v["simulated"]["old_drives"]["differences"][0]["driver"],
+        "UnstallTurn"
+    );
+}
+
+#[test]
 fn bad_input_is_refused_clearly() {
     let o = srmc(&["diff", "-", "-"], Some(""));
     assert_eq!(
@@ -297,7 +368,15 @@ fn bad_input_is_refused_clearly() {
     );
     assert_eq!(code(&o), 2, "--seeds needs --setup");
     assert!(stderr(&o).contains("--setup"), "{}", stderr(&o));
-    let o = srmc(&["diff", "stdlib/apriori.srm", "stdlib/apriori.srm", "--noise"], None);
+    let o = srmc(
+        &[
+            "diff",
+            "stdlib/apriori.srm",
+            "stdlib/apriori.srm",
+            "--noise",
+        ],
+        None,
+    );
     assert_eq!(code(&o), 2, "--noise needs --setup");
     assert!(stderr(&o).contains("--setup"), "{}", stderr(&o));
 }

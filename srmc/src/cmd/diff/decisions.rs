@@ -13,22 +13,34 @@ use super::Side;
 use crate::cmd::assess::comparison;
 
 /// The most pairs of rules listed per driver; the rest are summed.
-const LISTED: usize = 8;
+pub const LISTED: usize = 8;
 
 /// The episodes compared on, as the report names them.
-pub struct Episodes<'a> {
+pub struct Episodes {
     /// "setup 1", "setup 1 with noise".
-    pub on: &'a str,
+    pub on: String,
     pub scenarios: usize,
     /// Seeds per scenario (1..=per).
     pub per: usize,
 }
 
-impl Episodes<'_> {
-    /// "scenario 2, seed 3" of episode `k` (scenario-major).
-    fn name(&self, k: usize) -> String {
-        format!("scenario {}, seed {}", k / self.per, k % self.per + 1)
+impl Episodes {
+    /// The scenario and seed of episode `k` (scenario-major).
+    pub fn scenario_seed(&self, k: usize) -> (usize, usize) {
+        (k / self.per, k % self.per + 1)
     }
+
+    /// "scenario 2, seed 3" of episode `k`.
+    fn name(&self, k: usize) -> String {
+        let (scenario, seed) = self.scenario_seed(k);
+        format!("scenario {scenario}, seed {seed}")
+    }
+}
+
+/// The state file of the `k`-th (from 0) difference listed where `driver`
+/// (`old`, `new`) drives.
+pub fn state_path(dir: &Path, driver: &str, k: usize) -> PathBuf {
+    dir.join(format!("{driver}-drives-{}.toml", k + 1))
 }
 
 /// The report's text, and the state files to write with `--states`.
@@ -111,7 +123,7 @@ fn driven(
         }
         let state = match states {
             Some(dir) => {
-                let path = dir.join(format!("{driver}-drives-{}.toml", k + 1));
+                let path = state_path(dir, driver, k);
                 let comments = [
                     format!(
                         "Robot {}'s percept at step {} of {} {}, where the {driver} rules drive (srmc diff):",

@@ -6,6 +6,7 @@
 //! rewards are compared as `srmc assess` compares them.
 
 mod decisions;
+mod json;
 mod rules;
 
 use std::path::{Path, PathBuf};
@@ -14,14 +15,15 @@ use std::process::ExitCode;
 use srm_compiler::ast::{File, Item, Rule};
 use srm_compiler::check::Checked;
 use srm_compiler::diff::{RuleDiff, decide_alike};
-use srm_learn::compare::{Rules, compare};
+use srm_learn::compare::{Comparison, Rules, compare};
 use srm_learn::experiment::protocol::MAX_SEEDS;
 use srm_learn::sim_eval::SimEvaluator;
 use srm_runtime::Program;
 
+use self::decisions::Episodes;
 use crate::cmd::assess::ASSESS_SEED;
 use crate::cmd::build::checked_rules;
-use crate::cmd::check::Color;
+use crate::cmd::check::{Color, Format};
 use crate::load::Source;
 use crate::noise_args::NoiseArgs;
 use crate::program_file::simulated;
@@ -57,6 +59,10 @@ pub struct Args {
     /// every state.
     #[arg(long)]
     exit_code: bool,
+    /// The report as text, or as one JSON object (for scripts; the rules
+    /// named, every difference listed).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
     /// Colour in diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
@@ -127,14 +133,41 @@ pub fn run(args: Args) -> ExitCode {
         return ExitCode::from(2);
     }
     let diff = RuleDiff::of(&old.checked.rules, &new.checked.rules);
-    print!("{}", rules::report(&old, &new, &diff));
-    if let Some(setup) = &args.setup
-        && let Err(code) = simulate(&args, setup, &old, &new)
-    {
-        return code;
+    let alike = decide_alike(&old.checked.rules, &new.checked.rules);
+    if args.format == Format::Text {
+        print!("{}", rules::report(&old, &new, &diff));
     }
-    let differ = !decide_alike(&old.checked.rules, &new.checked.rules);
-    if args.exit_code && differ {
+    let simulated = match &args.setup {
+        Some(setup) => match simulate(&args, setup, &old, &new) {
+            Ok(s) => Some(s),
+            Err(code) => return code,
+        },
+        None => None,
+    };
+    let states = args.states.as_deref();
+    match (args.format, &simulated) {
+        (Format::Text, Some((c, episodes))) => {
+            let report = decisions::report(&old, &new, c, episodes, states);
+            if let Some(dir) = states
+                && let Err(code) = write_states(dir, &report.states)
+            {
+                return code;
+            }
+            print!("\n{}", report.text);
+        }
+        (Format::Text, None) => {}
+        (Format::Json, _) => {
+            if let (Some(dir), Some((c, episodes))) = (states, &simulated) {
+                let report = decisions::report(&old, &new, c, episodes, states);
+                if let Err(code) = write_states(dir, &report.states) {
+                    return code;
+                }
+            }
+            let sim = simulated.as_ref().map(|(c, e)| (c, e, states));
+            println!("{:#}", json::report(&old, &new, &diff, alike, sim));
+        }
+    }
+    if args.exit_code && !alike {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
@@ -154,9 +187,14 @@ fn write_states(dir: &Path, states: &[(PathBuf, String)]) -> Result<(), ExitCode
     Ok(())
 }
 
-/// Runs both rulebases on `setup`, each driving in turn, and prints how
-/// their decisions and rewards compare (writing `--states`).
-fn simulate(args: &Args, setup: &str, old: &Side, new: &Side) -> Result<(), ExitCode> {
+/// Runs both rulebases on `setup`, each driving in turn: the comparison
+/// and the episodes it ran.
+fn simulate(
+    args: &Args,
+    setup: &str,
+    old: &Side,
+    new: &Side,
+) -> Result<(Comparison, Episodes), ExitCode> {
     let (p, q) = (old.program(args.color)?, new.program(args.color)?);
     let setup_file = world_files::setup(setup, Path::new("")).map_err(|f| f.report(args.color))?;
     let eval = SimEvaluator::from_setups(
@@ -181,15 +219,10 @@ fn simulate(args: &Args, setup: &str, old: &Side, new: &Side) -> Result<(), Exit
             .name()
             .map_or(String::new(), |n| format!(" with {n}"))
     );
-    let episodes = decisions::Episodes {
-        on: &on,
+    let episodes = Episodes {
+        on,
         scenarios: eval.n_scenarios(),
         per: seeds.len(),
     };
-    let report = decisions::report(old, new, &c, &episodes, args.states.as_deref());
-    if let Some(dir) = &args.states {
-        write_states(dir, &report.states)?;
-    }
-    print!("\n{}", report.text);
-    Ok(())
+    Ok((c, episodes))
 }
