@@ -87,9 +87,7 @@ pub fn rewards(
     seeds: &[u64],
     progress: &(dyn Fn() + Sync),
 ) -> (Vec<f64>, Usage) {
-    let episodes: Vec<Episode> = (0..n_scenarios)
-        .flat_map(|scenario| seeds.iter().map(move |&key| Episode { scenario, key }))
-        .collect();
+    let episodes = Episode::all(n_scenarios, seeds);
     let (rewards, usages): (Vec<f64>, Vec<Usage>) = episodes
         .par_iter()
         .map(|&e| {

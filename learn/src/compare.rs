@@ -82,9 +82,7 @@ pub fn drive<'a>(
     seeds: &[u64],
     progress: &(dyn Fn() + Sync),
 ) -> Driven {
-    let episodes: Vec<Episode> = (0..eval.n_scenarios())
-        .flat_map(|scenario| seeds.iter().map(move |&key| Episode { scenario, key }))
-        .collect();
+    let episodes = Episode::all(eval.n_scenarios(), seeds);
     let runs: Vec<(f64, Tally)> = episodes
         .par_iter()
         .enumerate()

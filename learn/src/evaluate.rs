@@ -18,6 +18,16 @@ pub struct Episode {
     pub key: u64,
 }
 
+impl Episode {
+    /// Every (scenario, seed) episode of `n_scenarios` scenarios, keyed by
+    /// the seeds, scenario-major.
+    pub fn all(n_scenarios: usize, seeds: &[u64]) -> Vec<Episode> {
+        (0..n_scenarios)
+            .flat_map(|scenario| seeds.iter().map(move |&key| Episode { scenario, key }))
+            .collect()
+    }
+}
+
 /// One recorded robot-step of the experience pool, owned.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
