@@ -98,14 +98,23 @@ impl Side {
 
 /// The syntax tree of each checked rule, found by its name's span.
 fn written_rules(ast: &File, checked: &Checked) -> Vec<Rule> {
+    let by_span: std::collections::HashMap<_, &Rule> = ast
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            Item::Rule(r) => Some(((r.name.span.start, r.name.span.end), r)),
+            _ => None,
+        })
+        .collect();
     checked
         .rules
         .iter()
-        .filter_map(|c| {
-            ast.items.iter().find_map(|i| match i {
-                Item::Rule(r) if r.name.span == c.name_span => Some(r.clone()),
-                _ => None,
-            })
+        .map(|c| {
+            let at = (c.name_span.start, c.name_span.end);
+            (*by_span
+                .get(&at)
+                .expect("a checked rule is a rule of its file"))
+            .clone()
         })
         .collect()
 }
