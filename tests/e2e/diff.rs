@@ -356,27 +356,15 @@ fn bad_input_is_refused_clearly() {
     let o = srmc(&["diff", file, "-", "--setup", "1"], Some(own));
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("[E805]"), "{}", stderr(&o));
-    let o = srmc(
-        &[
-            "diff",
-            "stdlib/apriori.srm",
-            "stdlib/apriori.srm",
-            "--seeds",
-            "3",
-        ],
-        None,
-    );
-    assert_eq!(code(&o), 2, "--seeds needs --setup");
-    assert!(stderr(&o).contains("--setup"), "{}", stderr(&o));
-    let o = srmc(
-        &[
-            "diff",
-            "stdlib/apriori.srm",
-            "stdlib/apriori.srm",
-            "--noise",
-        ],
-        None,
-    );
-    assert_eq!(code(&o), 2, "--noise needs --setup");
-    assert!(stderr(&o).contains("--setup"), "{}", stderr(&o));
+    // Flags of the simulation need it.
+    for flag in [&["--seeds", "3"][..], &["--noise"], &["--states", "here"]] {
+        let args = [
+            &["diff", "stdlib/apriori.srm", "stdlib/apriori.srm"][..],
+            flag,
+        ]
+        .concat();
+        let o = srmc(&args, None);
+        assert_eq!(code(&o), 2, "{flag:?} needs --setup");
+        assert!(stderr(&o).contains("--setup"), "{}", stderr(&o));
+    }
 }
