@@ -24,8 +24,18 @@ pub fn pass_line(entries: &[Entry], pass: usize, baseline: f64, start: (usize, u
         .map_or(baseline, |e| e.score);
     let this: Vec<&&Entry> = upto.iter().filter(|e| e.pass == pass).collect();
     let kept = this.iter().filter(|e| e.kept).count();
+    // Removals that scored enough but would change too many decisions.
+    let unlike = this
+        .iter()
+        .filter(|e| !e.kept && e.agreement.is_some())
+        .count();
+    let unlike = if unlike == 0 {
+        String::new()
+    } else {
+        format!(" ({unlike} more scored enough but changed too many decisions)")
+    };
     format!(
-        "pass {pass}: {kept} of {} removals kept; {rules} rules, {tests} tests, reward {score:.4} (original {baseline:.4})",
+        "pass {pass}: {kept} of {} removals kept{unlike}; {rules} rules, {tests} tests, reward {score:.4} (original {baseline:.4})",
         this.len()
     )
 }
@@ -190,5 +200,40 @@ fn plural(n: usize, what: &str) -> String {
         (1, _) => format!("1 {what}"),
         (_, true) => format!("{n} {what}es"),
         _ => format!("{n} {what}s"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn entry(pass: usize, score: f64, agreement: Option<f64>, kept: bool) -> Entry {
+        Entry {
+            pass,
+            score,
+            agreement,
+            kept,
+            rules: 3,
+            tests: 4,
+            removal: "rule X".to_string(),
+        }
+    }
+
+    #[test]
+    fn a_pass_line_counts_removals_kept_and_those_that_changed_too_much() {
+        let entries = [
+            entry(1, 0.5, Some(1.0), true),
+            entry(1, 0.5, Some(0.9), false),
+            entry(1, 0.1, None, false),
+            entry(2, 0.6, None, false),
+        ];
+        assert_eq!(
+            pass_line(&entries, 1, 0.5, (5, 6)),
+            "pass 1: 1 of 3 removals kept (1 more scored enough but changed too many decisions); 3 rules, 4 tests, reward 0.5000 (original 0.5000)"
+        );
+        assert_eq!(
+            pass_line(&entries, 2, 0.5, (5, 6)),
+            "pass 2: 0 of 1 removals kept; 3 rules, 4 tests, reward 0.5000 (original 0.5000)"
+        );
     }
 }
