@@ -182,6 +182,10 @@ fn the_simulated_comparison_runs_each_rulebase_as_assess_does() {
     // The states where each listed pair first differed: `srmc explain`
     // finds there what the table says each rulebase fires.
     let states = dir.join("states");
+    std::fs::create_dir_all(&states).unwrap();
+    // An earlier comparison's state file goes; a file of the user's stays.
+    std::fs::write(states.join("old-drives-99.toml"), "Stall = true\n").unwrap();
+    std::fs::write(states.join("notes.txt"), "mine\n").unwrap();
     let o = srmc(
         &[
             "diff",
@@ -198,10 +202,19 @@ fn the_simulated_comparison_runs_each_rulebase_as_assess_does() {
     );
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert!(stdout(&o).contains("first seen in"), "{}", stdout(&o));
+    assert_eq!(
+        std::fs::read_to_string(states.join("notes.txt")).unwrap(),
+        "mine\n"
+    );
+    std::fs::remove_file(states.join("notes.txt")).unwrap();
     let mut written: Vec<String> = std::fs::read_dir(&states)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
+    assert!(
+        !written.contains(&"old-drives-99.toml".to_string()),
+        "{written:?}"
+    );
     written.sort();
     assert!(
         written.len() >= 4 && written.contains(&"old-drives-1.toml".to_string()),

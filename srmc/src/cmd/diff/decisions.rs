@@ -43,6 +43,15 @@ pub fn state_path(dir: &Path, driver: &str, k: usize) -> PathBuf {
     dir.join(format!("{driver}-drives-{}.toml", k + 1))
 }
 
+/// Whether `name` is one [`state_path`] gives: `old-drives-3.toml`.
+pub fn is_state_name(name: &str) -> bool {
+    ["old-drives-", "new-drives-"].iter().any(|prefix| {
+        name.strip_prefix(prefix)
+            .and_then(|rest| rest.strip_suffix(".toml"))
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+    })
+}
+
 /// The report's text, and the state files to write with `--states`.
 pub struct Report {
     pub text: String,
@@ -199,5 +208,29 @@ fn label(side: &Side, rule: Option<usize>) -> String {
             )
         }
         None => "no rule (stands still)".to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_the_names_state_path_gives_are_state_names() {
+        let dir = Path::new("d");
+        for (driver, k) in [("old", 0), ("new", 7), ("old", 120)] {
+            let path = state_path(dir, driver, k);
+            assert!(is_state_name(path.file_name().unwrap().to_str().unwrap()));
+        }
+        for name in [
+            "old-drives-.toml",
+            "old-drives-1.toml~",
+            "older-drives-1.toml",
+            "old-drives-1a.toml",
+            "new-drives-2.srm",
+            "notes.txt",
+        ] {
+            assert!(!is_state_name(name), "{name}");
+        }
     }
 }
