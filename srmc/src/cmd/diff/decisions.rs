@@ -144,9 +144,9 @@ fn driven(
                     format!("the {driver} rules fire {a}; the {shadow} would fire {b}."),
                     format!(
                         "`srmc explain {} --state {}` and `srmc explain {} --state {}` show why.",
-                        d_side.name,
+                        command_name(d_side),
                         path.display(),
-                        s_side.name,
+                        command_name(s_side),
                         path.display()
                     ),
                 ];
@@ -193,6 +193,15 @@ fn table(out: &mut String, driver: &str, shadow: &str, rows: &[[String; 4]], sta
         let line = format!("  {n:>w0$}  {a:<w1$}  {b:<w2$}  {state}");
         out.push_str(line.trim_end());
         out.push('\n');
+    }
+}
+
+/// The side's file as a command names it: `-` for standard input.
+fn command_name(side: &Side) -> &str {
+    if side.name == crate::load::STDIN_NAME {
+        "-"
+    } else {
+        &side.name
     }
 }
 
