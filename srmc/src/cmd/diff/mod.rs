@@ -144,7 +144,7 @@ pub fn run(args: Args) -> ExitCode {
     let diff = RuleDiff::of(&old.checked.rules, &new.checked.rules);
     let alike = decide_alike(&old.checked.rules, &new.checked.rules);
     if args.format == Format::Text {
-        print!("{}", rules::report(&old, &new, &diff));
+        print!("{}", rules::report(&old, &new, &diff, alike));
     }
     let simulated = match &args.setup {
         Some(setup) => match simulate(&args, setup, &old, &new) {

@@ -4,13 +4,14 @@
 //! another strength.
 
 use srm_compiler::check::describe;
-use srm_compiler::diff::{RuleDiff, decide_alike};
+use srm_compiler::diff::RuleDiff;
 use srm_compiler::print::print_rule;
 
 use super::Side;
 
-/// The whole rule-by-rule report.
-pub fn report(old: &Side, new: &Side, diff: &RuleDiff) -> String {
+/// The whole rule-by-rule report; `alike` is whether they decide alike
+/// (`decide_alike`).
+pub fn report(old: &Side, new: &Side, diff: &RuleDiff, alike: bool) -> String {
     let (a, b) = (&old.checked.rules, &new.checked.rules);
     let renamed: Vec<(usize, usize)> = diff
         .alike
@@ -45,7 +46,7 @@ pub fn report(old: &Side, new: &Side, diff: &RuleDiff) -> String {
         diff.removed.len(),
         diff.added.len()
     ));
-    out.push_str(&verdict(old, new, diff));
+    out.push_str(&verdict(diff, alike));
     for &(i, j) in &diff.changed {
         out.push_str(&format!("\nchanged {}:\n", b[j].name));
         out.push_str(&line_diff(
@@ -92,8 +93,8 @@ fn rules(n: usize) -> String {
 
 /// Whether the two decide alike: a line saying so, or why not when every
 /// rule found its alike counterpart.
-fn verdict(old: &Side, new: &Side, diff: &RuleDiff) -> String {
-    if decide_alike(&old.checked.rules, &new.checked.rules) {
+fn verdict(diff: &RuleDiff, alike: bool) -> String {
+    if alike {
         "They choose among the same actions in every state.\n".to_string()
     } else if diff.changed.is_empty() && diff.removed.is_empty() && diff.added.is_empty() {
         "Every rule has an alike counterpart, but their strengths are in another order: some states may be decided otherwise.\n"
