@@ -187,11 +187,7 @@ impl Command {
                     consume: false,
                 }
             }
-            ApproachTarget { speed: v } => match track {
-                Some(t) => steer(bearing(t), v, dt),
-                None => Motion::default(),
-            },
-            ApproachOpening { speed: v } => match track {
+            ApproachTarget { speed: v } | ApproachOpening { speed: v } => match track {
                 Some(t) => steer(bearing(t), v, dt),
                 None => Motion::default(),
             },
