@@ -59,7 +59,7 @@ pub struct Args {
     /// scoring episodes, the rules without it would decide as they do in at
     /// least this share of robot-steps (0 to 1; 1: no decision may change
     /// there). Without it, any behaviour that scores as well will do.
-    #[arg(long, value_parser = share)]
+    #[arg(long, value_name = "SHARE", value_parser = share)]
     agreement: Option<f64>,
     /// At most this many passes over the rules (1 to 20); passes stop
     /// earlier when one removes nothing.
