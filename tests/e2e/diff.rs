@@ -100,18 +100,24 @@ fn renames_and_strengths_in_the_same_order_decide_alike() {
     assert_eq!(code(&o), 0);
 }
 
-/// `srmc diff ... --setup 6 --seeds 1` with `threads` threads.
+/// The episodes the simulated tests compare on: quick ones.
+const QUICK: [&str; 4] = ["--setup", "6", "--seeds", "1"];
+
+/// `EDITED` written to a file in a fresh folder for test `name`: the
+/// folder and the file's path.
+fn edited_in(name: &str) -> (std::path::PathBuf, String) {
+    let dir = temp_dir(name);
+    let file = dir.join("edited.srm");
+    std::fs::write(&file, EDITED).unwrap();
+    let file = file.to_str().unwrap().to_string();
+    (dir, file)
+}
+
+/// `srmc diff stdlib/apriori.srm NEW` on the quick episodes with `threads`
+/// threads.
 fn simulated(new: &str, threads: &str) -> String {
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_srmc"))
-        .args([
-            "diff",
-            "stdlib/apriori.srm",
-            new,
-            "--setup",
-            "6",
-            "--seeds",
-            "1",
-        ])
+        .args([&["diff", "stdlib/apriori.srm", new][..], &QUICK].concat())
         .current_dir(crate::util::root())
         .env("RAYON_NUM_THREADS", threads)
         .output()
@@ -135,10 +141,8 @@ fn reward_of(out: &str, file: &str) -> String {
 
 #[test]
 fn the_simulated_comparison_runs_each_rulebase_as_assess_does() {
-    let dir = temp_dir("diff-simulated");
-    let edited = dir.join("edited.srm");
-    std::fs::write(&edited, EDITED).unwrap();
-    let edited = edited.to_str().unwrap();
+    let (dir, edited) = edited_in("diff-simulated");
+    let edited = edited.as_str();
     let out = simulated(edited, "2");
     assert_eq!(
         out,
@@ -146,15 +150,7 @@ fn the_simulated_comparison_runs_each_rulebase_as_assess_does() {
         "the same whatever the thread count"
     );
     let o = srmc(
-        &[
-            "assess",
-            "stdlib/apriori.srm",
-            edited,
-            "--setup",
-            "6",
-            "--seeds",
-            "1",
-        ],
+        &[&["assess", "stdlib/apriori.srm", edited][..], &QUICK].concat(),
         None,
     );
     assert_eq!(code(&o), 0, "{}", stderr(&o));
@@ -186,18 +182,9 @@ fn the_simulated_comparison_runs_each_rulebase_as_assess_does() {
     // An earlier comparison's state file goes; a file of the user's stays.
     std::fs::write(states.join("old-drives-99.toml"), "Stall = true\n").unwrap();
     std::fs::write(states.join("notes.txt"), "mine\n").unwrap();
+    let at = ["--states", states.to_str().unwrap()];
     let o = srmc(
-        &[
-            "diff",
-            "stdlib/apriori.srm",
-            edited,
-            "--setup",
-            "6",
-            "--seeds",
-            "1",
-            "--states",
-            states.to_str().unwrap(),
-        ],
+        &[&["diff", "stdlib/apriori.srm", edited][..], &QUICK, &at].concat(),
         None,
     );
     assert_eq!(code(&o), 0, "{}", stderr(&o));
@@ -285,19 +272,8 @@ fn the_json_report_says_what_the_text_says() {
     assert_eq!(v["added"], serde_json::json!(["Spin"]));
     assert!(v.get("simulated").is_none());
 
-    let dir = temp_dir("diff-json");
-    let edited = dir.join("edited.srm");
-    std::fs::write(&edited, EDITED).unwrap();
-    let edited = edited.to_str().unwrap();
-    let args = [
-        "diff",
-        "stdlib/apriori.srm",
-        edited,
-        "--setup",
-        "6",
-        "--seeds",
-        "1",
-    ];
+    let (_, edited) = edited_in("diff-json");
+    let args = [&["diff", "stdlib/apriori.srm", &edited][..], &QUICK].concat();
     let o = srmc(&[&args[..], &["--format", "json"]].concat(), None);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
