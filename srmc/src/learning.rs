@@ -321,7 +321,7 @@ pub fn outputs(
         return Err(Failure::Input("no generation was completed".to_string()));
     };
     let n = config.scenarios.len();
-    let scenarios = format!("{n} scenario{}", if n == 1 { "" } else { "s" });
+    let scenarios = crate::words::count(n, "scenario");
     let fitness = best.fitness.unwrap_or(0.0);
     let mut header = vec![format!(
         "{by}: {}, seed {}.",

@@ -17,6 +17,7 @@ mod noise_args;
 mod program_file;
 mod rule_file;
 mod state;
+mod words;
 mod world_files;
 
 /// Simulation-based Rules Mining: check, format, compile, run and evolve robot

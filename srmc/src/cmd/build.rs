@@ -56,9 +56,9 @@ pub fn check_reported(source: &Source, color: Color) -> Result<Checked, ExitCode
     if checked.has_errors() {
         let n = checked.diagnostics.iter().filter(|d| d.is_error()).count();
         eprintln!(
-            "error: `{}` has {n} error{}",
+            "error: `{}` has {}",
             source.name,
-            if n == 1 { "" } else { "s" }
+            crate::words::count(n, "error")
         );
         return Err(ExitCode::from(1));
     }
@@ -92,11 +92,10 @@ pub fn run(args: Args) -> ExitCode {
         return ExitCode::from(2);
     }
     eprintln!(
-        "built `{}` from `{}`: {} rule{}, {} bytes, vocabulary {}",
+        "built `{}` from `{}`: {}, {} bytes, vocabulary {}",
         output.display(),
         source.name,
-        program.n_rules(),
-        if program.n_rules() == 1 { "" } else { "s" },
+        crate::words::count(program.n_rules(), "rule"),
         bytes.len(),
         checked.vocab.platform
     );

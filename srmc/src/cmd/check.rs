@@ -94,7 +94,7 @@ impl Tally {
 impl std::fmt::Display for Tally {
     /// `2 errors, 1 warning in 3 files`, and `; 1 file not read` if any.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let n = |k: usize, what: &str| format!("{k} {what}{}", if k == 1 { "" } else { "s" });
+        let n = crate::words::count;
         write!(
             f,
             "{}, {} in {}",

@@ -257,20 +257,18 @@ fn experiment(args: &Args) -> Result<(), Failure> {
     if !missing.is_empty() {
         if args.merge {
             return Err(Failure::Input(format!(
-                "cannot merge: {} job{} not done ({}); run the missing shards first",
-                missing.len(),
-                plural(missing.len()),
+                "cannot merge: {} not done ({}); run the missing shards first",
+                crate::words::count(missing.len(), "job"),
                 missing.join(", ")
             )));
         }
         let shard = args.shard.expect("an unsharded run does every job");
         eprintln!(
-            "shard {}/{}: done; {} job{} of other shards still to run, then the last shard \
+            "shard {}/{}: done; {} of other shards still to run, then the last shard \
              (or --merge) writes the report",
             shard.index,
             shard.count,
-            missing.len(),
-            plural(missing.len())
+            crate::words::count(missing.len(), "job"),
         );
         return Ok(());
     }
@@ -341,10 +339,6 @@ fn learned_rules(
     };
     let tested = TestedRules::learned(&best).map_err(Failure::Input)?;
     Ok(Some((tested, origin, Some(state))))
-}
-
-fn plural(n: usize) -> &'static str {
-    if n == 1 { "" } else { "s" }
 }
 
 /// The files of an experiment that `--fresh` removes: its state and report,

@@ -75,9 +75,8 @@ pub fn run(args: Args) -> ExitCode {
             let report = render::to_text(&errors, &state_name, &text, args.color.enabled());
             let _ = std::io::stderr().lock().write_all(report.as_bytes());
             eprintln!(
-                "error: `{state_name}` has {} error{}",
-                errors.len(),
-                if errors.len() == 1 { "" } else { "s" }
+                "error: `{state_name}` has {}",
+                crate::words::count(errors.len(), "error")
             );
             return ExitCode::from(1);
         }

@@ -22,6 +22,7 @@ use srm_compiler::check::Checked;
 use crate::cmd::build::checked_rules;
 use crate::noise_args::NoiseArgs;
 use crate::program_file::{rulebase, simulated};
+use crate::words;
 use crate::world_files;
 
 /// Score rulebases on a Table 1 setup: mean ± std of equation (2), and
@@ -126,12 +127,10 @@ pub fn run(args: Args) -> ExitCode {
             .name()
             .map_or(String::new(), |n| format!(" with {n}"))
     );
-    let plural = |k: usize| if k == 1 { "" } else { "s" };
     let over = format!(
-        "over {n} scenario{} x {} seed{}",
-        plural(n),
-        seeds.len(),
-        plural(seeds.len())
+        "over {} x {}",
+        words::count(n, "scenario"),
+        words::count(seeds.len(), "seed")
     );
     if let [one] = &all[..] {
         for (k, chunk) in one.chunks(seeds.len()).enumerate() {
@@ -186,8 +185,8 @@ fn usage_table(file: &str, program: &Program, usage: &Usage, episodes: usize) ->
     let count = |v: &[u64], r: usize| v.get(r).copied().unwrap_or(0);
     let all_fired: u64 = usage.fired.iter().sum();
     let mut out = format!(
-        "rules of `{file}`, robot-steps in {episodes} episode{}:\n{:>8}  {:>9}  {:>6}  {:>9}  rule\n",
-        if episodes == 1 { "" } else { "s" },
+        "rules of `{file}`, robot-steps in {}:\n{:>8}  {:>9}  {:>6}  {:>9}  rule\n",
+        words::count(episodes, "episode"),
         "strength",
         "fired",
         "share",

@@ -11,6 +11,7 @@ use srm_learn::compare::{Comparison, Driven};
 
 use super::Side;
 use crate::cmd::assess::comparison;
+use crate::words::count;
 
 /// The most pairs of rules listed per driver; the rest are summed.
 pub const LISTED: usize = 8;
@@ -70,10 +71,10 @@ pub fn report(
     let (n, per) = (episodes.scenarios, episodes.per);
     let mut report = Report {
         text: format!(
-            "On {}, {n} scenario{} x {per} seed{}, each rulebase driving in turn:\n",
+            "On {}, {} x {}, each rulebase driving in turn:\n",
             episodes.on,
-            if n == 1 { "" } else { "s" },
-            if per == 1 { "" } else { "s" },
+            count(n, "scenario"),
+            count(per, "seed"),
         ),
         states: Vec::new(),
     };

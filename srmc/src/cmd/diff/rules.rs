@@ -8,6 +8,7 @@ use srm_compiler::diff::RuleDiff;
 use srm_compiler::print::print_rule;
 
 use super::Side;
+use crate::words::count;
 
 /// The whole rule-by-rule report; `alike` is whether they decide alike
 /// (`decide_alike`).
@@ -23,9 +24,9 @@ pub fn report(old: &Side, new: &Side, diff: &RuleDiff, alike: bool) -> String {
     let mut out = format!(
         "--- old: {} ({})\n+++ new: {} ({})\n",
         old.name,
-        rules(a.len()),
+        count(a.len(), "rule"),
         new.name,
-        rules(b.len())
+        count(b.len(), "rule")
     );
     let mut of_alike = Vec::new();
     if !renamed.is_empty() {
@@ -85,10 +86,6 @@ pub fn report(old: &Side, new: &Side, diff: &RuleDiff, alike: bool) -> String {
         }
     }
     out
-}
-
-fn rules(n: usize) -> String {
-    format!("{n} rule{}", if n == 1 { "" } else { "s" })
 }
 
 /// Whether the two decide alike: a line saying so, or why not when every

@@ -8,6 +8,7 @@ use srm_learn::experiment::stats::{Alternative, paired};
 use srm_learn::prune::{self, Pruned};
 
 use super::journal::Entry;
+use crate::words;
 
 use super::Args;
 
@@ -77,20 +78,22 @@ impl Report<'_> {
                 "Pruned by srmc prune from {}: {}, {}, tolerance {}{}.",
                 self.source,
                 self.scored_on,
-                plural(scenarios, "scenario") + " x " + &plural(a.seeds as usize, "seed"),
+                words::count(scenarios, "scenario")
+                    + " x "
+                    + &words::count(a.seeds as usize, "seed"),
                 a.tolerance,
                 a.agreement
                     .map_or(String::new(), |x| format!(", agreement at least {x}"))
             ),
             format!(
                 "{r0} -> {}, {t0} -> {}: {kept} of {tried} removals kept in {}.",
-                plural(r1, "rule"),
-                plural(t1, "test"),
-                plural(self.pruned.passes, "pass")
+                words::count(r1, "rule"),
+                words::count(t1, "test"),
+                words::count(self.pruned.passes, "pass")
             ),
             format!(
                 "Mean reward in those {}: {:.4} -> {:.4}; {}.",
-                plural(n, "episode"),
+                words::count(n, "episode"),
                 self.before.mean,
                 self.after.mean,
                 decided_alike(self.agreement[0])
@@ -157,7 +160,7 @@ impl Report<'_> {
         };
         format!(
             "In {} that chose nothing ({seeds}): {:.4} -> {:.4}, {:+.4} ({test});",
-            plural(b.n, "episode"),
+            words::count(b.n, "episode"),
             b.mean,
             p.mean,
             p.mean - b.mean
@@ -170,7 +173,7 @@ impl Report<'_> {
         let fired = at(&self.usage.fired);
         let mut line = format!(
             "fired {}, active in {} robot-steps",
-            plural(fired as usize, "time"),
+            words::count(fired as usize, "time"),
             at(&self.usage.active)
         );
         let removed: Vec<&str> = self
@@ -192,15 +195,6 @@ fn decided_alike(agreement: f64) -> String {
         "the pruned rules decide as the original in {:.2}% of the robot-steps it drives",
         100.0 * agreement
     )
-}
-
-/// "1 seed", "3 seeds", "2 passes".
-fn plural(n: usize, what: &str) -> String {
-    match (n, what.ends_with('s')) {
-        (1, _) => format!("1 {what}"),
-        (_, true) => format!("{n} {what}es"),
-        _ => format!("{n} {what}s"),
-    }
 }
 
 #[cfg(test)]
