@@ -393,7 +393,8 @@ pub fn result_text(best: &Rulebase, mut header: Vec<String>) -> String {
     if idle > 0 {
         header.push(format!(
             "{idle} of {} rules never fired in it: check them before they go to a robot \
-             (`srmc prune` removes the rules and tests the rulebase does as well without).",
+             (`srmc prune --agreement 0.99` removes the rules and tests it does as well \
+             without, keeping its decisions).",
             best.rules.len()
         ));
     }
