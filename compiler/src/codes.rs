@@ -269,6 +269,20 @@ codes! {
     StateDuplicate = "E605", Error, "entry given twice",
         "Each sensor, and each attribute of a track, is given once. Delete one of the two \
          entries the labels show.";
+    /// A line of a recording that is not a recorded decision.
+    RecordingLine = "E606", Error, "not a line of a recording",
+        "A recording (`srmc sim --record`, `srm_record` of the C interface, `Robot.record` in \
+         Python; read by `srmc replay`) holds one JSON object per line: `state`, a state as a \
+         JSON state file gives it, and optionally `robot` and `step` (integers from 0) and \
+         `decision`, what the robot did (`null`: no rule matched). No other key is read, so a \
+         misspelt one is refused rather than ignored. Blank lines are skipped.";
+    /// A recorded decision that the rules' vocabulary cannot have made.
+    RecordingDecision = "E607", Error, "recorded decision not of the vocabulary",
+        "A recorded `decision` is `{\"rule\": NAME, \"action\": NAME, \"params\": {...}, \
+         \"track\": INDEX}`: an action of the rules' vocabulary with each of its parameters by \
+         name and a number, and `track`, if given, the index of one of the line's `tracks`. \
+         `rule` may name a rule the replayed rules lack (the robot may have run others). A \
+         recording made with another vocabulary cannot be replayed against this one.";
 
     /// A file that is not a compiled program at all.
     NotProgram = "E701", Error, "not an srm program file",

@@ -10,6 +10,7 @@
 //! - `scan`: the track scan, which track groups some track satisfies;
 //! - `ranking`: the rules by strength, which [`decide`] fires from;
 //! - [`percept`]: what a robot perceives, laid out for the engine;
+//! - [`record`]: a decision and its percept as a JSON line, for `srmc replay`;
 //! - [`bitset`]: the word-slice bit sets the engine computes with.
 //!
 //! # On a robot
@@ -87,6 +88,7 @@ pub mod load;
 pub mod percept;
 pub mod program;
 mod ranking;
+pub mod record;
 mod scan;
 
 pub use build::{GroupSpec, RuleSpec, Set, TestSpec};

@@ -130,6 +130,11 @@ impl<'a> RuleController<'a> {
         self.program.n_rules()
     }
 
+    /// The program it runs.
+    pub fn program(&self) -> &'a Program {
+        self.program
+    }
+
     /// Robot `robot`'s last decision: the rule that fired, its action and
     /// its witness track (`None` if no rule was active).
     pub fn last_decision(&self, robot: usize) -> Option<Decision> {

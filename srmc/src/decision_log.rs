@@ -1,11 +1,17 @@
 //! `srmc sim --decisions FILE.csv`: every decision of an episode, a row per
 //! robot and step, so that an evolved rulebase's behaviour can be read rule
 //! by rule: where each robot stood, how many rules were active, which fired
-//! with what action, and the track it steered by.
+//! with what action, and the track it steered by. `srmc sim --record
+//! FILE.jsonl`: every decision with the percept it was made on, as a
+//! recording (`srm_runtime::record`) that `srmc replay` reads.
+
+use std::io::Write as _;
 
 use rand_chacha::ChaCha8Rng;
 use srm_runtime::{Decision, Percept, Program};
 use srm_sim::{Command, Controller, RuleController, TRACK_ATTRS, World};
+
+use crate::fsutil::AtomicFile;
 
 /// The columns of the file.
 pub const HEADER: &str =
@@ -22,18 +28,52 @@ struct Row {
 }
 
 /// A [`Controller`] that runs a [`RuleController`] and keeps a row of each
-/// of its decisions.
+/// of its decisions, or records each, or both.
 pub struct DecisionLog<'c, 'p> {
     controller: &'c mut RuleController<'p>,
+    /// Whether rows are kept.
+    keep_rows: bool,
     rows: Vec<Row>,
+    recorder: Option<Recorder>,
+}
+
+/// Where the decisions are recorded, the line being written, and the first
+/// error writing it (the episode goes on; the file is then not kept).
+struct Recorder {
+    file: AtomicFile,
+    line: String,
+    error: Option<std::io::Error>,
 }
 
 impl<'c, 'p> DecisionLog<'c, 'p> {
-    /// A log of `controller`'s decisions, room made for `capacity` of them.
-    pub fn new(controller: &'c mut RuleController<'p>, capacity: usize) -> Self {
+    /// A log of `controller`'s decisions, keeping rows if `capacity` is
+    /// `Some`, room made for that many.
+    pub fn new(controller: &'c mut RuleController<'p>, capacity: Option<usize>) -> Self {
         DecisionLog {
             controller,
-            rows: Vec::with_capacity(capacity),
+            keep_rows: capacity.is_some(),
+            rows: Vec::with_capacity(capacity.unwrap_or(0)),
+            recorder: None,
+        }
+    }
+
+    /// Records every decision, as a line of `file`, besides.
+    pub fn recording(mut self, file: AtomicFile) -> Self {
+        self.recorder = Some(Recorder {
+            file,
+            line: String::new(),
+            error: None,
+        });
+        self
+    }
+
+    /// Puts the recording in place, if there is one: the first error
+    /// writing it, if any.
+    pub fn finish_recording(&mut self) -> std::io::Result<()> {
+        match self.recorder.take() {
+            None => Ok(()),
+            Some(Recorder { error: Some(e), .. }) => Err(e),
+            Some(r) => r.file.commit(),
         }
     }
 
@@ -114,6 +154,26 @@ impl Controller for DecisionLog<'_, '_> {
     ) -> Option<Command> {
         let command = self.controller.decide(robot, t, percept, rng);
         let decision = self.controller.last_decision(robot);
+        if let Some(r) = &mut self.recorder
+            && r.error.is_none()
+        {
+            let program = self.controller.program();
+            r.line.clear();
+            srm_runtime::record::write_line(
+                &mut r.line,
+                program,
+                robot as u64,
+                t as u64,
+                percept,
+                decision.as_ref(),
+            )
+            .expect("writing to a String");
+            r.line.push('\n');
+            r.error = r.file.write_all(r.line.as_bytes()).err();
+        }
+        if !self.keep_rows {
+            return command;
+        }
         let attr = |name: &str| TRACK_ATTRS.iter().position(|a| *a == name);
         let witness_at = decision.and_then(|d| d.witness).and_then(|w| {
             let track = percept.track(w);

@@ -10,14 +10,23 @@ use std::path::{Path, PathBuf};
 /// that `/dev/zero` or an endless pipe is refused instead of filling memory.
 pub const MAX_INPUT: u64 = 64 << 20;
 
+/// The largest recording `srmc replay` reads: a robot's hour at 10
+/// decisions a second takes about 30 MiB.
+pub const MAX_RECORDING: u64 = 1 << 30;
+
 /// All of `reader`, refused once it passes [`MAX_INPUT`] bytes.
 pub fn read_all(reader: impl Read) -> std::io::Result<Vec<u8>> {
+    read_up_to(reader, MAX_INPUT)
+}
+
+/// All of `reader`, refused once it passes `limit` bytes.
+fn read_up_to(reader: impl Read, limit: u64) -> std::io::Result<Vec<u8>> {
     let mut bytes = Vec::new();
-    reader.take(MAX_INPUT + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > MAX_INPUT {
+    reader.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
         return Err(std::io::Error::new(
             std::io::ErrorKind::FileTooLarge,
-            format!("larger than {} MiB, no srm input is", MAX_INPUT >> 20),
+            format!("larger than {} MiB, no srm input is", limit >> 20),
         ));
     }
     Ok(bytes)
@@ -45,7 +54,13 @@ pub enum TextError {
 /// The text of file `path`, at most [`MAX_INPUT`] bytes of UTF-8, without a
 /// leading byte-order mark.
 pub fn read_text(path: impl AsRef<Path>) -> Result<String, TextError> {
-    let bytes = read(path).map_err(TextError::Io)?;
+    read_text_up_to(path, MAX_INPUT)
+}
+
+/// [`read_text`] of at most `limit` bytes.
+pub fn read_text_up_to(path: impl AsRef<Path>, limit: u64) -> Result<String, TextError> {
+    let file = std::fs::File::open(path).map_err(TextError::Io)?;
+    let bytes = read_up_to(file, limit).map_err(TextError::Io)?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let message = format!(
@@ -81,28 +96,67 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 /// directory, flushed to disk, then renamed over `path`. A crash or an
 /// interruption leaves either the old file or the new one, never a mix.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| std::io::Error::other("not a file path"))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    let mut file = AtomicFile::create(path)?;
+    file.write_all(bytes)?;
+    file.commit()
+}
+
+/// A file written as [`write_atomic`] writes one, but in parts: buffered
+/// into a temporary file beside `path`, which [`AtomicFile::commit`] renames
+/// over it. Dropped without a commit, it removes the temporary file.
+pub struct AtomicFile {
+    path: PathBuf,
+    tmp: PathBuf,
+    out: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl AtomicFile {
+    /// Starts writing `path`.
+    pub fn create(path: &Path) -> std::io::Result<AtomicFile> {
+        let dir = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = path
+            .file_name()
+            .ok_or_else(|| std::io::Error::other("not a file path"))?;
+        let tmp = dir.join(format!(
+            ".{}.tmp{}",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        let out = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        Ok(AtomicFile {
+            path: path.to_path_buf(),
+            tmp,
+            out: Some(out),
+        })
     }
-    result
+
+    /// Flushes what was written to disk and puts it in place.
+    pub fn commit(mut self) -> std::io::Result<()> {
+        let out = self.out.take().expect("not yet committed");
+        let file = out.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        std::fs::rename(&self.tmp, &self.path)
+    }
+}
+
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.out.as_mut().expect("not yet committed").write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.out.as_mut().expect("not yet committed").flush()
+    }
+}
+
+impl Drop for AtomicFile {
+    /// Removes the temporary file, unless it was committed or renamed.
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.tmp);
+    }
 }
 
 /// `path` as the file `file` names it: relative to `file`'s folder where

@@ -15,6 +15,7 @@ mod learning;
 mod load;
 mod noise_args;
 mod program_file;
+mod recording;
 mod rule_file;
 mod state;
 mod words;
@@ -53,6 +54,8 @@ enum Command {
     Lsp(cmd::lsp::Args),
     /// Remove the rules and tests a rulebase does as well without on a setup, and print what is left.
     Prune(cmd::prune::Args),
+    /// Run rules on a robot's recorded percepts (`srmc sim --record`, or a real robot's): would they decide as it did?
+    Replay(cmd::replay::Args),
     /// Write a setup file of scenarios generated on a layout file, to simulate, assess and learn on.
     Setup(cmd::setup::Args),
     /// Run one simulated episode with a rulebase and report the reward.
@@ -74,6 +77,7 @@ fn main() -> ExitCode {
         Command::Fmt(args) => cmd::fmt::run(args),
         Command::Lsp(args) => cmd::lsp::run(args),
         Command::Prune(args) => cmd::prune::run(args),
+        Command::Replay(args) => cmd::replay::run(args),
         Command::Setup(args) => cmd::setup::run(args),
         Command::Sim(args) => cmd::sim::run(args),
     }

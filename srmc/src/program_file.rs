@@ -35,6 +35,12 @@ pub fn rulebase(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), 
         let program = simulated(&source, &checked, color)?;
         return Ok((program, checked.vocab));
     }
+    compiled(file, color)
+}
+
+/// The compiled program in the `.srmb` file `file`, which must be of the
+/// standard vocabulary; diagnostics are reported here.
+pub fn compiled(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
     let bytes = crate::fsutil::read(file).map_err(|e| {
         eprintln!("error: cannot read `{file}`: {e}");
         ExitCode::from(2)

@@ -15,5 +15,6 @@ pub mod explain;
 pub mod fmt;
 pub mod lsp;
 pub mod prune;
+pub mod replay;
 pub mod setup;
 pub mod sim;

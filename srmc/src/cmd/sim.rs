@@ -12,7 +12,7 @@ use srm_sim::{RuleController, Scenario, SimConfig, World};
 use crate::capture::{Capture, Moment};
 use crate::cmd::check::Color;
 use crate::decision_log::DecisionLog;
-use crate::fsutil::write_atomic;
+use crate::fsutil::{AtomicFile, write_atomic};
 use crate::noise_args::NoiseArgs;
 use crate::program_file::rulebase;
 use crate::world_files::{self, Fault};
@@ -23,7 +23,9 @@ const MAX_ROBOTS: u64 = 1000;
 const MAX_TARGETS: u64 = 1000;
 /// The most steps `--steps` takes (a day of simulated time is 864000).
 const MAX_STEPS: u64 = 1_000_000;
-/// With `--svg`, `--decisions` or `--animate`, the most robot poses kept (24 bytes each).
+/// With `--svg`, `--decisions`, `--animate` or `--record`, the most robot
+/// poses kept (24 bytes each); a recording of as many decisions takes some
+/// 10 GB.
 const MAX_TRACED: usize = 10_000_000;
 
 /// Run one simulated episode with a rulebase and report the reward.
@@ -56,7 +58,7 @@ pub struct Args {
     #[arg(long, default_value_t = 10, requires = "layout",
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_TARGETS))]
     targets: usize,
-    /// With `--layout`: the most steps (t_max), 1 to 1000000; with `--svg`, `--decisions` or `--animate`,
+    /// With `--layout`: the most steps (t_max), 1 to 1000000; with `--svg`, `--decisions`, `--animate` or `--record`,
     /// robots x steps at most 10000000 (every pose is kept).
     #[arg(long, default_value_t = 1000, requires = "layout",
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_STEPS))]
@@ -70,6 +72,12 @@ pub struct Args {
     /// many rules were active, the rule that fired, its action and witness.
     #[arg(long, value_name = "FILE")]
     decisions: Option<PathBuf>,
+    /// Record every decision with the percept it was made on to FILE, a
+    /// JSON line each (the format a robot records in, through the C or
+    /// Python interface), for `srmc replay OTHER.srm FILE` to run other
+    /// rules on.
+    #[arg(long, value_name = "FILE")]
+    record: Option<PathBuf>,
     /// Write the episode as an animated SVG to FILE: the robots move along
     /// their trajectories, each coloured by the rule it fires, and targets
     /// change colour when detected and cleared (plays in a browser).
@@ -113,8 +121,8 @@ fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
     if let Some(path) = &args.layout {
         if traced(args) && args.robots.saturating_mul(args.steps) > MAX_TRACED {
             eprintln!(
-                "error: with --svg, --decisions or --animate, --robots times --steps must be at most \
-                 {MAX_TRACED} (every pose is kept), not {} x {}",
+                "error: with --svg, --decisions, --animate or --record, --robots times --steps must \
+                 be at most {MAX_TRACED} (every pose is kept), not {} x {}",
                 args.robots, args.steps
             );
             return Err(ExitCode::from(2));
@@ -198,12 +206,26 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
     world.reset(args.seed, 0);
     // Room for a whole episode of the paper's size; a longer one grows.
     let decisions = (scenario.max_steps * scenario.robots.len()).min(1 << 16);
-    let log = (args.decisions.is_some() || args.animate.is_some())
-        .then(|| DecisionLog::new(&mut controller, decisions));
+    let rows = (args.decisions.is_some() || args.animate.is_some()).then_some(decisions);
+    let recording = match &args.record {
+        Some(path) => Some(AtomicFile::create(path).map_err(|e| cannot_write(path, &e))?),
+        None => None,
+    };
+    let log = (rows.is_some() || recording.is_some()).then(|| {
+        let log = DecisionLog::new(&mut controller, rows);
+        match recording {
+            Some(file) => log.recording(file),
+            None => log,
+        }
+    });
     let moments: Vec<Moment> = states.iter().map(|(m, _)| *m).collect();
     let (out, log, seen) = match log {
         Some(mut log) => {
             let (out, seen) = capturing(&mut world, &mut log, &moments);
+            if let Some(path) = &args.record {
+                log.finish_recording().map_err(|e| cannot_write(path, &e))?;
+                eprintln!("recorded the decisions to `{}`", path.display());
+            }
             (out, Some(log), seen)
         }
         None => {
@@ -274,6 +296,7 @@ fn check_outputs(args: &Args, states: &[(Moment, PathBuf)]) -> Result<(), ExitCo
         ("--svg", &args.svg),
         ("--decisions", &args.decisions),
         ("--animate", &args.animate),
+        ("--record", &args.record),
     ]
     .into_iter()
     .filter_map(|(flag, output)| Some((flag, output.as_deref()?)))
@@ -345,12 +368,15 @@ fn print_outcome(scenario: &Scenario, out: &srm_sim::Outcome, dt: f64, run: &str
 /// Writes `text` to `path` atomically and says so ("drew `run.svg`"), or
 /// the I/O error (exit code 2).
 fn write(path: &Path, text: &str, done: &str) -> Result<(), ExitCode> {
-    write_atomic(path, text.as_bytes()).map_err(|e| {
-        eprintln!("error: cannot write `{}`: {e}", path.display());
-        ExitCode::from(2)
-    })?;
+    write_atomic(path, text.as_bytes()).map_err(|e| cannot_write(path, &e))?;
     eprintln!("{done} `{}`", path.display());
     Ok(())
+}
+
+/// The error writing `path` on standard error: exit code 2.
+fn cannot_write(path: &Path, e: &std::io::Error) -> ExitCode {
+    eprintln!("error: cannot write `{}`: {e}", path.display());
+    ExitCode::from(2)
 }
 
 /// Runs `world`'s episode with `inner` deciding, keeping the percepts of
@@ -367,7 +393,10 @@ fn capturing(
 
 /// Whether the run keeps every pose (for a drawing or the decisions).
 fn traced(args: &Args) -> bool {
-    args.svg.is_some() || args.decisions.is_some() || args.animate.is_some()
+    args.svg.is_some()
+        || args.decisions.is_some()
+        || args.animate.is_some()
+        || args.record.is_some()
 }
 
 /// `--speed`: a number from 0.01 to 1000.

@@ -143,7 +143,8 @@ pub fn run(args: Args) -> ExitCode {
     }
     if args.usage {
         for ((file, program), usage) in args.files.iter().zip(&programs).zip(&usages) {
-            print!("\n{}", usage_table(file, program, usage, n * seeds.len()));
+            let over = words::count(n * seeds.len(), "episode");
+            print!("\n{}", usage_table(file, program, usage, &over));
         }
     }
     if let Some(without) = &without {
@@ -178,19 +179,15 @@ fn scenario_means(rewards: &[f64], per: usize) -> Vec<f64> {
     rewards.chunks(per).map(|c| Summary::of(c).mean).collect()
 }
 
-/// Per rule, in file order: its strength, the robot-steps in which it fired
-/// (and its share of all firings) and in which it matched; then how many
-/// never fired or matched.
-fn usage_table(file: &str, program: &Program, usage: &Usage, episodes: usize) -> String {
+/// Per rule, in file order: its strength, the robot-steps (in `over`: "3
+/// episodes") in which it fired (and its share of all firings) and in which
+/// it matched; then how many never fired or matched.
+pub fn usage_table(file: &str, program: &Program, usage: &Usage, over: &str) -> String {
     let count = |v: &[u64], r: usize| v.get(r).copied().unwrap_or(0);
     let all_fired: u64 = usage.fired.iter().sum();
     let mut out = format!(
-        "rules of `{file}`, robot-steps in {}:\n{:>8}  {:>9}  {:>6}  {:>9}  rule\n",
-        words::count(episodes, "episode"),
-        "strength",
-        "fired",
-        "share",
-        "matched"
+        "rules of `{file}`, robot-steps in {over}:\n{:>8}  {:>9}  {:>6}  {:>9}  rule\n",
+        "strength", "fired", "share", "matched"
     );
     let (mut never_fired, mut never_matched) = (0, 0);
     for r in 0..program.n_rules() {

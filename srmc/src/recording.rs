@@ -1,0 +1,344 @@
+//! Reading a recording for `srmc replay`: one JSON line per decision, as
+//! `srm_runtime::record` writes them (its documentation gives the format),
+//! each with the state the robot perceived and, optionally, what it did.
+//!
+//! Every line is read whatever the others hold, so all errors are found in
+//! one pass; each is a diagnostic labelling its place in the whole file
+//! (`E601` to `E605` in a state, as in state files, `E606` a line that is
+//! no recorded decision, `E607` a decision the vocabulary cannot make).
+
+use std::ops::Range;
+
+use serde_json::value::RawValue;
+use srm_compiler::check::suggest::closest;
+use srm_compiler::codes::Code;
+use srm_compiler::diag::Diagnostic;
+use srm_compiler::vocab::Vocabulary;
+use srm_runtime::Percept;
+
+use crate::state::read_node;
+use crate::state::tree::{Entry, Kind, Node, json_error, json_node};
+
+/// The keys a line may have.
+const KEYS: [&str; 4] = ["robot", "step", "decision", "state"];
+
+/// What reading a recording found besides its lines.
+#[derive(Debug, Default)]
+pub struct Summary {
+    /// Lines read (blank ones aside).
+    pub lines: usize,
+    /// Readings beyond their declared range: how many, and the first (its
+    /// line number and what the rules judge it as).
+    pub beyond: usize,
+    pub first_beyond: Option<(usize, String)>,
+}
+
+/// One recorded decision.
+#[derive(Debug)]
+pub struct Line {
+    /// Its line number in the file, from 1.
+    pub number: usize,
+    pub robot: Option<u64>,
+    pub step: Option<u64>,
+    /// What the robot did; `None` when the line does not say.
+    pub decision: Option<Logged>,
+    pub percept: Percept,
+}
+
+/// What a recorded robot did.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Logged {
+    /// No rule matched: it stood still.
+    Nothing,
+    Fired(Fired),
+}
+
+/// A recorded rule firing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fired {
+    /// The rule's name: one of the robot's rules, not necessarily of those
+    /// replayed.
+    pub rule: String,
+    /// The action's id in the vocabulary.
+    pub action: usize,
+    /// Its parameters, in the vocabulary's order.
+    pub params: Vec<f64>,
+    /// The witness track's index in the line's tracks.
+    pub track: Option<usize>,
+}
+
+/// Reads the recording `text` against `vocab`, handing each line without
+/// an error to `each`, in order, as it is read: what else was found, or
+/// every error (sorted by place; the lines handed over then mean nothing).
+pub fn read(
+    text: &str,
+    vocab: &Vocabulary,
+    mut each: impl FnMut(Line),
+) -> Result<Summary, Vec<Diagnostic>> {
+    let mut summary = Summary::default();
+    let mut errors = Vec::new();
+    let mut start = 0;
+    for (k, raw) in text.split_inclusive('\n').enumerate() {
+        let span = start..start + raw.trim_end().len();
+        start += raw.len();
+        if raw.trim().is_empty() {
+            continue;
+        }
+        summary.lines += 1;
+        let mut found = Vec::new();
+        if let Some(line) = read_line(text, span, k + 1, vocab, &mut found, &mut summary) {
+            each(line);
+        }
+        errors.append(&mut found);
+    }
+    if summary.lines == 0 {
+        errors.push(
+            Diagnostic::new(Code::RecordingLine, "the recording holds no decision")
+                .primary(0..text.len(), "no line here")
+                .help("a recording holds a JSON object per line, as `srmc sim --record` writes"),
+        );
+    }
+    if errors.is_empty() {
+        Ok(summary)
+    } else {
+        srm_compiler::diag::sort(&mut errors);
+        Err(errors)
+    }
+}
+
+/// Line `number` of `text`, at `span`; its errors go to `errors`, its
+/// readings beyond range to `summary`'s count.
+fn read_line(
+    text: &str,
+    span: Range<usize>,
+    number: usize,
+    vocab: &Vocabulary,
+    errors: &mut Vec<Diagnostic>,
+    summary: &mut Summary,
+) -> Option<Line> {
+    let raw: &RawValue = match serde_json::from_str(&text[span.clone()]) {
+        Ok(raw) => raw,
+        Err(e) => {
+            errors.push(json_error(text, span.start, &e));
+            return None;
+        }
+    };
+    let node = json_node(raw, text, 0).map_err(|d| errors.push(d)).ok()?;
+    let Kind::Table(entries) = &node.kind else {
+        errors.push(
+            line_error("a line of a recording is a JSON object", &node)
+                .help("`{\"robot\": 0, \"step\": 0, \"decision\": ..., \"state\": {...}}`"),
+        );
+        return None;
+    };
+    for e in entries.iter().filter(|e| !KEYS.contains(&e.key.as_str())) {
+        let help = match closest(&e.key, KEYS.into_iter()) {
+            Some(c) => format!("did you mean `{c}`?"),
+            None => format!("a line's keys are {}", KEYS.join(", ")),
+        };
+        errors.push(
+            Diagnostic::new(
+                Code::RecordingLine,
+                format!("line {number} has an unknown key `{}`", e.key),
+            )
+            .primary(e.key_span.clone(), "no such key")
+            .help(help),
+        );
+    }
+    let get = |key: &str| entries.iter().find(|e| e.key == key);
+    let count = |key: &str, errors: &mut Vec<Diagnostic>| {
+        let e = get(key)?;
+        match e.value.kind {
+            Kind::Number(n) if n >= 0.0 && n.fract() == 0.0 && n < 2f64.powi(64) => Some(n as u64),
+            _ => {
+                errors.push(line_error(
+                    &format!("`{key}` of line {number} is not an integer from 0"),
+                    &e.value,
+                ));
+                None
+            }
+        }
+    };
+    let robot = count("robot", errors);
+    let step = count("step", errors);
+    let Some(state) = get("state") else {
+        errors.push(
+            Diagnostic::new(Code::RecordingLine, format!("line {number} has no `state`"))
+                .primary(
+                    node.span.start..node.span.start + 1,
+                    "no `state` in this line",
+                )
+                .help("give the percept as `\"state\": {...}`, as a JSON state file holds it"),
+        );
+        return None;
+    };
+    let (read, mut state_errors) = read_node(&state.value, text, vocab);
+    errors.append(&mut state_errors);
+    let decision = get("decision").and_then(|e| logged(e, &read.percept, vocab, errors));
+    if let Some(first) = read.notes.first() {
+        summary.beyond += read.notes.len();
+        summary
+            .first_beyond
+            .get_or_insert_with(|| (number, first.clone()));
+    }
+    let fine = errors.is_empty();
+    fine.then_some(Line {
+        number,
+        robot,
+        step,
+        decision,
+        percept: read.percept,
+    })
+}
+
+/// The decision of entry `e` (`null` or an object), made on `percept`;
+/// `None` (and the errors) if it is none the vocabulary can make.
+fn logged(
+    e: &Entry,
+    percept: &Percept,
+    vocab: &Vocabulary,
+    errors: &mut Vec<Diagnostic>,
+) -> Option<Logged> {
+    let entries = match &e.value.kind {
+        // In JSON, only `null` is neither a bool, number, text, list nor table.
+        Kind::Other => return Some(Logged::Nothing),
+        Kind::Table(entries) => entries,
+        _ => {
+            errors.push(
+                Diagnostic::new(Code::RecordingLine, "a decision is `null` or an object")
+                    .primary(e.value.span.clone(), "neither")
+                    .help(
+                        "`{\"rule\": \"R\", \"action\": \"A\", \"params\": {...}, \"track\": 0}`",
+                    ),
+            );
+            return None;
+        }
+    };
+    let before = errors.len();
+    let mut fail = |at: &Node, message: String, label: &str| {
+        errors.push(
+            Diagnostic::new(Code::RecordingDecision, message).primary(at.span.clone(), label),
+        );
+    };
+    let field = |key: &str| entries.iter().find(|x| x.key == key).map(|x| &x.value);
+    let text_of = |key: &str, fail: &mut dyn FnMut(&Node, String, &str)| match field(key) {
+        Some(Node {
+            kind: Kind::Text(t),
+            ..
+        }) => Some(t.clone()),
+        Some(other) => {
+            fail(
+                other,
+                format!("the decision's `{key}` is not a name"),
+                "expected a name in quotes",
+            );
+            None
+        }
+        None => {
+            fail(
+                &e.value,
+                format!("the decision has no `{key}`"),
+                "in this decision",
+            );
+            None
+        }
+    };
+    let rule = text_of("rule", &mut fail);
+    let action = text_of("action", &mut fail).and_then(|name| {
+        let found = vocab.actions.iter().position(|a| a.name == name);
+        if found.is_none() {
+            let at = field("action").expect("an action given");
+            fail(
+                at,
+                format!("the vocabulary has no action `{name}`"),
+                "no such action",
+            );
+        }
+        found
+    });
+    let mut params = Vec::new();
+    if let Some(a) = action {
+        let declared = &vocab.actions[a].params;
+        let given: &[Entry] = match field("params") {
+            Some(Node {
+                kind: Kind::Table(given),
+                ..
+            }) => given,
+            Some(other) => {
+                fail(
+                    other,
+                    "the decision's `params` is not an object".into(),
+                    "expected `{...}`",
+                );
+                &[]
+            }
+            None if declared.is_empty() => &[],
+            None => {
+                fail(
+                    &e.value,
+                    "the decision has no `params`".into(),
+                    "in this decision",
+                );
+                &[]
+            }
+        };
+        for p in declared {
+            match given
+                .iter()
+                .find(|g| g.key == p.name)
+                .map(|g| &g.value.kind)
+            {
+                Some(Kind::Number(v)) => params.push(*v),
+                _ => fail(
+                    &e.value,
+                    format!(
+                        "the decision gives no number for `{}`'s `{}`",
+                        vocab.actions[a].name, p.name
+                    ),
+                    "in this decision",
+                ),
+            }
+        }
+        for g in given
+            .iter()
+            .filter(|g| declared.iter().all(|p| p.name != g.key))
+        {
+            fail(
+                &g.value,
+                format!("`{}` has no parameter `{}`", vocab.actions[a].name, g.key),
+                "no such parameter",
+            );
+        }
+    }
+    let track = match field("track").map(|n| (n, &n.kind)) {
+        None => None,
+        Some((_, Kind::Number(t)))
+            if *t >= 0.0 && t.fract() == 0.0 && *t < percept.n_tracks() as f64 =>
+        {
+            Some(*t as usize)
+        }
+        Some((at, _)) => {
+            fail(
+                at,
+                format!(
+                    "the decision's `track` is no index of the line's {} tracks",
+                    percept.n_tracks()
+                ),
+                "not a track of this line",
+            );
+            None
+        }
+    };
+    (errors.len() == before).then(|| {
+        Logged::Fired(Fired {
+            rule: rule.expect("checked"),
+            action: action.expect("checked"),
+            params,
+            track,
+        })
+    })
+}
+
+fn line_error(message: &str, at: &Node) -> Diagnostic {
+    Diagnostic::new(Code::RecordingLine, message).primary(at.span.clone(), "here")
+}
