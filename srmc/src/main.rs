@@ -17,6 +17,10 @@ mod noise_args;
 mod program_file;
 mod recording;
 mod rule_file;
+/// Random rulebases and percepts, shared with the compiler's tests.
+#[cfg(test)]
+#[path = "../../compiler/benches/support/rulegen.rs"]
+mod rulegen;
 mod state;
 mod words;
 mod world_files;

@@ -34,7 +34,7 @@ pub struct Summary {
 }
 
 /// One recorded decision.
-#[derive(Debug)]
+#[derive(Debug, PartialEq)]
 pub struct Line {
     /// Its line number in the file, from 1.
     pub number: usize,
@@ -132,7 +132,7 @@ fn read_line(
         return None;
     };
     for e in entries.iter().filter(|e| !KEYS.contains(&e.key.as_str())) {
-        let help = match closest(&e.key, KEYS.into_iter()) {
+        let help = match closest(&e.key, KEYS) {
             Some(c) => format!("did you mean `{c}`?"),
             None => format!("a line's keys are {}", KEYS.join(", ")),
         };
@@ -341,4 +341,207 @@ fn logged(
 
 fn line_error(message: &str, at: &Node) -> Diagnostic {
     Diagnostic::new(Code::RecordingLine, message).primary(at.span.clone(), "here")
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use srm_compiler::check::standard_vocabulary;
+    use srm_compiler::vocab::FeatureType;
+    use srm_runtime::record::write_line;
+    use srm_runtime::{Scratch, decide};
+
+    use super::*;
+    use crate::rulegen;
+
+    /// All lines of `text`, or the codes of its errors with the line each
+    /// is on.
+    fn lines(text: &str) -> Result<Vec<Line>, Vec<(Code, usize)>> {
+        let mut out = Vec::new();
+        recording_of(text, &mut out).map(|_| out)
+    }
+
+    fn recording_of(text: &str, out: &mut Vec<Line>) -> Result<Summary, Vec<(Code, usize)>> {
+        read(text, &standard_vocabulary(), |l| out.push(l)).map_err(|errors| {
+            errors
+                .iter()
+                .map(|d| {
+                    let at = d.labels[0].span.start;
+                    (d.code, text[..at].matches('\n').count() + 1)
+                })
+                .collect()
+        })
+    }
+
+    /// On random rulebases and percepts, readings beyond the declared
+    /// ranges and infinities included, what the runtime records reads back
+    /// to the same decision, and to a percept the rules judge alike: the
+    /// same numbers, an infinity as the largest float of its sign.
+    #[test]
+    fn what_the_runtime_records_reads_back() {
+        let vocab = standard_vocabulary();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut fired = 0;
+        for _ in 0..20 {
+            let n = rng.random_range(1..40);
+            let program = rulegen::program(&mut rng, &vocab, n);
+            let mut scratch = Scratch::new(&program);
+            let mut text = String::new();
+            let mut made = Vec::new();
+            for step in 0..30 {
+                let n_tracks = rng.random_range(0..8);
+                let mut percept = rulegen::robot_percept(&mut rng, &vocab, n_tracks);
+                // An int reading that is no integer is undefined (state
+                // files refuse it); the generator makes some beyond range.
+                for (v, f) in percept.sensors.iter_mut().zip(&vocab.sensors) {
+                    if matches!(f.ty, FeatureType::Int { .. }) {
+                        *v = v.floor();
+                    }
+                }
+                assert!(
+                    vocab
+                        .tracks
+                        .iter()
+                        .all(|f| !matches!(f.ty, FeatureType::Int { .. }))
+                );
+                let d = decide(&program, &percept, &mut rng, &mut scratch);
+                write_line(&mut text, &program, 7, step, &percept, d.as_ref()).unwrap();
+                text.push('\n');
+                made.push((percept, d));
+            }
+            let read = match lines(&text) {
+                Ok(read) => read,
+                Err(e) => panic!("{e:?}: {}", text.lines().nth(e[0].1 - 1).unwrap()),
+            };
+            assert_eq!(read.len(), made.len());
+            for (k, (line, (percept, d))) in read.iter().zip(&made).enumerate() {
+                assert_eq!(
+                    (line.number, line.robot, line.step),
+                    (k + 1, Some(7), Some(k as u64))
+                );
+                let finite = |v: &f64| {
+                    if v.is_infinite() {
+                        f64::MAX.copysign(*v)
+                    } else {
+                        *v
+                    }
+                };
+                let want: Vec<f64> = percept.sensors.iter().map(finite).collect();
+                assert_eq!(line.percept.sensors, want);
+                let want: Vec<f64> = percept.track_values().iter().map(finite).collect();
+                assert_eq!(line.percept.track_values(), want.as_slice());
+                let logged = match d {
+                    None => Logged::Nothing,
+                    Some(d) => {
+                        fired += 1;
+                        Logged::Fired(Fired {
+                            rule: program.rule_name(d.rule).to_string(),
+                            action: d.action,
+                            params: program.params(d.rule).to_vec(),
+                            track: d.witness,
+                        })
+                    }
+                };
+                assert_eq!(line.decision.as_ref(), Some(&logged));
+            }
+        }
+        assert!(fired > 100, "only {fired} decisions fired a rule");
+    }
+
+    const STATE: &str = r#"{"Stall":false,"Target_in_gripper":false,"No_of_tracks":1,"tracks":[{"Range":1.5,"Bearing":0,"Orientation":0,"Identity":"Target"}]}"#;
+
+    #[test]
+    fn a_line_needs_only_a_state_and_blank_lines_are_skipped() {
+        let text =
+            format!("\n{{\"state\":{STATE}}}\n\n  \n{{\"decision\":null,\"state\":{STATE}}}\r\n");
+        let mut read = Vec::new();
+        let summary = recording_of(&text, &mut read).unwrap();
+        assert_eq!(summary.lines, 2);
+        assert_eq!((read[0].number, read[1].number), (2, 5));
+        assert_eq!(
+            (read[0].robot, read[0].step, &read[0].decision),
+            (None, None, &None)
+        );
+        assert_eq!(read[1].decision, Some(Logged::Nothing));
+        assert_eq!(read[1].percept.n_tracks(), 1);
+    }
+
+    #[test]
+    fn every_bad_line_is_reported_at_once_on_its_line() {
+        let fired = |d: &str| format!("{{\"decision\":{d},\"state\":{STATE}}}");
+        let text = [
+            format!("{{\"robot\":-1,\"state\":{STATE}}}"),
+            "{\"robot\":1}".to_string(),
+            format!("{{\"stat\":{STATE}}}"),
+            "[1, 2]".to_string(),
+            "{\"state\":".to_string(),
+            fired(r#"{"rule":"R","action":"Fly","params":{}}"#),
+            fired(r#"{"rule":"R","action":"MoveStraight","params":{"Speed":0.5,"Turn":3}}"#),
+            fired(r#"{"rule":"R","action":"MoveStraight","params":{}}"#),
+            fired(r#"{"rule":"R","action":"ApproachTarget","params":{"Speed":0.5},"track":1}"#),
+            fired(r#"{"action":"ConsumeTarget"}"#),
+            fired("3"),
+            r#"{"state":{"Stall":false,"Target_in_gripper":false,"No_of_tracks":"many","tracks":[]}}"#
+                .to_string(),
+            fired(r#"{"rule":"R","action":"ConsumeTarget","track":0}"#),
+        ]
+        .join("\n");
+        let errors = lines(&text).unwrap_err();
+        use Code::*;
+        assert_eq!(
+            errors,
+            vec![
+                (RecordingLine, 1),
+                (RecordingLine, 2),
+                (RecordingLine, 3),
+                (RecordingLine, 3),
+                (RecordingLine, 4),
+                (StateSyntax, 5),
+                (RecordingDecision, 6),
+                (RecordingDecision, 7),
+                (RecordingDecision, 8),
+                (RecordingDecision, 9),
+                (RecordingDecision, 10),
+                (RecordingLine, 11),
+                (StateValue, 12),
+            ]
+        );
+    }
+
+    #[test]
+    fn an_empty_recording_is_refused() {
+        for text in ["", "\n \n"] {
+            assert_eq!(lines(text).err(), Some(vec![(Code::RecordingLine, 1)]));
+        }
+    }
+
+    proptest! {
+        /// Any text is read or refused with labelled errors, never a panic;
+        /// so is a recorded line cut short or with a byte changed.
+        #[test]
+        fn any_text_is_read_or_refused(
+            text in "\\PC{0,200}",
+            cut in 0usize..400,
+            at in 0usize..400,
+            byte in proptest::sample::select(b"{}[]\",:0-9.etn \n".to_vec()),
+        ) {
+            let vocab = standard_vocabulary();
+            let line = format!("{{\"robot\":1,\"step\":2,\"decision\":{{\"rule\":\"R\",\"action\":\"ApproachTarget\",\"params\":{{\"Speed\":0.5}},\"track\":0}},\"state\":{STATE}}}");
+            let mut changed = line.clone().into_bytes();
+            let at = at % changed.len();
+            changed[at] = byte;
+            let texts = [text, line[..cut.min(line.len())].to_string(), String::from_utf8(changed).unwrap()];
+            for t in &texts {
+                if let Err(errors) = read(t, &vocab, |_| {}) {
+                    prop_assert!(!errors.is_empty());
+                    for d in &errors {
+                        prop_assert!(!d.labels.is_empty(), "{:?}", d);
+                        prop_assert!(d.labels.iter().all(|l| l.span.end <= t.len()), "{:?}", d);
+                    }
+                }
+            }
+        }
+    }
 }

@@ -322,14 +322,10 @@ fn explain(
     out
 }
 
-/// Random rulebases and percepts, shared with the compiler's tests.
-#[cfg(test)]
-#[path = "../../../compiler/benches/support/rulegen.rs"]
-mod rulegen;
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rulegen;
     use rand::Rng;
     use srm_compiler::check::{check_source, standard_vocabulary};
     use srm_compiler::print::print_rule;
