@@ -15,6 +15,7 @@ mod fmt;
 mod lsp;
 mod prune;
 mod readme;
+mod replay;
 mod setup;
 mod sim;
 mod util;

@@ -1,0 +1,293 @@
+//! `srmc sim --record` and `srmc replay`: a simulated recording holds each
+//! decision the episode made, the rules that made it replay it in full
+//! agreement (ties included), other rules differ exactly where they would
+//! decide otherwise, and a bad recording is refused, every error at once.
+
+use std::path::Path;
+
+use crate::util::{build, code, root, srmc, stderr, stdout, temp_dir};
+
+/// Records setup 6, scenario 0 (5 robots) with `rules` into `dir/name`;
+/// the recording's path.
+fn record(dir: &Path, rules: &str, name: &str, seed: &str) -> String {
+    let path = dir.join(name).to_str().unwrap().to_string();
+    let o = srmc(
+        &[
+            "sim", rules, "--setup", "6", "--seed", seed, "--record", &path,
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("recorded the decisions to"),
+        "{}",
+        stderr(&o)
+    );
+    path
+}
+
+fn replay(args: &[&str]) -> String {
+    let mut all = vec!["replay"];
+    all.extend(args);
+    let o = srmc(&all, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    stdout(&o)
+}
+
+/// The number of robot-steps in which the usage table says `rule` fired.
+fn fired(report: &str, rule: &str) -> u64 {
+    let row = report
+        .lines()
+        .find(|l| l.split_whitespace().nth(4) == Some(rule))
+        .unwrap_or_else(|| panic!("no row of {rule}:\n{report}"));
+    row.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+#[test]
+fn a_recording_holds_every_decision_and_its_rules_replay_it_in_full() {
+    let dir = temp_dir("replay_full");
+    let decisions = dir.join("d.csv");
+    let path = dir.join("run.jsonl").to_str().unwrap().to_string();
+    let args = [
+        "sim",
+        "stdlib/apriori.srm",
+        "--setup",
+        "6",
+        "--record",
+        &path,
+        "--decisions",
+        decisions.to_str().unwrap(),
+    ];
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    // A line per row of the decisions file, the same robot, step and rule.
+    let csv = std::fs::read_to_string(&decisions).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(lines.len(), rows.len());
+    assert!(lines.len() > 500, "{} decisions", lines.len());
+    for (line, row) in lines.iter().zip(&rows) {
+        assert_eq!(line["step"].to_string(), row[0]);
+        assert_eq!(line["robot"].to_string(), row[1]);
+        let rule = line["decision"]["rule"].as_str().unwrap_or("");
+        assert_eq!(rule, row[6], "{line}");
+        let tracks = line["state"]["tracks"].as_array().unwrap();
+        assert_eq!(line["state"]["No_of_tracks"], tracks.len(), "{line}");
+    }
+
+    let report = replay(&["stdlib/apriori.srm", &path]);
+    let n = lines.len();
+    assert!(
+        report.contains(&format!(
+            "recording `{path}`: {n} decisions of 5 robots, steps 0 to "
+        )),
+        "{report}"
+    );
+    assert!(
+        report.contains(&format!(
+            "the rules decide as recorded in {n} of {n} decisions (100.0%).\n"
+        )),
+        "{report}"
+    );
+    // The usage table counts the firings the decisions file lists.
+    let wander = rows.iter().filter(|r| r[6] == "Wander").count() as u64;
+    assert_eq!(fired(&report, "Wander"), wander, "{report}");
+    // The compiled rules replay it alike.
+    let program = dir.join("apriori.srmb");
+    let o = srmc(
+        &[
+            "build",
+            "stdlib/apriori.srm",
+            "-o",
+            program.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let compiled = replay(&[program.to_str().unwrap(), &path]);
+    let program_name = program.to_str().unwrap();
+    assert_eq!(compiled.replace(program_name, "stdlib/apriori.srm"), report);
+}
+
+#[test]
+fn rules_without_one_differ_exactly_where_it_fired() {
+    let dir = temp_dir("replay_less");
+    let path = record(&dir, "stdlib/apriori.srm", "run.jsonl", "3");
+    let full = replay(&["stdlib/apriori.srm", &path]);
+    let turned = fired(&full, "TurnBeforeWall");
+    assert!(turned > 0, "{full}");
+
+    let apriori = std::fs::read_to_string(root().join("stdlib/apriori.srm")).unwrap();
+    let start = apriori.find("RULE TurnBeforeWall").unwrap();
+    let end = start + apriori[start..].find("\n\n").unwrap();
+    let less = dir.join("less.srm");
+    std::fs::write(&less, format!("{}{}", &apriori[..start], &apriori[end..])).unwrap();
+    let states = dir.join("states");
+    std::fs::create_dir(&states).unwrap();
+    let less = less.to_str().unwrap();
+    let report = replay(&[less, &path, "--states", states.to_str().unwrap()]);
+    let n: u64 = std::fs::read_to_string(&path).unwrap().lines().count() as u64;
+    assert!(
+        report.contains(&format!(
+            "the rules decide as recorded in {} of {n} decisions",
+            n - turned
+        )),
+        "{report}"
+    );
+    // One pair only: where TurnBeforeWall turned, the rules without it do
+    // something else, and its state file says why.
+    let table: Vec<&str> = report
+        .lines()
+        .skip_while(|l| !l.contains("the rules would fire"))
+        .skip(1)
+        .take_while(|l| !l.is_empty())
+        .collect();
+    assert_eq!(table.len(), 1, "{report}");
+    assert!(
+        table[0].trim_start().starts_with(&format!("{turned} (")),
+        "{report}"
+    );
+    assert!(table[0].contains("TurnBeforeWall: TurnRight (Speed = 0.2, Turn_rate = 30)"));
+    let state = states.join("replay-1.toml");
+    assert!(table[0].ends_with(state.to_str().unwrap()), "{report}");
+    let o = srmc(&["explain", less, "--state", state.to_str().unwrap()], None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let would = table[0]
+        .split("  ")
+        .filter(|c| !c.is_empty())
+        .nth(2)
+        .unwrap();
+    let rule = would.trim().split(':').next().unwrap();
+    assert!(
+        stdout(&o).contains(&format!("fires: {rule} (line")),
+        "{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn a_draw_among_tied_rules_is_no_difference() {
+    let dir = temp_dir("replay_ties");
+    // Two rules of equal strength that always match: each step draws one.
+    let rules = dir.join("tied.srm");
+    std::fs::write(
+        &rules,
+        "RULE Left (strength = 0.5) THEN Action = TurnLeft (Speed = 0.3, Turn_rate = 20)\n\
+         RULE Right (strength = 0.5) THEN Action = TurnRight (Speed = 0.3, Turn_rate = 20)\n",
+    )
+    .unwrap();
+    let rules = rules.to_str().unwrap();
+    let path = record(&dir, rules, "run.jsonl", "1");
+    for seed in ["0", "9"] {
+        let report = replay(&[rules, &path, "--seed", seed]);
+        let n = std::fs::read_to_string(&path).unwrap().lines().count();
+        assert!(
+            report.contains(&format!("in {n} of {n} decisions (100.0%).")),
+            "{report}"
+        );
+        // Both rules fire in the replay, by the draw.
+        assert!(
+            fired(&report, "Left") > 0 && fired(&report, "Right") > 0,
+            "{report}"
+        );
+    }
+    // A rule of other parameters is a difference.
+    let other = build(
+        &dir,
+        "other",
+        "RULE Left (strength = 0.5) THEN Action = TurnLeft (Speed = 0.3, Turn_rate = 25)\n",
+    );
+    let report = replay(&[&other, &path]);
+    assert!(
+        report.contains("Left: TurnLeft (Speed = 0.3, Turn_rate = 25)"),
+        "{report}"
+    );
+    assert!(!report.contains("(100.0%)"), "{report}");
+}
+
+#[test]
+fn states_alone_are_replayed_without_a_comparison() {
+    let dir = temp_dir("replay_states");
+    let path = dir.join("seen.jsonl");
+    let state = r#"{"Stall": true, "Target_in_gripper": false, "No_of_tracks": 0, "tracks": []}"#;
+    std::fs::write(
+        &path,
+        format!("{{\"state\": {state}}}\n{{\"state\": {state}}}\n"),
+    )
+    .unwrap();
+    let report = replay(&["stdlib/apriori.srm", path.to_str().unwrap()]);
+    assert!(report.contains(": 2 decisions\n"), "{report}");
+    assert!(
+        report.contains("does not say what the robot decided"),
+        "{report}"
+    );
+    assert_eq!(fired(&report, "UnstallTurn"), 2, "{report}");
+}
+
+#[test]
+fn a_bad_recording_is_refused_with_every_error_labelled() {
+    let dir = temp_dir("replay_bad");
+    let path = dir.join("bad.jsonl");
+    let state = r#"{"Stall": false, "Target_in_gripper": false, "No_of_tracks": 0, "tracks": []}"#;
+    let lines = [
+        format!(r#"{{"step": 1, "state": {state}}}"#),
+        format!(r#"{{"step": 1.5, "state": {state}}}"#),
+        format!(r#"{{"decision": {{"rule": "R", "action": "Jump"}}, "state": {state}}}"#),
+        r#"{"state": {"Stall": 2, "Target_in_gripper": false, "No_of_tracks": 0, "tracks": []}}"#
+            .to_string(),
+        format!(r#"{{"stat": {state}}}"#),
+    ];
+    std::fs::write(&path, lines.join("\n")).unwrap();
+    let o = srmc(
+        &[
+            "replay",
+            "stdlib/apriori.srm",
+            path.to_str().unwrap(),
+            "--color",
+            "never",
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    for (code, line) in [("E606", 2), ("E607", 3), ("E604", 4), ("E606", 5)] {
+        assert!(err.contains(&format!("[{code}]")), "{code}: {err}");
+        assert!(
+            err.contains(&format!("bad.jsonl:{line}:")),
+            "line {line}: {err}"
+        );
+    }
+    assert!(err.contains("did you mean `state`?"), "{err}");
+    assert!(err.ends_with("has 5 errors\n"), "{err}");
+    assert_eq!(stdout(&o), "");
+
+    // Many bad lines: the first 20 are shown.
+    std::fs::write(&path, "[]\n".repeat(30)).unwrap();
+    let o = srmc(
+        &["replay", "stdlib/apriori.srm", path.to_str().unwrap()],
+        None,
+    );
+    assert_eq!(code(&o), 1);
+    assert!(
+        stderr(&o).ends_with("has 30 errors (the first 20 shown)\n"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(stderr(&o).matches("[E606]").count(), 20, "{}", stderr(&o));
+
+    let o = srmc(&["replay", "stdlib/apriori.srm", "no/such.jsonl"], None);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("cannot read `no/such.jsonl`"),
+        "{}",
+        stderr(&o)
+    );
+}
