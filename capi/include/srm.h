@@ -13,6 +13,8 @@
  *     srm_clear_tracks, srm_push_track for each tracked object,
  *     srm_sort_tracks_by(robot, range) to put the nearest first;
  *     srm_decide(robot, &d): 1 a rule fired, 0 none matches (stand still).
+ *     optionally srm_record(robot, id, step, fired ? &d : NULL, buf, len)
+ *     and write buf to a recording file, for `srmc replay`;
  *   srm_robot_free(robot);
  *
  * Readings are in the vocabulary's units (stdlib/pioneer3at.srm: metres,
@@ -90,6 +92,17 @@ int srm_decide(srm_robot *robot, srm_decision *out);
 /* Whether the rule matched in the last decision (is in the active set): 1,
  * 0, or -1 for no such rule. */
 int srm_is_active(const srm_robot *robot, int32_t rule);
+
+/* Recording, for `srmc replay` to run other rules on what the robot saw:
+ * the percept as filled and the decision `d` (NULL: no rule matched) by
+ * robot `robot_id` at `step`, as one JSON line ending in '\n', written into
+ * the `len` bytes at `buf` NUL-terminated, as snprintf does: returns the
+ * line's length without the NUL, whole in `buf` only if less than `len`
+ * (else call again with a larger buffer; 4096 bytes hold some 40 tracks).
+ * -1 for a NULL robot or a decision that is not one of its rules with its
+ * action and a track of the percept. Allocates nothing. */
+int64_t srm_record(const srm_robot *robot, uint64_t robot_id, uint64_t step,
+                   const srm_decision *d, char *buf, size_t len);
 
 #ifdef __cplusplus
 }

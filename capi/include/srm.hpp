@@ -10,6 +10,7 @@
  *     robot.push_track(track);                  // one value per track attribute
  *     robot.sort_tracks_by(range);
  *     if (auto d = robot.decide()) ...          // std::nullopt: stand still
+ *     recording << robot.record(d, id, step);   // optional, for srmc replay
  *
  * A name the rules' vocabulary lacks throws srm::Error when bound; a bad id
  * or length in a step throws std::invalid_argument (a bug in the caller).
@@ -133,6 +134,25 @@ class Robot {
     }
     /* Whether the rule matched in the last decision (is in A(s)). */
     bool is_active(int32_t rule) const { return checked(srm_is_active(robot_, rule), "rule") == 1; }
+    /* The recording line (with its '\n') of decision `d` on the percept as
+     * filled, by robot `robot_id` at `step`, for `srmc replay`. Allocates
+     * the string. */
+    std::string record(const std::optional<Decision> &d, uint64_t robot_id, uint64_t step) const {
+        srm_decision c{-1, -1, -1, 0, nullptr};
+        if (d)
+            c = srm_decision{d->rule, d->action, d->witness.value_or(-1), d->n_params, d->params};
+        std::string line(4096, '\0');
+        for (;;) {
+            int64_t n = srm_record(robot_, robot_id, step, d ? &c : nullptr, line.data(), line.size());
+            if (n < 0)
+                throw std::invalid_argument("srm: no such decision of these rules");
+            if (static_cast<uint64_t>(n) < line.size()) {
+                line.resize(static_cast<size_t>(n));
+                return line;
+            }
+            line.assign(static_cast<size_t>(n) + 1, '\0');
+        }
+    }
 
     /* The C handle, for the functions of srm.h. */
     srm_robot *get() const { return robot_; }

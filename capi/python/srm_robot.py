@@ -22,6 +22,8 @@ nothing but the standard library. The decisions are the Rust engine's, tie break
     d = robot.decide()                     # None: no rule matches, stand still
     if d:
         print(robot.rule_name(d.rule), robot.action_name(d.action), d.params, d.witness)
+    # Optionally, for `srmc replay` (recording = open("run.jsonl", "w")):
+    recording.write(robot.record(d, robot=0, step=k))
 
 Names the rules' vocabulary lacks raise ``KeyError`` at binding; bad ids and
 lengths raise ``ValueError``; a file that is no program raises ``SrmError``
@@ -91,6 +93,10 @@ _SIGNATURES = {
     "srm_track": (ctypes.c_double, [_P, _I32, _I32]),
     "srm_decide": (ctypes.c_int, [_P, ctypes.POINTER(_Decision)]),
     "srm_is_active": (ctypes.c_int, [_P, _I32]),
+    "srm_record": (
+        ctypes.c_int64,
+        [_P, ctypes.c_uint64, ctypes.c_uint64, ctypes.POINTER(_Decision), ctypes.c_char_p, ctypes.c_size_t],
+    ),
 }
 
 
@@ -264,6 +270,25 @@ class Robot:
             params=tuple(d.params[p] for p in range(d.n_params)),
             witness=None if d.witness < 0 else d.witness,
         )
+
+    def record(self, d: Optional[Decision], robot: int = 0, step: int = 0) -> str:
+        """The recording line (with its newline) of decision `d` (None: no
+        rule matched) on the percept as filled, by robot `robot` at `step`:
+        write it to a file for `srmc replay` to run other rules on."""
+        c = None
+        if d is not None:
+            params = (ctypes.c_double * len(d.params))(*d.params)
+            witness = -1 if d.witness is None else d.witness
+            c = _Decision(d.rule, d.action, witness, len(d.params), params)
+        size = 4096
+        while True:
+            buf = ctypes.create_string_buffer(size)
+            n = self._lib.srm_record(self._robot, robot, step, ctypes.byref(c) if c else None, buf, size)
+            if n < 0:
+                raise ValueError(f"no decision {d} of these rules")
+            if n < size:
+                return buf.value.decode("utf-8")
+            size = n + 1
 
     def is_active(self, rule: int) -> bool:
         """Whether a rule matched in the last decision (is in A(s))."""

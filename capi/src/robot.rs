@@ -3,6 +3,7 @@
 //! tie-break stream, and the names as C strings.
 
 use std::ffi::CString;
+use std::fmt;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -131,6 +132,32 @@ impl Robot {
     /// Makes decisions fire by `strengths`; `None` unless there is one per rule.
     pub fn set_strengths(&mut self, strengths: &[f64]) -> Option<()> {
         (strengths.len() == self.program.n_rules()).then(|| self.scratch.set_strengths(strengths))
+    }
+
+    /// The decision a caller hands back: `None` unless `rule` is a rule,
+    /// `action` its action and `witness` none or one of the percept's tracks.
+    pub fn decision(&self, rule: usize, action: usize, witness: Option<usize>) -> Option<Decision> {
+        let fits = rule < self.program.n_rules()
+            && self.program.action(rule) == action
+            && witness.is_none_or(|t| t < self.percept.n_tracks());
+        fits.then_some(Decision {
+            rule,
+            action,
+            witness,
+        })
+    }
+
+    /// Writes the recording line (`srm_runtime::record`) of `decision`
+    /// (`None`: no rule matched) on the percept as filled, by robot `id` at
+    /// `step`, without the line break.
+    pub fn record(
+        &self,
+        out: &mut impl fmt::Write,
+        id: u64,
+        step: u64,
+        decision: Option<&Decision>,
+    ) -> fmt::Result {
+        srm_runtime::record::write_line(out, &self.program, id, step, &self.percept, decision)
     }
 
     /// Rule `rule`'s name.

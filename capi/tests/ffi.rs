@@ -305,3 +305,52 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_decision_is_recorded_as_snprintf_writes_and_a_foreign_one_is_refused() {
+    let robot = load(&program_bytes(), 256).unwrap();
+    // SAFETY: a live robot or NULL, valid buffers of the lengths given.
+    unsafe {
+        let mut track = [0.0; 4];
+        (track[0], track[3]) = (1.5, 1.0); // a target 1.5 m away
+        assert_eq!(srm_push_track(robot, track.as_ptr(), 4), 0);
+        let mut d = SrmDecision::default();
+        assert_eq!(srm_decide(robot, &mut d), 1);
+        let want = "{\"robot\":2,\"step\":9,\"decision\":{\"rule\":\"Approach\",\"action\":\
+                    \"ApproachTarget\",\"params\":{\"Speed\":0.5},\"track\":0},\"state\":{\
+                    \"Stall\":false,\"Target_in_gripper\":false,\"No_of_tracks\":0,\"tracks\":[{\
+                    \"Range\":1.5,\"Bearing\":0,\"Orientation\":0,\"Identity\":\"Target\"}]}}\n";
+        let record = |d: *const SrmDecision, len: usize| {
+            let mut buf = vec![b'x' as c_char; len.max(1)];
+            let n = srm_record(robot, 2, 9, d, buf.as_mut_ptr(), len);
+            let text = (len > 0).then(|| CStr::from_ptr(buf.as_ptr()).to_str().unwrap().to_owned());
+            (n, text)
+        };
+        assert_eq!(
+            record(&d, 4096),
+            (want.len() as i64, Some(want.to_string()))
+        );
+        // Cut to fit, NUL-terminated, the full length returned; nothing
+        // written into no buffer.
+        assert_eq!(
+            record(&d, 11),
+            (want.len() as i64, Some(want[..10].to_string()))
+        );
+        assert_eq!(record(&d, want.len()).1.unwrap(), want[..want.len() - 1]);
+        assert_eq!(record(&d, 0), (want.len() as i64, None));
+        let (n, nothing) = record(null(), 4096);
+        assert!(nothing.unwrap().contains("\"decision\":null,"));
+        assert!(n > 0);
+        // Not this robot's: another rule's action, a track it lacks, no rule.
+        for bad in [
+            SrmDecision { action: 6, ..d },
+            SrmDecision { witness: 1, ..d },
+            SrmDecision { rule: 2, ..d },
+            SrmDecision { rule: -1, ..d },
+        ] {
+            assert_eq!(record(&bad, 4096).0, -1, "{bad:?}");
+        }
+        assert_eq!(srm_record(null_mut::<Robot>(), 0, 0, &d, null_mut(), 0), -1);
+        srm_robot_free(robot);
+    }
+}

@@ -16,6 +16,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use srm_compiler::check::{check_source, standard_vocabulary};
 use srm_compiler::lower::lower;
+use srm_runtime::record::write_line;
 use srm_runtime::{Percept, Program, Scratch, decide};
 
 fn workspace() -> &'static Path {
@@ -152,7 +153,8 @@ fn the_python_example_controller_prints_as_the_c_one() {
 }
 
 /// A script of `steps` control steps for the replay programs, and the lines
-/// the Rust engine prints for it with ties broken by `seed`. Strengths are
+/// the Rust engine prints for it with ties broken by `seed` (now and then
+/// with a decision's recording line, as `srm_runtime::record` writes it). Strengths are
 /// now and then replaced by few distinct values, so that ties are common;
 /// tracks are sometimes left unsorted, and a few calls have a bad id or
 /// length, which must be refused.
@@ -201,7 +203,8 @@ fn script(rng: &mut ChaCha8Rng, program: &Program, seed: u64, steps: usize) -> (
             want.push_str("refused\nrefused\nrefused\nrefused\n");
         }
         writeln!(script, "d").unwrap();
-        match decide(program, &percept, &mut ties, &mut scratch) {
+        let decision = decide(program, &percept, &mut ties, &mut scratch);
+        match decision {
             Some(d) => {
                 let witness = d.witness.map_or(-1, |w| w as i64);
                 write!(want, "{} {} {witness}", d.rule, d.action).unwrap();
@@ -216,6 +219,12 @@ fn script(rng: &mut ChaCha8Rng, program: &Program, seed: u64, steps: usize) -> (
             write!(want, " {r}").unwrap();
         }
         want.push('\n');
+        if rng.random_bool(0.3) {
+            let (robot, step) = (rng.random_range(0..10u64), rng.random_range(0..1u64 << 40));
+            writeln!(script, "r {robot} {step}").unwrap();
+            write_line(&mut want, program, robot, step, &percept, decision.as_ref()).unwrap();
+            want.push('\n');
+        }
     }
     (script, want)
 }
@@ -264,7 +273,7 @@ fn assert_same_decisions(got: &str, want: &str, what: &str) {
 /// rules, and compares with the Rust engine.
 fn decides_as_the_rust_engine(dir: &Path, replayer: impl Fn() -> Command) {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let mut fired = 0;
+    let (mut fired, mut recorded) = (0, 0);
     for (i, n_rules) in [1, 8, 64, 100].into_iter().enumerate() {
         let program = rulegen::program(&mut rng, &standard_vocabulary(), n_rules);
         let rules = write_program(&program, dir);
@@ -272,9 +281,14 @@ fn decides_as_the_rust_engine(dir: &Path, replayer: impl Fn() -> Command) {
         let (script, want) = script(&mut rng, &program, seed, 400);
         let got = replay(replayer().arg(&rules).arg(seed.to_string()), &script);
         assert_same_decisions(&got, &want, &format!("{n_rules} rules"));
-        fired += want.lines().filter(|l| !l.starts_with("none")).count();
+        fired += want
+            .lines()
+            .filter(|l| l.starts_with(char::is_numeric))
+            .count();
+        recorded += want.lines().filter(|l| l.starts_with('{')).count();
     }
     assert!(fired > 400, "only {fired} decisions fired a rule");
+    assert!(recorded > 300, "only {recorded} decisions recorded");
 }
 
 #[test]

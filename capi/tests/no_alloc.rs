@@ -1,6 +1,6 @@
 //! A control step through the C interface allocates nothing: setting the
-//! sensors, refilling up to 64 tracks, sorting them, deciding, and new
-//! strengths.
+//! sensors, refilling up to 64 tracks, sorting them, deciding, recording
+//! the decision, and new strengths.
 
 #[path = "../../tests/support/counting_alloc.rs"]
 mod counting_alloc;
@@ -27,6 +27,7 @@ fn a_control_step_allocates_nothing() {
         assert!(!robot.is_null());
         let strengths = [0.5; 8];
         let mut fired = 0;
+        let (mut line, mut recorded) = ([0 as std::ffi::c_char; 8192], 0);
         let n = allocations(|| {
             for step in 0..200 {
                 srm_set_sensor(robot, 0, (step % 7 == 0) as i32 as f64);
@@ -46,10 +47,13 @@ fn a_control_step_allocates_nothing() {
                     srm_set_strengths(robot, strengths.as_ptr(), strengths.len());
                 }
                 fired += srm_decide(robot, &mut d);
+                let n = srm_record(robot, 0, step, &d, line.as_mut_ptr(), line.len());
+                recorded += usize::from(n > 0 && (n as usize) < line.len());
             }
         });
         assert_eq!(n, 0, "allocations in 200 control steps");
         assert_eq!(fired, 200);
+        assert_eq!(recorded, 200);
         srm_robot_free(robot);
     }
 }

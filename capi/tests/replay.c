@@ -10,6 +10,7 @@
  *   w S0 S1 ...        srm_set_strengths
  *   d                  srm_decide, printing "RULE ACTION WITNESS P0 P1 ... | A0 A1 ..."
  *                      (the parameters, then the active rules), or "none | ..."
+ *   r ROBOT STEP       srm_record of the last decision, printing the line
  *
  * A call that returns -1 prints "refused" and goes on.
  */
@@ -53,6 +54,9 @@ int main(int argc, char **argv) {
     }
     static char line[1 << 16];
     static double values[MAX_VALUES];
+    static char recorded[1 << 16];
+    srm_decision last;
+    int fired = 0;
     while (fgets(line, sizeof line, stdin)) {
         size_t n = numbers(line + 1, values);
         int status = 0;
@@ -74,14 +78,26 @@ int main(int argc, char **argv) {
             break;
         case 'd': {
             srm_decision d;
-            if (srm_decide(r, &d) == 1) {
+            fired = srm_decide(r, &d) == 1;
+            if (fired) {
                 printf("%d %d %d", d.rule, d.action, d.witness);
                 for (int32_t p = 0; p < d.n_params; p++)
                     printf(" %.17g", d.params[p]);
+                last = d;
             } else {
                 printf("none");
             }
             print_active(r);
+            break;
+        }
+        case 'r': {
+            int64_t len = n == 2 ? srm_record(r, (uint64_t)values[0], (uint64_t)values[1],
+                                              fired ? &last : NULL, recorded, sizeof recorded)
+                                 : -1;
+            if (len < 0 || (uint64_t)len >= sizeof recorded)
+                status = -1;
+            else
+                fputs(recorded, stdout);
             break;
         }
         default:

@@ -5,6 +5,7 @@
  */
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@ int main(int argc, char **argv) {
     srm::Robot moved = std::move(robot);
     robot = std::move(moved);
     std::string line;
+    std::optional<srm::Decision> last;
     while (std::getline(std::cin, line)) {
         std::istringstream words(line.substr(1));
         std::vector<double> values;
@@ -45,7 +47,8 @@ int main(int argc, char **argv) {
                 robot.set_strengths(values.data(), values.size());
                 break;
             case 'd': {
-                if (auto d = robot.decide()) {
+                last = robot.decide();
+                if (auto d = last) {
                     std::printf("%d %d %d", d->rule, d->action, d->witness.value_or(-1));
                     for (int32_t p = 0; p < d->n_params; p++)
                         std::printf(" %.17g", d->params[p]);
@@ -59,6 +62,11 @@ int main(int argc, char **argv) {
                 std::printf("\n");
                 break;
             }
+            case 'r':
+                std::printf("%s", robot.record(last, static_cast<uint64_t>(values.at(0)),
+                                               static_cast<uint64_t>(values.at(1)))
+                                      .c_str());
+                break;
             default:
                 std::fprintf(stderr, "error: unknown command `%c`\n", line[0]);
                 return 2;

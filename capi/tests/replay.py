@@ -15,6 +15,7 @@ from srm_robot import Robot  # noqa: E402
 def main(library: str, rules: str, seed: str) -> None:
     robot = Robot(rules, seed=int(seed), library=library)
     out = []
+    last = None
     for line in sys.stdin:
         command, values = line[0], [float(v) for v in line[1:].split()]
         try:
@@ -29,7 +30,7 @@ def main(library: str, rules: str, seed: str) -> None:
             elif command == "w":
                 robot.set_strengths(values)
             elif command == "d":
-                d = robot.decide()
+                d = last = robot.decide()
                 words = ["none"]
                 if d:
                     witness = -1 if d.witness is None else d.witness
@@ -37,6 +38,8 @@ def main(library: str, rules: str, seed: str) -> None:
                     words += [repr(p) for p in d.params]
                 active = [str(r) for r in range(robot.n_rules) if robot.is_active(r)]
                 out.append(" ".join(words + ["|"] + active))
+            elif command == "r":
+                out.append(robot.record(last, robot=int(values[0]), step=int(values[1])).rstrip("\n"))
             else:
                 sys.exit(f"error: unknown command `{command}`")
         except ValueError:

@@ -20,10 +20,12 @@ use crate::robot::Robot;
 
 mod load;
 mod names;
+mod record;
 mod step;
 
 pub use load::*;
 pub use names::*;
+pub use record::*;
 pub use step::*;
 
 /// What `srm_decide` returns when a rule fired (C `srm_decision`).
