@@ -130,10 +130,18 @@ fn rules_without_one_differ_exactly_where_it_fired() {
     let end = start + apriori[start..].find("\n\n").unwrap();
     let less = dir.join("less.srm");
     std::fs::write(&less, format!("{}{}", &apriori[..start], &apriori[end..])).unwrap();
+    // The folder is made; state files of an earlier replay are replaced.
     let states = dir.join("states");
-    std::fs::create_dir(&states).unwrap();
     let less = less.to_str().unwrap();
     let report = replay(&[less, &path, "--states", states.to_str().unwrap()]);
+    std::fs::write(states.join("replay-9.toml"), "old").unwrap();
+    std::fs::write(states.join("notes.txt"), "mine").unwrap();
+    assert_eq!(
+        replay(&[less, &path, "--states", states.to_str().unwrap()]),
+        report
+    );
+    assert!(!states.join("replay-9.toml").exists());
+    assert!(states.join("notes.txt").exists());
     let n: u64 = std::fs::read_to_string(&path).unwrap().lines().count() as u64;
     assert!(
         report.contains(&format!(

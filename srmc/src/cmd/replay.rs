@@ -40,6 +40,13 @@ use crate::words::count;
 const LISTED: usize = 8;
 /// The most errors of a recording shown.
 const SHOWN_ERRORS: usize = 20;
+/// The names of the state files `--states` writes: `replay-1.toml`, ...
+const STATE_PREFIX: &str = "replay-";
+
+/// Whether `name` is one of the state files `--states` writes.
+fn is_state_name(name: &str) -> bool {
+    crate::state::is_numbered(name, &[STATE_PREFIX])
+}
 
 /// Run rules on a robot's recorded percepts: would they decide as it did?
 #[derive(clap::Args)]
@@ -56,7 +63,8 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Write the state of the first line of each difference listed to DIR
-    /// (`replay-1.toml`, ...), for `srmc explain RULES --state FILE`.
+    /// (made if need be; `replay-1.toml`, ..., replacing those an earlier
+    /// replay left there), for `srmc explain RULES --state FILE`.
     #[arg(long, value_name = "DIR")]
     states: Option<PathBuf>,
     /// Colour in diagnostics.
@@ -72,12 +80,6 @@ pub fn run(args: Args) -> ExitCode {
 }
 
 fn replay(args: &Args) -> Result<(), ExitCode> {
-    if let Some(dir) = &args.states
-        && !dir.is_dir()
-    {
-        eprintln!("error: `--states {}`: no such folder", dir.display());
-        return Err(ExitCode::from(2));
-    }
     let (program, vocab) = rules(&args.rules, args.color)?;
     let name = args.recording.display().to_string();
     let text = read(&args.recording, args.color)?;
@@ -118,13 +120,10 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
     out.push('\n');
     out.push_str(&usage_table(rules_name, &program, &replay.usage, &over));
     let _ = std::io::stdout().lock().write_all(out.as_bytes());
-    for (path, text) in states {
-        crate::fsutil::write_atomic(&path, text.as_bytes()).map_err(|e| {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
-            ExitCode::from(2)
-        })?;
+    match &args.states {
+        Some(dir) => crate::state::write_files(dir, &states, is_state_name),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// The rules to replay, of any vocabulary from a rule file, of the standard
@@ -358,7 +357,7 @@ impl<'p> Replay<'p> {
                 let _ = write!(at, " (robot {robot}, step {step})");
             }
             if let Some(dir) = states {
-                let path = dir.join(format!("replay-{}.toml", k + 1));
+                let path = dir.join(format!("{STATE_PREFIX}{}.toml", k + 1));
                 let comments = [
                     format!("The state of {at} of the recording (srmc replay)."),
                     format!("Recorded: {was}; the rules of `{rules}` would fire {would}."),

@@ -16,7 +16,8 @@
 //! labelling the entry it is about, and all of a file's errors are given.
 
 use std::ops::Range;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
 use srm_compiler::check::suggest::closest;
 use srm_compiler::codes::Code;
@@ -121,6 +122,46 @@ fn toml_value(ty: &FeatureType, v: f64) -> toml::Value {
         }
         _ => toml::Value::Float(v),
     }
+}
+
+/// Writes each state file of `states` into `dir` (made if need be), after
+/// removing the files whose names `earlier` accepts (those an earlier run
+/// of the same command left), so that every such file in it is of this
+/// run; other files are left alone. An error is reported (exit code 2).
+pub fn write_files(
+    dir: &Path,
+    states: &[(PathBuf, String)],
+    earlier: impl Fn(&str) -> bool,
+) -> Result<(), ExitCode> {
+    let failed = |what: &Path, e: std::io::Error| {
+        eprintln!("error: cannot write `{}`: {e}", what.display());
+        ExitCode::from(2)
+    };
+    std::fs::create_dir_all(dir).map_err(|e| failed(dir, e))?;
+    for entry in std::fs::read_dir(dir).map_err(|e| failed(dir, e))? {
+        let path = entry.map_err(|e| failed(dir, e))?.path();
+        if path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .is_some_and(&earlier)
+        {
+            std::fs::remove_file(&path).map_err(|e| failed(&path, e))?;
+        }
+    }
+    for (path, text) in states {
+        crate::fsutil::write_atomic(path, text.as_bytes()).map_err(|e| failed(path, e))?;
+    }
+    Ok(())
+}
+
+/// Whether `name` is one of the numbered state files' names: a prefix of
+/// `prefixes`, a number, `.toml` (`replay-3.toml`).
+pub fn is_numbered(name: &str, prefixes: &[&str]) -> bool {
+    prefixes.iter().any(|prefix| {
+        name.strip_prefix(prefix)
+            .and_then(|rest| rest.strip_suffix(".toml"))
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+    })
 }
 
 /// How `f`'s type reads: `bool`, `real [0, 4] m`, `enum {Robot, Target}`.

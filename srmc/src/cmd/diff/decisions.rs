@@ -46,11 +46,7 @@ pub fn state_path(dir: &Path, driver: &str, k: usize) -> PathBuf {
 
 /// Whether `name` is one [`state_path`] gives: `old-drives-3.toml`.
 pub fn is_state_name(name: &str) -> bool {
-    ["old-drives-", "new-drives-"].iter().any(|prefix| {
-        name.strip_prefix(prefix)
-            .and_then(|rest| rest.strip_suffix(".toml"))
-            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
-    })
+    crate::state::is_numbered(name, &["old-drives-", "new-drives-"])
 }
 
 /// The report's text, and the state files to write with `--states`.

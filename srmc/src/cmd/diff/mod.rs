@@ -183,29 +183,10 @@ pub fn run(args: Args) -> ExitCode {
     }
 }
 
-/// Writes each state file into `dir` (made if need be), after removing the
-/// state files an earlier `srmc diff --states` left there, so that every
-/// file in it is of this comparison. Other files are left alone.
+/// Writes each state file into `dir`, replacing those an earlier `srmc
+/// diff --states` left there.
 fn write_states(dir: &Path, states: &[(PathBuf, String)]) -> Result<(), ExitCode> {
-    let failed = |what: &Path, e: std::io::Error| {
-        eprintln!("error: cannot write `{}`: {e}", what.display());
-        ExitCode::from(2)
-    };
-    std::fs::create_dir_all(dir).map_err(|e| failed(dir, e))?;
-    for entry in std::fs::read_dir(dir).map_err(|e| failed(dir, e))? {
-        let path = entry.map_err(|e| failed(dir, e))?.path();
-        if path
-            .file_name()
-            .and_then(|n| n.to_str())
-            .is_some_and(decisions::is_state_name)
-        {
-            std::fs::remove_file(&path).map_err(|e| failed(&path, e))?;
-        }
-    }
-    for (path, text) in states {
-        crate::fsutil::write_atomic(path, text.as_bytes()).map_err(|e| failed(path, e))?;
-    }
-    Ok(())
+    crate::state::write_files(dir, states, decisions::is_state_name)
 }
 
 /// Runs both rulebases on `setup`, each driving in turn: the comparison
