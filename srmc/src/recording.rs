@@ -43,6 +43,9 @@ pub struct Line {
     /// What the robot did; `None` when the line does not say.
     pub decision: Option<Logged>,
     pub percept: Percept,
+    /// For each reading beyond its declared range, what the rules judge it
+    /// as.
+    pub notes: Vec<String>,
 }
 
 /// What a recorded robot did.
@@ -86,7 +89,13 @@ pub fn read(
         }
         summary.lines += 1;
         let mut found = Vec::new();
-        if let Some(line) = read_line(text, span, k + 1, vocab, &mut found, &mut summary) {
+        if let Some(line) = read_line(text, span, k + 1, vocab, &mut found) {
+            if let Some(first) = line.notes.first() {
+                summary.beyond += line.notes.len();
+                summary
+                    .first_beyond
+                    .get_or_insert_with(|| (line.number, first.clone()));
+            }
             each(line);
         }
         errors.append(&mut found);
@@ -106,15 +115,35 @@ pub fn read(
     }
 }
 
-/// Line `number` of `text`, at `span`; its errors go to `errors`, its
-/// readings beyond range to `summary`'s count.
+/// Line `number` (from 1) of the recording `text` alone, or its errors;
+/// `None` if the recording has no such line or it is blank.
+pub fn read_one(
+    text: &str,
+    number: usize,
+    vocab: &Vocabulary,
+) -> Option<Result<Line, Vec<Diagnostic>>> {
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(number.checked_sub(1)?)
+        .map(str::len)
+        .sum();
+    let raw = text[start..].split_inclusive('\n').next()?;
+    if raw.trim().is_empty() {
+        return None;
+    }
+    let span = start..start + raw.trim_end().len();
+    let mut errors = Vec::new();
+    let line = read_line(text, span, number, vocab, &mut errors);
+    Some(line.ok_or(errors))
+}
+
+/// Line `number` of `text`, at `span`; its errors go to `errors`.
 fn read_line(
     text: &str,
     span: Range<usize>,
     number: usize,
     vocab: &Vocabulary,
     errors: &mut Vec<Diagnostic>,
-    summary: &mut Summary,
 ) -> Option<Line> {
     let raw: &RawValue = match serde_json::from_str(&text[span.clone()]) {
         Ok(raw) => raw,
@@ -175,12 +204,6 @@ fn read_line(
     let (read, mut state_errors) = read_node(&state.value, text, vocab);
     errors.append(&mut state_errors);
     let decision = get("decision").and_then(|e| logged(e, &read.percept, vocab, errors));
-    if let Some(first) = read.notes.first() {
-        summary.beyond += read.notes.len();
-        summary
-            .first_beyond
-            .get_or_insert_with(|| (number, first.clone()));
-    }
     let fine = errors.is_empty();
     fine.then_some(Line {
         number,
@@ -188,6 +211,7 @@ fn read_line(
         step,
         decision,
         percept: read.percept,
+        notes: read.notes,
     })
 }
 

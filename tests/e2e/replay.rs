@@ -179,6 +179,52 @@ fn rules_without_one_differ_exactly_where_it_fired() {
         "{}",
         stdout(&o)
     );
+
+    // The recording's line itself explained: what the robot did there, and
+    // whether these rules could.
+    let line = table[0]
+        .split("line ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap();
+    let explain = |rules: &str| {
+        let o = srmc(&["explain", rules, "--state", &path, "--line", line], None);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        stdout(&o)
+    };
+    let here = explain(less);
+    assert!(
+        here.contains(&format!("recorded at line {line} (robot ")),
+        "{here}"
+    );
+    assert!(
+        here.contains("the robot fired TurnBeforeWall: TurnRight (Speed = 0.2, Turn_rate = 30); these rules decide otherwise\n"),
+        "{here}"
+    );
+    assert!(here.contains(&format!("fires: {rule} (line")), "{here}");
+    assert!(explain("stdlib/apriori.srm").contains("; these rules could decide so\n"));
+    for (args, why) in [
+        (
+            vec!["--state", &path],
+            "give the line to explain with `--line N`",
+        ),
+        (
+            vec!["--state", &path, "--line", "99999"],
+            "has no decision at line 99999",
+        ),
+        (
+            vec!["--state", "tests/e2e/states/team.toml", "--line", "1"],
+            "`--line` is for a recording",
+        ),
+    ] {
+        let mut all = vec!["explain", less];
+        all.extend(args);
+        let o = srmc(&all, None);
+        assert_eq!(code(&o), 2, "{}", stderr(&o));
+        assert!(stderr(&o).contains(why), "{}", stderr(&o));
+    }
 }
 
 #[test]

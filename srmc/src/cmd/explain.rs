@@ -23,7 +23,9 @@ use srm_runtime::{Percept, Program, Scratch, decide};
 
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
+use crate::cmd::replay::alike::Judge;
 use crate::fsutil::TextError;
+use crate::recording::Logged;
 use crate::state::{self, State};
 
 /// Explain what the rules decide in one state, and why.
@@ -32,9 +34,15 @@ pub struct Args {
     /// The rule file; `-` reads standard input.
     file: String,
 
-    /// The perceived state: a `.toml` or `.json` file.
+    /// The perceived state: a `.toml` or `.json` file, or a recording
+    /// (`.jsonl`, as `srmc sim --record` and robots write) with `--line`.
     #[arg(long, value_name = "FILE")]
     state: PathBuf,
+
+    /// With a recording as the state: the line to explain (from 1, as
+    /// `srmc replay` names them); what the robot did there is shown too.
+    #[arg(long, value_name = "N")]
+    line: Option<usize>,
 
     /// The seed of the draw among rules of equal highest strength.
     #[arg(long, default_value_t = 0)]
@@ -52,11 +60,34 @@ pub fn run(args: Args) -> ExitCode {
         Err(code) => return code,
     };
     let state_name = args.state.display().to_string();
-    let Some(format) = state::Format::of(&args.state) else {
-        eprintln!("error: `{state_name}`: a state file is `.toml` or `.json`");
-        return ExitCode::from(2);
+    let recording = args.state.extension().is_some_and(|e| e == "jsonl");
+    let format = state::Format::of(&args.state);
+    let input = match (recording, format, args.line) {
+        (true, _, Some(n)) => Input::Line(n),
+        (false, Some(format), None) => Input::State(format),
+        (true, _, None) => {
+            eprintln!(
+                "error: `{state_name}` is a recording: give the line to explain with `--line N`"
+            );
+            return ExitCode::from(2);
+        }
+        (false, Some(_), Some(_)) => {
+            eprintln!("error: `--line` is for a recording (`.jsonl`), not `{state_name}`");
+            return ExitCode::from(2);
+        }
+        (false, None, _) => {
+            eprintln!(
+                "error: `{state_name}`: a state file is `.toml` or `.json`, a recording `.jsonl`"
+            );
+            return ExitCode::from(2);
+        }
     };
-    let text = match crate::fsutil::read_text(&args.state) {
+    let read_text = if recording {
+        crate::fsutil::read_text_up_to(&args.state, crate::fsutil::MAX_RECORDING)
+    } else {
+        crate::fsutil::read_text(&args.state)
+    };
+    let text = match read_text {
         Ok(t) => t,
         Err(TextError::Io(e)) => {
             eprintln!("error: cannot read `{state_name}`: {e}");
@@ -69,7 +100,23 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    let State { percept, notes } = match state::read(&text, format, &checked.vocab) {
+    let read = match input {
+        Input::State(format) => state::read(&text, format, &checked.vocab).map(|s| (s, None)),
+        Input::Line(n) => match crate::recording::read_one(&text, n, &checked.vocab) {
+            None => {
+                eprintln!("error: `{state_name}` has no decision at line {n}");
+                return ExitCode::from(2);
+            }
+            Some(line) => line.map(|l| {
+                let state = State {
+                    percept: l.percept,
+                    notes: l.notes,
+                };
+                (state, Some((l.number, l.robot, l.step, l.decision)))
+            }),
+        },
+    };
+    let (State { percept, notes }, recorded) = match read {
         Ok(s) => s,
         Err(errors) => {
             let report = render::to_text(&errors, &state_name, &text, args.color.enabled());
@@ -96,6 +143,36 @@ pub fn run(args: Args) -> ExitCode {
         percept.sensors.len(),
         percept.n_tracks()
     );
+    if let Some((number, robot, step, decision)) = &recorded {
+        let mut at = format!("line {number}");
+        if let (Some(robot), Some(step)) = (robot, step) {
+            let _ = write!(at, " (robot {robot}, step {step})");
+        }
+        let what = match decision {
+            None => "what the robot did is not recorded".to_string(),
+            Some(logged) => {
+                let judge = Judge {
+                    program: &program,
+                    vocab: &checked.vocab,
+                };
+                let mut scratch = Scratch::new(&program);
+                let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+                let d = decide(&program, &percept, &mut rng, &mut scratch);
+                let verdict = if judge.could_decide(&scratch, d.as_ref(), logged, &percept) {
+                    "these rules could decide so"
+                } else {
+                    "these rules decide otherwise"
+                };
+                match logged {
+                    Logged::Nothing => format!("no rule of the robot's matched; {verdict}"),
+                    Logged::Fired(_) => {
+                        format!("the robot fired {}; {verdict}", judge.logged_text(logged))
+                    }
+                }
+            }
+        };
+        let _ = writeln!(header, "recorded at {at}: {what}\n");
+    }
     for note in &notes {
         let _ = writeln!(header, "note: {note}");
     }
@@ -106,6 +183,12 @@ pub fn run(args: Args) -> ExitCode {
         .lock()
         .write_all((header + &report).as_bytes());
     ExitCode::SUCCESS
+}
+
+/// What `--state` names: a state file, or a line of a recording.
+enum Input {
+    State(state::Format),
+    Line(usize),
 }
 
 /// A value as the rules write it: a bool or enum by name.

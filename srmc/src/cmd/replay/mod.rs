@@ -27,14 +27,18 @@ use srm_compiler::lower::lower;
 use srm_compiler::render;
 use srm_compiler::vocab::Vocabulary;
 use srm_learn::assess::Usage;
-use srm_runtime::{Decision, Percept, Program, Scratch, decide};
+use srm_runtime::{Percept, Program, Scratch, decide};
 
 use crate::cmd::assess::usage_table;
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
 use crate::fsutil::{MAX_RECORDING, TextError};
-use crate::recording::{self, Fired, Line, Logged};
+use crate::recording::{self, Line};
 use crate::words::count;
+
+pub mod alike;
+
+use alike::Judge;
 
 /// The most pairs of rules listed; the rest are summed.
 const LISTED: usize = 8;
@@ -156,8 +160,7 @@ fn read(path: &Path, color: Color) -> Result<String, ExitCode> {
 
 /// The rules' decisions on a recording, line after line.
 struct Replay<'p> {
-    program: &'p Program,
-    vocab: &'p Vocabulary,
+    judge: Judge<'p>,
     scratch: Scratch,
     rng: ChaCha8Rng,
     usage: Usage,
@@ -182,8 +185,7 @@ struct Difference {
 impl<'p> Replay<'p> {
     fn new(program: &'p Program, vocab: &'p Vocabulary, seed: u64) -> Self {
         Replay {
-            program,
-            vocab,
+            judge: Judge { program, vocab },
             scratch: Scratch::new(program),
             rng: ChaCha8Rng::seed_from_u64(seed),
             usage: Usage {
@@ -199,7 +201,7 @@ impl<'p> Replay<'p> {
 
     /// Decides `line`'s state and counts the decision.
     fn line(&mut self, line: Line) {
-        let (program, percept) = (self.program, &line.percept);
+        let (program, percept) = (self.judge.program, &line.percept);
         let decision = decide(program, percept, &mut self.rng, &mut self.scratch);
         for r in self.scratch.active_rules() {
             self.usage.active[r] += 1;
@@ -215,13 +217,16 @@ impl<'p> Replay<'p> {
             return;
         };
         self.recorded += 1;
-        if self.could_decide(decision.as_ref(), logged, percept) {
+        if self
+            .judge
+            .could_decide(&self.scratch, decision.as_ref(), logged, percept)
+        {
             self.same += 1;
             return;
         }
         let key = (
-            self.logged_text(logged),
-            self.decision_text(decision.as_ref()),
+            self.judge.logged_text(logged),
+            self.judge.decision_text(decision.as_ref()),
         );
         self.differ
             .entry(key)
@@ -233,73 +238,6 @@ impl<'p> Replay<'p> {
                 percept: line.percept.clone(),
             })
             .lines += 1;
-    }
-
-    /// Whether the rules could have decided `logged` on `percept`, where
-    /// they decided `decision`: some rule as strong as the one fired does
-    /// the same.
-    fn could_decide(
-        &self,
-        decision: Option<&Decision>,
-        logged: &Logged,
-        percept: &Percept,
-    ) -> bool {
-        let (Some(d), Logged::Fired(f)) = (decision, logged) else {
-            return decision.is_none() && *logged == Logged::Nothing;
-        };
-        let strengths = self.program.strengths();
-        let s = strengths[d.rule];
-        self.scratch
-            .active_rules()
-            .filter(|&r| strengths[r].total_cmp(&s).is_eq())
-            .any(|r| self.does(r, f, percept))
-    }
-
-    /// Whether rule `r` does what `f` did on `percept`.
-    fn does(&self, r: usize, f: &Fired, percept: &Percept) -> bool {
-        let steers = self.vocab.actions[f.action].needs.is_some();
-        self.program.action(r) == f.action
-            && self.program.params(r) == f.params.as_slice()
-            && (!steers || srm_runtime::witness(self.program, r, percept) == f.track)
-    }
-
-    /// "GoToTarget: ApproachTarget (Speed = 0.5)", "nothing".
-    fn logged_text(&self, logged: &Logged) -> String {
-        match logged {
-            Logged::Nothing => "nothing".to_string(),
-            Logged::Fired(f) => format!("{}: {}", f.rule, self.call(f.action, &f.params, f.track)),
-        }
-    }
-
-    fn decision_text(&self, decision: Option<&Decision>) -> String {
-        match decision {
-            None => "nothing".to_string(),
-            Some(d) => format!(
-                "{}: {}",
-                self.program.rule_name(d.rule),
-                self.call(d.action, self.program.params(d.rule), d.witness)
-            ),
-        }
-    }
-
-    /// An action with its parameters, and the track it steers by if it
-    /// needs one.
-    fn call(&self, action: usize, params: &[f64], track: Option<usize>) -> String {
-        let a = &self.vocab.actions[action];
-        let mut out = a.name.clone();
-        if !a.params.is_empty() {
-            let given: Vec<String> = a
-                .params
-                .iter()
-                .zip(params)
-                .map(|(p, v)| format!("{} = {v}", p.name))
-                .collect();
-            let _ = write!(out, " ({})", given.join(", "));
-        }
-        if let (Some(_), Some(t)) = (&a.needs, track) {
-            let _ = write!(out, " to track {t}");
-        }
-        out
     }
 
     /// ", 10 robots, steps 0 to 750" when the lines say.
@@ -368,7 +306,7 @@ impl<'p> Replay<'p> {
                 ];
                 files.push((
                     path.clone(),
-                    crate::state::to_toml(&d.percept, self.vocab, &comments),
+                    crate::state::to_toml(&d.percept, self.judge.vocab, &comments),
                 ));
                 let _ = write!(at, ", {}", path.display());
             }
