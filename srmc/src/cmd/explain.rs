@@ -166,7 +166,10 @@ pub fn run(args: Args) -> ExitCode {
                 match logged {
                     Logged::Nothing => format!("no rule of the robot's matched; {verdict}"),
                     Logged::Fired(_) => {
-                        format!("the robot fired {}; {verdict}", judge.logged_text(logged))
+                        format!(
+                            "the robot fired {}; {verdict}",
+                            judge.logged_text(logged, true)
+                        )
                     }
                 }
             }

@@ -44,22 +44,38 @@ impl Judge<'_> {
             && (!steers || srm_runtime::witness(self.program, r, percept) == f.track)
     }
 
-    /// "GoToTarget: ApproachTarget (Speed = 0.5)", "nothing".
-    pub fn logged_text(&self, logged: &Logged) -> String {
-        match logged {
-            Logged::Nothing => "nothing".to_string(),
-            Logged::Fired(f) => format!("{}: {}", f.rule, self.call(f.action, &f.params, f.track)),
+    /// Whether `decision` has the action and parameters `logged` has (so
+    /// that the two can differ only in the track steered by).
+    pub fn same_call(&self, logged: &Logged, decision: Option<&Decision>) -> bool {
+        match (logged, decision) {
+            (Logged::Fired(f), Some(d)) => {
+                f.action == d.action && f.params.as_slice() == self.program.params(d.rule)
+            }
+            _ => false,
         }
     }
 
-    pub fn decision_text(&self, decision: Option<&Decision>) -> String {
+    /// "GoToTarget: ApproachTarget (Speed = 0.5)", "nothing"; with
+    /// `track`, the track steered by too ("... to track 0").
+    pub fn logged_text(&self, logged: &Logged, track: bool) -> String {
+        match logged {
+            Logged::Nothing => "nothing".to_string(),
+            Logged::Fired(f) => {
+                let t = f.track.filter(|_| track);
+                format!("{}: {}", f.rule, self.call(f.action, &f.params, t))
+            }
+        }
+    }
+
+    /// What the rules decided, as [`Judge::logged_text`] gives it.
+    pub fn decision_text(&self, decision: Option<&Decision>, track: bool) -> String {
         match decision {
             None => "nothing".to_string(),
-            Some(d) => format!(
-                "{}: {}",
-                self.program.rule_name(d.rule),
-                self.call(d.action, self.program.params(d.rule), d.witness)
-            ),
+            Some(d) => {
+                let t = d.witness.filter(|_| track);
+                let call = self.call(d.action, self.program.params(d.rule), t);
+                format!("{}: {call}", self.program.rule_name(d.rule))
+            }
         }
     }
 

@@ -224,10 +224,11 @@ impl<'p> Replay<'p> {
             self.same += 1;
             return;
         }
-        let key = (
-            self.judge.logged_text(logged),
-            self.judge.decision_text(decision.as_ref()),
-        );
+        let mut would = self.judge.decision_text(decision.as_ref(), false);
+        if self.judge.same_call(logged, decision.as_ref()) {
+            would.push_str(", by another track");
+        }
+        let key = (self.judge.logged_text(logged, false), would);
         self.differ
             .entry(key)
             .or_insert_with(|| Difference {
