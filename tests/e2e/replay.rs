@@ -345,3 +345,84 @@ fn a_bad_recording_is_refused_with_every_error_labelled() {
         stderr(&o)
     );
 }
+
+#[test]
+fn several_recordings_are_one_tally_and_json_gives_every_difference() {
+    let dir = temp_dir("replay_several");
+    let a = record(&dir, "stdlib/apriori.srm", "a.jsonl", "1");
+    let b = record(&dir, "stdlib/apriori.srm", "b.jsonl", "2");
+    let weaker = dir.join("weaker.srm");
+    let apriori = std::fs::read_to_string(root().join("stdlib/apriori.srm")).unwrap();
+    // Turning before a wall, and the approach of a seen target, are weaker
+    // than wandering now: wherever either fired, another rule fires.
+    let edited = apriori
+        .replace(
+            "RULE TurnBeforeWall (strength = 0.5)",
+            "RULE TurnBeforeWall (strength = 0.05)",
+        )
+        .replace(
+            "RULE ApproachSeenTarget (strength = 0.75)",
+            "RULE ApproachSeenTarget (strength = 0.05)",
+        );
+    std::fs::write(&weaker, edited).unwrap();
+    let weaker = weaker.to_str().unwrap();
+    let json = |files: &[&str]| -> serde_json::Value {
+        let mut args = vec![weaker];
+        args.extend(files);
+        args.extend(["--format", "json"]);
+        serde_json::from_str(&replay(&args)).unwrap()
+    };
+    let (one, two, both) = (json(&[&a]), json(&[&b]), json(&[&a, &b]));
+    for key in ["decisions", "recorded", "same"] {
+        let sum = one[key].as_u64().unwrap() + two[key].as_u64().unwrap();
+        assert_eq!(both[key].as_u64().unwrap(), sum, "{key}");
+    }
+    let differences = both["differences"].as_array().unwrap();
+    let differing: u64 = differences
+        .iter()
+        .map(|d| d["decisions"].as_u64().unwrap())
+        .sum();
+    assert_eq!(
+        differing,
+        both["recorded"].as_u64().unwrap() - both["same"].as_u64().unwrap()
+    );
+    for d in differences {
+        let rule = d["recorded"]["rule"].as_str().unwrap();
+        assert!(
+            ["TurnBeforeWall", "ApproachSeenTarget"].contains(&rule),
+            "{d}"
+        );
+        assert_ne!(d["replayed"]["rule"].as_str(), Some(rule), "{d}");
+        assert!(d["replayed"]["params"]["Speed"].is_number(), "{d}");
+        let first = d["first"]["file"].as_str().unwrap();
+        assert!(first == a || first == b, "{d}");
+    }
+    assert_eq!(both["recordings"][1]["file"], b.as_str());
+    assert_eq!(both["recordings"][1]["robots"], 5);
+    // As text, the first lines name their recording.
+    let text = replay(&[weaker, &a, &b]);
+    assert!(text.contains("2 recordings, "), "{text}");
+    assert!(
+        text.contains(&format!("{a}:")) || text.contains(&format!("{b}:")),
+        "{text}"
+    );
+
+    // The errors of every recording are given, then exit code 1.
+    let bad = dir.join("bad.jsonl");
+    std::fs::write(&bad, "[]\n").unwrap();
+    let worse = dir.join("worse.jsonl");
+    std::fs::write(&worse, "{}\n").unwrap();
+    let (bad, worse) = (bad.to_str().unwrap(), worse.to_str().unwrap());
+    let o = srmc(&["replay", weaker, bad, &a, worse], None);
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("error: `{bad}` has 1 error\n")),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!("error: `{worse}` has 1 error\n")),
+        "{err}"
+    );
+    assert_eq!(stdout(&o), "");
+}
