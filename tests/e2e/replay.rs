@@ -426,3 +426,18 @@ fn several_recordings_are_one_tally_and_json_gives_every_difference() {
     );
     assert_eq!(stdout(&o), "");
 }
+
+#[test]
+fn the_report_reads_as_reviewed() {
+    let dir = temp_dir("replay_snapshot");
+    let path = record(&dir, "stdlib/apriori.srm", "run.jsonl", "3");
+    let apriori = std::fs::read_to_string(root().join("stdlib/apriori.srm")).unwrap();
+    let edited = dir.join("edited.srm");
+    let slower = apriori.replace(
+        "Action = ApproachOpening (Speed = 0.6)",
+        "Action = ApproachOpening (Speed = 0.4)",
+    );
+    std::fs::write(&edited, slower).unwrap();
+    let report = replay(&[edited.to_str().unwrap(), &path]);
+    insta::assert_snapshot!(report.replace(dir.to_str().unwrap(), "[dir]"));
+}

@@ -147,7 +147,7 @@ pub fn text(t: &Tally, run: &Run) -> String {
         );
     }
     differences(t, run, &mut out);
-    let over = format!("the {} recorded", count(run.decisions(), "decision"));
+    let over = format!("the {}", count(run.decisions(), "recorded decision"));
     out.push('\n');
     out.push_str(&usage_table(run.rules, program, &t.usage, &over));
     out
