@@ -5,8 +5,10 @@
  *   cargo build --release -p srm-capi
  *   cc -Icapi/include capi/examples/robot.c target/release/libsrm.a -lm -lpthread -ldl -o robot
  *   cargo run --release -p srmc -- build stdlib/apriori.srm -o apriori.srmb
- *   ./robot apriori.srmb
+ *   ./robot apriori.srmb [run.jsonl]
  *
+ * Given a second file, each decision is recorded there with its percept
+ * (srm_record), for `srmc replay OTHER.srm run.jsonl` to run other rules on.
  * The readings are made up (a real controller reads them from its laser,
  * camera and bumpers): a wall and a target ahead; the target closer, with
  * a robot beside it; the target in the gripper.
@@ -56,9 +58,10 @@ static struct bindings bind(const srm_robot *r) {
     return b;
 }
 
-/* One control step: the percept in, the action out (here: printed). */
-static void step(srm_robot *r, const struct bindings *b, int stall, int in_gripper,
-                 const struct sighting *seen, int n_seen) {
+/* One control step: the percept in, the action out (here: printed), and
+ * with a recording, the decision and its percept as a line of it. */
+static void step(srm_robot *r, const struct bindings *b, FILE *recording, uint64_t k, int stall,
+                 int in_gripper, const struct sighting *seen, int n_seen) {
     srm_set_sensor(r, b->stall, stall);
     srm_set_sensor(r, b->in_gripper, in_gripper);
     srm_set_sensor(r, b->n_tracks, n_seen);
@@ -74,7 +77,14 @@ static void step(srm_robot *r, const struct bindings *b, int stall, int in_gripp
     srm_sort_tracks_by(r, b->range);
 
     srm_decision d;
-    if (srm_decide(r, &d) != 1) {
+    int fired = srm_decide(r, &d) == 1;
+    if (recording) {
+        char line[4096]; /* room for some 40 tracks; srm_record says if it needs more */
+        int64_t n = srm_record(r, 0, k, fired ? &d : NULL, line, sizeof line);
+        if (n >= 0 && (uint64_t)n < sizeof line)
+            fputs(line, recording);
+    }
+    if (!fired) {
         printf("no rule matches: stand still\n");
         return;
     }
@@ -91,8 +101,8 @@ static void step(srm_robot *r, const struct bindings *b, int stall, int in_gripp
 }
 
 int main(int argc, char **argv) {
-    if (argc != 2) {
-        fprintf(stderr, "usage: %s RULES.srmb\n", argv[0]);
+    if (argc != 2 && argc != 3) {
+        fprintf(stderr, "usage: %s RULES.srmb [RECORDING.jsonl]\n", argv[0]);
         return 2;
     }
     char error[512];
@@ -102,14 +112,23 @@ int main(int argc, char **argv) {
         return 1;
     }
     struct bindings b = bind(r);
+    FILE *recording = argc == 3 ? fopen(argv[2], "w") : NULL;
+    if (argc == 3 && !recording) {
+        perror(argv[2]);
+        return 1;
+    }
     printf("%d rules\n", srm_n_rules(r));
 
     struct sighting far[] = {{3.5, 10, b.obstacle}, {2.0, -20, b.target}};
-    step(r, &b, 0, 0, far, 2);
+    step(r, &b, recording, 0, 0, 0, far, 2);
     struct sighting near[] = {{0.9, 25, b.robot}, {0.5, -5, b.target}};
-    step(r, &b, 0, 0, near, 2);
-    step(r, &b, 0, 1, NULL, 0);
+    step(r, &b, recording, 1, 0, 0, near, 2);
+    step(r, &b, recording, 2, 0, 1, NULL, 0);
 
     srm_robot_free(r);
+    if (recording && fclose(recording) != 0) {
+        perror(argv[2]);
+        return 1;
+    }
     return 0;
 }

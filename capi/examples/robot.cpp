@@ -7,14 +7,17 @@
  *   c++ -std=c++17 -Icapi/include capi/examples/robot.cpp target/release/libsrm.a \
  *       -lm -lpthread -ldl -o robot
  *   cargo run --release -p srmc -- build stdlib/apriori.srm -o apriori.srmb
- *   ./robot apriori.srmb
+ *   ./robot apriori.srmb [run.jsonl]
  *
+ * Given a second file, each decision is recorded there with its percept
+ * (Robot::record), for `srmc replay OTHER.srm run.jsonl`.
  * The readings are made up (a real controller reads them from its laser,
  * camera and bumpers): a wall and a target ahead; the target closer, with
  * a robot beside it; the target in the gripper.
  */
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <vector>
 
 #include "srm.hpp"
@@ -41,8 +44,10 @@ class Controller {
     }
 
     int32_t kind(const char *value) const { return robot_.track_value(identity_, value); }
+    void record_to(std::ofstream *recording) { recording_ = recording; }
 
-    /* One control step: the percept in, the action out (here: printed). */
+    /* One control step: the percept in, the action out (here: printed), and
+     * with a recording, the decision and its percept as a line of it. */
     void step(bool stall, bool in_gripper, const std::vector<Sighting> &seen) {
         robot_.set_sensor(stall_, stall);
         robot_.set_sensor(in_gripper_, in_gripper);
@@ -59,6 +64,9 @@ class Controller {
         robot_.sort_tracks_by(range_);
 
         auto d = robot_.decide();
+        if (recording_)
+            *recording_ << robot_.record(d, 0, steps_);
+        steps_++;
         if (!d) {
             std::printf("no rule matches: stand still\n");
             return;
@@ -79,18 +87,27 @@ class Controller {
     srm::Robot &robot_;
     int32_t stall_, in_gripper_, n_tracks_;
     int32_t range_, bearing_, orientation_, identity_;
+    std::ofstream *recording_ = nullptr;
+    uint64_t steps_ = 0;
 };
 
 } // namespace
 
 int main(int argc, char **argv) {
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: %s RULES.srmb\n", argv[0]);
+    if (argc != 2 && argc != 3) {
+        std::fprintf(stderr, "usage: %s RULES.srmb [RECORDING.jsonl]\n", argv[0]);
         return 2;
     }
     try {
         srm::Robot robot(argv[1], 1);
         Controller controller(robot);
+        std::ofstream recording;
+        if (argc == 3) {
+            recording.open(argv[2]);
+            if (!recording)
+                throw srm::Error(std::string("cannot write ") + argv[2]);
+            controller.record_to(&recording);
+        }
         std::printf("%d rules\n", robot.n_rules());
         int32_t obstacle = controller.kind("Obstacle"), target = controller.kind("Target");
         controller.step(false, false, {{3.5, 10, obstacle}, {2.0, -20, target}});

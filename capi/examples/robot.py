@@ -4,7 +4,10 @@ percept and decide.
 
     cargo build --release -p srm-capi
     cargo run --release -p srmc -- build stdlib/apriori.srm -o apriori.srmb
-    PYTHONPATH=capi/python python3 capi/examples/robot.py apriori.srmb target/release/libsrm.so
+    PYTHONPATH=capi/python python3 capi/examples/robot.py apriori.srmb target/release/libsrm.so [run.jsonl]
+
+Given a third file, each decision is recorded there with its percept
+(Robot.record), for `srmc replay OTHER.srm run.jsonl`.
 
 The readings are made up (a real controller reads them from its laser,
 camera and bumpers): a wall and a target ahead; the target closer, with a
@@ -12,11 +15,12 @@ robot beside it; the target in the gripper.
 """
 
 import sys
+from typing import Optional
 
 from srm_robot import Robot, SrmError
 
 
-def main(rules: str, library: str) -> int:
+def main(rules: str, library: str, recording: Optional[str] = None) -> int:
     try:
         robot = Robot(rules, seed=1, library=library)
         stall, in_gripper = robot.sensor("Stall"), robot.sensor("Target_in_gripper")
@@ -28,9 +32,13 @@ def main(rules: str, library: str) -> int:
         print(f"error: {e.args[0]}", file=sys.stderr)
         return 1
     print(f"{robot.n_rules} rules")
+    recorded = open(recording, "w", encoding="utf-8") if recording else None
+    steps = 0
 
     def step(stalled, holding, seen):
-        """One control step: the percept in, the action out (here: printed)."""
+        """One control step: the percept in, the action out (here: printed),
+        and with a recording, the decision and its percept as a line of it."""
+        nonlocal steps
         robot.set_sensor(stall, stalled)
         robot.set_sensor(in_gripper, holding)
         robot.set_sensor(n_tracks, len(seen))
@@ -41,6 +49,9 @@ def main(rules: str, library: str) -> int:
             robot.push_track(track)
         robot.sort_tracks_by(rng)
         d = robot.decide()
+        if recorded:
+            recorded.write(robot.record(d, robot=0, step=steps))
+        steps += 1
         if d is None:
             print("no rule matches: stand still")
             return
@@ -58,10 +69,12 @@ def main(rules: str, library: str) -> int:
     step(0, 0, [(0.9, 25, "Robot"), (0.5, -5, "Target")])
     step(0, 1, [])
     robot.close()
+    if recorded:
+        recorded.close()
     return 0
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        sys.exit("usage: robot.py RULES.srmb LIBSRM.so")
+    if len(sys.argv) not in (3, 4):
+        sys.exit("usage: robot.py RULES.srmb LIBSRM.so [RECORDING.jsonl]")
     sys.exit(main(*sys.argv[1:]))

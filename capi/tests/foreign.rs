@@ -101,15 +101,51 @@ const EXAMPLE_OUTPUT: &str = "8 rules\n\
     AvoidNearRobot: AvoidObstacle (Speed = 0.1, Turn_rate = 30), by the track 0.9 m away at 25 deg\n\
     ConsumeInGripper: ConsumeTarget\n";
 
+/// The recording the example controllers write of their three steps: the
+/// runtime's lines for the same percepts (sensors `Stall`,
+/// `Target_in_gripper`, `No_of_tracks`; tracks of `Range`, `Bearing`,
+/// `Orientation`, `Identity`, sorted by range).
+fn example_recording(program: &Program) -> String {
+    let (obstacle, robot, target) = (2.0, 0.0, 1.0);
+    let steps: [(f64, &[[f64; 4]]); 3] = [
+        (
+            0.0,
+            &[[3.5, 10.0, 0.0, obstacle], [2.0, -20.0, 0.0, target]],
+        ),
+        (0.0, &[[0.9, 25.0, 0.0, robot], [0.5, -5.0, 0.0, target]]),
+        (1.0, &[]),
+    ];
+    let mut percept = Percept::new(3, 4, 2);
+    let mut scratch = Scratch::new(program);
+    let mut ties = ChaCha8Rng::seed_from_u64(1);
+    let mut out = String::new();
+    for (k, (holding, tracks)) in steps.into_iter().enumerate() {
+        percept.sensors = vec![0.0, holding, tracks.len() as f64];
+        percept.clear_tracks();
+        tracks.iter().for_each(|t| percept.push_track(t));
+        percept.sort_tracks_by(0);
+        let d = decide(program, &percept, &mut ties, &mut scratch);
+        write_line(&mut out, program, 0, k as u64, &percept, d.as_ref()).unwrap();
+        out.push('\n');
+    }
+    out
+}
+
 /// Runs an example controller, `example` followed by the program's path
 /// (and for Python the library's), and checks what it prints: the a priori
-/// rules' decisions; for a file missing or no program, the loader's reason
-/// and exit code 1.
+/// rules' decisions; given a recording's path too, the runtime's recording
+/// of them; for a file missing or no program, the loader's reason and exit
+/// code 1.
 fn example_prints_the_decisions(name: &str, example: impl Fn(&Path) -> Command) {
     let dir = temp_dir(name);
     let rules = write_program(&apriori(), &dir);
     let out = run(&mut example(&rules));
     assert_eq!(String::from_utf8(out.stdout).unwrap(), EXAMPLE_OUTPUT);
+    let recording = dir.join("run.jsonl");
+    let out = run(example(&rules).arg(&recording));
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), EXAMPLE_OUTPUT);
+    let recorded = std::fs::read_to_string(&recording).unwrap();
+    assert_eq!(recorded, example_recording(&apriori()), "{name}");
     let not_program = dir.join("rules.txt");
     std::fs::write(&not_program, "RULE Go (strength = 1)\n").unwrap();
     for (file, reason) in [
