@@ -1,6 +1,7 @@
 //! A whole control step (set the sensors, refill the tracks, sort them by
 //! range, decide) through the C functions against the same step on
-//! `srm-runtime` directly: what the C interface costs. Random rulebases of
+//! `srm-runtime` directly: what the C interface costs; and the step with its
+//! decision recorded (`srm_record`): what recording costs. Random rulebases of
 //! 8 and 64 rules of the standard vocabulary, 10 tracks, each iteration on
 //! the next of 1024 different percepts. `cargo bench -p srm-capi`.
 
@@ -72,6 +73,37 @@ fn steps(c: &mut Criterion) {
                     }
                     srm_sort_tracks_by(robot, range as i32);
                     black_box(srm_decide(robot, &mut d))
+                })
+            });
+            // The same step, its decision recorded as well (`srm_record`).
+            let mut line = [0 as std::ffi::c_char; 4096];
+            let name = BenchmarkId::new("C interface, recorded", format!("{n} rules"));
+            group.bench_function(name, |b| {
+                b.iter(|| {
+                    i = (i + 1) % PERCEPTS;
+                    let view = black_box(&views[i]);
+                    for (s, &v) in view.sensors.iter().enumerate() {
+                        srm_set_sensor(robot, s as i32, v);
+                    }
+                    srm_clear_tracks(robot);
+                    for t in 0..view.n_tracks() {
+                        srm_push_track(robot, view.track(t).as_ptr(), view.stride());
+                    }
+                    srm_sort_tracks_by(robot, range as i32);
+                    let fired = srm_decide(robot, &mut d) == 1;
+                    let decision = if fired {
+                        &d as *const _
+                    } else {
+                        std::ptr::null()
+                    };
+                    black_box(srm_record(
+                        robot,
+                        0,
+                        i as u64,
+                        decision,
+                        line.as_mut_ptr(),
+                        line.len(),
+                    ))
                 })
             });
             srm_robot_free(robot);

@@ -118,7 +118,8 @@ fn write_number(out: &mut impl Write, v: f64) -> fmt::Result {
     } else if v.is_infinite() {
         write!(out, "{:?}", f64::MAX.copysign(v))
     } else if v.fract() == 0.0 && v.abs() < 1e15 {
-        write!(out, "{v}")
+        // As an integer: the same digits, written without float formatting.
+        write!(out, "{}", v as i64)
     } else {
         write!(out, "{v:?}")
     }
