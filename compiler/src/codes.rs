@@ -267,8 +267,8 @@ codes! {
          as the nearest bound; NaN is not.";
     /// A state entry given twice in one table (JSON allows it).
     StateDuplicate = "E605", Error, "entry given twice",
-        "Each sensor, and each attribute of a track, is given once. Delete one of the two \
-         entries the labels show.";
+        "Each sensor, and each attribute of a track, is given once; so is each key of a \
+         recording's line and of its decision. Delete one of the two entries the labels show.";
     /// A line of a recording that is not a recorded decision.
     RecordingLine = "E606", Error, "not a line of a recording",
         "A recording (`srmc sim --record`, `srm_record` of the C interface, `Robot.record` in \

@@ -160,6 +160,8 @@ fn read_line(
         );
         return None;
     };
+    let before = errors.len();
+    twice(entries, &format!("line {number}"), errors);
     for e in entries.iter().filter(|e| !KEYS.contains(&e.key.as_str())) {
         let help = match closest(&e.key, KEYS) {
             Some(c) => format!("did you mean `{c}`?"),
@@ -204,8 +206,7 @@ fn read_line(
     let (read, mut state_errors) = read_node(&state.value, text, vocab);
     errors.append(&mut state_errors);
     let decision = get("decision").and_then(|e| logged(e, &read.percept, vocab, errors));
-    let fine = errors.is_empty();
-    fine.then_some(Line {
+    (errors.len() == before).then_some(Line {
         number,
         robot,
         step,
@@ -239,6 +240,17 @@ fn logged(
         }
     };
     let before = errors.len();
+    twice(entries, "the decision", errors);
+    if let Some(Entry {
+        value: Node {
+            kind: Kind::Table(given),
+            ..
+        },
+        ..
+    }) = entries.iter().find(|x| x.key == "params")
+    {
+        twice(given, "the decision's `params`", errors);
+    }
     let mut fail = |at: &Node, message: String, label: &str| {
         errors.push(
             Diagnostic::new(Code::RecordingDecision, message).primary(at.span.clone(), label),
@@ -361,6 +373,22 @@ fn logged(
             track,
         })
     })
+}
+
+/// An error for each key of `entries` (of `place`) given again.
+fn twice(entries: &[Entry], place: &str, errors: &mut Vec<Diagnostic>) {
+    for (k, e) in entries.iter().enumerate() {
+        if let Some(first) = entries[..k].iter().find(|f| f.key == e.key) {
+            errors.push(
+                Diagnostic::new(
+                    Code::StateDuplicate,
+                    format!("{place}: `{}` is given twice", e.key),
+                )
+                .primary(e.key_span.clone(), "given again here")
+                .secondary(first.key_span.clone(), "first given here"),
+            );
+        }
+    }
 }
 
 fn line_error(message: &str, at: &Node) -> Diagnostic {
@@ -509,7 +537,10 @@ mod tests {
             fired("3"),
             r#"{"state":{"Stall":false,"Target_in_gripper":false,"No_of_tracks":"many","tracks":[]}}"#
                 .to_string(),
+            // A good line among them: a witness track with an action that needs none.
             fired(r#"{"rule":"R","action":"ConsumeTarget","track":0}"#),
+            format!("{{\"state\":{STATE},\"state\":{STATE}}}"),
+            fired(r#"{"rule":"R","action":"MoveStraight","params":{"Speed":0.5,"Speed":0.6}}"#),
         ]
         .join("\n");
         let errors = lines(&text).unwrap_err();
@@ -530,6 +561,8 @@ mod tests {
                 (RecordingDecision, 10),
                 (RecordingLine, 11),
                 (StateValue, 12),
+                (StateDuplicate, 14),
+                (StateDuplicate, 15),
             ]
         );
     }
