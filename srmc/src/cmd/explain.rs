@@ -4,7 +4,10 @@
 //! track, and for each rule that does not match the first of its tests, in
 //! source order, that fails, with the value seen.
 //!
-//! The state file's format and how it is read: `crate::state`.
+//! The state file's format and how it is read: `crate::state`. With
+//! `--line N`, the state is line N of a recording (`crate::recording`), and
+//! the report begins with what the robot did there and whether these rules
+//! could have (`replay::alike`).
 
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -143,38 +146,12 @@ pub fn run(args: Args) -> ExitCode {
         percept.sensors.len(),
         percept.n_tracks()
     );
-    if let Some((number, robot, step, decision)) = &recorded {
-        let mut at = format!("line {number}");
-        if let (Some(robot), Some(step)) = (robot, step) {
-            let _ = write!(at, " (robot {robot}, step {step})");
-        }
-        let what = match decision {
-            None => "what the robot did is not recorded".to_string(),
-            Some(logged) => {
-                let judge = Judge {
-                    program: &program,
-                    vocab: &checked.vocab,
-                };
-                let mut scratch = Scratch::new(&program);
-                let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-                let d = decide(&program, &percept, &mut rng, &mut scratch);
-                let verdict = if judge.could_decide(&scratch, d.as_ref(), logged, &percept) {
-                    "these rules could decide so"
-                } else {
-                    "these rules decide otherwise"
-                };
-                match logged {
-                    Logged::Nothing => format!("no rule of the robot's matched; {verdict}"),
-                    Logged::Fired(_) => {
-                        format!(
-                            "the robot fired {}; {verdict}",
-                            judge.logged_text(logged, true)
-                        )
-                    }
-                }
-            }
+    if let Some(recorded) = &recorded {
+        let judge = Judge {
+            program: &program,
+            vocab: &checked.vocab,
         };
-        let _ = writeln!(header, "recorded at {at}: {what}\n");
+        header.push_str(&recorded_header(&judge, recorded, &percept, args.seed));
     }
     for note in &notes {
         let _ = writeln!(header, "note: {note}");
@@ -186,6 +163,42 @@ pub fn run(args: Args) -> ExitCode {
         .lock()
         .write_all((header + &report).as_bytes());
     ExitCode::SUCCESS
+}
+
+/// A recorded line: its number, robot, step and decision.
+type Recorded = (usize, Option<u64>, Option<u64>, Option<Logged>);
+
+/// What the robot did at a recorded line, and whether `judge`'s rules
+/// (ties drawn with `seed`) could have done it on `percept`.
+fn recorded_header(judge: &Judge, recorded: &Recorded, percept: &Percept, seed: u64) -> String {
+    let (number, robot, step, decision) = recorded;
+    let mut at = format!("line {number}");
+    if let (Some(robot), Some(step)) = (robot, step) {
+        let _ = write!(at, " (robot {robot}, step {step})");
+    }
+    let what = match decision {
+        None => "what the robot did is not recorded".to_string(),
+        Some(logged) => {
+            let mut scratch = Scratch::new(judge.program);
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let d = decide(judge.program, percept, &mut rng, &mut scratch);
+            let verdict = if judge.could_decide(&scratch, d.as_ref(), logged, percept) {
+                "these rules could decide so"
+            } else {
+                "these rules decide otherwise"
+            };
+            match logged {
+                Logged::Nothing => format!("no rule of the robot's matched; {verdict}"),
+                Logged::Fired(_) => {
+                    format!(
+                        "the robot fired {}; {verdict}",
+                        judge.logged_text(logged, true)
+                    )
+                }
+            }
+        }
+    };
+    format!("recorded at {at}: {what}\n\n")
 }
 
 /// What `--state` names: a state file, or a line of a recording.
