@@ -23,9 +23,9 @@ const MAX_ROBOTS: u64 = 1000;
 const MAX_TARGETS: u64 = 1000;
 /// The most steps `--steps` takes (a day of simulated time is 864000).
 const MAX_STEPS: u64 = 1_000_000;
-/// With `--svg`, `--decisions`, `--animate` or `--record`, the most robot
-/// poses kept (24 bytes each); a recording of as many decisions takes some
-/// 10 GB.
+/// With `--svg`, `--decisions` or `--animate`, the most robot poses kept
+/// (24 bytes each); with `--record`, the most decisions recorded (some
+/// 10 GB of them).
 const MAX_TRACED: usize = 10_000_000;
 
 /// Run one simulated episode with a rulebase and report the reward.
@@ -119,10 +119,12 @@ fn generated(args: &Args, path: &Path) -> Result<Scenario, ExitCode> {
 
 fn scenario(args: &Args) -> Result<Scenario, ExitCode> {
     if let Some(path) = &args.layout {
-        if traced(args) && args.robots.saturating_mul(args.steps) > MAX_TRACED {
+        if (traced(args) || args.record.is_some())
+            && args.robots.saturating_mul(args.steps) > MAX_TRACED
+        {
             eprintln!(
                 "error: with --svg, --decisions, --animate or --record, --robots times --steps must \
-                 be at most {MAX_TRACED} (every pose is kept), not {} x {}",
+                 be at most {MAX_TRACED} (every pose or decision is kept), not {} x {}",
                 args.robots, args.steps
             );
             return Err(ExitCode::from(2));
@@ -393,10 +395,7 @@ fn capturing(
 
 /// Whether the run keeps every pose (for a drawing or the decisions).
 fn traced(args: &Args) -> bool {
-    args.svg.is_some()
-        || args.decisions.is_some()
-        || args.animate.is_some()
-        || args.record.is_some()
+    args.svg.is_some() || args.decisions.is_some() || args.animate.is_some()
 }
 
 /// `--speed`: a number from 0.01 to 1000.
@@ -457,8 +456,10 @@ mod tests {
     }
 
     #[test]
-    fn a_drawing_of_too_many_poses_is_refused_before_the_run() {
-        let a = parse(&["--robots", "1000", "--steps", "1000000", "--svg", "x.svg"]).unwrap();
-        assert_eq!(scenario(&a).err(), Some(ExitCode::from(2)));
+    fn a_drawing_or_recording_of_too_many_steps_is_refused_before_the_run() {
+        for output in ["--svg", "--record"] {
+            let a = parse(&["--robots", "1000", "--steps", "1000000", output, "x"]).unwrap();
+            assert_eq!(scenario(&a).err(), Some(ExitCode::from(2)), "{output}");
+        }
     }
 }
