@@ -164,6 +164,19 @@ pub fn is_numbered(name: &str, prefixes: &[&str]) -> bool {
     })
 }
 
+/// The note for value `x` of feature `f` of `place` ("the robot", "track
+/// 2") if it lies beyond the declared range: what the rules judge it as.
+pub fn beyond(f: &Feature, place: &str, x: f64) -> Option<String> {
+    let judged = f.ty.as_declared(x);
+    (judged != x).then(|| {
+        format!(
+            "`{}` of {place} is {x}, beyond {}: the rules judge it as {judged}",
+            f.name,
+            type_text(f)
+        )
+    })
+}
+
 /// How `f`'s type reads: `bool`, `real [0, 4] m`, `enum {Robot, Target}`.
 pub fn type_text(f: &Feature) -> String {
     let unit = f.unit.as_ref().map(|u| format!(" {u}")).unwrap_or_default();
@@ -299,14 +312,7 @@ impl Reader<'_> {
                 };
                 match value(f, &e.value) {
                     Some(x) => {
-                        let judged = f.ty.as_declared(x);
-                        if judged != x {
-                            self.notes.push(format!(
-                                "`{}` of {place} is {x}, beyond {}: the rules judge it as {judged}",
-                                f.name,
-                                type_text(f)
-                            ));
-                        }
+                        self.notes.extend(beyond(f, place, x));
                         x
                     }
                     None => {

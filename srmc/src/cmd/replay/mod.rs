@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
+use indicatif::{ProgressBar, ProgressStyle};
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::lower::lower;
@@ -100,7 +101,13 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
                 continue;
             }
         };
-        match recording::read(&text, &vocab, |line| tally.line(k, line)) {
+        let bar = bar(text.len(), &name);
+        let read = recording::read(&text, &vocab, |line, at| {
+            tally.line(k, line);
+            bar.set_position(at as u64);
+        });
+        bar.finish_and_clear();
+        match read {
             Ok(summary) => {
                 run.recordings.push((name, summary.lines));
                 run.beyond += summary.beyond;
@@ -130,6 +137,20 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
         }
         None => Ok(()),
     }
+}
+
+/// A progress bar over the `len` bytes of recording `name`, on standard
+/// error when that is a terminal.
+fn bar(len: usize, name: &str) -> ProgressBar {
+    let bar = ProgressBar::new(len as u64);
+    let template = format!(
+        "{{spinner}} [{{elapsed_precise}}] {{bar:30}} {{bytes}}/{{total_bytes}} of `{name}`  ETA {{eta}}"
+    );
+    // Braces in the name would be read as the template's.
+    let style =
+        ProgressStyle::with_template(&template).unwrap_or_else(|_| ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar
 }
 
 /// A recording's errors on standard error, the first [`SHOWN_ERRORS`].

@@ -17,6 +17,8 @@ use srm_compiler::vocab::Vocabulary;
 use srm_runtime::Percept;
 
 use crate::state::read_node;
+
+mod fast;
 use crate::state::tree::{Entry, Kind, Node, json_error, json_node};
 
 /// The keys a line may have.
@@ -71,12 +73,13 @@ pub struct Fired {
 }
 
 /// Reads the recording `text` against `vocab`, handing each line without
-/// an error to `each`, in order, as it is read: what else was found, or
-/// every error (sorted by place; the lines handed over then mean nothing).
+/// an error to `each`, in order, as it is read, with the bytes read so far:
+/// what else was found, or every error (sorted by place; the lines handed
+/// over then mean nothing).
 pub fn read(
     text: &str,
     vocab: &Vocabulary,
-    mut each: impl FnMut(Line),
+    mut each: impl FnMut(Line, usize),
 ) -> Result<Summary, Vec<Diagnostic>> {
     let mut summary = Summary::default();
     let mut errors = Vec::new();
@@ -96,7 +99,7 @@ pub fn read(
                     .first_beyond
                     .get_or_insert_with(|| (line.number, first.clone()));
             }
-            each(line);
+            each(line, start);
         }
         errors.append(&mut found);
     }
@@ -137,8 +140,22 @@ pub fn read_one(
     Some(line.ok_or(errors))
 }
 
-/// Line `number` of `text`, at `span`; its errors go to `errors`.
+/// Line `number` of `text`, at `span`, read the quick way if it can be
+/// (`fast`), else carefully; its errors go to `errors`.
 fn read_line(
+    text: &str,
+    span: Range<usize>,
+    number: usize,
+    vocab: &Vocabulary,
+    errors: &mut Vec<Diagnostic>,
+) -> Option<Line> {
+    fast::line(&text[span.clone()], number, vocab)
+        .or_else(|| read_line_carefully(text, span, number, vocab, errors))
+}
+
+/// Line `number` of `text`, at `span`, read into a tree of spans, so that
+/// each error can be labelled; its errors go to `errors`.
+fn read_line_carefully(
     text: &str,
     span: Range<usize>,
     number: usize,
@@ -416,7 +433,7 @@ mod tests {
     }
 
     fn recording_of(text: &str, out: &mut Vec<Line>) -> Result<Summary, Vec<(Code, usize)>> {
-        read(text, &standard_vocabulary(), |l| out.push(l)).map_err(|errors| {
+        read(text, &standard_vocabulary(), |l, _| out.push(l)).map_err(|errors| {
             errors
                 .iter()
                 .map(|d| {
@@ -574,6 +591,69 @@ mod tests {
         }
     }
 
+    /// Both readers of `text` (one line): the quick one's line, and the
+    /// careful one's.
+    fn both(text: &str) -> (Option<Line>, Result<Line, usize>) {
+        let vocab = standard_vocabulary();
+        let mut errors = Vec::new();
+        let careful = read_line_carefully(text, 0..text.len(), 1, &vocab, &mut errors);
+        (fast::line(text, 1, &vocab), careful.ok_or(errors.len()))
+    }
+
+    /// The quick reader reads a line only to what the careful one reads it
+    /// to: on recorded lines, written otherwise (keys reordered, escapes,
+    /// numbers written as floats), and damaged; and it does read the lines
+    /// the runtime records.
+    #[test]
+    fn the_quick_reader_reads_a_line_as_the_careful_one_or_not_at_all() {
+        let vocab = standard_vocabulary();
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let (mut quick, mut lines) = (0, 0);
+        let bytes = b"{}[]\",:0-9.etn \\ARx";
+        for _ in 0..40 {
+            let n = rng.random_range(1..30);
+            let program = rulegen::program(&mut rng, &vocab, n);
+            let mut scratch = Scratch::new(&program);
+            for step in 0..20 {
+                let n_tracks = rng.random_range(0..6);
+                let percept = rulegen::robot_percept(&mut rng, &vocab, n_tracks);
+                let d = decide(&program, &percept, &mut rng, &mut scratch);
+                let mut line = String::new();
+                write_line(&mut line, &program, 1, step, &percept, d.as_ref()).unwrap();
+                let mut variants = vec![
+                    line.clone(),
+                    line.replace("\"Stall\"", "\"St\\u0061ll\""),
+                    line.replace("\"Target\"", "\"T\\u0061rget\""),
+                    line.replace(":0,", ":0.0,"),
+                    line.replace("\"robot\":1,\"step\"", "\"step\""),
+                    line.replacen("\"decision\":", "\"decision\":null,\"x\":", 1),
+                    line.replacen("\"rule\":", "\"action\":\"Fly\",\"rule\":", 1),
+                    line.replacen(",\"track\":", ",\"track\":9", 1),
+                    line.replacen("\"tracks\":[", "\"tracks\":[],\"tracks\":[", 1),
+                    line.replacen("{\"Range\"", "{\"Range\":1,\"Range\"", 1),
+                ];
+                for _ in 0..4 {
+                    let mut damaged = line.clone().into_bytes();
+                    let at = rng.random_range(0..damaged.len());
+                    damaged[at] = bytes[rng.random_range(0..bytes.len())];
+                    variants.extend(String::from_utf8(damaged).ok());
+                }
+                for (k, v) in variants.iter().enumerate() {
+                    let (fast, careful) = both(v);
+                    if let Some(fast) = &fast {
+                        assert_eq!(Ok(fast), careful.as_ref(), "{v}");
+                    }
+                    if k == 0 && careful.is_ok() {
+                        lines += 1;
+                        quick += usize::from(fast.is_some());
+                    }
+                }
+            }
+        }
+        assert!(lines > 700, "{lines} lines read");
+        assert_eq!(quick, lines, "the quick reader skipped recorded lines");
+    }
+
     proptest! {
         /// Any text is read or refused with labelled errors, never a panic;
         /// so is a recorded line cut short or with a byte changed.
@@ -591,7 +671,7 @@ mod tests {
             changed[at] = byte;
             let texts = [text, line[..cut.min(line.len())].to_string(), String::from_utf8(changed).unwrap()];
             for t in &texts {
-                if let Err(errors) = read(t, &vocab, |_| {}) {
+                if let Err(errors) = read(t, &vocab, |_, _| {}) {
                     prop_assert!(!errors.is_empty());
                     for d in &errors {
                         prop_assert!(!d.labels.is_empty(), "{:?}", d);
