@@ -63,15 +63,7 @@ fn steps(c: &mut Criterion) {
             group.bench_function(BenchmarkId::new("C interface", format!("{n} rules")), |b| {
                 b.iter(|| {
                     i = (i + 1) % PERCEPTS;
-                    let view = black_box(&views[i]);
-                    for (s, &v) in view.sensors.iter().enumerate() {
-                        srm_set_sensor(robot, s as i32, v);
-                    }
-                    srm_clear_tracks(robot);
-                    for t in 0..view.n_tracks() {
-                        srm_push_track(robot, view.track(t).as_ptr(), view.stride());
-                    }
-                    srm_sort_tracks_by(robot, range as i32);
+                    fill(robot, black_box(&views[i]), range);
                     black_box(srm_decide(robot, &mut d))
                 })
             });
@@ -81,15 +73,7 @@ fn steps(c: &mut Criterion) {
             group.bench_function(name, |b| {
                 b.iter(|| {
                     i = (i + 1) % PERCEPTS;
-                    let view = black_box(&views[i]);
-                    for (s, &v) in view.sensors.iter().enumerate() {
-                        srm_set_sensor(robot, s as i32, v);
-                    }
-                    srm_clear_tracks(robot);
-                    for t in 0..view.n_tracks() {
-                        srm_push_track(robot, view.track(t).as_ptr(), view.stride());
-                    }
-                    srm_sort_tracks_by(robot, range as i32);
+                    fill(robot, black_box(&views[i]), range);
                     let fired = srm_decide(robot, &mut d) == 1;
                     let decision = if fired {
                         &d as *const _
@@ -110,6 +94,25 @@ fn steps(c: &mut Criterion) {
         }
     }
     group.finish();
+}
+
+/// One step's percept through the C functions: the sensors set, the
+/// tracks refilled and sorted by `range`.
+///
+/// # Safety
+/// `robot` is a live robot of the vocabulary `view` is of.
+unsafe fn fill(robot: *mut srm::Robot, view: &Percept, range: usize) {
+    // SAFETY: the caller's robot; the slices are the view's own.
+    unsafe {
+        for (s, &v) in view.sensors.iter().enumerate() {
+            srm_set_sensor(robot, s as i32, v);
+        }
+        srm_clear_tracks(robot);
+        for t in 0..view.n_tracks() {
+            srm_push_track(robot, view.track(t).as_ptr(), view.stride());
+        }
+        srm_sort_tracks_by(robot, range as i32);
+    }
 }
 
 criterion_group!(benches, steps);
