@@ -92,6 +92,13 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
+/// Says on standard error that `path` cannot be written, and why: the
+/// exit code of an I/O error, 2.
+pub fn cannot_write(path: &Path, e: &std::io::Error) -> std::process::ExitCode {
+    eprintln!("error: cannot write `{}`: {e}", path.display());
+    std::process::ExitCode::from(2)
+}
+
 /// Writes `bytes` to `path` atomically: into a temporary file in the same
 /// directory, flushed to disk, then renamed over `path`. A crash or an
 /// interruption leaves either the old file or the new one, never a mix.

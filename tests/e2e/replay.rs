@@ -399,6 +399,37 @@ fn several_recordings_are_one_tally_and_json_gives_every_difference() {
     }
     assert_eq!(both["recordings"][1]["file"], b.as_str());
     assert_eq!(both["recordings"][1]["robots"], 5);
+    // Every line in the decisions file, those that differ as counted.
+    let csv = dir.join("d.csv");
+    let csv_arg = csv.to_str().unwrap();
+    replay(&[weaker, &a, &b, "--decisions", csv_arg]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len() as u64, both["decisions"].as_u64().unwrap());
+    let differ: Vec<&Vec<&str>> = rows.iter().filter(|r| r[12] == "false").collect();
+    assert_eq!(differ.len() as u64, differing);
+    for r in &differ {
+        assert!(
+            ["TurnBeforeWall", "ApproachSeenTarget"].contains(&r[4]),
+            "{r:?}"
+        );
+        assert_ne!(r[4], r[8], "{r:?}");
+    }
+    assert!(
+        rows.iter()
+            .all(|r| r.len() == 13 && (r[0] == a || r[0] == b))
+    );
+    let o = srmc(&["replay", weaker, &a, "--decisions", &a], None);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("is a recording replayed"),
+        "{}",
+        stderr(&o)
+    );
     // As text, the first lines name their recording.
     let text = replay(&[weaker, &a, &b]);
     assert!(text.contains("2 recordings, "), "{text}");

@@ -88,8 +88,7 @@ pub fn run(args: Args) -> ExitCode {
     let program = lower(&checked.rules, &checked.vocab);
     let bytes = program.to_bytes();
     if let Err(e) = write_atomic(&output, &bytes) {
-        eprintln!("error: cannot write `{}`: {e}", output.display());
-        return ExitCode::from(2);
+        return crate::fsutil::cannot_write(&output, &e);
     }
     eprintln!(
         "built `{}` from `{}`: {}, {} bytes, vocabulary {}",

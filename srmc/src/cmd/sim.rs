@@ -12,7 +12,7 @@ use srm_sim::{RuleController, Scenario, SimConfig, World};
 use crate::capture::{Capture, Moment};
 use crate::cmd::check::Color;
 use crate::decision_log::DecisionLog;
-use crate::fsutil::{AtomicFile, write_atomic};
+use crate::fsutil::{AtomicFile, cannot_write, write_atomic};
 use crate::noise_args::NoiseArgs;
 use crate::program_file::rulebase;
 use crate::world_files::{self, Fault};
@@ -373,12 +373,6 @@ fn write(path: &Path, text: &str, done: &str) -> Result<(), ExitCode> {
     write_atomic(path, text.as_bytes()).map_err(|e| cannot_write(path, &e))?;
     eprintln!("{done} `{}`", path.display());
     Ok(())
-}
-
-/// The error writing `path` on standard error: exit code 2.
-fn cannot_write(path: &Path, e: &std::io::Error) -> ExitCode {
-    eprintln!("error: cannot write `{}`: {e}", path.display());
-    ExitCode::from(2)
 }
 
 /// Runs `world`'s episode with `inner` deciding, keeping the percepts of

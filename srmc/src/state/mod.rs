@@ -133,10 +133,7 @@ pub fn write_files(
     states: &[(PathBuf, String)],
     earlier: impl Fn(&str) -> bool,
 ) -> Result<(), ExitCode> {
-    let failed = |what: &Path, e: std::io::Error| {
-        eprintln!("error: cannot write `{}`: {e}", what.display());
-        ExitCode::from(2)
-    };
+    let failed = |what: &Path, e: std::io::Error| crate::fsutil::cannot_write(what, &e);
     std::fs::create_dir_all(dir).map_err(|e| failed(dir, e))?;
     for entry in std::fs::read_dir(dir).map_err(|e| failed(dir, e))? {
         let path = entry.map_err(|e| failed(dir, e))?.path();

@@ -27,14 +27,16 @@ use srm_runtime::Program;
 
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::{Color, Format};
-use crate::fsutil::{MAX_RECORDING, TextError};
+use crate::fsutil::{AtomicFile, MAX_RECORDING, TextError, cannot_write};
 use crate::recording;
 use crate::words::count;
 
 pub mod alike;
+mod decisions;
 mod report;
 mod tally;
 
+use decisions::Decisions;
 use report::Run;
 use tally::Tally;
 
@@ -61,6 +63,11 @@ pub struct Args {
     /// replay left there), for `srmc explain RULES --state FILE`.
     #[arg(long, value_name = "DIR")]
     states: Option<PathBuf>,
+    /// Write every replayed line to FILE as CSV: the recording, line,
+    /// robot and step, the recorded decision, the replayed one, and whether
+    /// they are alike.
+    #[arg(long, value_name = "FILE")]
+    decisions: Option<PathBuf>,
     /// `json`: the whole report as one JSON object, every difference listed.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
@@ -78,6 +85,24 @@ pub fn run(args: Args) -> ExitCode {
 
 fn replay(args: &Args) -> Result<(), ExitCode> {
     let (program, vocab) = rules(&args.rules, args.color)?;
+    let mut csv = match &args.decisions {
+        None => None,
+        Some(path) => {
+            if args
+                .recordings
+                .iter()
+                .any(|r| crate::fsutil::same_file(r, path))
+            {
+                eprintln!(
+                    "error: `{}` is a recording replayed: give another `--decisions FILE`",
+                    path.display()
+                );
+                return Err(ExitCode::from(2));
+            }
+            let file = AtomicFile::create(path).map_err(|e| cannot_write(path, &e))?;
+            Some(Decisions::new(file))
+        }
+    };
     let mut tally = Tally::new(&program, &vocab, args.seed);
     let mut run = Run {
         rules: if args.rules == "-" {
@@ -103,7 +128,10 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
         };
         let bar = bar(text.len(), &name);
         let read = recording::read(&text, &vocab, |line, at| {
-            tally.line(k, line);
+            let (decision, alike) = tally.line(k, &line);
+            if let Some(csv) = &mut csv {
+                csv.row(&name, &line, &tally.judge, decision.as_ref(), alike);
+            }
             bar.set_position(at as u64);
         });
         bar.finish_and_clear();
@@ -129,6 +157,9 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
         Format::Text => report::text(&tally, &run),
         Format::Json => report::json(&tally, &run).to_string() + "\n",
     };
+    if let (Some(csv), Some(path)) = (csv, &args.decisions) {
+        csv.finish().map_err(|e| cannot_write(path, &e))?;
+    }
     let _ = std::io::stdout().lock().write_all(out.as_bytes());
     match &args.states {
         Some(dir) => {

@@ -66,8 +66,9 @@ impl<'p> Tally<'p> {
     }
 
     /// Decides `line` of recording `file` (indexes from 0, in order) and
-    /// counts the decision.
-    pub fn line(&mut self, file: usize, line: Line) {
+    /// counts the decision: the decision, and whether it is as recorded
+    /// (`None`: the line does not say what the robot did).
+    pub fn line(&mut self, file: usize, line: &Line) -> (Option<Decision>, Option<bool>) {
         let (program, percept) = (self.judge.program, &line.percept);
         let decision = decide(program, percept, &mut self.rng, &mut self.scratch);
         for r in self.scratch.active_rules() {
@@ -84,7 +85,7 @@ impl<'p> Tally<'p> {
             (*lo, *hi) = ((*lo).min(step), (*hi).max(step));
         }
         let Some(logged) = &line.decision else {
-            return;
+            return (decision, None);
         };
         self.recorded += 1;
         if self
@@ -92,7 +93,7 @@ impl<'p> Tally<'p> {
             .could_decide(&self.scratch, decision.as_ref(), logged, percept)
         {
             self.same += 1;
-            return;
+            return (decision, Some(true));
         }
         let by_track = self.judge.same_call(logged, decision.as_ref());
         let mut would = self.judge.decision_text(decision.as_ref(), false);
@@ -117,6 +118,7 @@ impl<'p> Tally<'p> {
                 by_track,
             })
             .lines += 1;
+        (decision, Some(false))
     }
 
     /// The pairs of decisions that differ, named as the report names them,
