@@ -2,6 +2,9 @@
 //! several seeds, as the paper's "average team payoff over all trials", with
 //! mean and standard deviation.
 
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
 use srm_runtime::Program;
 
@@ -100,9 +103,124 @@ pub fn rewards(
     (rewards, usage)
 }
 
+/// How far below `enough` a bound must fall before [`mean_until`] stops:
+/// more than the rounding of summing in another order, so that a stop is
+/// never wrong.
+const STOP_MARGIN: f64 = 1e-9;
+
+/// The mean reward of `program` on the (scenario, seed) pairs, exactly as
+/// [`Summary::of`] the [`rewards`]; or, once it can no longer reach
+/// `enough`, a number below `enough`, the episodes not begun skipped. Every
+/// reward of equation (2) is at most 1, so after episodes whose rewards
+/// fall `lost` short of 1 in all, the mean is at most `1 - lost / n`.
+/// Which episodes are skipped depends on the threads' timing; which side
+/// of `enough` the answer is on does not, nor does the mean when it is
+/// reached.
+pub fn mean_until(
+    evaluator: &(dyn Evaluate + Sync),
+    n_scenarios: usize,
+    program: &Program,
+    strengths: &[f64],
+    seeds: &[u64],
+    enough: f64,
+) -> f64 {
+    let episodes = Episode::all(n_scenarios, seeds);
+    let n = episodes.len() as f64;
+    let lost = Mutex::new(0.0f64);
+    let stopped = AtomicBool::new(false);
+    let rewards: Vec<Option<f64>> = episodes
+        .par_iter()
+        .map(|&e| {
+            if stopped.load(Ordering::Relaxed) {
+                return None;
+            }
+            let reward = evaluator.evaluate(program, strengths, e).reward;
+            let mut lost = lost.lock().unwrap_or_else(|p| p.into_inner());
+            *lost += 1.0 - reward;
+            if 1.0 - *lost / n < enough - STOP_MARGIN {
+                stopped.store(true, Ordering::Relaxed);
+            }
+            Some(reward)
+        })
+        .collect();
+    if stopped.into_inner() {
+        let lost = lost.into_inner().unwrap_or_else(|p| p.into_inner());
+        return 1.0 - lost / n;
+    }
+    let rewards: Vec<f64> = rewards.into_iter().flatten().collect();
+    Summary::of(&rewards).mean
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+    use srm_compiler::check::check_source;
+    use srm_compiler::lower::lower;
+
+    /// Rewards from a table, by scenario and seed (the episode key's place
+    /// among the seeds), and how many episodes it ran.
+    struct Table {
+        rewards: Vec<Vec<f64>>,
+        seeds: Vec<u64>,
+        ran: std::sync::atomic::AtomicUsize,
+    }
+
+    impl Evaluate for Table {
+        fn evaluate(&self, _: &Program, _: &[f64], e: Episode) -> Evaluation {
+            self.ran.fetch_add(1, Ordering::Relaxed);
+            let keys = Episode::all(self.rewards.len(), &self.seeds);
+            let k = keys
+                .iter()
+                .position(|x| *x == e)
+                .expect("an episode of the table");
+            let per = self.seeds.len();
+            Evaluation {
+                reward: self.rewards[k / per][k % per],
+                active: Vec::new(),
+                fired: Vec::new(),
+                states: Vec::new(),
+            }
+        }
+    }
+
+    fn program() -> Program {
+        let src = "RULE Go (strength = 0.5) THEN Action = MoveStraight (Speed = 0.5)";
+        let (_, checked) = check_source(src, &|_| Err("no files".into()));
+        lower(&checked.rules, &checked.vocab)
+    }
+
+    proptest! {
+        /// On any rewards in [0, 1] and any `enough`, with one thread or
+        /// two: the exact mean of `rewards` when it reaches `enough`, else
+        /// a number below `enough`; and a mean well below `enough` stops
+        /// before every episode is run.
+        #[test]
+        fn the_mean_is_exact_when_enough_and_below_otherwise(
+            table in proptest::collection::vec(proptest::collection::vec(0.0f64..=1.0, 4), 1..6),
+            enough in 0.0f64..=1.0,
+            threads in 1usize..=2,
+        ) {
+            let seeds: Vec<u64> = (1..=4).collect();
+            let table = Table { rewards: table, seeds: seeds.clone(), ran: Default::default() };
+            let n = table.rewards.len();
+            let program = program();
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let got = pool.install(|| mean_until(&table, n, &program, &[0.5], &seeds, enough));
+            let ran = table.ran.swap(0, Ordering::Relaxed);
+            let (all, _) = rewards(&table, n, &program, &[0.5], &seeds, &|| {});
+            let mean = Summary::of(&all).mean;
+            if mean >= enough {
+                prop_assert_eq!(got.to_bits(), mean.to_bits());
+            } else {
+                prop_assert!(got < enough, "{} for a mean of {}", got, mean);
+            }
+            // One thread runs them in order: once the bound is below, it stops.
+            if threads == 1 && mean + 1.0 / (4 * n) as f64 + 1e-6 < enough {
+                prop_assert!(ran < 4 * n, "ran all {} episodes", ran);
+            }
+        }
+    }
 
     #[test]
     fn summaries_use_the_sample_deviation() {

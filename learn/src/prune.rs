@@ -110,8 +110,10 @@ pub trait Scorer {
     /// What stops the pruning.
     type Error;
     /// The score of `candidate`, the file as it would be without what
-    /// `step` describes (its `score` is not yet set).
-    fn score(&mut self, candidate: &File, step: &Step) -> Result<f64, Self::Error>;
+    /// `step` describes (its `score` is not yet set). `enough` is the least
+    /// score it is kept with: once the candidate cannot reach it, a scorer
+    /// may stop and return any number below it, which prunes alike.
+    fn score(&mut self, candidate: &File, step: &Step, enough: f64) -> Result<f64, Self::Error>;
     /// The share of decisions in which `candidate` does what the original
     /// does, in the states the original leads the robots into; asked only
     /// with [`Options::agreement`], after [`Scorer::score`] was enough.
@@ -235,7 +237,7 @@ impl<S: Scorer + ?Sized> Pruner<'_, S> {
             rules: rules(&candidate).count(),
             tests: tests(&candidate),
         };
-        step.score = self.scorer.score(&candidate, &step)?;
+        step.score = self.scorer.score(&candidate, &step, self.threshold)?;
         let enough = step.score >= self.threshold;
         if let (true, Some(min)) = (enough, self.min_agreement) {
             let agreement = self.scorer.agreement(&candidate, &step)?;
@@ -446,6 +448,7 @@ THEN  Action = MoveStraight (Speed = 0.7)
         let file = parsed(src);
         let baseline = score(&file);
         let mut by = By {
+            early: false,
             score,
             agreement,
             seen: Vec::new(),
@@ -464,8 +467,10 @@ THEN  Action = MoveStraight (Speed = 0.7)
         (pruned, by.seen)
     }
 
-    /// Scores by a function of the file, recording what it hears.
+    /// Scores by a function of the file, recording what it hears; `early`,
+    /// any score below what is enough as a number far below it.
     struct By<'a> {
+        early: bool,
         score: &'a dyn Fn(&File) -> f64,
         agreement: &'a dyn Fn(&File) -> f64,
         seen: Vec<Progress>,
@@ -474,9 +479,15 @@ THEN  Action = MoveStraight (Speed = 0.7)
 
     impl Scorer for By<'_> {
         type Error = ();
-        fn score(&mut self, candidate: &File, step: &Step) -> Result<f64, ()> {
+        fn score(&mut self, candidate: &File, step: &Step, enough: f64) -> Result<f64, ()> {
             assert!(step.score.is_nan() && !step.kept);
-            Ok((self.score)(candidate))
+            let score = (self.score)(candidate);
+            // As a scorer that stops early would: any number below.
+            Ok(if self.early && score < enough {
+                enough - 1.0
+            } else {
+                score
+            })
         }
         fn agreement(&mut self, candidate: &File, step: &Step) -> Result<f64, ()> {
             assert!(step.score.is_finite() && step.agreement.is_none() && !step.kept);
@@ -688,7 +699,8 @@ THEN  Action = MoveStraight (Speed = 0.7)
         }
 
         /// Whatever the scores, the pruned file checks, its rules are the
-        /// original's in their order, and every kept step scored enough.
+        /// original's in their order, every kept step scored enough, and a
+        /// scorer that stops early prunes alike.
         #[test]
         fn any_pruning_leaves_rules_that_check(seed in any::<u64>(), n in 1usize..8, tolerance in 0.0f64..0.3) {
             let vocab = standard_vocabulary();
@@ -705,8 +717,13 @@ THEN  Action = MoveStraight (Speed = 0.7)
             };
             let baseline = score(&file);
             let options = Options { tolerance, max_passes: 3, agreement: None };
-            let mut by = By { score: &score, agreement: &|_| 1.0, seen: Vec::new(), stepped: Vec::new() };
+            let mut by = By { early: false, score: &score, agreement: &|_| 1.0, seen: Vec::new(), stepped: Vec::new() };
             let pruned = prune(file.clone(), &vocab, baseline, &[], options, &mut by).unwrap();
+            // A scorer that stops early prunes alike.
+            let mut early = By { early: true, score: &score, agreement: &|_| 1.0, seen: Vec::new(), stepped: Vec::new() };
+            let alike = prune(file.clone(), &vocab, baseline, &[], options, &mut early).unwrap();
+            prop_assert_eq!(print_file(&alike.file), print_file(&pruned.file));
+            prop_assert_eq!(alike.steps.len(), pruned.steps.len());
             let text = print_file(&pruned.file);
             let (_, checked) = check_source(&text, &|p| Err(format!("no {p}")));
             prop_assert!(!checked.has_errors(), "{text}\n{:?}", checked.diagnostics);

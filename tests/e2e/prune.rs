@@ -67,6 +67,8 @@ fn prune_keeps_what_matters_and_resumes_exactly() {
     assert_eq!(lines[1], "pass,score,agreement,kept,rules,tests,removal");
     assert!(lines[2].ends_with(",true,8,15,\"rule Dead\""), "{journal}");
     assert_eq!(lines.last(), Some(&"# done"));
+    // A removal that did not score enough is below the need, not a mean.
+    assert!(journal.contains(",<0."), "{journal}");
     assert!(!printed.contains("RULE Dead"), "{printed}");
     assert!(printed.contains("// Rules removed: Dead"), "{printed}");
 

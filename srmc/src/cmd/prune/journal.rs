@@ -3,19 +3,24 @@
 //! and ends exactly as an uninterrupted pruning.
 //!
 //! ```text
-//! # srmc prune journal 2, key 0123456789abcdef
+//! # srmc prune journal 3, key 0123456789abcdef
 //! pass,score,agreement,kept,rules,tests,removal
 //! 1,0.6131666666666666,,true,17,40,"rule Mutant_3_9_0"
 //! 1,0.6140833333333333,0.9962,false,17,40,"`Stall = false` of Wander"
+//! 1,<0.603,,false,17,40,"`Range < 2` in `EXIST (...)` of Wander"
 //! # done
 //! ```
 //!
 //! Scores and agreements are written in Rust's shortest round-trip form, so
-//! they read back to the same bits; the agreement is empty when it was not
-//! measured (no `--agreement`, or a score not enough); the removal is a
-//! quoted CSV field (`""` is a quote). `# done` ends a finished pruning.
-//! Format 1 (before `--agreement`) had no agreement column: such a journal
-//! is refused as of other inputs.
+//! they read back to the same bits. A score below what a removal needed is
+//! written as `<` that need: scoring stops once a removal cannot reach it,
+//! so its mean is not known (and, known or not, writing it so keeps the
+//! journal the same whatever the thread count). The agreement is empty
+//! when it was not measured (no `--agreement`, or a score not enough); the
+//! removal is a quoted CSV field (`""` is a quote). `# done` ends a
+//! finished pruning. Format 2 (before scoring stopped early) reads as well,
+//! its scores all means; format 1 (before `--agreement`) had no agreement
+//! column: such a journal is refused as of other inputs.
 
 use std::ops::Range;
 
@@ -23,7 +28,9 @@ use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_learn::prune::Step;
 
-const MAGIC: &str = "# srmc prune journal 2, key ";
+const MAGIC: &str = "# srmc prune journal 3, key ";
+/// The first line of a journal of format 2, read as well.
+const MAGIC_2: &str = "# srmc prune journal 2, key ";
 /// The first line of a journal of format 1.
 const MAGIC_1: &str = "# srmc prune journal 1, key ";
 const COLUMNS: &str = "pass,score,agreement,kept,rules,tests,removal";
@@ -33,7 +40,10 @@ const DONE: &str = "# done";
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
     pub pass: usize,
+    /// The mean reward without the removal; with `below`, the least a
+    /// removal was kept with, which it did not reach.
     pub score: f64,
+    pub below: bool,
     /// [`Step::agreement`].
     pub agreement: Option<f64>,
     pub kept: bool,
@@ -44,11 +54,13 @@ pub struct Entry {
 }
 
 impl Entry {
-    /// The entry of a finished step.
-    pub fn of(step: &Step) -> Entry {
+    /// The entry of a finished step, which needed a score of `enough`.
+    pub fn of(step: &Step, enough: f64) -> Entry {
+        let below = step.score < enough;
         Entry {
             pass: step.pass,
-            score: step.score,
+            score: if below { enough } else { step.score },
+            below,
             agreement: step.agreement,
             kept: step.kept,
             rules: step.rules,
@@ -90,8 +102,9 @@ impl Journal {
         let mut out = format!("{MAGIC}{:016x}\n{COLUMNS}\n", self.key);
         for e in &self.entries {
             out.push_str(&format!(
-                "{},{},{},{},{},{},\"{}\"\n",
+                "{},{}{},{},{},{},{},\"{}\"\n",
                 e.pass,
+                if e.below { "<" } else { "" },
                 e.score,
                 e.agreement.map_or(String::new(), |a| a.to_string()),
                 e.kept,
@@ -129,6 +142,7 @@ impl Journal {
         }
         let found = first
             .strip_prefix(MAGIC)
+            .or_else(|| first.strip_prefix(MAGIC_2))
             .filter(|k| k.len() == 16)
             .and_then(|k| u64::from_str_radix(k, 16).ok())
             .ok_or_else(|| {
@@ -197,6 +211,10 @@ fn entry(line: &str) -> Result<Entry, String> {
         s.parse::<usize>()
             .map_err(|_| format!("`{s}` is not a count of {what}"))
     };
+    let (below, score) = match score.strip_prefix('<') {
+        Some(bound) => (true, bound),
+        None => (false, score),
+    };
     let score = score
         .parse::<f64>()
         .ok()
@@ -225,6 +243,7 @@ fn entry(line: &str) -> Result<Entry, String> {
     Ok(Entry {
         pass: count("passes", pass)?,
         score,
+        below,
         agreement,
         kept,
         rules: count("rules", rules)?,
@@ -246,6 +265,7 @@ mod tests {
                 Entry {
                     pass: 1,
                     score: 0.1 + 0.2,
+                    below: false,
                     agreement: None,
                     kept: true,
                     rules: 3,
@@ -255,11 +275,22 @@ mod tests {
                 Entry {
                     pass: 2,
                     score: 0.0,
+                    below: false,
                     agreement: Some(0.7 + 0.1),
                     kept: false,
                     rules: 2,
                     tests: 7,
                     removal: "`Identity = {Robot, Target}` of \"Go\"".to_string(),
+                },
+                Entry {
+                    pass: 2,
+                    score: 0.25,
+                    below: true,
+                    agreement: None,
+                    kept: false,
+                    rules: 2,
+                    tests: 7,
+                    removal: "`Stall = false` of Go".to_string(),
                 },
             ],
             done: true,
@@ -270,7 +301,8 @@ mod tests {
     fn a_journal_reads_back_to_the_same_bits() {
         let j = sample();
         let text = j.text();
-        assert!(text.starts_with("# srmc prune journal 2, key feedbeef01234567\n"));
+        assert!(text.starts_with("# srmc prune journal 3, key feedbeef01234567\n"));
+        assert!(text.contains("\n2,<0.25,,false,2,7,\"`Stall = false` of Go\"\n"));
         let read = Journal::parse(&text, j.key).unwrap();
         assert_eq!(read.journal, j);
         assert_eq!(
@@ -289,7 +321,14 @@ mod tests {
         let e = Journal::parse(&text, 1).unwrap_err();
         assert_eq!(e.code, Code::JournalForeign);
         assert_eq!(&text[e.labels[0].span.clone()], "feedbeef01234567");
-        let older = text.replace("journal 2,", "journal 1,");
+        let older = text.replace("journal 3,", "journal 1,");
+        // Format 2 reads, its scores means.
+        let two = text
+            .replace("journal 3,", "journal 2,")
+            .replace("<0.25", "0.25");
+        let read = Journal::parse(&two, 0xfeed_beef_0123_4567).unwrap();
+        assert_eq!(read.journal.entries.iter().filter(|e| e.below).count(), 0);
+        assert_eq!(read.journal.entries.len(), 3);
         let e = Journal::parse(&older, 0xfeed_beef_0123_4567).unwrap_err();
         assert_eq!(e.code, Code::JournalForeign);
         assert!(e.message.contains("earlier srmc"), "{e:?}");
@@ -300,6 +339,7 @@ mod tests {
             ),
             (text.replace("pass,score", "pass;score"), "pass;score"),
             (text.replace("0.30000000000000004", "x"), "1,x,,true"),
+            (text.replace("<0.25", "<<0.25"), "2,<<0.25"),
             (text.replace("0.7999999999999999", "1.5"), "2,0,1.5"),
             (text.replace(",true,", ",yes,"), "1,0.3"),
             (text.replace("\"rule Wander\"", "rule Wander"), "1,0.3"),
@@ -321,7 +361,7 @@ mod tests {
     proptest! {
         /// No text makes reading panic, and what reads prints back as read.
         #[test]
-        fn any_text_reads_or_is_refused(text in "(# srmc prune journal 2, key 00000000000000ff\n)?(pass,score,agreement,kept,rules,tests,removal\n)?([0-9a-z,.\"# \n-]{0,40}\n){0,5}") {
+        fn any_text_reads_or_is_refused(text in "(# srmc prune journal [23], key 00000000000000ff\n)?(pass,score,agreement,kept,rules,tests,removal\n)?([0-9a-z,.\"#< \n-]{0,40}\n){0,5}") {
             if let Ok(read) = Journal::parse(&text, 0xff) {
                 prop_assert_eq!(Journal::parse(&read.journal.text(), 0xff).unwrap().journal, read.journal);
             }
@@ -329,8 +369,8 @@ mod tests {
 
         /// Any entries round-trip, whatever their removal's text.
         #[test]
-        fn any_entries_round_trip(removals in proptest::collection::vec(".*", 0..5), score in -1e3f64..1e3, agreement in proptest::option::of(0.0f64..=1.0), done in any::<bool>()) {
-            let entries = removals.into_iter().enumerate().map(|(i, removal)| Entry { pass: i, score, agreement, kept: i % 2 == 0, rules: i, tests: 2 * i, removal }).collect();
+        fn any_entries_round_trip(removals in proptest::collection::vec(".*", 0..5), score in -1e3f64..1e3, below in any::<bool>(), agreement in proptest::option::of(0.0f64..=1.0), done in any::<bool>()) {
+            let entries = removals.into_iter().enumerate().map(|(i, removal)| Entry { pass: i, score, below, agreement, kept: i % 2 == 0, rules: i, tests: 2 * i, removal }).collect();
             let j = Journal { key: 7, entries, done };
             prop_assert_eq!(Journal::parse(&j.text(), 7).unwrap().journal, j);
         }

@@ -168,6 +168,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         passes: (!args.quiet)
             .then(|| (baseline, (prune::rules(&file).count(), prune::tests(&file)))),
         pass: 0,
+        enough: f64::NAN,
     };
     let mut pruned = prune::prune(
         file.clone(),

@@ -205,6 +205,7 @@ mod tests {
         Entry {
             pass,
             score,
+            below: false,
             agreement,
             kept,
             rules: 3,

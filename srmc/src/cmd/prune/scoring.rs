@@ -13,7 +13,7 @@ use srm_compiler::diag::Diagnostic;
 use srm_compiler::lower::lower;
 use srm_compiler::render;
 use srm_compiler::vocab::Vocabulary;
-use srm_learn::assess::{Summary, Usage, rewards};
+use srm_learn::assess::{Usage, mean_until, rewards};
 use srm_learn::compare::{Rules, drive};
 use srm_learn::prune::{self, Progress, Scorer, Step};
 use srm_learn::sim_eval::SimEvaluator;
@@ -48,6 +48,22 @@ impl Episodes<'_> {
 }
 
 impl Episodes<'_> {
+    /// The mean reward of the rules of `file`, or any number below
+    /// `enough` once they cannot reach it (`mean_until`: the episodes left
+    /// are skipped).
+    pub fn mean_until(&self, file: &File, enough: f64) -> f64 {
+        let program = compile(file, self.vocab);
+        let n = self.eval.n_scenarios();
+        mean_until(
+            self.eval,
+            n,
+            &program,
+            program.strengths(),
+            &self.seeds,
+            enough,
+        )
+    }
+
     /// The share of robot-steps in which the rules of `file` would do what
     /// `original` does, with `original` driving.
     pub fn agreement(&self, original: &Program, file: &File) -> f64 {
@@ -90,6 +106,8 @@ pub struct Scoring<'a> {
     pub passes: Option<(f64, (usize, usize))>,
     /// The pass under way.
     pub pass: usize,
+    /// The score the removal being tried needs.
+    pub enough: f64,
 }
 
 /// An earlier pruning's journal: its entries, where each is in its text.
@@ -102,7 +120,8 @@ pub struct Replay {
 impl Scorer for Scoring<'_> {
     type Error = Failure;
 
-    fn score(&mut self, candidate: &File, step: &Step) -> Result<f64, Failure> {
+    fn score(&mut self, candidate: &File, step: &Step, enough: f64) -> Result<f64, Failure> {
+        self.enough = enough;
         let k = self.journal.entries.len();
         if let Some(replay) = &self.replay
             && let Some(e) = replay.entries.get(k)
@@ -110,9 +129,10 @@ impl Scorer for Scoring<'_> {
             if e.pass != step.pass || e.removal != step.describe() {
                 return Err(self.diverged(replay.spans[k].clone(), e, step));
             }
-            return Ok(e.score);
+            // Below what was needed, by how much unknown: any number below.
+            return Ok(if e.below { f64::NEG_INFINITY } else { e.score });
         }
-        Ok(Summary::of(&self.episodes.rewards(candidate).0).mean)
+        Ok(self.episodes.mean_until(candidate, enough))
     }
 
     fn agreement(&mut self, candidate: &File, _: &Step) -> Result<f64, Failure> {
@@ -132,7 +152,7 @@ impl Scorer for Scoring<'_> {
     }
 
     fn stepped(&mut self, step: &Step) -> Result<(), Failure> {
-        self.journal.entries.push(Entry::of(step));
+        self.journal.entries.push(Entry::of(step, self.enough));
         let replayed = self
             .replay
             .as_ref()
