@@ -3,6 +3,8 @@
 //! ([`srm_sim::shadow`]). Besides the rewards, how often they decide alike
 //! in the states each one leads the robots into, and where they do not.
 
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
 use rayon::prelude::*;
 use srm_runtime::Program;
 use srm_sim::RuleController;
@@ -87,16 +89,9 @@ pub fn drive<'a>(
         .par_iter()
         .enumerate()
         .map(|(k, &e)| {
-            let mut world = eval.world(e);
-            let robots = world.robots().len();
-            let controller = |r: Rules<'a>| {
-                RuleController::new(r.program, r.strengths, robots)
-                    .expect("a program of the simulator's vocabulary")
-            };
-            let mut shadowed = Shadow::new(controller(driver), controller(shadow), k);
-            let reward = world.run_episode(&mut shadowed).reward;
+            let run = shadowed(eval, driver, shadow, k, e);
             progress();
-            (reward, shadowed.tally)
+            run
         })
         .collect();
     let empty = Tally::new(driver.program.n_rules(), shadow.program.n_rules());
@@ -107,6 +102,88 @@ pub fn drive<'a>(
             sum
         }),
     }
+}
+
+/// Episode `e` (the `k`-th) with `driver` driving and `shadow` beside it:
+/// the reward and the tally.
+///
+/// # Panics
+/// As [`drive`].
+fn shadowed<'a>(
+    eval: &SimEvaluator,
+    driver: Rules<'a>,
+    shadow: Rules<'a>,
+    k: usize,
+    e: Episode,
+) -> (f64, Tally) {
+    let mut world = eval.world(e);
+    let robots = world.robots().len();
+    let controller = |r: Rules<'a>| {
+        RuleController::new(r.program, r.strengths, robots)
+            .expect("a program of the simulator's vocabulary")
+    };
+    let mut shadowed = Shadow::new(controller(driver), controller(shadow), k);
+    let reward = world.run_episode(&mut shadowed).reward;
+    (reward, shadowed.tally)
+}
+
+/// How far below `enough` a bound must fall before [`agreement_until`]
+/// stops: more than any rounding.
+const STOP_MARGIN: f64 = 1e-9;
+
+/// The share of robot-steps in which `shadow` would do as `driver`, with
+/// `driver` driving, exactly as [`drive`]'s tally gives it; or, once it can
+/// no longer reach `enough`, a number below `enough`, the episodes not
+/// begun skipped. No episode decides more robot-steps than its robots
+/// times its `t_max` (`most` in all), so after `d` differing robot-steps
+/// the share is at most `1 - d / most`. Which episodes are skipped depends
+/// on the threads' timing; which side of `enough` the answer is on does
+/// not, nor does the share when it is reached.
+///
+/// # Panics
+/// As [`drive`].
+pub fn agreement_until<'a>(
+    eval: &SimEvaluator,
+    driver: Rules<'a>,
+    shadow: Rules<'a>,
+    seeds: &[u64],
+    enough: f64,
+) -> f64 {
+    let episodes = Episode::all(eval.n_scenarios(), seeds);
+    let most: u64 = episodes
+        .iter()
+        .map(|e| eval.most_robot_steps(e.scenario))
+        .sum();
+    let bound = |differ: u64| 1.0 - differ as f64 / most.max(1) as f64;
+    let differ = AtomicU64::new(0);
+    let stopped = AtomicBool::new(false);
+    let tallies: Vec<Option<Tally>> = episodes
+        .par_iter()
+        .enumerate()
+        .map(|(k, &e)| {
+            if stopped.load(Ordering::Relaxed) {
+                return None;
+            }
+            let (_, tally) = shadowed(eval, driver, shadow, k, e);
+            let d = differ.fetch_add(tally.steps - tally.same, Ordering::Relaxed);
+            if bound(d + tally.steps - tally.same) < enough - STOP_MARGIN {
+                stopped.store(true, Ordering::Relaxed);
+            }
+            Some(tally)
+        })
+        .collect();
+    if stopped.into_inner() {
+        return bound(differ.into_inner());
+    }
+    let empty = Tally::new(driver.program.n_rules(), shadow.program.n_rules());
+    tallies
+        .iter()
+        .flatten()
+        .fold(empty, |mut sum, t| {
+            sum.merge(t);
+            sum
+        })
+        .agreement()
 }
 
 #[cfg(test)]
@@ -139,6 +216,44 @@ RULE Consume (strength = 0.9) IF Target_in_gripper = true THEN Action = ConsumeT
     fn evaluator() -> SimEvaluator {
         let vocab = standard_vocabulary();
         SimEvaluator::for_setup("1", Some(&[0, 3]), None, 7, &vocab).unwrap()
+    }
+
+    /// The agreement is the tally's when it is enough, below `enough`
+    /// otherwise, with one thread or two.
+    #[test]
+    fn the_agreement_is_exact_when_enough_and_below_otherwise() {
+        let eval = evaluator();
+        let (p, q) = (program(APPROACH), program(NO_APPROACH));
+        let seeds = [1, 2, 3];
+        let exact = drive(&eval, Rules::of(&p), Rules::of(&q), &seeds, &|| {})
+            .tally
+            .agreement();
+        assert!(exact > 0.2 && exact < 0.99, "{exact}");
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            for enough in [0.0, exact - 0.1, exact, exact + 1e-6, 0.99, 1.0] {
+                let got = pool.install(|| {
+                    agreement_until(&eval, Rules::of(&p), Rules::of(&q), &seeds, enough)
+                });
+                if exact >= enough {
+                    assert_eq!(
+                        got.to_bits(),
+                        exact.to_bits(),
+                        "{enough}, {threads} threads"
+                    );
+                } else {
+                    assert!(
+                        got < enough,
+                        "{got} for {exact} at {enough}, {threads} threads"
+                    );
+                }
+            }
+        }
+        let same = agreement_until(&eval, Rules::of(&p), Rules::of(&p), &seeds, 1.0);
+        assert_eq!(same, 1.0);
     }
 
     #[test]

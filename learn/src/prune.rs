@@ -117,7 +117,10 @@ pub trait Scorer {
     /// The share of decisions in which `candidate` does what the original
     /// does, in the states the original leads the robots into; asked only
     /// with [`Options::agreement`], after [`Scorer::score`] was enough.
-    fn agreement(&mut self, candidate: &File, step: &Step) -> Result<f64, Self::Error>;
+    /// `enough` is that option: as for the score, once the candidate cannot
+    /// reach it a scorer may stop and return any number below it.
+    fn agreement(&mut self, candidate: &File, step: &Step, enough: f64)
+    -> Result<f64, Self::Error>;
     /// `step` is done: scored, and kept or not.
     fn stepped(&mut self, _step: &Step) -> Result<(), Self::Error> {
         Ok(())
@@ -240,7 +243,7 @@ impl<S: Scorer + ?Sized> Pruner<'_, S> {
         step.score = self.scorer.score(&candidate, &step, self.threshold)?;
         let enough = step.score >= self.threshold;
         if let (true, Some(min)) = (enough, self.min_agreement) {
-            let agreement = self.scorer.agreement(&candidate, &step)?;
+            let agreement = self.scorer.agreement(&candidate, &step, min)?;
             step.agreement = Some(agreement);
             step.kept = agreement >= min;
         } else {
@@ -489,9 +492,14 @@ THEN  Action = MoveStraight (Speed = 0.7)
                 score
             })
         }
-        fn agreement(&mut self, candidate: &File, step: &Step) -> Result<f64, ()> {
+        fn agreement(&mut self, candidate: &File, step: &Step, enough: f64) -> Result<f64, ()> {
             assert!(step.score.is_finite() && step.agreement.is_none() && !step.kept);
-            Ok((self.agreement)(candidate))
+            let agreement = (self.agreement)(candidate);
+            Ok(if self.early && agreement < enough {
+                enough - 1.0
+            } else {
+                agreement
+            })
         }
         fn stepped(&mut self, step: &Step) -> Result<(), ()> {
             self.stepped.push(step.clone());
@@ -702,7 +710,7 @@ THEN  Action = MoveStraight (Speed = 0.7)
         /// original's in their order, every kept step scored enough, and a
         /// scorer that stops early prunes alike.
         #[test]
-        fn any_pruning_leaves_rules_that_check(seed in any::<u64>(), n in 1usize..8, tolerance in 0.0f64..0.3) {
+        fn any_pruning_leaves_rules_that_check(seed in any::<u64>(), n in 1usize..8, tolerance in 0.0f64..0.3, agreeing in proptest::option::of(0.0f64..1.0)) {
             let vocab = standard_vocabulary();
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             let file = File {
@@ -715,12 +723,17 @@ THEN  Action = MoveStraight (Speed = 0.7)
                 let h = srm_runtime::hash(print_file(f).as_bytes()) ^ seed;
                 (h % 1000) as f64 / 1000.0
             };
+            // And an agreement that is another.
+            let agreement = |f: &File| {
+                let h = srm_runtime::hash(print_file(f).as_bytes()) ^ seed.rotate_left(7);
+                (h % 1000) as f64 / 1000.0
+            };
             let baseline = score(&file);
-            let options = Options { tolerance, max_passes: 3, agreement: None };
-            let mut by = By { early: false, score: &score, agreement: &|_| 1.0, seen: Vec::new(), stepped: Vec::new() };
+            let options = Options { tolerance, max_passes: 3, agreement: agreeing };
+            let mut by = By { early: false, score: &score, agreement: &agreement, seen: Vec::new(), stepped: Vec::new() };
             let pruned = prune(file.clone(), &vocab, baseline, &[], options, &mut by).unwrap();
             // A scorer that stops early prunes alike.
-            let mut early = By { early: true, score: &score, agreement: &|_| 1.0, seen: Vec::new(), stepped: Vec::new() };
+            let mut early = By { early: true, score: &score, agreement: &agreement, seen: Vec::new(), stepped: Vec::new() };
             let alike = prune(file.clone(), &vocab, baseline, &[], options, &mut early).unwrap();
             prop_assert_eq!(print_file(&alike.file), print_file(&pruned.file));
             prop_assert_eq!(alike.steps.len(), pruned.steps.len());
@@ -733,7 +746,8 @@ THEN  Action = MoveStraight (Speed = 0.7)
             prop_assert!(after.iter().all(|n| before.contains(n)));
             prop_assert!(after.windows(2).all(|w| before.iter().position(|n| *n == w[0]) < before.iter().position(|n| *n == w[1])));
             for s in &pruned.steps {
-                prop_assert_eq!(s.kept, s.score >= baseline - tolerance);
+                let agrees = s.agreement.zip(agreeing).is_none_or(|(a, min)| a >= min);
+                prop_assert_eq!(s.kept, s.score >= baseline - tolerance && agrees);
             }
             prop_assert!(tests(&pruned.file) <= tests(&file));
             prop_assert!(pruned.passes <= 3);

@@ -112,6 +112,13 @@ impl SimEvaluator {
         self.scenarios.len()
     }
 
+    /// The most robot-steps an episode of scenario `scenario` decides:
+    /// its robots times its `t_max`.
+    pub fn most_robot_steps(&self, scenario: usize) -> u64 {
+        let s = &self.scenarios[scenario];
+        (s.robots.len() * s.max_steps) as u64
+    }
+
     /// The world of `episode`, at its start.
     pub fn world(&self, episode: Episode) -> World {
         let mut world = World::new(&self.scenarios[episode.scenario], &self.sim);

@@ -163,7 +163,8 @@ fn an_agreement_bound_keeps_the_decisions_and_resumes_exactly() {
         if kept {
             assert_eq!(r[2], "1", "{journal}");
         } else if !r[2].is_empty() {
-            assert!(r[2].parse::<f64>().unwrap() < 1.0, "{journal}");
+            // Below the bound asked for, so written as below it.
+            assert_eq!(r[2], "<1", "{journal}");
         }
     }
     assert!(

@@ -12,10 +12,11 @@
 //! ```
 //!
 //! Scores and agreements are written in Rust's shortest round-trip form, so
-//! they read back to the same bits. A score below what a removal needed is
-//! written as `<` that need: scoring stops once a removal cannot reach it,
-//! so its mean is not known (and, known or not, writing it so keeps the
-//! journal the same whatever the thread count). The agreement is empty
+//! they read back to the same bits. A score or agreement below what a
+//! removal needed is written as `<` that need: measuring stops once a
+//! removal cannot reach it, so its value is not known (and, known or not,
+//! writing it so keeps the journal the same whatever the thread count).
+//! The agreement is empty
 //! when it was not measured (no `--agreement`, or a score not enough); the
 //! removal is a quoted CSV field (`""` is a quote). `# done` ends a
 //! finished pruning. Format 2 (before scoring stopped early) reads as well,
@@ -40,12 +41,10 @@ const DONE: &str = "# done";
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
     pub pass: usize,
-    /// The mean reward without the removal; with `below`, the least a
-    /// removal was kept with, which it did not reach.
-    pub score: f64,
-    pub below: bool,
+    /// The mean reward without the removal.
+    pub score: Measure,
     /// [`Step::agreement`].
-    pub agreement: Option<f64>,
+    pub agreement: Option<Measure>,
     pub kept: bool,
     pub rules: usize,
     pub tests: usize,
@@ -54,19 +53,79 @@ pub struct Entry {
 }
 
 impl Entry {
-    /// The entry of a finished step, which needed a score of `enough`.
-    pub fn of(step: &Step, enough: f64) -> Entry {
-        let below = step.score < enough;
+    /// The entry of a finished step, which needed a score of `enough` and
+    /// an agreement of `agreeing`.
+    pub fn of(step: &Step, enough: f64, agreeing: Option<f64>) -> Entry {
         Entry {
             pass: step.pass,
-            score: if below { enough } else { step.score },
-            below,
-            agreement: step.agreement,
+            score: Measure::of(step.score, enough),
+            agreement: step
+                .agreement
+                .map(|a| Measure::of(a, agreeing.unwrap_or(f64::NEG_INFINITY))),
             kept: step.kept,
             rules: step.rules,
             tests: step.tests,
             removal: step.describe(),
         }
+    }
+}
+
+/// A score or an agreement: its value, or (`below`) only that it is below
+/// `value`, what the removal needed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measure {
+    pub value: f64,
+    pub below: bool,
+}
+
+impl Measure {
+    /// `x`, or below `need` if it is.
+    pub fn of(x: f64, need: f64) -> Measure {
+        if x < need {
+            Measure {
+                value: need,
+                below: true,
+            }
+        } else {
+            Measure {
+                value: x,
+                below: false,
+            }
+        }
+    }
+
+    /// A value known exactly.
+    #[cfg(test)]
+    pub fn exact(value: f64) -> Measure {
+        Measure {
+            value,
+            below: false,
+        }
+    }
+
+    /// What a scorer answers for it: the value, or a number below it.
+    pub fn answer(&self) -> f64 {
+        if self.below {
+            f64::NEG_INFINITY
+        } else {
+            self.value
+        }
+    }
+
+    /// `0.5`, `<0.5`.
+    fn text(&self) -> String {
+        let below = if self.below { "<" } else { "" };
+        format!("{below}{}", self.value)
+    }
+
+    /// The measure `s` reads as, if it does and its value is `fits`.
+    fn parse(s: &str, fits: impl Fn(f64) -> bool) -> Option<Measure> {
+        let (below, value) = match s.strip_prefix('<') {
+            Some(v) => (true, v),
+            None => (false, s),
+        };
+        let value = value.parse::<f64>().ok().filter(|&v| fits(v))?;
+        Some(Measure { value, below })
     }
 }
 
@@ -102,11 +161,10 @@ impl Journal {
         let mut out = format!("{MAGIC}{:016x}\n{COLUMNS}\n", self.key);
         for e in &self.entries {
             out.push_str(&format!(
-                "{},{}{},{},{},{},{},\"{}\"\n",
+                "{},{},{},{},{},{},\"{}\"\n",
                 e.pass,
-                if e.below { "<" } else { "" },
-                e.score,
-                e.agreement.map_or(String::new(), |a| a.to_string()),
+                e.score.text(),
+                e.agreement.map_or(String::new(), |a| a.text()),
                 e.kept,
                 e.rules,
                 e.tests,
@@ -211,21 +269,12 @@ fn entry(line: &str) -> Result<Entry, String> {
         s.parse::<usize>()
             .map_err(|_| format!("`{s}` is not a count of {what}"))
     };
-    let (below, score) = match score.strip_prefix('<') {
-        Some(bound) => (true, bound),
-        None => (false, score),
-    };
-    let score = score
-        .parse::<f64>()
-        .ok()
-        .filter(|s| s.is_finite())
+    let score = Measure::parse(score, |s| s.is_finite())
         .ok_or_else(|| format!("`{score}` is not a score"))?;
     let agreement = match agreement {
         "" => None,
         a => Some(
-            a.parse::<f64>()
-                .ok()
-                .filter(|a| (0.0..=1.0).contains(a))
+            Measure::parse(a, |a| (0.0..=1.0).contains(&a))
                 .ok_or_else(|| format!("`{a}` is not an agreement from 0 to 1"))?,
         ),
     };
@@ -243,7 +292,6 @@ fn entry(line: &str) -> Result<Entry, String> {
     Ok(Entry {
         pass: count("passes", pass)?,
         score,
-        below,
         agreement,
         kept,
         rules: count("rules", rules)?,
@@ -264,8 +312,7 @@ mod tests {
             entries: vec![
                 Entry {
                     pass: 1,
-                    score: 0.1 + 0.2,
-                    below: false,
+                    score: Measure::exact(0.1 + 0.2),
                     agreement: None,
                     kept: true,
                     rules: 3,
@@ -274,9 +321,8 @@ mod tests {
                 },
                 Entry {
                     pass: 2,
-                    score: 0.0,
-                    below: false,
-                    agreement: Some(0.7 + 0.1),
+                    score: Measure::exact(0.0),
+                    agreement: Some(Measure::exact(0.7 + 0.1)),
                     kept: false,
                     rules: 2,
                     tests: 7,
@@ -284,8 +330,10 @@ mod tests {
                 },
                 Entry {
                     pass: 2,
-                    score: 0.25,
-                    below: true,
+                    score: Measure {
+                        value: 0.25,
+                        below: true,
+                    },
                     agreement: None,
                     kept: false,
                     rules: 2,
@@ -327,7 +375,7 @@ mod tests {
             .replace("journal 3,", "journal 2,")
             .replace("<0.25", "0.25");
         let read = Journal::parse(&two, 0xfeed_beef_0123_4567).unwrap();
-        assert_eq!(read.journal.entries.iter().filter(|e| e.below).count(), 0);
+        assert!(read.journal.entries.iter().all(|e| !e.score.below));
         assert_eq!(read.journal.entries.len(), 3);
         let e = Journal::parse(&older, 0xfeed_beef_0123_4567).unwrap_err();
         assert_eq!(e.code, Code::JournalForeign);
@@ -369,8 +417,10 @@ mod tests {
 
         /// Any entries round-trip, whatever their removal's text.
         #[test]
-        fn any_entries_round_trip(removals in proptest::collection::vec(".*", 0..5), score in -1e3f64..1e3, below in any::<bool>(), agreement in proptest::option::of(0.0f64..=1.0), done in any::<bool>()) {
-            let entries = removals.into_iter().enumerate().map(|(i, removal)| Entry { pass: i, score, below, agreement, kept: i % 2 == 0, rules: i, tests: 2 * i, removal }).collect();
+        fn any_entries_round_trip(removals in proptest::collection::vec(".*", 0..5), score in -1e3f64..1e3, below in any::<bool>(), agreement in proptest::option::of((0.0f64..=1.0, any::<bool>())), done in any::<bool>()) {
+            let score = Measure { value: score, below };
+            let agreement = agreement.map(|(value, below)| Measure { value, below });
+            let entries = removals.into_iter().enumerate().map(|(i, removal)| Entry { pass: i, score, agreement, kept: i % 2 == 0, rules: i, tests: 2 * i, removal }).collect();
             let j = Journal { key: 7, entries, done };
             prop_assert_eq!(Journal::parse(&j.text(), 7).unwrap().journal, j);
         }

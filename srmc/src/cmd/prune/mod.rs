@@ -169,6 +169,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
             .then(|| (baseline, (prune::rules(&file).count(), prune::tests(&file)))),
         pass: 0,
         enough: f64::NAN,
+        agreeing: None,
     };
     let mut pruned = prune::prune(
         file.clone(),

@@ -22,7 +22,7 @@ pub fn pass_line(entries: &[Entry], pass: usize, baseline: f64, start: (usize, u
         .iter()
         .rev()
         .find(|e| e.kept)
-        .map_or(baseline, |e| e.score);
+        .map_or(baseline, |e| e.score.value);
     let this: Vec<&&Entry> = upto.iter().filter(|e| e.pass == pass).collect();
     let kept = this.iter().filter(|e| e.kept).count();
     // Removals that scored enough but would change too many decisions.
@@ -200,13 +200,13 @@ fn decided_alike(agreement: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cmd::prune::journal::Measure;
 
     fn entry(pass: usize, score: f64, agreement: Option<f64>, kept: bool) -> Entry {
         Entry {
             pass,
-            score,
-            below: false,
-            agreement,
+            score: Measure::exact(score),
+            agreement: agreement.map(Measure::exact),
             kept,
             rules: 3,
             tests: 4,

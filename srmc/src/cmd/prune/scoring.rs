@@ -14,7 +14,7 @@ use srm_compiler::lower::lower;
 use srm_compiler::render;
 use srm_compiler::vocab::Vocabulary;
 use srm_learn::assess::{Usage, mean_until, rewards};
-use srm_learn::compare::{Rules, drive};
+use srm_learn::compare::{Rules, agreement_until};
 use srm_learn::prune::{self, Progress, Scorer, Step};
 use srm_learn::sim_eval::SimEvaluator;
 use srm_runtime::Program;
@@ -67,16 +67,20 @@ impl Episodes<'_> {
     /// The share of robot-steps in which the rules of `file` would do what
     /// `original` does, with `original` driving.
     pub fn agreement(&self, original: &Program, file: &File) -> f64 {
+        self.agreement_until(original, file, 0.0)
+    }
+
+    /// [`Episodes::agreement`], or any number below `enough` once it cannot
+    /// reach it (`compare::agreement_until`: the episodes left are skipped).
+    pub fn agreement_until(&self, original: &Program, file: &File, enough: f64) -> f64 {
         let program = compile(file, self.vocab);
-        drive(
+        agreement_until(
             self.eval,
             Rules::of(original),
             Rules::of(&program),
             &self.seeds,
-            &|| {},
+            enough,
         )
-        .tally
-        .agreement()
     }
 }
 
@@ -106,8 +110,9 @@ pub struct Scoring<'a> {
     pub passes: Option<(f64, (usize, usize))>,
     /// The pass under way.
     pub pass: usize,
-    /// The score the removal being tried needs.
+    /// The score the removal being tried needs, and the agreement.
     pub enough: f64,
+    pub agreeing: Option<f64>,
 }
 
 /// An earlier pruning's journal: its entries, where each is in its text.
@@ -130,17 +135,18 @@ impl Scorer for Scoring<'_> {
                 return Err(self.diverged(replay.spans[k].clone(), e, step));
             }
             // Below what was needed, by how much unknown: any number below.
-            return Ok(if e.below { f64::NEG_INFINITY } else { e.score });
+            return Ok(e.score.answer());
         }
         Ok(self.episodes.mean_until(candidate, enough))
     }
 
-    fn agreement(&mut self, candidate: &File, _: &Step) -> Result<f64, Failure> {
+    fn agreement(&mut self, candidate: &File, _: &Step, enough: f64) -> Result<f64, Failure> {
+        self.agreeing = Some(enough);
         let k = self.journal.entries.len();
         if let Some(replay) = &self.replay
             && let Some(e) = replay.entries.get(k)
         {
-            return e.agreement.ok_or_else(|| {
+            return e.agreement.map(|a| a.answer()).ok_or_else(|| {
                 let why = format!(
                     "records no agreement for {}, which scored enough to need one",
                     e.removal
@@ -148,11 +154,14 @@ impl Scorer for Scoring<'_> {
                 self.damaged(replay.spans[k].clone(), why)
             });
         }
-        Ok(self.episodes.agreement(self.original, candidate))
+        Ok(self
+            .episodes
+            .agreement_until(self.original, candidate, enough))
     }
 
     fn stepped(&mut self, step: &Step) -> Result<(), Failure> {
-        self.journal.entries.push(Entry::of(step, self.enough));
+        let entry = Entry::of(step, self.enough, self.agreeing);
+        self.journal.entries.push(entry);
         let replayed = self
             .replay
             .as_ref()
