@@ -4,8 +4,11 @@
 //!
 //! Every line is read whatever the others hold, so all errors are found in
 //! one pass; each is a diagnostic labelling its place in the whole file
-//! (`E601` to `E605` in a state, as in state files, `E606` a line that is
-//! no recorded decision, `E607` a decision the vocabulary cannot make).
+//! (`E601` to `E605` in a state, as in state files, `E605` also a key given
+//! twice in a line, `E606` a line that is no recorded decision, `E607` a
+//! decision the vocabulary cannot make). A line is first read the quick
+//! way (`fast`), in one pass; only one that reading gives up on is read
+//! again into a tree of spans, to say what is wrong with it.
 
 use std::ops::Range;
 
@@ -17,9 +20,9 @@ use srm_compiler::vocab::Vocabulary;
 use srm_runtime::Percept;
 
 use crate::state::read_node;
+use crate::state::tree::{Entry, Kind, Node, json_error, json_node};
 
 mod fast;
-use crate::state::tree::{Entry, Kind, Node, json_error, json_node};
 
 /// The keys a line may have.
 const KEYS: [&str; 4] = ["robot", "step", "decision", "state"];
