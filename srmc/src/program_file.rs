@@ -35,20 +35,33 @@ pub fn rulebase(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), 
         let program = simulated(&source, &checked, color)?;
         return Ok((program, checked.vocab));
     }
-    compiled(file, color)
+    compiled(Path::new(file), standard_vocabulary(), color)
 }
 
-/// The compiled program in the `.srmb` file `file`, which must be of the
-/// standard vocabulary; diagnostics are reported here.
-pub fn compiled(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
+/// The compiled program in the `.srmb` file `file`, which must be of
+/// `vocab`; diagnostics are reported here.
+pub fn compiled(
+    file: &Path,
+    vocab: Arc<Vocabulary>,
+    color: Color,
+) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
     let bytes = crate::fsutil::read(file).map_err(|e| {
-        eprintln!("error: cannot read `{file}`: {e}");
+        eprintln!("error: cannot read `{}`: {e}", file.display());
         ExitCode::from(2)
     })?;
-    let vocab = standard_vocabulary();
     Program::from_bytes(&bytes, Some(vocab.hash()))
         .map(|program| (program, vocab))
-        .map_err(|e| report(Path::new(file), &bytes, &e, color))
+        .map_err(|e| report(file, &bytes, &e, color))
+}
+
+/// The vocabulary a `.srm` file names with `--vocab` (one it declares or
+/// uses), checked, its diagnostics reported; without one, the standard
+/// vocabulary.
+pub fn vocabulary(file: Option<&str>, color: Color) -> Result<Arc<Vocabulary>, ExitCode> {
+    match file {
+        None => Ok(standard_vocabulary()),
+        Some(file) => checked_rules(file, color).map(|(_, checked)| checked.vocab),
+    }
 }
 
 /// The program of rules `checked` from `source`, if the simulator fills

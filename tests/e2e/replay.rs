@@ -472,3 +472,71 @@ fn the_report_reads_as_reviewed() {
     let report = replay(&[edited.to_str().unwrap(), &path]);
     insta::assert_snapshot!(report.replace(dir.to_str().unwrap(), "[dir]"));
 }
+
+#[test]
+fn rules_of_another_vocabulary_replay_from_source_or_with_vocab() {
+    let dir = temp_dir("replay_vocab");
+    let vocab = dir.join("rover.srm");
+    std::fs::write(
+        &vocab,
+        "PLATFORM Rover\nSENSOR Battery : real [0, 100] percent\nTRACK Dist : real [0, 10] m\n\
+         ACTION Dock\nACTION Roam (Speed : real [0, 1] m/s)\n",
+    )
+    .unwrap();
+    let rules = dir.join("rules.srm");
+    std::fs::write(
+        &rules,
+        "USE \"rover.srm\"\n\
+         RULE Low (strength = 0.9) IF Battery < 20 THEN Action = Dock\n\
+         RULE Go (strength = 0.1) THEN Action = Roam (Speed = 0.5)\n",
+    )
+    .unwrap();
+    let program = dir.join("rules.srmb");
+    let o = srmc(
+        &[
+            "build",
+            rules.to_str().unwrap(),
+            "-o",
+            program.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let run = dir.join("run.jsonl");
+    let line = |battery: u32, decision: &str| {
+        format!(
+            "{{\"decision\":{decision},\"state\":{{\"Battery\":{battery},\"tracks\":[{{\"Dist\":2}}]}}}}\n"
+        )
+    };
+    let dock = r#"{"rule":"Low","action":"Dock"}"#;
+    let roam = r#"{"rule":"Go","action":"Roam","params":{"Speed":0.5}}"#;
+    std::fs::write(&run, line(10, dock) + &line(50, roam) + &line(15, roam)).unwrap();
+    let (rules, program, run, vocab) = (
+        rules.to_str().unwrap(),
+        program.to_str().unwrap(),
+        run.to_str().unwrap(),
+        vocab.to_str().unwrap(),
+    );
+    let from_source = replay(&[rules, run]);
+    assert!(
+        from_source.contains("decide as recorded in 2 of 3 decisions"),
+        "{from_source}"
+    );
+    assert!(
+        from_source.contains("Go: Roam (Speed = 0.5)  Low: Dock"),
+        "{from_source}"
+    );
+    let compiled = replay(&[program, run, "--vocab", vocab]);
+    assert_eq!(compiled.replace(program, rules), from_source);
+    // Without `--vocab` the program is not of the standard vocabulary.
+    let o = srmc(&["replay", program, run, "--color", "never"], None);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("[E703]"), "{}", stderr(&o));
+    let o = srmc(&["replay", rules, run, "--vocab", vocab], None);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("`--vocab` is for a compiled `.srmb`"),
+        "{}",
+        stderr(&o)
+    );
+}

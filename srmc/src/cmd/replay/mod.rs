@@ -28,6 +28,7 @@ use srm_runtime::Program;
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::{Color, Format};
 use crate::fsutil::{AtomicFile, MAX_RECORDING, TextError, cannot_write};
+use crate::program_file;
 use crate::recording;
 use crate::words::count;
 
@@ -47,7 +48,7 @@ const SHOWN_ERRORS: usize = 20;
 #[derive(clap::Args)]
 pub struct Args {
     /// The rules: a rule file (`-` reads standard input) or a compiled
-    /// `.srmb` of the standard vocabulary.
+    /// `.srmb` (of the standard vocabulary, or of `--vocab`'s).
     rules: String,
     /// The recordings: a JSON line per decision, as `srmc sim --record`,
     /// the C interface's `srm_record` and the Python module's
@@ -68,6 +69,10 @@ pub struct Args {
     /// they are alike.
     #[arg(long, value_name = "FILE")]
     decisions: Option<PathBuf>,
+    /// With a `.srmb`: the vocabulary it was compiled against, a `.srm` file
+    /// declaring it (or using it). By default, the standard one.
+    #[arg(long, value_name = "FILE")]
+    vocab: Option<String>,
     /// `json`: the whole report as one JSON object, every difference listed.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
@@ -84,7 +89,7 @@ pub fn run(args: Args) -> ExitCode {
 }
 
 fn replay(args: &Args) -> Result<(), ExitCode> {
-    let (program, vocab) = rules(&args.rules, args.color)?;
+    let (program, vocab) = rules(&args.rules, args.vocab.as_deref(), args.color)?;
     let mut csv = match &args.decisions {
         None => None,
         Some(path) => {
@@ -197,11 +202,20 @@ fn report_errors(errors: &[Diagnostic], name: &str, text: &str, color: Color) {
     eprintln!("error: `{name}` has {}{more}", count(errors.len(), "error"));
 }
 
-/// The rules to replay, of any vocabulary from a rule file, of the standard
-/// one from a `.srmb`.
-fn rules(file: &str, color: Color) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
+/// The rules to replay: of any vocabulary from a rule file; from a
+/// `.srmb`, of `vocab`'s (the standard one without it).
+fn rules(
+    file: &str,
+    vocab: Option<&str>,
+    color: Color,
+) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
     if file.ends_with(".srmb") {
-        return crate::program_file::compiled(file, color);
+        let vocab = program_file::vocabulary(vocab, color)?;
+        return program_file::compiled(Path::new(file), vocab, color);
+    }
+    if vocab.is_some() {
+        eprintln!("error: `--vocab` is for a compiled `.srmb`; a rule file names its own");
+        return Err(ExitCode::from(2));
     }
     let (_, checked) = checked_rules(file, color)?;
     Ok((lower(&checked.rules, &checked.vocab), checked.vocab))
