@@ -15,6 +15,19 @@ use srm_runtime::Percept;
 use super::{Fired, Line, Logged};
 use crate::state::beyond;
 
+/// `DeserializeSeed` for a seed that is its own visitor, handed to the
+/// deserializer with `$how` (`deserialize_map`, ...).
+macro_rules! seed_by {
+    ($seed:ty, $how:ident) => {
+        impl<'de> DeserializeSeed<'de> for $seed {
+            type Value = <Self as Visitor<'de>>::Value;
+            fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+                d.$how(self)
+            }
+        }
+    };
+}
+
 /// Line `number`, `text`, read in one pass; `None` if the careful reader
 /// is needed.
 pub fn line(text: &str, number: usize, vocab: &Vocabulary) -> Option<Line> {
@@ -59,12 +72,7 @@ struct LineSeed<'v> {
     vocab: &'v Vocabulary,
 }
 
-impl<'de> DeserializeSeed<'de> for LineSeed<'_> {
-    type Value = Read;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Read, D::Error> {
-        d.deserialize_map(self)
-    }
-}
+seed_by!(LineSeed<'_>, deserialize_map);
 
 impl<'de> Visitor<'de> for LineSeed<'_> {
     type Value = Read;
@@ -104,12 +112,7 @@ struct ValueSeed<'f> {
     f: &'f Feature,
 }
 
-impl<'de> DeserializeSeed<'de> for ValueSeed<'_> {
-    type Value = f64;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<f64, D::Error> {
-        d.deserialize_any(self)
-    }
-}
+seed_by!(ValueSeed<'_>, deserialize_any);
 
 impl<'de> Visitor<'de> for ValueSeed<'_> {
     type Value = f64;
@@ -189,12 +192,7 @@ struct StateSeed<'v> {
     vocab: &'v Vocabulary,
 }
 
-impl<'de> DeserializeSeed<'de> for StateSeed<'_> {
-    type Value = (Percept, Vec<String>);
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
-        d.deserialize_map(self)
-    }
-}
+seed_by!(StateSeed<'_>, deserialize_map);
 
 impl<'de> Visitor<'de> for StateSeed<'_> {
     type Value = (Percept, Vec<String>);
@@ -245,12 +243,7 @@ struct TracksSeed<'v> {
     vocab: &'v Vocabulary,
 }
 
-impl<'de> DeserializeSeed<'de> for TracksSeed<'_> {
-    type Value = Vec<Vec<f64>>;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
-        d.deserialize_seq(self)
-    }
-}
+seed_by!(TracksSeed<'_>, deserialize_seq);
 
 impl<'de> Visitor<'de> for TracksSeed<'_> {
     type Value = Vec<Vec<f64>>;
@@ -272,12 +265,7 @@ struct TrackSeed<'v> {
     vocab: &'v Vocabulary,
 }
 
-impl<'de> DeserializeSeed<'de> for TrackSeed<'_> {
-    type Value = Vec<f64>;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
-        d.deserialize_map(self)
-    }
-}
+seed_by!(TrackSeed<'_>, deserialize_map);
 
 impl<'de> Visitor<'de> for TrackSeed<'_> {
     type Value = Vec<f64>;
@@ -297,12 +285,7 @@ struct DecisionSeed<'v> {
     vocab: &'v Vocabulary,
 }
 
-impl<'de> DeserializeSeed<'de> for DecisionSeed<'_> {
-    type Value = Logged;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Logged, D::Error> {
-        d.deserialize_any(self)
-    }
-}
+seed_by!(DecisionSeed<'_>, deserialize_any);
 
 impl<'de> Visitor<'de> for DecisionSeed<'_> {
     type Value = Logged;
@@ -359,12 +342,7 @@ impl<'de> Visitor<'de> for DecisionSeed<'_> {
 /// A decision's parameters by name, in the order given.
 struct ParamsSeed;
 
-impl<'de> DeserializeSeed<'de> for ParamsSeed {
-    type Value = Vec<(&'de str, f64)>;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
-        d.deserialize_map(self)
-    }
-}
+seed_by!(ParamsSeed, deserialize_map);
 
 impl<'de> Visitor<'de> for ParamsSeed {
     type Value = Vec<(&'de str, f64)>;
