@@ -64,6 +64,26 @@ pub fn vocabulary(file: Option<&str>, color: Color) -> Result<Arc<Vocabulary>, E
     }
 }
 
+/// Rules to run on percepts rather than in the simulator: of any
+/// vocabulary from a rule file; from a `.srmb`, of `vocab`'s (the standard
+/// one without it). Diagnostics are reported here.
+pub fn any_rules(
+    file: &str,
+    vocab: Option<&str>,
+    color: Color,
+) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
+    if file.ends_with(".srmb") {
+        let vocab = vocabulary(vocab, color)?;
+        return compiled(Path::new(file), vocab, color);
+    }
+    if vocab.is_some() {
+        eprintln!("error: `--vocab` is for a compiled `.srmb`; a rule file names its own");
+        return Err(ExitCode::from(2));
+    }
+    let (_, checked) = checked_rules(file, color)?;
+    Ok((lower(&checked.rules, &checked.vocab), checked.vocab))
+}
+
 /// The program of rules `checked` from `source`, if the simulator fills
 /// their vocabulary; else `E805`, reported (exit code 1).
 pub fn simulated(source: &Source, checked: &Checked, color: Color) -> Result<Program, ExitCode> {

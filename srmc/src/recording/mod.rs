@@ -23,6 +23,7 @@ use crate::state::read_node;
 use crate::state::tree::{Entry, Kind, Node, json_error, json_node};
 
 mod fast;
+pub mod file;
 
 /// The keys a line may have.
 const KEYS: [&str; 4] = ["robot", "step", "decision", "state"];

@@ -13,24 +13,13 @@
 //! firing is one stream from `--seed`, in line order.
 
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Arc;
 
-use indicatif::{ProgressBar, ProgressStyle};
-use srm_compiler::codes::Code;
-use srm_compiler::diag::Diagnostic;
-use srm_compiler::lower::lower;
-use srm_compiler::render;
-use srm_compiler::vocab::Vocabulary;
-use srm_runtime::Program;
-
-use crate::cmd::build::checked_rules;
 use crate::cmd::check::{Color, Format};
-use crate::fsutil::{AtomicFile, MAX_RECORDING, TextError, cannot_write};
+use crate::fsutil::{AtomicFile, cannot_write};
 use crate::program_file;
 use crate::recording;
-use crate::words::count;
 
 pub mod alike;
 mod decisions;
@@ -40,9 +29,6 @@ mod tally;
 use decisions::Decisions;
 use report::Run;
 use tally::Tally;
-
-/// The most errors of a recording shown.
-const SHOWN_ERRORS: usize = 20;
 
 /// Run rules on a robot's recorded percepts: would they decide as it did?
 #[derive(clap::Args)]
@@ -89,7 +75,7 @@ pub fn run(args: Args) -> ExitCode {
 }
 
 fn replay(args: &Args) -> Result<(), ExitCode> {
-    let (program, vocab) = rules(&args.rules, args.vocab.as_deref(), args.color)?;
+    let (program, vocab) = program_file::any_rules(&args.rules, args.vocab.as_deref(), args.color)?;
     let mut csv = match &args.decisions {
         None => None,
         Some(path) => {
@@ -124,22 +110,12 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
     let mut failed = None;
     for (k, path) in args.recordings.iter().enumerate() {
         let name = path.display().to_string();
-        let text = match read(path, args.color) {
-            Ok(text) => text,
-            Err(code) => {
-                failed = failed.max(Some(code));
-                continue;
-            }
-        };
-        let bar = bar(text.len(), &name);
-        let read = recording::read(&text, &vocab, |line, at| {
+        let read = recording::file::read(path, &vocab, args.color, |line| {
             let (decision, alike) = tally.line(k, &line);
             if let Some(csv) = &mut csv {
                 csv.row(&name, &line, &tally.judge, decision.as_ref(), alike);
             }
-            bar.set_position(at as u64);
         });
-        bar.finish_and_clear();
         match read {
             Ok(summary) => {
                 run.recordings.push((name, summary.lines));
@@ -148,9 +124,8 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
                     run.first_beyond = Some((k, line, note));
                 }
             }
-            Err(errors) => {
-                report_errors(&errors, &name, &text, args.color);
-                failed = failed.max(Some(1));
+            Err(code) => {
+                failed = failed.max(Some(code));
                 run.recordings.push((name, 0));
             }
         }
@@ -172,70 +147,5 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
             crate::state::write_files(dir, &files, report::is_state_name)
         }
         None => Ok(()),
-    }
-}
-
-/// A progress bar over the `len` bytes of recording `name`, on standard
-/// error when that is a terminal.
-fn bar(len: usize, name: &str) -> ProgressBar {
-    let bar = ProgressBar::new(len as u64);
-    let template = format!(
-        "{{spinner}} [{{elapsed_precise}}] {{bar:30}} {{bytes}}/{{total_bytes}} of `{name}`  ETA {{eta}}"
-    );
-    // Braces in the name would be read as the template's.
-    let style =
-        ProgressStyle::with_template(&template).unwrap_or_else(|_| ProgressStyle::default_bar());
-    bar.set_style(style);
-    bar
-}
-
-/// A recording's errors on standard error, the first [`SHOWN_ERRORS`].
-fn report_errors(errors: &[Diagnostic], name: &str, text: &str, color: Color) {
-    let shown = &errors[..errors.len().min(SHOWN_ERRORS)];
-    let report = render::to_text(shown, name, text, color.enabled());
-    let _ = std::io::stderr().lock().write_all(report.as_bytes());
-    let more = if errors.len() > SHOWN_ERRORS {
-        format!(" (the first {SHOWN_ERRORS} shown)")
-    } else {
-        String::new()
-    };
-    eprintln!("error: `{name}` has {}{more}", count(errors.len(), "error"));
-}
-
-/// The rules to replay: of any vocabulary from a rule file; from a
-/// `.srmb`, of `vocab`'s (the standard one without it).
-fn rules(
-    file: &str,
-    vocab: Option<&str>,
-    color: Color,
-) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
-    if file.ends_with(".srmb") {
-        let vocab = program_file::vocabulary(vocab, color)?;
-        return program_file::compiled(Path::new(file), vocab, color);
-    }
-    if vocab.is_some() {
-        eprintln!("error: `--vocab` is for a compiled `.srmb`; a rule file names its own");
-        return Err(ExitCode::from(2));
-    }
-    let (_, checked) = checked_rules(file, color)?;
-    Ok((lower(&checked.rules, &checked.vocab), checked.vocab))
-}
-
-/// The recording's text, or the error reported and its exit code (2 for
-/// a file that cannot be read, 1 for one that is not UTF-8).
-fn read(path: &Path, color: Color) -> Result<String, u8> {
-    let name = path.display().to_string();
-    match crate::fsutil::read_text_up_to(path, MAX_RECORDING) {
-        Ok(text) => Ok(text),
-        Err(TextError::Io(e)) => {
-            eprintln!("error: cannot read `{name}`: {e}");
-            Err(2)
-        }
-        Err(TextError::NotUtf8 { text, at, message }) => {
-            let d = Diagnostic::new(Code::StateSyntax, message).primary(at, "not UTF-8");
-            let report = render::to_text(&[d], &name, &text, color.enabled());
-            let _ = std::io::stderr().lock().write_all(report.as_bytes());
-            Err(1)
-        }
     }
 }
