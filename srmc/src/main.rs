@@ -36,6 +36,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Time the rule engine deciding with a rulebase on this machine, on recorded or drawn percepts.
+    Bench(cmd::bench::Args),
     /// Compile a rule file to bytecode (`.srmb`), after checking it.
     Build(cmd::build::Args),
     Check(cmd::check::Args),
@@ -69,6 +71,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
+        Command::Bench(args) => cmd::bench::run(args),
         Command::Build(args) => cmd::build::run(args),
         Command::Check(args) => cmd::check::run(args),
         Command::Completions(args) => cmd::completions::run(args, &mut Cli::command()),

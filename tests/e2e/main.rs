@@ -2,6 +2,7 @@
 //! and checks its output and exit code.
 
 mod assess;
+mod bench;
 mod build;
 mod check;
 mod completions;

@@ -4,6 +4,7 @@
 //! `--check`, is not formatted), 2 usage or I/O errors.
 
 pub mod assess;
+pub mod bench;
 pub mod build;
 pub mod check;
 pub mod completions;
