@@ -1,5 +1,7 @@
 //! Compiled program files (`.srmb`) as `srmc` reads them: a rulebase to run
-//! from rules or from a program, and a program that does not load as a
+//! from rules or from a program, in the simulator (`rulebase`) or on
+//! percepts (`any_rules`, of any vocabulary, a `.srmb`'s named by
+//! `--vocab`), and a program that does not load as a
 //! diagnostic, the runtime's [`LoadError`] with its code (`E701` to `E706`)
 //! and labels in a [`View`] of the file.
 
