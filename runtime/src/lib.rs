@@ -23,6 +23,10 @@
 //! and decides. Readings beyond a declared range count as its nearest bound.
 //! The scratch fires by the strengths compiled into the program; a robot
 //! that keeps learning gives it new ones with [`Scratch::set_strengths`].
+//! To check other rules later against what the robot met, it can record
+//! each decision with its percept as a JSON line ([`record::write_line`],
+//! into any [`core::fmt::Write`], allocating nothing), which `srmc replay`
+//! runs other rules on.
 //!
 //! ```
 //! # use srm_runtime::*;
