@@ -1,6 +1,6 @@
 //! Compiled program files (`.srmb`) as `srmc` reads them: a rulebase to run
 //! from rules or from a program, in the simulator (`rulebase`) or on
-//! percepts (`any_rules`, of any vocabulary, a `.srmb`'s named by
+//! percepts (`PerceptRules`: of any vocabulary, a `.srmb`'s named by
 //! `--vocab`), and a program that does not load as a
 //! diagnostic, the runtime's [`LoadError`] with its code (`E701` to `E706`)
 //! and labels in a [`View`] of the file.
@@ -66,10 +66,39 @@ pub fn vocabulary(file: Option<&str>, color: Color) -> Result<Arc<Vocabulary>, E
     }
 }
 
+/// The rules a command runs on percepts (`srmc replay`, `srmc bench`):
+/// the file, and the vocabulary of a `.srmb`.
+#[derive(clap::Args)]
+pub struct PerceptRules {
+    /// The rules: a rule file (`-` reads standard input) or a compiled
+    /// `.srmb` (of the standard vocabulary, or of `--vocab`'s).
+    pub rules: String,
+    /// With a `.srmb`: the vocabulary it was compiled against, a `.srm` file
+    /// declaring it (or using it). By default, the standard one.
+    #[arg(long, value_name = "FILE")]
+    pub vocab: Option<String>,
+}
+
+impl PerceptRules {
+    /// The program and its vocabulary ([`any_rules`]).
+    pub fn load(&self, color: Color) -> Result<(Program, Arc<Vocabulary>), ExitCode> {
+        any_rules(&self.rules, self.vocab.as_deref(), color)
+    }
+
+    /// The rule file as reports name it: `<stdin>` for `-`.
+    pub fn name(&self) -> &str {
+        if self.rules == "-" {
+            "<stdin>"
+        } else {
+            &self.rules
+        }
+    }
+}
+
 /// Rules to run on percepts rather than in the simulator: of any
 /// vocabulary from a rule file; from a `.srmb`, of `vocab`'s (the standard
 /// one without it). Diagnostics are reported here.
-pub fn any_rules(
+fn any_rules(
     file: &str,
     vocab: Option<&str>,
     color: Color,

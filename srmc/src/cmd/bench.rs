@@ -35,18 +35,13 @@ const BATCH: usize = 256;
 /// Time the rule engine deciding with a rulebase, on recorded or drawn percepts.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The rules: a rule file (`-` reads standard input) or a compiled
-    /// `.srmb` (of the standard vocabulary, or of `--vocab`'s).
-    rules: String,
+    #[command(flatten)]
+    rules: program_file::PerceptRules,
     /// Recordings whose percepts to decide on (as `srmc replay` reads them);
     /// without one, 1024 percepts drawn from the declared ranges, with 0 to
     /// 20 tracks.
     #[arg(value_name = "RECORDING")]
     recordings: Vec<PathBuf>,
-    /// With a `.srmb`: the vocabulary it was compiled against, a `.srm` file
-    /// declaring it (or using it). By default, the standard one.
-    #[arg(long, value_name = "FILE")]
-    vocab: Option<String>,
     /// How long to decide in all, in seconds (from 0.01 to 600).
     #[arg(long, default_value_t = 2.0, value_parser = seconds)]
     seconds: f64,
@@ -67,11 +62,10 @@ fn seconds(s: &str) -> Result<f64, String> {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    let (program, vocab) =
-        match program_file::any_rules(&args.rules, args.vocab.as_deref(), args.color) {
-            Ok(rules) => rules,
-            Err(code) => return code,
-        };
+    let (program, vocab) = match args.rules.load(args.color) {
+        Ok(rules) => rules,
+        Err(code) => return code,
+    };
     let (percepts, from) = if args.recordings.is_empty() {
         let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
         let drawn = (0..DRAWN).map(|_| drawn(&vocab, &mut rng)).collect();
@@ -100,11 +94,7 @@ pub fn run(args: Args) -> ExitCode {
         );
         (percepts, from)
     };
-    let rules = if args.rules == "-" {
-        "<stdin>"
-    } else {
-        &args.rules
-    };
+    let rules = args.rules.name();
     let mut out = format!(
         "rules `{rules}` ({}) on {from}, {} s:\n{:>8}  {:>9}  {:>15}\n",
         count(program.n_rules(), "rule"),

@@ -33,9 +33,8 @@ use tally::Tally;
 /// Run rules on a robot's recorded percepts: would they decide as it did?
 #[derive(clap::Args)]
 pub struct Args {
-    /// The rules: a rule file (`-` reads standard input) or a compiled
-    /// `.srmb` (of the standard vocabulary, or of `--vocab`'s).
-    rules: String,
+    #[command(flatten)]
+    rules: program_file::PerceptRules,
     /// The recordings: a JSON line per decision, as `srmc sim --record`,
     /// the C interface's `srm_record` and the Python module's
     /// `Robot.record` write them (each up to 1 GiB), replayed in turn.
@@ -55,10 +54,6 @@ pub struct Args {
     /// they are alike.
     #[arg(long, value_name = "FILE")]
     decisions: Option<PathBuf>,
-    /// With a `.srmb`: the vocabulary it was compiled against, a `.srm` file
-    /// declaring it (or using it). By default, the standard one.
-    #[arg(long, value_name = "FILE")]
-    vocab: Option<String>,
     /// `json`: the whole report as one JSON object, every difference listed.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
@@ -75,7 +70,7 @@ pub fn run(args: Args) -> ExitCode {
 }
 
 fn replay(args: &Args) -> Result<(), ExitCode> {
-    let (program, vocab) = program_file::any_rules(&args.rules, args.vocab.as_deref(), args.color)?;
+    let (program, vocab) = args.rules.load(args.color)?;
     let mut csv = match &args.decisions {
         None => None,
         Some(path) => {
@@ -96,11 +91,7 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
     };
     let mut tally = Tally::new(&program, &vocab, args.seed);
     let mut run = Run {
-        rules: if args.rules == "-" {
-            "<stdin>"
-        } else {
-            &args.rules
-        },
+        rules: args.rules.name(),
         recordings: Vec::new(),
         beyond: 0,
         first_beyond: None,
