@@ -14,6 +14,7 @@ mod fsutil;
 mod learning;
 mod load;
 mod noise_args;
+mod number_arg;
 mod program_file;
 mod recording;
 mod rule_file;

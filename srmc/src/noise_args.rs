@@ -15,7 +15,7 @@ pub struct NoiseArgs {
     /// The noise model this many times as strong, from 0 to 10 (implies
     /// --noise): every error's deviation and every probability scaled, to
     /// see how the rules degrade as sensing and motion get worse.
-    #[arg(long, value_name = "FACTOR", value_parser = factor, allow_negative_numbers = true)]
+    #[arg(long, value_name = "FACTOR", value_parser = crate::number_arg::between(0.0, 10.0), allow_negative_numbers = true)]
     pub noise_scale: Option<f64>,
 }
 
@@ -36,13 +36,5 @@ impl NoiseArgs {
             (true, None) => Some("noise".to_string()),
             (false, None) => None,
         }
-    }
-}
-
-/// `--noise-scale`: a number from 0 to 10.
-fn factor(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(f) if (0.0..=10.0).contains(&f) => Ok(f),
-        _ => Err(format!("`{s}` is not a number from 0 to 10")),
     }
 }

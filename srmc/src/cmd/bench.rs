@@ -43,7 +43,7 @@ pub struct Args {
     #[arg(value_name = "RECORDING")]
     recordings: Vec<PathBuf>,
     /// How long to decide in all, in seconds (from 0.01 to 600).
-    #[arg(long, default_value_t = 2.0, value_parser = seconds)]
+    #[arg(long, default_value_t = 2.0, value_parser = crate::number_arg::between(0.01, 600.0))]
     seconds: f64,
     /// The seed of the drawn percepts and of the draws among tied rules.
     #[arg(long, default_value_t = 0)]
@@ -51,14 +51,6 @@ pub struct Args {
     /// Colour in diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
-}
-
-/// `--seconds`: a number from 0.01 to 600.
-fn seconds(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(x) if (0.01..=600.0).contains(&x) => Ok(x),
-        _ => Err(format!("`{s}` is not a number of seconds from 0.01 to 600")),
-    }
 }
 
 pub fn run(args: Args) -> ExitCode {

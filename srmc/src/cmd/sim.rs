@@ -85,7 +85,8 @@ pub struct Args {
     animate: Option<PathBuf>,
     /// With --animate: how many times faster than simulated time it plays
     /// (from 0.01 to 1000; 1000 steps of 0.1 s take 10 s at 10).
-    #[arg(long, default_value_t = 10.0, requires = "animate", value_parser = speed)]
+    #[arg(long, default_value_t = 10.0, requires = "animate",
+          value_parser = crate::number_arg::between(0.01, 1000.0))]
     speed: f64,
     /// Write robot ROBOT's percept at step STEP (both from 0) to FILE, the
     /// state as its rule engine saw it, in the TOML that `srmc explain
@@ -390,14 +391,6 @@ fn capturing(
 /// Whether the run keeps every pose (for a drawing or the decisions).
 fn traced(args: &Args) -> bool {
     args.svg.is_some() || args.decisions.is_some() || args.animate.is_some()
-}
-
-/// `--speed`: a number from 0.01 to 1000.
-fn speed(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(x) if (0.01..=1000.0).contains(&x) => Ok(x),
-        _ => Err(format!("`{s}` is not a number from 0.01 to 1000")),
-    }
 }
 
 #[cfg(test)]

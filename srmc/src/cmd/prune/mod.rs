@@ -32,6 +32,7 @@ use crate::cmd::check::Color;
 use crate::fsutil::relative_to_file;
 use crate::learning::{self, Failure, io};
 use crate::noise_args::NoiseArgs;
+use crate::number_arg::between;
 use crate::program_file::simulated;
 use crate::world_files;
 
@@ -53,13 +54,13 @@ pub struct Args {
     seeds: u64,
     /// A removal is kept while the mean reward stays at least the
     /// original's minus this (so all removals together lose at most this).
-    #[arg(long, default_value_t = 0.01, value_parser = share)]
+    #[arg(long, default_value_t = 0.01, value_parser = between(0.0, 1.0))]
     tolerance: f64,
     /// Also keep a removal only if, with the original rules driving the
     /// scoring episodes, the rules without it would decide as they do in at
     /// least this share of robot-steps (0 to 1; 1: no decision may change
     /// there). Without it, any behaviour that scores as well will do.
-    #[arg(long, value_name = "SHARE", value_parser = share)]
+    #[arg(long, value_name = "SHARE", value_parser = between(0.0, 1.0))]
     agreement: Option<f64>,
     /// At most this many passes over the rules (1 to 20); passes stop
     /// earlier when one removes nothing.
@@ -91,14 +92,6 @@ pub struct Args {
     /// Colour in diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
-}
-
-/// `--tolerance`, `--agreement`: a number from 0 to 1.
-fn share(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(t) if (0.0..=1.0).contains(&t) => Ok(t),
-        _ => Err(format!("`{s}` is not a number from 0 to 1")),
-    }
 }
 
 pub fn run(args: Args) -> ExitCode {
