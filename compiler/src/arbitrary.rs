@@ -125,6 +125,22 @@ pub fn rule() -> BoxedStrategy<Rule> {
         .boxed()
 }
 
+/// An expectation, with an `IF` part or without one, of one action or a
+/// set of them, negated or not.
+pub fn expect() -> BoxedStrategy<Expect> {
+    let condition = prop_oneof![1 => Just(Vec::new()), 4 => condition(2)];
+    (ident(), condition, any::<bool>(), vec(ident(), 1..4))
+        .prop_map(|(name, condition, negated, actions)| Expect {
+            name,
+            condition,
+            negated,
+            actions,
+            then_span: 0..0,
+            span: 0..0,
+        })
+        .boxed()
+}
+
 /// A declared type.
 pub fn type_expr() -> BoxedStrategy<TypeExpr> {
     prop_oneof![
@@ -187,10 +203,14 @@ pub fn declaration() -> BoxedStrategy<Item> {
     .boxed()
 }
 
-/// A whole file of declarations and rules in any order.
+/// A whole file of declarations, rules and expectations in any order.
 pub fn file() -> BoxedStrategy<File> {
     vec(
-        prop_oneof![1 => declaration(), 2 => rule().prop_map(Item::Rule)],
+        prop_oneof![
+            2 => declaration(),
+            4 => rule().prop_map(Item::Rule),
+            1 => expect().prop_map(Item::Expect),
+        ],
         0..8,
     )
     .prop_map(|items| File { items })

@@ -47,6 +47,8 @@ pub enum Item {
     Action(ActionDecl),
     /// `RULE Name (strength = s) IF ... THEN Action = ...`.
     Rule(Rule),
+    /// `EXPECT Name IF ... THEN [NOT] Action = ...`.
+    Expect(Expect),
 }
 
 impl Item {
@@ -58,6 +60,7 @@ impl Item {
             Item::Sensor(d) | Item::Track(d) => d.span.clone(),
             Item::Action(a) => a.span.clone(),
             Item::Rule(r) => r.span.clone(),
+            Item::Expect(e) => e.span.clone(),
         }
     }
 }
@@ -138,6 +141,25 @@ pub struct Rule {
     /// has no `IF` (it then always matches).
     pub condition: Vec<Conjunct>,
     pub action: ActionCall,
+    pub span: Span,
+}
+
+/// An expectation: `EXPECT Name IF condition THEN Action = A`, `= {A, B}`,
+/// or `THEN NOT Action = ...`. Wherever the condition holds, the rule that
+/// fires must do one of the actions (with `NOT`: none of them), whatever
+/// the tie draws; no rule firing counts as no action.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Expect {
+    pub name: Ident,
+    /// The conjuncts of the `IF` part; empty when there is no `IF` (the
+    /// expectation then covers every state).
+    pub condition: Vec<Conjunct>,
+    /// `THEN NOT Action = ...`.
+    pub negated: bool,
+    /// The actions named, in source order.
+    pub actions: Vec<Ident>,
+    /// The `THEN` part, from `THEN` to the end.
+    pub then_span: Span,
     pub span: Span,
 }
 
@@ -299,6 +321,7 @@ impl VisitSpans for Item {
             Item::Sensor(d) | Item::Track(d) => d.visit_spans(f),
             Item::Action(a) => a.visit_spans(f),
             Item::Rule(r) => r.visit_spans(f),
+            Item::Expect(e) => e.visit_spans(f),
         }
     }
 }
@@ -353,6 +376,16 @@ impl VisitSpans for Rule {
         self.strength.visit_spans(f);
         self.condition.visit_spans(f);
         self.action.visit_spans(f);
+        f(&mut self.span);
+    }
+}
+
+impl VisitSpans for Expect {
+    fn visit_spans(&mut self, f: &mut dyn FnMut(&mut Span)) {
+        self.name.visit_spans(f);
+        self.condition.visit_spans(f);
+        self.actions.visit_spans(f);
+        f(&mut self.then_span);
         f(&mut self.span);
     }
 }

@@ -3,7 +3,8 @@
 //! `srmc check --explain CODE` prints. Codes are never reused or renumbered.
 //!
 //! Ranges: `E0xx` syntax, `E1xx` vocabulary declarations, `E2xx` names,
-//! `E3xx` types and values, `W4xx` rule-level warnings, `E6xx` state files
+//! `E3xx` types and values, `W4xx` rule-level warnings, `E5xx`
+//! expectations (`EXPECT`, proved over every state), `E6xx` state files
 //! (`srmc explain --state`), `E7xx` binary files (compiled programs `.srmb`,
 //! checkpoints `.srmck`), `E8xx`
 //! configuration and layout files (`srmc evolve`, `srmc experiment`, `srmc
@@ -241,6 +242,23 @@ codes! {
         "A stronger rule's condition provably holds whenever this one's does, and the rule \
          engine fires the strongest matching rule, so this rule never fires. Raise its \
          strength above the other's, narrow the other rule, or delete this one.";
+
+    /// An expectation that fails in some state.
+    ExpectFails = "E501", Error, "expectation fails",
+        "An `EXPECT Name IF condition THEN Action = A` asks that wherever the condition holds, \
+         the rule that fires does A (`= {A, B}`: one of them; `THEN NOT Action = A`: not A), \
+         whatever the tie draws; no rule firing counts as no action. srmc proves it over every \
+         state of declared values, and this one fails: the help shows a state where one of \
+         the strongest matching rules does otherwise (or none matches). Check that state with \
+         `srmc explain RULES.srm --state STATE.toml` (`srmc check --counterexamples DIR` \
+         writes it), then strengthen a rule that does what is expected there, narrow or \
+         weaken the one that does not, or add a rule for the state.";
+    /// An expectation the prover could not decide.
+    ExpectUndecided = "W502", Warning, "expectation not proved",
+        "The search for a state where this expectation fails took more steps than its budget \
+         allows, so it is neither proved nor refuted. It grows with the number of rules and \
+         of `EXIST` groups that the expectation's condition leaves possible: narrow the \
+         condition, or split the expectation into several narrower ones.";
 
     /// A state file that is not valid TOML or JSON.
     StateSyntax = "E601", Error, "state file is not valid TOML or JSON",

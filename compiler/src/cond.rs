@@ -303,6 +303,28 @@ pub struct CheckedRule {
     pub witness: Option<usize>,
 }
 
+/// An expectation after checking: wherever `condition` holds, the rule that
+/// fires does one of `actions` (with `negated`, none of them).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CheckedExpect {
+    pub name: String,
+    pub condition: Condition,
+    pub negated: bool,
+    /// Action ids, without repeats, in source order.
+    pub actions: Vec<usize>,
+    pub name_span: Span,
+    /// The `THEN` part in the source.
+    pub then_span: Span,
+}
+
+impl CheckedExpect {
+    /// Whether firing `action` (`None`: no rule fires, the robot stands
+    /// still) meets the expectation.
+    pub fn allows(&self, action: Option<usize>) -> bool {
+        action.is_some_and(|a| self.actions.contains(&a)) != self.negated
+    }
+}
+
 impl CheckedRule {
     /// Whether the two rules hold in the same states (provably: each
     /// condition subsumes the other) and do the same thing, whatever their

@@ -15,8 +15,8 @@ use crate::ast::Span;
 /// name or unit is one of them. The lower-case ones and `strength` and
 /// `Action` lex as [`Tok::Ident`].
 pub const KEYWORDS: &[&str] = &[
-    "PLATFORM", "USE", "SENSOR", "TRACK", "ACTION", "NEEDS", "RULE", "IF", "THEN", "AND", "NOT",
-    "EXIST", "strength", "Action", "bool", "int", "real", "enum",
+    "PLATFORM", "USE", "SENSOR", "TRACK", "ACTION", "NEEDS", "RULE", "EXPECT", "IF", "THEN", "AND",
+    "NOT", "EXIST", "strength", "Action", "bool", "int", "real", "enum",
 ];
 
 /// A token kind.
@@ -43,6 +43,8 @@ pub enum Tok {
     Needs,
     #[token("RULE")]
     Rule,
+    #[token("EXPECT")]
+    Expect,
     #[token("IF")]
     If,
     #[token("THEN")]
@@ -106,7 +108,13 @@ impl Tok {
     pub fn starts_item(self) -> bool {
         matches!(
             self,
-            Tok::Platform | Tok::Use | Tok::Sensor | Tok::Track | Tok::Action | Tok::Rule
+            Tok::Platform
+                | Tok::Use
+                | Tok::Sensor
+                | Tok::Track
+                | Tok::Action
+                | Tok::Rule
+                | Tok::Expect
         )
     }
 }

@@ -24,4 +24,5 @@ pub use parse::parse;
 pub mod cond;
 pub mod diff;
 pub mod render;
+pub mod verify;
 pub mod vocab;

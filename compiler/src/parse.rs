@@ -42,7 +42,7 @@ pub fn parse(src: &str) -> (File, Vec<Diagnostic>) {
     {
         diags.push(Diagnostic::new(Code::Syntax, "expected an item").primary(
             junk.span.clone(),
-            "expected RULE, USE, PLATFORM, SENSOR, TRACK or ACTION here",
+            "expected RULE, EXPECT, USE, PLATFORM, SENSOR, TRACK or ACTION here",
         ));
     }
 
@@ -259,6 +259,7 @@ fn rule_name(kind: Rule) -> &'static str {
         Rule::kw_action => "`ACTION`",
         Rule::kw_needs => "`NEEDS`",
         Rule::kw_rule => "`RULE`",
+        Rule::kw_expect => "`EXPECT`",
         Rule::kw_if => "`IF`",
         Rule::kw_then => "`THEN`",
         Rule::kw_and => "`AND`",
@@ -378,6 +379,7 @@ impl Builder {
                 })
             }
             Rule::rule => Item::Rule(self.rule(inner, span)?),
+            Rule::expect => Item::Expect(self.expect(inner, span)?),
             r => unreachable!("unexpected item {r:?}"),
         })
     }
@@ -446,6 +448,43 @@ impl Builder {
             strength,
             condition,
             action: action.expect("the grammar requires THEN"),
+            span,
+        })
+    }
+
+    fn expect<'i>(
+        &self,
+        mut inner: impl Iterator<Item = Pair<'i, Rule>>,
+        span: Span,
+    ) -> Result<Expect, Diagnostic> {
+        let name = self.ident(inner.next().expect("expectation name"));
+        let mut condition = Vec::new();
+        let mut then = None;
+        for q in inner {
+            match q.as_rule() {
+                Rule::condition => condition = self.condition(q)?,
+                Rule::expect_then => then = Some(q),
+                r => unreachable!("unexpected {r:?} in an expectation"),
+            }
+        }
+        let then = then.expect("the grammar requires THEN");
+        let then_span = self.span(&then);
+        let mut negated = false;
+        let mut actions = Vec::new();
+        for q in then.into_inner() {
+            match q.as_rule() {
+                Rule::not => negated = true,
+                Rule::ident => actions.push(self.ident(q)),
+                Rule::set => actions.extend(q.into_inner().map(|i| self.ident(i))),
+                _ => {}
+            }
+        }
+        Ok(Expect {
+            name,
+            condition,
+            negated,
+            actions,
+            then_span,
             span,
         })
     }
@@ -567,6 +606,7 @@ fn is_keyword(r: Rule) -> bool {
             | Rule::kw_action
             | Rule::kw_needs
             | Rule::kw_rule
+            | Rule::kw_expect
             | Rule::kw_if
             | Rule::kw_then
             | Rule::kw_and

@@ -27,12 +27,15 @@
 //!   `THEN  `).
 //! - Inside a group every predicate (or nested `EXIST`) has its own line,
 //!   aligned under the first one, with `AND` at the end of the line.
+//! - An expectation lays out as a rule does: its `EXPECT Name` line, its
+//!   condition, and `THEN  Action = A`, `THEN  Action = {A, B}` or
+//!   `THEN  NOT Action = A`.
 //! - Declarations take one line each: `SENSOR Name : real [0, 4] m`,
 //!   `ACTION Name (P : real [0, 1] m/s) NEEDS EXIST (A = B AND C < 1)`.
 //! - Spacing: one space around `=`, `<`, `:` and after `,`; none inside
 //!   `[lo, hi]`, `{A, B}` and argument or parameter lists; one inside the
 //!   parentheses of a condition group (as in the paper).
-//! - One blank line before and after every rule; between declarations, one
+//! - One blank line before and after every rule and expectation; between declarations, one
 //!   where the source had any (none at all from [`print_file`]). No trailing
 //!   white space; the text ends with one newline.
 //! - Numbers print with [`format_number`].
@@ -169,7 +172,8 @@ pub(crate) fn render(file: &File, lines: &[Line], extras: &[(usize, Extra)]) -> 
     let mut extras = extras.iter().peekable();
     for l in 0..=lines.len() {
         if l < lines.len() && l > 0 && starts_item(lines, l) {
-            let is_rule = |i: usize| matches!(file.items.get(i), Some(Item::Rule(_)));
+            let is_rule =
+                |i: usize| matches!(file.items.get(i), Some(Item::Rule(_) | Item::Expect(_)));
             if is_rule(lines[l - 1].item) || is_rule(lines[l].item) {
                 rows.push(Row::Blank);
             }
@@ -327,6 +331,7 @@ impl Layout {
             ),
             Item::Action(a) => (action_decl(a), Tok::Action),
             Item::Rule(r) => return self.rule(r),
+            Item::Expect(e) => return self.expect(e),
         };
         self.push(text, item.span().start, Some(keyword));
     }
@@ -346,6 +351,23 @@ impl Layout {
             args(&r.action.args)
         );
         self.push(then, r.action.span.start, Some(Tok::Then));
+    }
+
+    fn expect(&mut self, e: &Expect) {
+        self.push(
+            format!("EXPECT {}", e.name.name),
+            e.span.start,
+            Some(Tok::Expect),
+        );
+        self.condition(&e.condition);
+        let names: Vec<&str> = e.actions.iter().map(|a| a.name.as_str()).collect();
+        let actions = match names.as_slice() {
+            [one] => one.to_string(),
+            many => format!("{{{}}}", many.join(", ")),
+        };
+        let not = if e.negated { "NOT " } else { "" };
+        let then = format!("{:KEYWORD_COLUMN$}{not}Action = {actions}", "THEN");
+        self.push(then, e.then_span.start, Some(Tok::Then));
     }
 
     /// The `IF` part: one unit per run of predicates or `EXIST` group.

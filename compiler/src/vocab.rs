@@ -39,6 +39,11 @@ pub struct Feature {
     pub unit: Option<String>,
 }
 
+/// The own sensor that, in a vocabulary declaring it (an int), counts the
+/// robot's tracks: the simulator sets it so, `srmc bench` draws percepts
+/// so, and the prover of expectations takes it so.
+pub const TRACK_COUNT: &str = "No_of_tracks";
+
 /// The type of a feature, with its declared range.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum FeatureType {

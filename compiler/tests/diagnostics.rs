@@ -55,11 +55,14 @@ fn every_fixture_renders_as_snapshotted() {
 }
 
 /// The codes a checked text can produce: the parser's and the checker's
-/// (`E1xx` to `W4xx`). `E004` comes from reading files (see the e2e tests),
-/// other `E0xx` from the formatter, `E5xx` from lowering.
+/// (`E1xx` to `E501`). `E004` comes from reading files (see the e2e tests),
+/// other `E0xx` from the formatter; `W502` needs a search longer than its
+/// budget, which the prover's own tests give with a small budget.
 fn from_check_source(c: Code) -> bool {
-    matches!(c, Code::Syntax | Code::TooDeep | Code::BadNumber)
-        || c.as_str()[1..].starts_with(['1', '2', '3', '4'])
+    matches!(
+        c,
+        Code::Syntax | Code::TooDeep | Code::BadNumber | Code::ExpectFails
+    ) || c.as_str()[1..].starts_with(['1', '2', '3', '4'])
 }
 
 /// Every `tests/check/*.srm` fixture: its path and text.

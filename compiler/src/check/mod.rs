@@ -15,6 +15,7 @@
 //! using its name are left unchecked without an error of their own.
 
 pub mod describe;
+pub mod expect;
 mod lint;
 mod rule;
 pub mod suggest;
@@ -26,10 +27,11 @@ use std::sync::{Arc, OnceLock};
 
 use crate::ast::{self, Item, UseDecl, UseTarget};
 use crate::codes::Code;
-use crate::cond::CheckedRule;
+use crate::cond::{CheckedExpect, CheckedRule};
 use crate::diag::{self, Diagnostic};
 use crate::lex::{self, Tok};
 use crate::render::line_col;
+use crate::verify;
 use crate::vocab::{STANDARD_NAME, STANDARD_SOURCE, Vocabulary};
 
 pub use lint::lint;
@@ -43,6 +45,8 @@ pub struct Checked {
     pub vocab: Arc<Vocabulary>,
     /// The rules that checked without error, in source order.
     pub rules: Vec<CheckedRule>,
+    /// The expectations that checked without error, in source order.
+    pub expects: Vec<CheckedExpect>,
     /// Every diagnostic, sorted by position.
     pub diagnostics: Vec<Diagnostic>,
 }
@@ -230,6 +234,7 @@ fn check_with(file: &ast::File, resolve: Resolver, unparsed: Unparsed) -> Checke
             return Checked {
                 vocab,
                 rules: Vec::new(),
+                expects: Vec::new(),
                 diagnostics: diags,
             };
         }
@@ -242,13 +247,23 @@ fn check_with(file: &ast::File, resolve: Resolver, unparsed: Unparsed) -> Checke
         broken: &broken,
     };
     let mut rules = Vec::new();
+    let mut expects = Vec::new();
     for (i, item) in file.items.iter().enumerate() {
-        let Item::Rule(r) = item else { continue };
-        let (checked, more) = rule::check(r, &scope);
-        diags.extend(more);
-        match duplicates.iter().position(|(at, _)| *at == i) {
-            Some(_) => {}
-            None => rules.extend(checked),
+        match item {
+            Item::Rule(r) => {
+                let (checked, more) = rule::check(r, &scope);
+                diags.extend(more);
+                match duplicates.iter().position(|(at, _)| *at == i) {
+                    Some(_) => {}
+                    None => rules.extend(checked),
+                }
+            }
+            Item::Expect(e) => {
+                let (checked, more) = rule::check_expect(e, &scope);
+                diags.extend(more);
+                expects.extend(checked);
+            }
+            _ => {}
         }
     }
     diags.extend(duplicates.into_iter().map(|(_, d)| d));
@@ -257,10 +272,18 @@ fn check_with(file: &ast::File, resolve: Resolver, unparsed: Unparsed) -> Checke
             .into_iter()
             .map(|d| with_deletion(d, file)),
     );
+    // Expectations judge the rules as a whole: not while some are broken.
+    if !diags.iter().any(Diagnostic::is_error) && !rules.is_empty() {
+        for e in &expects {
+            let verdict = verify::verify(&rules, e, &vocab, verify::DEFAULT_BUDGET);
+            diags.extend(expect::diagnostic(&rules, e, &vocab, &verdict, true));
+        }
+    }
     tidy(&mut diags);
     Checked {
         vocab,
         rules,
+        expects,
         diagnostics: diags,
     }
 }

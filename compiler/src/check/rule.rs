@@ -1,9 +1,10 @@
 //! One syntax-tree rule to a [`CheckedRule`]: names resolved, types checked,
-//! the condition in normal form, the action's parameters and witness.
+//! the condition in normal form, the action's parameters and witness; and
+//! one expectation to a [`CheckedExpect`] the same way.
 
-use crate::ast::{self, ActionCall, Conjunct, Predicate};
+use crate::ast::{self, ActionCall, Conjunct, Ident, Predicate};
 use crate::codes::Code;
-use crate::cond::{CheckedRule, Condition, Group, ValueSet};
+use crate::cond::{CheckedExpect, CheckedRule, Condition, Group, ValueSet};
 use crate::diag::Diagnostic;
 use crate::vocab::Feature;
 
@@ -16,6 +17,7 @@ use super::{Scope, describe, suggest};
 pub(super) fn check(rule: &ast::Rule, scope: &Scope) -> (Option<CheckedRule>, Vec<Diagnostic>) {
     let mut c = Checker {
         scope,
+        subject: "rule",
         diags: Vec::new(),
         failed: false,
     };
@@ -47,6 +49,38 @@ pub(super) fn check(rule: &ast::Rule, scope: &Scope) -> (Option<CheckedRule>, Ve
     (rule, c.diags)
 }
 
+/// The expectation in normal form if it has no error, and all its
+/// diagnostics.
+pub(super) fn check_expect(
+    e: &ast::Expect,
+    scope: &Scope,
+) -> (Option<CheckedExpect>, Vec<Diagnostic>) {
+    let mut c = Checker {
+        scope,
+        subject: "expectation",
+        diags: Vec::new(),
+        failed: false,
+    };
+    let condition = c.condition(&e.condition);
+    let mut actions = Vec::new();
+    for name in &e.actions {
+        if let Some(id) = c.action_id(name)
+            && !actions.contains(&id)
+        {
+            actions.push(id);
+        }
+    }
+    let expect = (!c.failed).then(|| CheckedExpect {
+        name: e.name.name.clone(),
+        condition,
+        negated: e.negated,
+        actions,
+        name_span: e.name.span.clone(),
+        then_span: e.then_span.clone(),
+    });
+    (expect, c.diags)
+}
+
 /// Where a predicate stands: at the top level (own sensors) or in a group.
 #[derive(Clone, Copy, PartialEq)]
 enum Place {
@@ -56,6 +90,8 @@ enum Place {
 
 struct Checker<'a> {
     scope: &'a Scope<'a>,
+    /// What is checked, as diagnostics name it: "rule" or "expectation".
+    subject: &'static str,
     diags: Vec<Diagnostic>,
     /// An error was found (or a broken declaration met): no checked rule.
     failed: bool,
@@ -65,6 +101,15 @@ impl Checker<'_> {
     fn error(&mut self, d: Diagnostic) {
         self.failed = true;
         self.diags.push(d);
+    }
+
+    /// The help of a condition that never holds: what that means for the
+    /// subject, and `fix`.
+    fn never_help(&self, fix: &str) -> String {
+        match self.subject {
+            "rule" => format!("the rule never fires: {fix}, or delete the rule"),
+            s => format!("the {s} asks nothing: {fix}, or delete the {s}"),
+        }
     }
 
     fn features(&self, place: Place) -> &[Feature] {
@@ -99,7 +144,7 @@ impl Checker<'_> {
                 "this condition can never hold",
                 conflict,
                 f,
-                "the rule never fires: fix the bounds, or delete the rule",
+                &self.never_help("fix the bounds"),
             ));
         }
         let condition = Condition {
@@ -147,7 +192,7 @@ impl Checker<'_> {
                     "this condition can never hold: no track can meet it",
                     conflict,
                     f,
-                    "the rule never fires: fix the bounds, or delete the rule",
+                    &self.never_help("fix the bounds"),
                 )
             });
         }
@@ -187,7 +232,7 @@ impl Checker<'_> {
                             "no track may meet this, yet any track meeting the EXIST does",
                         )
                         .secondary(g.span.clone(), "some track must meet this")
-                        .help("the rule never fires: narrow the NOT EXIST, or delete the rule"),
+                        .help(self.never_help("narrow the NOT EXIST")),
                 );
             }
         }
@@ -255,6 +300,26 @@ impl Checker<'_> {
         None
     }
 
+    /// The id of the action `name`, or `None` after reporting an unknown one.
+    fn action_id(&mut self, name: &Ident) -> Option<usize> {
+        let v = self.scope.vocab;
+        if let Some(id) = v.action(&name.name) {
+            return Some(id);
+        }
+        if self.scope.broken.actions.contains(&name.name) {
+            self.failed = true;
+            return None;
+        }
+        let names: Vec<&str> = v.actions.iter().map(|a| a.name.as_str()).collect();
+        let d = Diagnostic::new(
+            Code::UnknownAction,
+            format!("unknown action `{}`", name.name),
+        )
+        .primary(name.span.clone(), format!("not an action{}", of(v)));
+        self.error(suggest::unknown(d, name, &names, "actions"));
+        None
+    }
+
     /// The action's id, its parameter values in declaration order and the
     /// witness group, or `None` after errors.
     fn action(
@@ -264,17 +329,7 @@ impl Checker<'_> {
     ) -> Option<(usize, Vec<f64>, Option<usize>)> {
         let v = self.scope.vocab;
         let name = &call.name.name;
-        let Some(id) = v.action(name) else {
-            if self.scope.broken.actions.contains(name) {
-                self.failed = true;
-                return None;
-            }
-            let names: Vec<&str> = v.actions.iter().map(|a| a.name.as_str()).collect();
-            let d = Diagnostic::new(Code::UnknownAction, format!("unknown action `{name}`"))
-                .primary(call.name.span.clone(), format!("not an action{}", of(v)));
-            self.error(suggest::unknown(d, &call.name, &names, "actions"));
-            return None;
-        };
+        let id = self.action_id(&call.name)?;
         let decl = &v.actions[id];
         let mut given: Vec<Option<(f64, ast::Span)>> = vec![None; decl.params.len()];
         // Parameters an unknown argument is probably a misspelling of: not

@@ -72,7 +72,7 @@ pub(super) fn extend(
             Item::Platform(id) => b.platform(id),
             Item::Sensor(d) => b.feature(d, Kind::Sensor),
             Item::Track(d) => b.feature(d, Kind::Track),
-            Item::Use(_) | Item::Action(_) | Item::Rule(_) => {}
+            Item::Use(_) | Item::Action(_) | Item::Rule(_) | Item::Expect(_) => {}
         }
     }
     // Actions last: their NEEDS may test tracks declared after them.

@@ -104,6 +104,12 @@ pub fn names(file: &ast::File) -> Vec<Name> {
                     number(&a.value, &param, &mut name);
                 }
             }
+            Item::Expect(e) => {
+                condition(&e.condition, false, &mut name);
+                for a in &e.actions {
+                    name(a, Target::Action(a.name.clone()), false);
+                }
+            }
             Item::Sensor(d) | Item::Track(d) => {
                 let in_exist = matches!(item, Item::Track(_));
                 let feature = &d.name.name;

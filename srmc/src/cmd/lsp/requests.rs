@@ -146,6 +146,12 @@ impl Server {
                     lsp::SymbolKind::FUNCTION,
                     &r.span,
                 ),
+                Item::Expect(e) => {
+                    let actions: Vec<&str> = e.actions.iter().map(|a| a.name.as_str()).collect();
+                    let not = if e.negated { "not " } else { "" };
+                    let detail = format!("expects {not}{}", actions.join(" or "));
+                    symbol(&e.name, detail, lsp::SymbolKind::PROPERTY, &e.span)
+                }
                 Item::Sensor(d) => {
                     symbol(&d.name, "sensor".into(), lsp::SymbolKind::FIELD, &d.span)
                 }
