@@ -260,6 +260,13 @@ codes! {
          of `EXIST` groups that the expectation's condition leaves possible: narrow the \
          condition, or split the expectation into several narrower ones.";
 
+    /// Expectations given for rules of another vocabulary.
+    ExpectVocabulary = "E503", Error, "expectations of another vocabulary",
+        "`srmc check --expect SPEC.srm RULES.srm` proves the expectations of SPEC.srm on the \
+         rules of RULES.srm, and both must be checked against the same vocabulary (the same \
+         sensors, track attributes and actions, with the same types): a test of one means \
+         nothing to the other. Give the two files the same `USE`.";
+
     /// A state file that is not valid TOML or JSON.
     StateSyntax = "E601", Error, "state file is not valid TOML or JSON",
         "`srmc explain --state FILE` reads a perceived state as TOML (`.toml`) or JSON \

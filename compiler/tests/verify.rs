@@ -251,7 +251,7 @@ fn a_spent_budget_is_undecided() {
     let e = &checked.expects[0];
     let v = verify::verify(&checked.rules, e, &checked.vocab, 3);
     assert_eq!(v, Verdict::Undecided);
-    let d = check::expect::diagnostic(&checked.rules, e, &checked.vocab, &v, true).unwrap();
+    let d = check::expect::diagnostic(&checked.rules, e, &checked.vocab, &v, None).unwrap();
     assert_eq!(d.code, Code::ExpectUndecided);
     assert_eq!(
         verify::verify(&checked.rules, e, &checked.vocab, verify::DEFAULT_BUDGET),

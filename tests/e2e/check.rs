@@ -4,7 +4,6 @@
 
 use crate::util::{code, root, srmc, stderr, stdout, temp_dir};
 
-/// The exit code of a finished run.
 /// The JSON objects of `--format json` output.
 fn json_lines(o: &std::process::Output) -> Vec<serde_json::Value> {
     stdout(o)

@@ -10,6 +10,7 @@ mod diff;
 mod disasm;
 mod evolve;
 mod evolve_runs;
+mod expect;
 mod experiment;
 mod explain;
 mod fmt;

@@ -11,17 +11,21 @@ use crate::vocab::{Feature, FeatureType, Vocabulary};
 
 use super::describe;
 
-/// The diagnostic of `verdict` on `expect`, `None` when it holds. With
-/// `rules_here`, the rules are of the expectation's file, and the one that
-/// fires in the counterexample is labelled too.
+/// The diagnostic of `verdict` on `expect`, `None` when it holds.
+/// `rules_from` names the file of the rules when it is not the
+/// expectation's; else the rule that fires in the counterexample is
+/// labelled too.
 pub fn diagnostic(
     rules: &[CheckedRule],
     expect: &CheckedExpect,
     vocab: &Vocabulary,
     verdict: &Verdict,
-    rules_here: bool,
+    rules_from: Option<&str>,
 ) -> Option<Diagnostic> {
-    let name = &expect.name;
+    let name = match rules_from {
+        Some(file) => format!("{}` for `{file}", expect.name),
+        None => expect.name.clone(),
+    };
     let cx = match verdict {
         Verdict::Holds => return None,
         Verdict::Undecided => {
@@ -76,9 +80,9 @@ pub fn diagnostic(
         [] => "fires there".to_string(),
         _ => format!("fires there, or (a tie) {}", tied.join(" or ")),
     };
-    let d = match rules_here {
-        true => d.secondary(rule.name_span.clone(), fires),
-        false => d,
+    let d = match rules_from {
+        None => d.secondary(rule.name_span.clone(), fires),
+        Some(_) => d,
     };
     Some(d.help(state))
 }

@@ -47,6 +47,9 @@ pub struct Checked {
     pub rules: Vec<CheckedRule>,
     /// The expectations that checked without error, in source order.
     pub expects: Vec<CheckedExpect>,
+    /// The prover's verdict on each expectation, in their order; empty when
+    /// they were not judged: the file has errors, or no rules.
+    pub verdicts: Vec<verify::Verdict>,
     /// Every diagnostic, sorted by position.
     pub diagnostics: Vec<Diagnostic>,
 }
@@ -235,6 +238,7 @@ fn check_with(file: &ast::File, resolve: Resolver, unparsed: Unparsed) -> Checke
                 vocab,
                 rules: Vec::new(),
                 expects: Vec::new(),
+                verdicts: Vec::new(),
                 diagnostics: diags,
             };
         }
@@ -273,10 +277,12 @@ fn check_with(file: &ast::File, resolve: Resolver, unparsed: Unparsed) -> Checke
             .map(|d| with_deletion(d, file)),
     );
     // Expectations judge the rules as a whole: not while some are broken.
+    let mut verdicts = Vec::new();
     if !diags.iter().any(Diagnostic::is_error) && !rules.is_empty() {
         for e in &expects {
             let verdict = verify::verify(&rules, e, &vocab, verify::DEFAULT_BUDGET);
-            diags.extend(expect::diagnostic(&rules, e, &vocab, &verdict, true));
+            diags.extend(expect::diagnostic(&rules, e, &vocab, &verdict, None));
+            verdicts.push(verdict);
         }
     }
     tidy(&mut diags);
@@ -284,6 +290,7 @@ fn check_with(file: &ast::File, resolve: Resolver, unparsed: Unparsed) -> Checke
         vocab,
         rules,
         expects,
+        verdicts,
         diagnostics: diags,
     }
 }

@@ -1,7 +1,11 @@
-//! `srmc check FILE...`: parse and type-check rule and vocabulary files, and
-//! report every problem; `srmc check --explain CODE` says what a code means.
+//! `srmc check FILE...`: parse and type-check rule and vocabulary files,
+//! prove their expectations, and report every problem; `srmc check
+//! --explain CODE` says what a code means.
+
+mod expect;
 
 use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::ValueEnum;
@@ -11,8 +15,8 @@ use srm_compiler::render;
 
 use crate::load::{self, LoadError, Source};
 
-/// Check rule and vocabulary files: syntax, names, types, ranges, and
-/// warnings about rules that can never fire.
+/// Check rule and vocabulary files: syntax, names, types, ranges, warnings
+/// about rules that can never fire, and whether their expectations hold.
 #[derive(clap::Args)]
 pub struct Args {
     /// The files to check; `-` reads standard input.
@@ -36,6 +40,18 @@ pub struct Args {
     /// Print what a diagnostic code (such as E301) means and how to fix it.
     #[arg(long, value_name = "CODE")]
     explain: Option<String>,
+
+    /// Prove the expectations (`EXPECT`) of this file on the rules of each
+    /// file checked, besides their own: an evolved rulebase against the
+    /// requirements kept apart from it.
+    #[arg(long, value_name = "SPEC.srm")]
+    expect: Option<String>,
+
+    /// Write each state where an expectation fails into this folder, as a
+    /// state file for `srmc explain` (`RULES.NAME.toml`; those an earlier
+    /// run left for these rule files are removed first).
+    #[arg(long, value_name = "DIR")]
+    counterexamples: Option<PathBuf>,
 }
 
 /// How diagnostics are reported.
@@ -83,11 +99,17 @@ pub struct Tally {
 }
 
 impl Tally {
+    /// Counts the diagnostics of one more file.
     fn add(&mut self, diags: &[Diagnostic]) {
+        self.count(diags);
+        self.files += 1;
+    }
+
+    /// Counts diagnostics.
+    fn count(&mut self, diags: &[Diagnostic]) {
         let errors = diags.iter().filter(|d| d.is_error()).count();
         self.errors += errors;
         self.warnings += diags.len() - errors;
-        self.files += 1;
     }
 }
 
@@ -147,12 +169,56 @@ pub fn run(args: Args) -> ExitCode {
     }
     let color = args.format == Format::Text && args.color.enabled();
     let mut tally = Tally::default();
-    for arg in &args.files {
-        match load::read(arg) {
+    let spec = match &args.expect {
+        None => None,
+        Some(path) => match load::read(path) {
             Ok(source) => {
                 let (_, checked) = source.check();
                 report(&checked.diagnostics, &source, args.format, color);
                 tally.add(&checked.diagnostics);
+                if checked.expects.is_empty() && !checked.has_errors() {
+                    eprintln!("error: {path} has no EXPECT to prove (--expect)");
+                    return ExitCode::from(2);
+                }
+                Some(expect::Spec { source, checked })
+            }
+            Err(LoadError::NotUtf8 { source, diagnostic }) => {
+                report(&[diagnostic], &source, args.format, color);
+                return ExitCode::from(1);
+            }
+            Err(e @ LoadError::Io { .. }) => {
+                report_unreadable(&e, args.format);
+                return ExitCode::from(2);
+            }
+        },
+    };
+    if spec.as_ref().is_some_and(|s| s.checked.has_errors()) {
+        if args.format == Format::Text {
+            eprintln!("{tally}; the files were not checked against it");
+        }
+        return ExitCode::from(1);
+    }
+    let mut states = Vec::new();
+    let mut read = Vec::new();
+    for arg in &args.files {
+        match load::read(arg) {
+            Ok(source) => {
+                let (file, checked) = source.check();
+                report(&checked.diagnostics, &source, args.format, color);
+                tally.add(&checked.diagnostics);
+                let dir = args.counterexamples.as_deref();
+                if let Some(dir) = dir {
+                    states.extend(expect::own_states(dir, &source, &checked));
+                }
+                if let Some(spec) = spec.as_ref().filter(|_| !checked.has_errors()) {
+                    let judged = expect::judge(spec, &source, &file, &checked, dir);
+                    report(&judged.on_file, &source, args.format, color);
+                    report(&judged.on_spec, &spec.source, args.format, color);
+                    tally.count(&judged.on_file);
+                    tally.count(&judged.on_spec);
+                    states.extend(judged.states);
+                }
+                read.push(arg.as_str());
             }
             Err(LoadError::NotUtf8 { source, diagnostic }) => {
                 let diags = [diagnostic];
@@ -167,6 +233,11 @@ pub fn run(args: Args) -> ExitCode {
     }
     if args.format == Format::Text {
         eprintln!("{tally}");
+    }
+    if let Some(dir) = &args.counterexamples
+        && let Err(code) = expect::write(dir, &read, &states)
+    {
+        return code;
     }
     if tally.unread > 0 {
         ExitCode::from(2)

@@ -1,0 +1,158 @@
+//! Expectations through `srmc check`: a file's own `EXPECT`s, `--expect`
+//! with another file's, `--counterexamples` state files that `srmc
+//! explain` reads and that agree with what it says fires, and the errors
+//! of a spec of another vocabulary or without expectations.
+
+use crate::util::{code, srmc, stderr, stdout, temp_dir};
+
+/// Two rules: avoid what is close, else approach a target, even one
+/// beside a robot.
+const RULES: &str = "RULE Avoid (strength = 0.9)
+IF    EXIST ( Range < 0.8 AND
+              Identity = {Robot, Obstacle} )
+THEN  Action = AvoidObstacle (Speed = 0, Turn_rate = 30)
+
+RULE Seek (strength = 0.5)
+IF    Target_in_gripper = false AND
+EXIST ( Identity = Target )
+THEN  Action = ApproachTarget (Speed = 0.6)
+";
+
+/// Holds for [`RULES`]: the stronger rule avoids whatever is within 0.5 m.
+const HOLDS: &str = "EXPECT ClearAhead
+IF    EXIST ( Range < 0.5 AND
+              Identity = Obstacle )
+THEN  Action = AvoidObstacle
+";
+
+/// Fails for [`RULES`]: a robot at 1 m does not stop `Seek`.
+const FAILS: &str = "EXPECT KeepAway
+IF    EXIST ( Range < 1.5 AND
+              Identity = Robot )
+THEN  NOT Action = ApproachTarget
+";
+
+fn path(p: &std::path::Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn a_files_own_expectations_are_proved_or_refuted() {
+    let dir = temp_dir("expect_own");
+    let ok = dir.join("ok.srm");
+    std::fs::write(&ok, format!("{RULES}\n{HOLDS}")).unwrap();
+    let o = srmc(&["check", path(&ok)], None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+
+    let bad = dir.join("bad.srm");
+    std::fs::write(&bad, format!("{RULES}\n{HOLDS}\n{FAILS}")).unwrap();
+    let o = srmc(&["check", "--color", "never", path(&bad)], None);
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    assert!(
+        err.contains("[E501] Error: expectation `KeepAway` fails: in a state its condition covers, rule `Seek` may fire"),
+        "{err}"
+    );
+    assert!(
+        err.contains("`Seek` does ApproachTarget (Speed = 0.6) there"),
+        "{err}"
+    );
+    assert!(!err.contains("ClearAhead"), "{err}");
+    assert!(err.ends_with("1 error, 0 warnings in 1 file\n"), "{err}");
+
+    let o = srmc(&["check", "--format", "json", path(&bad)], None);
+    let line: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+    assert_eq!(line["code"], "E501");
+}
+
+#[test]
+fn counterexamples_are_state_files_explain_agrees_with() {
+    let dir = temp_dir("expect_states");
+    let rules = dir.join("rules.srm");
+    let spec = dir.join("spec.srm");
+    let states = dir.join("states");
+    std::fs::write(&rules, RULES).unwrap();
+    std::fs::write(&spec, format!("{HOLDS}\n{FAILS}")).unwrap();
+    let args = [
+        "check",
+        "--color",
+        "never",
+        "--expect",
+        path(&spec),
+        path(&rules),
+        "--counterexamples",
+        path(&states),
+    ];
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("expectation `KeepAway` for `") && err.contains("rule `Seek` may fire"),
+        "{err}"
+    );
+    assert!(
+        err.contains("spec.srm:"),
+        "the failure points into the spec: {err}"
+    );
+    let names: Vec<String> = std::fs::read_dir(&states)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["rules.KeepAway.toml"]);
+
+    let state = states.join("rules.KeepAway.toml");
+    let o = srmc(&["explain", path(&rules), "--state", path(&state)], None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("fires: Seek"), "{out}");
+    let text = std::fs::read_to_string(&state).unwrap();
+    assert!(text.contains("Identity = \"Robot\""), "{text}");
+
+    // Fixed rules leave no counterexample behind; other files stay.
+    std::fs::write(states.join("notes.txt"), "mine").unwrap();
+    let fixed = RULES.replace(
+        "EXIST ( Identity = Target )",
+        "EXIST ( Identity = Target ) AND\nNOT EXIST ( Range < 1.5 AND Identity = Robot )",
+    );
+    std::fs::write(&rules, fixed).unwrap();
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let mut names: Vec<String> = std::fs::read_dir(&states)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["notes.txt"]);
+}
+
+#[test]
+fn a_spec_must_share_the_vocabulary_and_have_expectations() {
+    let dir = temp_dir("expect_bad_spec");
+    let rules = dir.join("rules.srm");
+    std::fs::write(&rules, RULES).unwrap();
+    let other = dir.join("other.srm");
+    std::fs::write(
+        &other,
+        format!("PLATFORM Other\nSENSOR Stall : bool\nACTION AvoidObstacle\n\nEXPECT Stuck\nIF    Stall = true\nTHEN  Action = AvoidObstacle\n"),
+    )
+    .unwrap();
+    let o = srmc(
+        &[
+            "check",
+            "--color",
+            "never",
+            "--expect",
+            path(&other),
+            path(&rules),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("[E503]"), "{}", stderr(&o));
+
+    let empty = dir.join("empty.srm");
+    std::fs::write(&empty, RULES).unwrap();
+    let o = srmc(&["check", "--expect", path(&empty), path(&rules)], None);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("has no EXPECT"), "{}", stderr(&o));
+}
