@@ -133,7 +133,8 @@ fn a_spec_must_share_the_vocabulary_and_have_expectations() {
     let other = dir.join("other.srm");
     std::fs::write(
         &other,
-        format!("PLATFORM Other\nSENSOR Stall : bool\nACTION AvoidObstacle\n\nEXPECT Stuck\nIF    Stall = true\nTHEN  Action = AvoidObstacle\n"),
+        "PLATFORM Other\nSENSOR Stall : bool\nACTION AvoidObstacle\n\n\
+         EXPECT Stuck\nIF    Stall = true\nTHEN  Action = AvoidObstacle\n",
     )
     .unwrap();
     let o = srmc(
