@@ -12,14 +12,18 @@
 //! the original leads the robots into (its agreement), so that all kept
 //! removals together change at most that share of the decisions. A removal whose rule
 //! no longer checks (an `ApproachTarget` rule losing the group that finds
-//! its target) is not tried. Passes repeat until one keeps nothing.
+//! its target) is not tried, nor is one after which an expectation given
+//! no longer holds (proved over every state, `srm_compiler::verify`): the
+//! pruning keeps what they ask for. Passes repeat until one keeps nothing.
 //!
 //! Scoring is the caller's (simulated episodes, in `srmc prune`), as is
 //! keeping a record of the scores to resume from.
 
 use srm_compiler::ast::{Conjunct, File, Item, Rule};
 use srm_compiler::check::check_rule;
+use srm_compiler::cond::CheckedExpect;
 use srm_compiler::print::print_condition;
+use srm_compiler::verify::{self, Verdict};
 use srm_compiler::vocab::Vocabulary;
 
 /// How much a pruning may lose, and how long it goes on.
@@ -71,10 +75,7 @@ pub struct Step {
 impl Step {
     /// "rule X", "`Stall = false` of X", "`Range < 1` in `EXIST (...)` of X".
     pub fn describe(&self) -> String {
-        match &self.removed {
-            None => format!("rule {}", self.rule),
-            Some(what) => format!("{what} of {}", self.rule),
-        }
+        describe(&self.rule, &self.removed)
     }
 }
 
@@ -87,6 +88,15 @@ pub struct Progress {
     pub of: usize,
 }
 
+/// A removal not tried because an expectation would no longer hold.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Refusal {
+    /// The removal, as [`Step::describe`] puts it.
+    pub removal: String,
+    /// The first expectation it would break (fail, or leave unproved).
+    pub expectation: String,
+}
+
 /// The result of a pruning.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pruned {
@@ -94,6 +104,8 @@ pub struct Pruned {
     pub file: File,
     /// Every removal tried, in order.
     pub steps: Vec<Step>,
+    /// The removals the expectations kept out, each once, in order.
+    pub refused: Vec<Refusal>,
     /// Passes made.
     pub passes: usize,
 }
@@ -132,13 +144,15 @@ pub trait Scorer {
 
 /// Prunes the rules of `file` (checked against `vocab`), whose score is
 /// `baseline` and whose rules fired `fired[i]` times (rule items in file
-/// order) when it was scored; `scorer` scores the candidates, and its error
-/// stops the pruning.
+/// order) when it was scored, keeping every expectation of `expects` (which
+/// the file's rules meet) holding; `scorer` scores the candidates, and its
+/// error stops the pruning.
 pub fn prune<S: Scorer + ?Sized>(
     file: File,
     vocab: &Vocabulary,
     baseline: f64,
     fired: &[u64],
+    expects: &[CheckedExpect],
     options: Options,
     scorer: &mut S,
 ) -> Result<Pruned, S::Error> {
@@ -149,6 +163,8 @@ pub fn prune<S: Scorer + ?Sized>(
     order.sort();
     let mut pruner = Pruner {
         vocab,
+        expects,
+        refused: Vec::new(),
         threshold: baseline - options.tolerance,
         min_agreement: options.agreement,
         scorer,
@@ -179,12 +195,16 @@ pub fn prune<S: Scorer + ?Sized>(
         passes: pruner.at.pass,
         file: pruner.file,
         steps: pruner.steps,
+        refused: pruner.refused,
     })
 }
 
 /// A pruning under way.
 struct Pruner<'a, S: ?Sized> {
     vocab: &'a Vocabulary,
+    /// What every kept removal must leave holding.
+    expects: &'a [CheckedExpect],
+    refused: Vec<Refusal>,
     /// The least score a kept removal has.
     threshold: f64,
     /// The least agreement a kept removal has, if any.
@@ -230,6 +250,16 @@ impl<S: Scorer + ?Sized> Pruner<'_, S> {
         let Some((candidate, removed)) = remove(&self.file, name, removal, self.vocab) else {
             return Ok(false);
         };
+        if let Some(e) = self.broken(&candidate) {
+            let removal = Refusal {
+                removal: describe(name, &removed),
+                expectation: e.name.clone(),
+            };
+            if !self.refused.contains(&removal) {
+                self.refused.push(removal);
+            }
+            return Ok(false);
+        }
         let mut step = Step {
             pass: self.at.pass,
             rule: name.to_string(),
@@ -259,6 +289,30 @@ impl<S: Scorer + ?Sized> Pruner<'_, S> {
         self.scorer.stepped(&step)?;
         self.steps.push(step);
         Ok(kept)
+    }
+}
+
+impl<S: ?Sized> Pruner<'_, S> {
+    /// The first expectation that does not hold (or is not proved) for the
+    /// rules of `candidate`, whose rules all check.
+    fn broken(&self, candidate: &File) -> Option<&CheckedExpect> {
+        if self.expects.is_empty() {
+            return None;
+        }
+        let rules: Vec<_> = rules(candidate)
+            .filter_map(|r| check_rule(r, self.vocab).ok())
+            .collect();
+        self.expects.iter().find(|e| {
+            verify::verify(&rules, e, self.vocab, verify::DEFAULT_BUDGET) != Verdict::Holds
+        })
+    }
+}
+
+/// "rule X", or "`what` of X": a removal of rule `rule` in words.
+fn describe(rule: &str, removed: &Option<String>) -> String {
+    match removed {
+        None => format!("rule {rule}"),
+        Some(what) => format!("{what} of {rule}"),
     }
 }
 
@@ -449,6 +503,7 @@ THEN  Action = MoveStraight (Speed = 0.7)
         agreement: &dyn Fn(&File) -> f64,
     ) -> (Pruned, Vec<Progress>) {
         let file = parsed(src);
+        let (_, checked) = check_source(src, &|p| Err(format!("no {p}")));
         let baseline = score(&file);
         let mut by = By {
             early: false,
@@ -462,6 +517,7 @@ THEN  Action = MoveStraight (Speed = 0.7)
             &standard_vocabulary(),
             baseline,
             fired,
+            &checked.expects,
             options,
             &mut by,
         )
@@ -522,6 +578,35 @@ THEN  Action = MoveStraight (Speed = 0.7)
             let holds = find(f, name).is_some_and(|r| print_condition(&r.condition).contains(test));
             holds as u8 as f64
         }
+    }
+
+    #[test]
+    fn what_an_expectation_asks_for_stays() {
+        let expect = "
+EXPECT GoForTargets
+IF    Target_in_gripper = false AND Stall = true AND
+EXIST ( Range < 3 AND Bearing = [-30, 30] AND Identity = Target )
+THEN  Action = ApproachTarget
+";
+        let src = format!("{RULES}{expect}");
+        let (pruned, _) = run(&src, &[], EXACT, &needs("Keep", "Stall = false"));
+        // Asked before the score: Keep without `Stall = false` would turn
+        // where Go is expected.
+        let refused = ["`Stall = false` of Keep", "rule Go"].map(|removal| Refusal {
+            removal: removal.into(),
+            expectation: "GoForTargets".into(),
+        });
+        assert_eq!(pruned.refused, refused);
+        let text = print_file(&pruned.file);
+        assert!(
+            text.contains("RULE Go (strength = 0.8)\nIF    EXIST ( Identity = Target )\nTHEN  Action = ApproachTarget"),
+            "{text}"
+        );
+        assert!(
+            text.contains("EXPECT GoForTargets"),
+            "the file keeps it: {text}"
+        );
+        assert!(!text.contains("Wander"), "{text}");
     }
 
     #[test]
@@ -731,10 +816,10 @@ THEN  Action = MoveStraight (Speed = 0.7)
             let baseline = score(&file);
             let options = Options { tolerance, max_passes: 3, agreement: agreeing };
             let mut by = By { early: false, score: &score, agreement: &agreement, seen: Vec::new(), stepped: Vec::new() };
-            let pruned = prune(file.clone(), &vocab, baseline, &[], options, &mut by).unwrap();
+            let pruned = prune(file.clone(), &vocab, baseline, &[], &[], options, &mut by).unwrap();
             // A scorer that stops early prunes alike.
             let mut early = By { early: true, score: &score, agreement: &agreement, seen: Vec::new(), stepped: Vec::new() };
-            let alike = prune(file.clone(), &vocab, baseline, &[], options, &mut early).unwrap();
+            let alike = prune(file.clone(), &vocab, baseline, &[], &[], options, &mut early).unwrap();
             prop_assert_eq!(print_file(&alike.file), print_file(&pruned.file));
             prop_assert_eq!(alike.steps.len(), pruned.steps.len());
             let text = print_file(&pruned.file);

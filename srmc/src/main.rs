@@ -22,6 +22,7 @@ mod rule_file;
 #[cfg(test)]
 #[path = "../../compiler/benches/support/rulegen.rs"]
 mod rulegen;
+mod spec;
 mod state;
 mod words;
 mod world_files;

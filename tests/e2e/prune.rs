@@ -384,3 +384,40 @@ fn a_learning_configuration_names_what_to_prune_on() {
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("E802"), "{}", stderr(&o));
 }
+
+#[test]
+fn expectations_keep_what_they_ask_for() {
+    let dir = temp_dir("prune_expect");
+    let apriori = root().join("stdlib/apriori.srm");
+    let spec = root().join("examples/requirements.srm");
+    let (apriori, spec) = (apriori.to_str().unwrap(), spec.to_str().unwrap());
+    // Any removal scores well enough: only the expectations keep rules.
+    let loose = ["--tolerance", "1"];
+    let free = dir.join("free.srm");
+    let o = prune(apriori, &free, &loose);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let o = srmc(&["check", "--expect", spec, free.to_str().unwrap()], None);
+    assert_eq!(
+        code(&o),
+        1,
+        "pruned freely, the rules lose what is expected"
+    );
+
+    let kept = dir.join("kept.srm");
+    let o = prune(apriori, &kept, &[&loose[..], &["--expect", spec]].concat());
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("// Proved to hold still: 3 expectations; not tried, for them: rule ConsumeInGripper (ConsumeWhatIsHeld)"),
+        "{}",
+        stdout(&o)
+    );
+    let o = srmc(&["check", "--expect", spec, kept.to_str().unwrap()], None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+
+    // Rules that do not meet them to begin with are not pruned.
+    let go = go_rules(&dir);
+    let o = prune(&go, &dir.join("go_pruned.srm"), &["--expect", spec]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("[E501]"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("must meet the expectations before they are pruned"));
+}

@@ -7,18 +7,13 @@
 use std::path::{Path, PathBuf};
 
 use srm_compiler::ast::File;
-use srm_compiler::check::{Checked, expect};
-use srm_compiler::codes::Code;
+use srm_compiler::check::Checked;
+use srm_compiler::cond::CheckedExpect;
 use srm_compiler::diag::Diagnostic;
-use srm_compiler::verify::{self, Verdict};
+use srm_compiler::verify::Verdict;
 
 use crate::load::Source;
-
-/// The file whose expectations every checked file must meet.
-pub struct Spec {
-    pub source: Source,
-    pub checked: Checked,
-}
+use crate::spec::Spec;
 
 /// What the spec's expectations make of one file's rules.
 #[derive(Default)]
@@ -42,28 +37,18 @@ pub fn judge(
     dir: Option<&Path>,
 ) -> Judged {
     let mut out = Judged::default();
-    let vocab = &checked.vocab;
-    if spec.checked.vocab.hash() != vocab.hash() {
-        let at = file.items.first().map_or(0..0, |i| i.span());
-        out.on_file.push(
-            Diagnostic::new(
-                Code::ExpectVocabulary,
-                format!(
-                    "the expectations of `{}` are of vocabulary `{}`, these rules of `{}`",
-                    spec.source.name, spec.checked.vocab.platform, vocab.platform
-                ),
-            )
-            .primary(at, "these rules are checked against another vocabulary")
-            .help("give the rules and the expectations the same `USE`"),
-        );
+    if let Some(d) = spec.other_vocabulary(file, checked) {
+        out.on_file.push(d);
         return out;
     }
-    for e in &spec.checked.expects {
-        let verdict = verify::verify(&checked.rules, e, vocab, verify::DEFAULT_BUDGET);
-        let name = Some(source.name.as_str());
-        out.on_spec
-            .extend(expect::diagnostic(&checked.rules, e, vocab, &verdict, name));
-        let of = &spec.source.name;
+    let of = &spec.source.name;
+    for (e, (verdict, d)) in spec
+        .checked
+        .expects
+        .iter()
+        .zip(spec.judge(checked, &source.name))
+    {
+        out.on_spec.extend(d);
         out.states
             .extend(dir.and_then(|d| state_file(d, source, of, checked, e, &verdict)));
     }
@@ -88,7 +73,7 @@ fn state_file(
     source: &Source,
     of: &str,
     checked: &Checked,
-    e: &srm_compiler::cond::CheckedExpect,
+    e: &CheckedExpect,
     verdict: &Verdict,
 ) -> Option<(PathBuf, String)> {
     let Verdict::Fails(cx) = verdict else {

@@ -14,6 +14,7 @@ use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
 
 use crate::load::{self, LoadError, Source};
+use crate::spec::Spec;
 
 /// Check rule and vocabulary files: syntax, names, types, ranges, warnings
 /// about rules that can never fire, and whether their expectations hold.
@@ -180,7 +181,7 @@ pub fn run(args: Args) -> ExitCode {
                     eprintln!("error: {path} has no EXPECT to prove (--expect)");
                     return ExitCode::from(2);
                 }
-                Some(expect::Spec { source, checked })
+                Some(Spec { source, checked })
             }
             Err(LoadError::NotUtf8 { source, diagnostic }) => {
                 report(&[diagnostic], &source, args.format, color);

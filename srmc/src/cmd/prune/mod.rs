@@ -3,7 +3,9 @@
 //! episodes stays within a tolerance (`srm_learn::prune`) and, with
 //! `--agreement`, while it decides as the original in a share of the
 //! original's robot-steps; then the pruned and the original rules are
-//! compared on episodes that chose nothing. With
+//! compared on episodes that chose nothing. The rule file's expectations,
+//! and those of `--expect SPEC.srm`, keep holding: a removal that would
+//! break one is not tried. With
 //! `-o`, a journal of every removal tried lets `--resume` continue an
 //! interrupted pruning (`journal.rs`).
 
@@ -15,6 +17,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use srm_compiler::ast::{File, Item, UseDecl, UseTarget};
+use srm_compiler::check::Checked;
+use srm_compiler::cond::CheckedExpect;
+use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
 use srm_learn::assess::Summary;
 use srm_learn::evaluate::Evaluate;
@@ -31,9 +36,11 @@ use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
 use crate::fsutil::relative_to_file;
 use crate::learning::{self, Failure, io};
+use crate::load::Source;
 use crate::noise_args::NoiseArgs;
 use crate::number_arg::between;
 use crate::program_file::simulated;
+use crate::spec::Spec;
 use crate::world_files;
 
 /// Remove the rules and tests a rulebase does as well without, and print
@@ -66,6 +73,11 @@ pub struct Args {
     /// earlier when one removes nothing.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u16).range(1..=20))]
     passes: u16,
+    /// Keep the expectations (`EXPECT`) of this file holding, as the rule
+    /// file's own are: a removal after which one would fail is not tried.
+    /// The rules must meet them to begin with.
+    #[arg(long, value_name = "SPEC.srm")]
+    expect: Option<String>,
     #[command(flatten)]
     noise: NoiseArgs,
     /// Score on the setups, scenarios and noise of this learning
@@ -111,6 +123,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
     let (source, checked) = checked_rules(&args.file, args.color).map_err(Failure::Reported)?;
     let program = simulated(&source, &checked, args.color).map_err(Failure::Reported)?;
     let (mut file, _) = source.check();
+    let (expects, spec_text) = expectations(args, &source, &file, &checked)?;
     if let Some(output) = &args.output {
         use_from(&mut file, Path::new(&args.file), output);
     }
@@ -130,7 +143,12 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         vocab: &vocab,
         seeds: (1..=args.seeds).collect(),
     };
-    let key = inputs_key(args, &source.text, &eval, &scoring.noise);
+    let key = inputs_key(
+        args,
+        &(source.text.clone() + &spec_text),
+        &eval,
+        &scoring.noise,
+    );
     let journal_path = args.output.as_ref().map(|o| o.with_extension("prune.csv"));
     let recorded = match &journal_path {
         Some(path) => earlier(args, path, key)?,
@@ -169,6 +187,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         &vocab,
         baseline,
         &usage.fired,
+        &expects,
         options,
         &mut scorer,
     )?;
@@ -197,6 +216,7 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         check: &check,
         agreement,
         per: held_out.seeds.len(),
+        expects: expects.len(),
     };
     let text = report.text();
     if let (Some(out), Some(journal)) = (&args.output, &journal_path) {
@@ -206,6 +226,53 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
     }
     print!("{text}");
     Ok(())
+}
+
+/// The expectations a pruning keeps: the rule file's own (which its
+/// rules meet, or it would not have checked) and those of `--expect`, which
+/// they must meet too; with the spec's text, which the journal's key takes.
+fn expectations(
+    args: &Args,
+    source: &Source,
+    file: &File,
+    checked: &Checked,
+) -> Result<(Vec<CheckedExpect>, String), Failure> {
+    let mut all = checked.expects.clone();
+    let Some(path) = &args.expect else {
+        return Ok((all, String::new()));
+    };
+    let (spec_source, spec_checked) = checked_rules(path, args.color).map_err(Failure::Reported)?;
+    if spec_checked.expects.is_empty() {
+        return Err(Failure::Input(format!(
+            "{path} has no EXPECT to keep (--expect)"
+        )));
+    }
+    let spec = Spec {
+        source: spec_source,
+        checked: spec_checked,
+    };
+    let color = args.color.enabled();
+    if let Some(d) = spec.other_vocabulary(file, checked) {
+        return Err(Failure::Report(render::to_text(
+            &[d],
+            &source.name,
+            &source.text,
+            color,
+        )));
+    }
+    let failing: Vec<Diagnostic> = spec
+        .judge(checked, &source.name)
+        .into_iter()
+        .filter_map(|(_, d)| d)
+        .collect();
+    if !failing.is_empty() {
+        let text = render::to_text(&failing, &spec.source.name, &spec.source.text, color);
+        return Err(Failure::Report(
+            text + "error: the rules must meet the expectations before they are pruned\n",
+        ));
+    }
+    all.extend(spec.checked.expects);
+    Ok((all, spec.source.text))
 }
 
 /// What a pruning scores on, from `--setup` and `--noise` or from a

@@ -62,6 +62,8 @@ pub struct Report<'a> {
     pub agreement: [f64; 2],
     /// Seeds per scenario there.
     pub per: usize,
+    /// How many expectations the pruning kept holding.
+    pub expects: usize,
 }
 
 impl Report<'_> {
@@ -112,6 +114,22 @@ impl Report<'_> {
         );
         if !gone.is_empty() {
             header.push(format!("Rules removed: {}.", gone.join(", ")));
+        }
+        if self.expects > 0 {
+            let refused: Vec<String> = self
+                .pruned
+                .refused
+                .iter()
+                .map(|r| format!("{} ({})", r.removal, r.expectation))
+                .collect();
+            let refused = match refused.is_empty() {
+                true => String::new(),
+                false => format!("; not tried, for them: {}", refused.join(", ")),
+            };
+            header.push(format!(
+                "Proved to hold still: {}{refused}.",
+                words::count(self.expects, "expectation")
+            ));
         }
         // The ordinal of each item that is a rule.
         let ordinals: Vec<Option<usize>> = self
