@@ -1,7 +1,8 @@
-//! What may be typed at the cursor, from the tokens of the rule before it:
-//! sensors in a condition, track attributes inside `EXIST ( ... )`, the
-//! values of the feature just tested, actions after `Action =`, the
-//! parameters of the action being called, and keywords between items.
+//! What may be typed at the cursor, from the tokens of the rule or
+//! expectation before it: sensors in a condition, track attributes inside
+//! `EXIST ( ... )`, the values of the feature just tested, actions after
+//! `Action =` (and in an expectation's set of them), the parameters of the
+//! action being called, and keywords between items.
 
 use lsp_types::{CompletionItem, CompletionItemKind};
 use srm_compiler::check::describe;
@@ -68,7 +69,9 @@ pub fn at(text: &str, vocab: &Vocabulary, offset: usize) -> Vec<CompletionItem> 
         Context::AfterCondition => keywords(&["AND", "THEN"]).collect(),
         Context::RuleBody => keywords(&["IF", "THEN"]).collect(),
         Context::Items => std::iter::once(new_rule())
-            .chain(keywords(&["RULE", "USE", "SENSOR", "TRACK", "ACTION"]))
+            .chain(keywords(&[
+                "RULE", "EXPECT", "USE", "SENSOR", "TRACK", "ACTION",
+            ]))
             .collect(),
         Context::Nothing => vec![],
     }
@@ -94,12 +97,15 @@ fn context<'t>(item: &[lex::Token], word: &impl Fn(&lex::Token) -> &'t str) -> C
     let Some(first) = item.first() else {
         return Context::Items;
     };
-    if first.tok != Tok::Rule {
+    let expect = first.tok == Tok::Expect;
+    if first.tok != Tok::Rule && !expect {
         return Context::Nothing;
     }
     let then = item.iter().position(|t| t.tok == Tok::Then);
-    if let Some(then) = then {
-        return action_context(&item[then + 1..], word);
+    match then {
+        Some(then) if expect => return expected_actions(&item[then + 1..]),
+        Some(then) => return action_context(&item[then + 1..], word),
+        None => {}
     }
     // In the condition: which EXIST groups are open, what came last.
     let mut exists = Vec::new(); // per open paren: whether it opened an EXIST
@@ -115,7 +121,11 @@ fn context<'t>(item: &[lex::Token], word: &impl Fn(&lex::Token) -> &'t str) -> C
         }
     }
     if !seen_if {
-        let head_done = item.last().is_some_and(|t| t.tok == Tok::RParen);
+        // `RULE Name (strength = s)`, or `EXPECT Name`.
+        let head_done = match expect {
+            true => item.len() == 2,
+            false => item.last().is_some_and(|t| t.tok == Tok::RParen),
+        };
         return if head_done {
             Context::RuleBody
         } else {
@@ -180,6 +190,26 @@ fn action_context<'t>(after: &[lex::Token], word: &impl Fn(&lex::Token) -> &'t s
                 given,
             }
         }
+        _ => Context::Nothing,
+    }
+}
+
+/// The context after an expectation's `THEN`: `[NOT] Action =`, an action
+/// or a set of them.
+fn expected_actions(after: &[lex::Token]) -> Context {
+    let after = match after.first() {
+        Some(t) if t.tok == Tok::Not => &after[1..],
+        _ => after,
+    };
+    match after {
+        [a, eq] if a.tok == Tok::Ident && eq.tok == Tok::Eq => Context::Actions,
+        [_, _, open, .., last] if open.tok == Tok::LBrace => match last.tok {
+            Tok::LBrace | Tok::Comma => Context::Actions,
+            Tok::RBrace => Context::Items,
+            _ => Context::Nothing,
+        },
+        [_, _, open] if open.tok == Tok::LBrace => Context::Actions,
+        [_, _, name] if name.tok == Tok::Ident => Context::Items,
         _ => Context::Nothing,
     }
 }
@@ -313,5 +343,19 @@ mod tests {
         assert!(checked.diagnostics.is_empty(), "{:?}", checked.diagnostics);
         assert_eq!(srm_compiler::format_source(&rule).unwrap(), rule);
         assert!(labels(&format!("{head}Range < |")).is_empty());
+    }
+
+    #[test]
+    fn expectations_offer_what_rules_do_and_actions_in_sets() {
+        assert_eq!(labels("EXPECT E\n|"), ["IF", "THEN"]);
+        assert_eq!(labels("EXPECT E IF |")[0], "Stall");
+        assert_eq!(labels("EXPECT E IF EXIST ( |")[0], "Range");
+        let actions = labels("RULE R (strength = 0.5) IF Stall = true THEN Action = |");
+        assert_eq!(actions.len(), 7);
+        assert_eq!(labels("EXPECT E IF Stall = true THEN Action = |"), actions);
+        assert_eq!(labels("EXPECT E THEN NOT Action = {|"), actions);
+        assert_eq!(labels("EXPECT E THEN NOT Action = {TurnLeft, |"), actions);
+        assert_eq!(labels("EXPECT E THEN Action = TurnLeft\n|")[2], "EXPECT");
+        assert_eq!(labels("EXPECT E THEN Action = {TurnLeft}\n|")[1], "RULE");
     }
 }
