@@ -169,7 +169,8 @@ codes! {
     /// Two rules with the same name.
     DuplicateRule = "E207", Error, "duplicate rule name",
         "Rule names identify rules in reports, traces and evolved rulebases, so each name is \
-         used once per file. Rename one of the two rules.";
+         used once per file; so are the names of expectations, which name their failures and \
+         counterexample files. Rename one of the two.";
     /// A declared parameter that the rule does not give.
     MissingParam = "E208", Error, "missing action parameter",
         "A rule gives every declared parameter of its action exactly once: \

@@ -265,7 +265,9 @@ fn check_with(file: &ast::File, resolve: Resolver, unparsed: Unparsed) -> Checke
             Item::Expect(e) => {
                 let (checked, more) = rule::check_expect(e, &scope);
                 diags.extend(more);
-                expects.extend(checked);
+                if !duplicates.iter().any(|(at, _)| *at == i) {
+                    expects.extend(checked);
+                }
             }
             _ => {}
         }
@@ -305,25 +307,30 @@ pub(crate) fn tidy(diags: &mut [Diagnostic]) {
     diag::sort(diags);
 }
 
-/// E207 for each rule whose name an earlier rule has, with the item index.
+/// E207 for each rule whose name an earlier rule has, and each
+/// expectation whose name an earlier expectation has, with the item index.
 fn duplicate_rule_names(file: &ast::File) -> Vec<(usize, Diagnostic)> {
-    let mut first: HashMap<&str, &ast::Ident> = HashMap::new();
+    let mut first: HashMap<(&str, &str), &ast::Ident> = HashMap::new();
     let mut out = Vec::new();
     for (i, item) in file.items.iter().enumerate() {
-        let Item::Rule(r) = item else { continue };
-        match first.get(r.name.name.as_str()) {
+        let (name, what) = match item {
+            Item::Rule(r) => (&r.name, "rule"),
+            Item::Expect(e) => (&e.name, "expectation"),
+            _ => continue,
+        };
+        match first.get(&(what, name.name.as_str())) {
             Some(f) => out.push((
                 i,
                 Diagnostic::new(
                     Code::DuplicateRule,
-                    format!("two rules are called `{}`", r.name.name),
+                    format!("two {what}s are called `{}`", name.name),
                 )
-                .primary(r.name.span.clone(), "the name is used again here")
+                .primary(name.span.clone(), "the name is used again here")
                 .secondary(f.span.clone(), "first used here")
-                .help("rename one of the two rules"),
+                .help(format!("rename one of the two {what}s")),
             )),
             None => {
-                first.insert(&r.name.name, &r.name);
+                first.insert((what, &name.name), name);
             }
         }
     }
@@ -585,6 +592,7 @@ mod tests {
     /// Words that make `.srm`-like text.
     const WORDS: &[&str] = &[
         "RULE",
+        "EXPECT",
         "IF",
         "THEN",
         "AND",
