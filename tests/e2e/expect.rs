@@ -157,3 +157,36 @@ fn a_spec_must_share_the_vocabulary_and_have_expectations() {
     assert_eq!(code(&o), 2);
     assert!(stderr(&o).contains("has no EXPECT"), "{}", stderr(&o));
 }
+
+#[test]
+fn failing_expectations_stop_a_build_but_not_an_explanation() {
+    let dir = temp_dir("expect_build");
+    let rules = dir.join("rules.srm");
+    std::fs::write(&rules, format!("{RULES}\n{FAILS}")).unwrap();
+    let states = dir.join("states");
+    let o = srmc(
+        &["check", path(&rules), "--counterexamples", path(&states)],
+        None,
+    );
+    assert_eq!(code(&o), 1);
+    let state = states.join("rules.KeepAway.toml");
+    let o = srmc(&["explain", path(&rules), "--state", path(&state)], None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stdout(&o).contains("fires: Seek"), "{}", stdout(&o));
+    assert!(
+        stderr(&o).contains("note: `") && stderr(&o).contains("fails 1 expectation of its own"),
+        "{}",
+        stderr(&o)
+    );
+    let o = srmc(
+        &["build", path(&rules), "-o", path(&dir.join("rules.srmb"))],
+        None,
+    );
+    assert_eq!(code(&o), 1);
+    assert!(
+        stderr(&o).contains("not built for a robot"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.join("rules.srmb").exists());
+}

@@ -1,11 +1,12 @@
 //! `srmc build RULES.srm -o RULES.srmb`: check a rule file, then compile it
 //! to the decision-table bytecode the rule engine runs. A file with errors
-//! is not compiled.
+//! is not compiled, nor one that fails its own expectations.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use srm_compiler::check::Checked;
+use srm_compiler::codes::Code;
 use srm_compiler::lower::lower;
 
 use crate::cmd::check::{Color, Format, report};
@@ -31,7 +32,7 @@ pub struct Args {
 
 /// Reads and checks the rule file `arg`, reporting its diagnostics on
 /// standard error. The exit code to stop with if it cannot be read (2) or
-/// has errors (1).
+/// has errors (1); see [`check_reported`] for failing expectations.
 pub fn checked_rules(arg: &str, color: Color) -> Result<(Source, Checked), ExitCode> {
     let source = match load::read(arg) {
         Ok(source) => source,
@@ -49,12 +50,15 @@ pub fn checked_rules(arg: &str, color: Color) -> Result<(Source, Checked), ExitC
 }
 
 /// Checks `source`, reporting its diagnostics on standard error; exit code 1
-/// if it has errors.
+/// if it has errors. Failing expectations (E501) are reported and do not
+/// stop it: the rules can still be explained, simulated and compared, to
+/// see why; `srmc build` and `srmc prune` refuse them ([`failed_expectations`]).
 pub fn check_reported(source: &Source, color: Color) -> Result<Checked, ExitCode> {
     let (_, checked) = source.check();
     report(&checked.diagnostics, source, Format::Text, color.enabled());
-    if checked.has_errors() {
-        let n = checked.diagnostics.iter().filter(|d| d.is_error()).count();
+    let failed = failed_expectations(&checked);
+    let n = checked.diagnostics.iter().filter(|d| d.is_error()).count() - failed;
+    if n > 0 {
         eprintln!(
             "error: `{}` has {}",
             source.name,
@@ -62,7 +66,23 @@ pub fn check_reported(source: &Source, color: Color) -> Result<Checked, ExitCode
         );
         return Err(ExitCode::from(1));
     }
+    if failed > 0 {
+        eprintln!(
+            "note: `{}` fails {} of its own; going on with its rules",
+            source.name,
+            crate::words::count(failed, "expectation")
+        );
+    }
     Ok(checked)
+}
+
+/// How many of its own expectations a checked file fails.
+pub fn failed_expectations(checked: &Checked) -> usize {
+    checked
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == Code::ExpectFails)
+        .count()
 }
 
 pub fn run(args: Args) -> ExitCode {
@@ -85,6 +105,13 @@ pub fn run(args: Args) -> ExitCode {
         Ok(c) => c,
         Err(code) => return code,
     };
+    if failed_expectations(&checked) > 0 {
+        eprintln!(
+            "error: `{}` fails its expectations: not built for a robot",
+            source.name
+        );
+        return ExitCode::from(1);
+    }
     let program = lower(&checked.rules, &checked.vocab);
     let bytes = program.to_bytes();
     if let Err(e) = write_atomic(&output, &bytes) {

@@ -32,7 +32,7 @@ use self::journal::{Journal, Read};
 use self::report::Report;
 use self::scoring::{Episodes, Replay, Scoring};
 use crate::cmd::assess::ASSESS_SEED;
-use crate::cmd::build::checked_rules;
+use crate::cmd::build::{checked_rules, failed_expectations};
 use crate::cmd::check::Color;
 use crate::fsutil::relative_to_file;
 use crate::learning::{self, Failure, io};
@@ -237,6 +237,12 @@ fn expectations(
     file: &File,
     checked: &Checked,
 ) -> Result<(Vec<CheckedExpect>, String), Failure> {
+    if failed_expectations(checked) > 0 {
+        return Err(Failure::Input(format!(
+            "`{}` fails its expectations: the rules must meet them before they are pruned",
+            source.name
+        )));
+    }
     let mut all = checked.expects.clone();
     let Some(path) = &args.expect else {
         return Ok((all, String::new()));
