@@ -9,7 +9,9 @@
 //! fittest) is scored again on `k` fresh episodes per scenario,
 //! the same episodes for every candidate, and the one with the highest mean
 //! is the result (the earliest on a tie); with `k = 0` the result is the
-//! best fitness ever scored.
+//! best fitness ever scored. With expectations (`expect` in the
+//! configuration), only the candidates that meet them all are chosen
+//! from, if any does; else all are.
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -58,7 +60,21 @@ impl Learner<'_> {
         progress: &(dyn Fn(Progress) + Sync),
     ) -> Option<Choice> {
         let scores = self.score(candidates, Purpose::Final, progress);
-        best_of(candidates, &scores, self.final_episodes()).map(|(_, choice)| choice)
+        let eligible = self.eligible(candidates);
+        best_of(candidates, &scores, &eligible, self.final_episodes()).map(|(_, choice)| choice)
+    }
+
+    /// Which of `candidates` may be chosen: those that meet every
+    /// expectation, or all of them if none does.
+    pub(crate) fn eligible(&self, candidates: &[(Rulebase, usize)]) -> Vec<bool> {
+        let meets: Vec<bool> = candidates
+            .iter()
+            .map(|(rb, _)| self.expects.met_by(rb, &self.vocab))
+            .collect();
+        match meets.contains(&true) {
+            true => meets,
+            false => vec![true; candidates.len()],
+        }
     }
 
     /// Each candidate's rewards on the `purpose` episodes (the final choice's
@@ -118,16 +134,17 @@ pub(crate) struct Scoring {
     pub stats: Vec<RuleStats>,
 }
 
-/// The candidate of highest mean in `scores` (the earliest on a tie), and
-/// which it is, with its rules' counts from those episodes (`episodes` per
-/// candidate).
+/// The `eligible` candidate of highest mean in `scores` (the earliest on
+/// a tie), and which it is, with its rules' counts from those episodes
+/// (`episodes` per candidate).
 pub(crate) fn best_of(
     candidates: &[(Rulebase, usize)],
     scores: &[Scoring],
+    eligible: &[bool],
     episodes: usize,
 ) -> Option<(usize, Choice)> {
     let mut best: Option<usize> = None;
-    for (i, s) in scores.iter().enumerate() {
+    for (i, s) in scores.iter().enumerate().filter(|&(i, _)| eligible[i]) {
         if best.is_none_or(|b| s.summary.mean > scores[b].summary.mean) {
             best = Some(i);
         }

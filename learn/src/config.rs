@@ -76,6 +76,17 @@ pub struct Config {
     /// Where `apriori` is written in the configuration, to label errors.
     #[serde(skip)]
     pub apriori_span: Option<Range<usize>>,
+    /// The file of expectations (`EXPECT`) the result should meet, as
+    /// written (relative to the configuration's folder): the final choice
+    /// takes the best rulebase that meets them all, if one does. `srmc`
+    /// reads it; the learner gets its expectations. Left out of the
+    /// serialized form when absent, so that fingerprints of configurations
+    /// without it stay as they were.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expect: Option<String>,
+    /// Where `expect` is written in the configuration, to label errors.
+    #[serde(skip)]
+    pub expect_span: Option<Range<usize>>,
 }
 
 /// The genetic algorithm's parameters (the GA loop of LearnRules).
@@ -166,6 +177,7 @@ struct RawConfig {
     scenarios: Option<Spanned<Vec<usize>>>,
     noise: Option<bool>,
     apriori: Option<Spanned<String>>,
+    expect: Option<Spanned<String>>,
     #[serde(default)]
     ga: RawGa,
     #[serde(default)]
@@ -233,6 +245,8 @@ impl Default for Config {
             noise: false,
             apriori: None,
             apriori_span: None,
+            expect: None,
+            expect_span: None,
         }
     }
 }
@@ -410,6 +424,15 @@ impl Config {
                 errors.push("apriori", a.span(), message);
             } else {
                 c.apriori = Some(a.get_ref().clone());
+            }
+        }
+        c.expect_span = raw.expect.as_ref().map(Spanned::span);
+        if let Some(e) = &raw.expect {
+            if e.get_ref().trim().is_empty() {
+                let message = "must name a file of expectations, such as \"requirements.srm\"";
+                errors.push("expect", e.span(), message.to_string());
+            } else {
+                c.expect = Some(e.get_ref().clone());
             }
         }
 

@@ -37,6 +37,7 @@ use crate::config::{Config, Payoff};
 use crate::create::{self, Operator};
 use crate::delete::{DeletePolicy, delete_rules};
 use crate::evaluate::{Episode, Evaluate, Evaluation};
+use crate::expectations::Expectations;
 use crate::report::GenerationRecord;
 use crate::rl::distribute_reward;
 use crate::rulebase::{LearnedRule, Lineage, RuleStats, Rulebase};
@@ -79,15 +80,25 @@ fn rng(master: u64, purpose: Purpose, parts: &[u64]) -> ChaCha8Rng {
 pub const MAX_CANDIDATES: usize = 32;
 
 /// What a checkpoint of a run is stored under: its configuration, its a
-/// priori rules (as printed, so reformatting their file changes nothing) and
-/// what its episodes run on (`Evaluate::fingerprint`: the scenarios, so that
-/// an edited setup file is another run too), so that a run is never resumed
-/// with other ones.
-pub fn fingerprint(config: &Config, apriori: &[ast::Rule], episodes: u64) -> u64 {
+/// priori rules and its expectations (as printed, so reformatting their
+/// files changes nothing) and what its episodes run on
+/// (`Evaluate::fingerprint`: the scenarios, so that an edited setup file is
+/// another run too), so that a run is never resumed with other ones.
+pub fn fingerprint(
+    config: &Config,
+    apriori: &[ast::Rule],
+    expects: &[ast::Expect],
+    episodes: u64,
+) -> u64 {
     let mut bytes = config.fingerprint().to_le_bytes().to_vec();
     bytes.extend_from_slice(&episodes.to_le_bytes());
     for rule in apriori {
         bytes.extend_from_slice(srm_compiler::print::print_rule(rule).as_bytes());
+    }
+    if !expects.is_empty() {
+        let items = expects.iter().cloned().map(ast::Item::Expect).collect();
+        let text = srm_compiler::print::print_file(&ast::File { items });
+        bytes.extend_from_slice(text.as_bytes());
     }
     srm_runtime::hash(&bytes)
 }
@@ -114,6 +125,8 @@ pub struct Learner<'a> {
     pub vocab: Arc<Vocabulary>,
     /// The a priori rules every initial rulebase starts from.
     pub apriori: &'a [ast::Rule],
+    /// The expectations the result should meet (`choose.rs`).
+    pub expects: &'a Expectations,
     pub evaluator: &'a dyn Evaluate,
 }
 
@@ -145,7 +158,12 @@ impl Learner<'_> {
 
     /// What a checkpoint of this run is stored under ([`fingerprint`]).
     pub fn fingerprint(&self) -> u64 {
-        fingerprint(self.config, self.apriori, self.evaluator.fingerprint())
+        fingerprint(
+            self.config,
+            self.apriori,
+            &self.expects.written,
+            self.evaluator.fingerprint(),
+        )
     }
 
     /// The state before generation 1: each rulebase holds the a priori rules

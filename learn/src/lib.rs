@@ -14,6 +14,7 @@ pub mod config;
 pub mod create;
 pub mod delete;
 pub mod evaluate;
+pub mod expectations;
 pub mod experiment;
 pub mod learn_rules;
 pub mod prune;

@@ -110,6 +110,18 @@ impl Rulebase {
         self.rules.iter().map(|r| r.checked.clone()).collect()
     }
 
+    /// The checked rules with their current strengths, in order: what the
+    /// engine decides with, for proving expectations.
+    pub fn deciding(&self) -> Vec<CheckedRule> {
+        self.rules
+            .iter()
+            .map(|r| CheckedRule {
+                strength: r.strength,
+                ..r.checked.clone()
+            })
+            .collect()
+    }
+
     /// The current strengths, in rule order.
     pub fn strengths(&self) -> Vec<f64> {
         self.rules.iter().map(|r| r.strength).collect()

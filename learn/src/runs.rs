@@ -10,7 +10,8 @@
 //! episodes, which chose it), and the highest mean wins (the earliest run on
 //! a tie). That mean is the best of N and flatters the winner, so the winner
 //! is scored once more on as many episodes again, held out from every
-//! choice: an unbiased estimate of what it does.
+//! choice: an unbiased estimate of what it does. With expectations, only
+//! the results that meet them all are picked from, if any does.
 
 use crate::assess::Summary;
 use crate::choose::{Choice, best_of};
@@ -55,7 +56,8 @@ impl Learner<'_> {
         progress: &(dyn Fn(Progress) + Sync),
     ) -> Option<Pick> {
         let scored = self.score(results, Purpose::Pick, progress);
-        let (run, choice) = best_of(results, &scored, self.final_episodes())?;
+        let eligible = self.eligible(results);
+        let (run, choice) = best_of(results, &scored, &eligible, self.final_episodes())?;
         let winner = [(choice.rulebase.clone(), choice.generation)];
         let held_out = self.score(&winner, Purpose::HeldOut, progress)[0].summary;
         Some(Pick {

@@ -14,6 +14,7 @@ use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::Config;
 use srm_learn::create::Operator;
 use srm_learn::evaluate::{Episode, Evaluate, Evaluation};
+use srm_learn::expectations::Expectations;
 use srm_learn::learn_rules::{Learner, MAX_CANDIDATES, Progress};
 use srm_learn::rulebase::{LearnedRule, Lineage, Rulebase};
 use srm_runtime::Program;
@@ -39,8 +40,12 @@ impl Evaluate for ByStrength {
 
 /// A rulebase of one rule `name` of strength `strength`.
 fn rulebase(name: &str, strength: f64) -> Rulebase {
-    let src =
-        format!("RULE {name} (strength = {strength}) THEN Action = MoveStraight (Speed = 0.5)");
+    rulebase_doing(name, strength, "MoveStraight (Speed = 0.5)")
+}
+
+/// A rulebase of one rule `name` of strength `strength` doing `action`.
+fn rulebase_doing(name: &str, strength: f64, action: &str) -> Rulebase {
+    let src = format!("RULE {name} (strength = {strength}) THEN Action = {action}");
     let (file, diags) = srm_compiler::parse(&src);
     assert!(diags.is_empty(), "{diags:?}");
     let Some(Item::Rule(rule)) = file.items.into_iter().next() else {
@@ -74,6 +79,16 @@ fn with_learner<T: Send>(
     threads: usize,
     job: impl FnOnce(&Learner) -> T + Send,
 ) -> (T, Vec<Episode>) {
+    with_expectations(config, &Expectations::default(), threads, job)
+}
+
+/// [`with_learner`] with expectations.
+fn with_expectations<T: Send>(
+    config: &Config,
+    expects: &Expectations,
+    threads: usize,
+    job: impl FnOnce(&Learner) -> T + Send,
+) -> (T, Vec<Episode>) {
     let evaluator = ByStrength {
         episodes: Mutex::new(Vec::new()),
     };
@@ -81,6 +96,7 @@ fn with_learner<T: Send>(
         config,
         vocab: standard_vocabulary(),
         apriori: &[],
+        expects,
         evaluator: &evaluator,
     };
     let pool = rayon::ThreadPoolBuilder::new()
@@ -145,6 +161,55 @@ fn the_best_mean_wins_and_the_earliest_on_a_tie() {
     assert!(s.std > 0.0);
     let stats = choice.rulebase.rules[0].stats;
     assert_eq!((stats.active, stats.fired), (36, 12));
+}
+
+/// The expectations of `src`, a file of `EXPECT`s.
+fn expectations(src: &str) -> Expectations {
+    let (file, diags) = srm_compiler::parse(src);
+    assert!(diags.is_empty(), "{diags:?}");
+    let written = file
+        .items
+        .into_iter()
+        .filter_map(|i| match i {
+            Item::Expect(e) => Some(e),
+            _ => None,
+        })
+        .collect();
+    Expectations::new(written, &standard_vocabulary()).unwrap()
+}
+
+#[test]
+fn the_choice_and_the_pick_take_the_best_that_meets_the_expectations() {
+    let c = config(2);
+    let candidates = vec![
+        (rulebase("Strong", 0.7), 2),
+        (
+            rulebase_doing("Turner", 0.3, "TurnLeft (Speed = 0, Turn_rate = 30)"),
+            5,
+        ),
+        (
+            rulebase_doing("Spinner", 0.2, "TurnLeft (Speed = 0, Turn_rate = 20)"),
+            6,
+        ),
+    ];
+    let turn = expectations("EXPECT Turn IF Stall = true THEN Action = TurnLeft");
+    let (choice, _) = with_expectations(&c, &turn, 2, |l| l.choose(&candidates, &|_| {}));
+    let choice = choice.unwrap();
+    assert_eq!(
+        choice.rulebase.rules[0].name(),
+        "Turner",
+        "weaker, but it turns"
+    );
+    assert_eq!(
+        choice.scored.candidates, 3,
+        "all scored, only some eligible"
+    );
+    let (pick, _) = with_expectations(&c, &turn, 1, |l| l.pick(&candidates, &|_| {}));
+    assert_eq!(pick.unwrap().run, 1);
+    // When none meets them, the best of all.
+    let consume = expectations("EXPECT Eat THEN Action = ConsumeTarget");
+    let (choice, _) = with_expectations(&c, &consume, 2, |l| l.choose(&candidates, &|_| {}));
+    assert_eq!(choice.unwrap().rulebase.rules[0].name(), "Strong");
 }
 
 #[test]
@@ -252,6 +317,7 @@ fn run_to_the_end(c: &Config, apriori: &[srm_compiler::ast::Rule]) -> Checkpoint
         config: c,
         vocab: standard_vocabulary(),
         apriori,
+        expects: &Expectations::default(),
         evaluator: &evaluator,
     };
     learner
@@ -288,6 +354,7 @@ fn rule_names_stay_unique_when_a_priori_rules_have_the_learners_names() {
         config: &c,
         vocab: standard_vocabulary(),
         apriori: &apriori,
+        expects: &Expectations::default(),
         evaluator: &evaluator,
     };
     let initial = learner.initial().unwrap();

@@ -10,9 +10,11 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
+use srm_compiler::verify::Verdict;
 use srm_compiler::vocab::Vocabulary;
 use srm_learn::checkpoint::{Checkpoint, CheckpointError};
 use srm_learn::config::{Config, ConfigError, SetupCounts};
+use srm_learn::expectations::Expectations;
 use srm_learn::learn_rules::{Learner, Progress};
 use srm_learn::rulebase::Rulebase;
 use srm_learn::sim_eval::SimEvaluator;
@@ -301,6 +303,43 @@ pub fn run(
     Ok(state)
 }
 
+/// What the header says of `expects` on `best`: that it meets them all, or
+/// which it fails and where; nothing without expectations.
+fn expectations_line(best: &Rulebase, (expects, file): &(Expectations, String)) -> Option<String> {
+    if expects.is_empty() {
+        return None;
+    }
+    let vocab = srm_compiler::check::standard_vocabulary();
+    let rules = best.deciding();
+    let verdicts = expects.verdicts(&rules, &vocab);
+    let n = crate::words::count(verdicts.len(), "expectation");
+    let failed: Vec<String> = expects
+        .checked
+        .iter()
+        .zip(&verdicts)
+        .filter_map(|(e, v)| match v {
+            Verdict::Holds => None,
+            Verdict::Undecided => Some(format!("{} (not proved)", e.name)),
+            Verdict::Fails(cx) => {
+                let what = match cx.rule {
+                    Some(r) => format!("rule `{}` may fire", rules[r].name),
+                    None => "no rule fires".to_string(),
+                };
+                let state = srm_compiler::check::expect::state(&cx.percept, &vocab);
+                Some(format!("{} ({what} when {state})", e.name))
+            }
+        })
+        .collect();
+    Some(match failed.is_empty() {
+        true => format!("Meets the {n} of {file}, proved in every state."),
+        false => format!(
+            "Fails {} of the {n} of {file}: {}. `srmc check --expect` says more.",
+            failed.len(),
+            failed.join("; ")
+        ),
+    })
+}
+
 /// The files a finished run leaves, as (what, text): the best rulebase as
 /// formatted `.srm` (headed by `by`, e.g. "Evolved by srmc evolve from
 /// x.toml"), the per-generation CSV log and the learning-curve SVG.
@@ -310,10 +349,12 @@ pub struct Outputs {
     pub curve: String,
 }
 
-/// The outputs of `state`, or why there are none.
+/// The outputs of `state`, or why there are none; `expects` are the
+/// expectations its result should meet, with their file's name.
 pub fn outputs(
     state: &Checkpoint,
     config: &Config,
+    expects: &(Expectations, String),
     by: &str,
     title: &str,
 ) -> Result<Outputs, Failure> {
@@ -372,7 +413,7 @@ pub fn outputs(
         }
     }
     Ok(Outputs {
-        best: result_text(best, header),
+        best: result_text(best, header, expects),
         log: srm_learn::report::to_csv(&state.log),
         curve: srm_learn::report::learning_curve_svg(&state.log, srm_sim::BASELINE, title),
     })
@@ -380,9 +421,15 @@ pub fn outputs(
 
 /// A learned rulebase as formatted `.srm` under `header` (lines, without
 /// `//`), leaving out the rules that can never fire; the header goes on to
-/// name them and to count the rules that never fired.
-pub fn result_text(best: &Rulebase, mut header: Vec<String>) -> String {
+/// name them, to count the rules that never fired, and to say which of
+/// `expects` (with their file's name) it meets.
+pub fn result_text(
+    best: &Rulebase,
+    mut header: Vec<String>,
+    expects: &(Expectations, String),
+) -> String {
     let (best, dropped) = srm_learn::delete::drop_shadowed(best);
+    header.extend(expectations_line(&best, expects));
     if !dropped.is_empty() {
         header.push(format!(
             "Left out: {}, which could never fire (a stronger rule holds wherever it does).",

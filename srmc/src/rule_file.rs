@@ -1,20 +1,22 @@
 //! Rule files a configuration names: the a priori rules a learning run
 //! starts from (the built-in `stdlib/apriori.srm`, or the file a learning
-//! configuration names in `apriori`), and the rules an experiment protocol
-//! tests instead of learning (`rules`); read and checked as `srmc check`
-//! would.
+//! configuration names in `apriori`), the expectations its result should
+//! meet (`expect`), and the rules an experiment protocol tests instead of
+//! learning (`rules`); read and checked as `srmc check` would.
 
 use std::ops::Range;
 use std::path::Path;
 
 use srm_compiler::ast;
+use srm_compiler::check::{Checked, standard_vocabulary};
 use srm_compiler::render;
 use srm_learn::config::{Config, ConfigError};
+use srm_learn::expectations::Expectations;
 
 use crate::cmd::build::check_reported;
 use crate::cmd::check::Color;
 use crate::learning::{Failure, config_failure};
-use crate::load::LoadError;
+use crate::load::{LoadError, Source};
 
 /// The rules of a rule file.
 pub struct RuleFile {
@@ -45,6 +47,56 @@ pub fn apriori(config: &Config, dir: &Path, name: &str, src: &str) -> Result<Rul
     }
 }
 
+/// The expectations of the file `config` names in `expect` (relative to
+/// `dir`), checked, of the standard vocabulary the learner uses, with how
+/// reports name the file; none without `expect`. `name` and `src` are the
+/// configuration's.
+pub fn expectations(
+    config: &Config,
+    dir: &Path,
+    name: &str,
+    src: &str,
+) -> Result<(Expectations, String), Failure> {
+    let Some(rel) = &config.expect else {
+        return Ok((Expectations::default(), String::new()));
+    };
+    let fail = |message: String| {
+        let e = ConfigError {
+            key: "expect".to_string(),
+            span: config.expect_span.clone(),
+            message,
+        };
+        config_failure(&[e], name, src)
+    };
+    let (source, checked) =
+        checked_file(rel, dir, "expect", config.expect_span.clone(), name, src)?;
+    let vocab = standard_vocabulary();
+    if checked.vocab.hash() != vocab.hash() {
+        return Err(fail(format!(
+            "{rel} is of vocabulary `{}`; the learner's is `{}`",
+            checked.vocab.platform, vocab.platform
+        )));
+    }
+    let written: Vec<ast::Expect> = source
+        .check()
+        .0
+        .items
+        .into_iter()
+        .filter_map(|item| match item {
+            ast::Item::Expect(e) => Some(e),
+            _ => None,
+        })
+        .collect();
+    if written.is_empty() {
+        return Err(fail(format!("{rel} has no EXPECT")));
+    }
+    let expects = Expectations::new(written, &vocab).map_err(|d| {
+        let color = Color::Auto.enabled();
+        Failure::Report(render::to_text(&d, &source.name, &source.text, color))
+    })?;
+    Ok((expects, format!("`{rel}`")))
+}
+
 /// The rule file `rel`, relative to `dir`, that configuration `name` (text
 /// `src`) names in `key` (at `span`): checked for the simulated robots with
 /// every diagnostic reported. A file that cannot be read is an error of the
@@ -57,6 +109,34 @@ pub fn read(
     name: &str,
     src: &str,
 ) -> Result<RuleFile, Failure> {
+    let (source, checked) = checked_file(rel, dir, key, span, name, src)?;
+    crate::program_file::simulated(&source, &checked, Color::Auto).map_err(Failure::Reported)?;
+    let rules = source
+        .check()
+        .0
+        .items
+        .into_iter()
+        .filter_map(|item| match item {
+            ast::Item::Rule(rule) => Some(rule),
+            _ => None,
+        })
+        .collect();
+    Ok(RuleFile {
+        rules,
+        name: format!("`{rel}`"),
+    })
+}
+
+/// The file `rel` of [`read`], read and checked with every diagnostic
+/// reported.
+fn checked_file(
+    rel: &str,
+    dir: &Path,
+    key: &str,
+    span: Option<Range<usize>>,
+    name: &str,
+    src: &str,
+) -> Result<(Source, Checked), Failure> {
     let path = dir.join(rel).display().to_string();
     let color = Color::Auto;
     let source = match crate::load::read(&path) {
@@ -75,19 +155,5 @@ pub fn read(
         }
     };
     let checked = check_reported(&source, color).map_err(Failure::Reported)?;
-    crate::program_file::simulated(&source, &checked, color).map_err(Failure::Reported)?;
-    let rules = source
-        .check()
-        .0
-        .items
-        .into_iter()
-        .filter_map(|item| match item {
-            ast::Item::Rule(rule) => Some(rule),
-            _ => None,
-        })
-        .collect();
-    Ok(RuleFile {
-        rules,
-        name: format!("`{rel}`"),
-    })
+    Ok((source, checked))
 }

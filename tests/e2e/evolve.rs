@@ -471,3 +471,57 @@ fn a_priori_rules_that_cannot_be_learned_from_are_reported() {
     let err = stderr(&evolve(&config, &out, &[]));
     assert!(err.contains("`apriori`: must name a rule file"), "{err}");
 }
+
+#[test]
+fn the_result_is_held_to_the_expectations_the_config_names() {
+    let dir = temp_dir("evolve_expect");
+    let spec = crate::util::root().join("examples/requirements.srm");
+    std::fs::write(dir.join("requirements.srm"), std::fs::read(&spec).unwrap()).unwrap();
+    let config = write_config(&dir, &format!("expect = \"requirements.srm\"\n{TINY}"));
+    let out = dir.join("out");
+    let o = evolve(&config, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let best = stdout(&o);
+    let line = best
+        .lines()
+        .find(|l| l.contains("expectations of `requirements.srm`"))
+        .unwrap_or_else(|| panic!("no line of the expectations in\n{best}"));
+    // What the header says is what `srmc check --expect` finds.
+    let check = srmc(
+        &[
+            "check",
+            "--expect",
+            dir.join("requirements.srm").to_str().unwrap(),
+            out.join("best.srm").to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(
+        line.starts_with("// Meets the 3"),
+        check.status.success(),
+        "{line}\n{}",
+        stderr(&check)
+    );
+
+    // Another file of expectations is another run.
+    std::fs::write(
+        dir.join("requirements.srm"),
+        "EXPECT Eat\nIF    Target_in_gripper = true\nTHEN  Action = ConsumeTarget\n",
+    )
+    .unwrap();
+    let o = evolve(&config, &out, &[]);
+    assert!(
+        !o.status.success(),
+        "a finished run of other expectations is not reused"
+    );
+
+    // A file without expectations is the config's error.
+    std::fs::write(
+        dir.join("requirements.srm"),
+        "RULE A (strength = 0.5) THEN Action = ConsumeTarget\n",
+    )
+    .unwrap();
+    let o = evolve(&config, &dir.join("out2"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("has no EXPECT"), "{}", stderr(&o));
+}

@@ -110,6 +110,28 @@ pub fn check_rule(rule: &ast::Rule, vocab: &Vocabulary) -> Result<CheckedRule, V
     }
 }
 
+/// Checks one expectation against `vocab` into normal form, or gives its
+/// errors, as [`check_rule`] does a rule.
+pub fn check_expect(
+    expect: &ast::Expect,
+    vocab: &Vocabulary,
+) -> Result<CheckedExpect, Vec<Diagnostic>> {
+    let broken = Broken::default();
+    let scope = Scope {
+        vocab,
+        broken: &broken,
+    };
+    match rule::check_expect(expect, &scope) {
+        (Some(e), _) => Ok(e),
+        (None, diags) => {
+            let mut errors: Vec<Diagnostic> =
+                diags.into_iter().filter(Diagnostic::is_error).collect();
+            tidy(&mut errors);
+            Err(errors)
+        }
+    }
+}
+
 /// Parses and checks `src`: syntax errors and all other diagnostics
 /// together, sorted by position. Rules that use a name whose declaration did
 /// not parse get no error of their own for it, and a `USE` that did not

@@ -20,6 +20,7 @@ use srm_compiler::render;
 use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, ConfigError, DEFAULT_TOML};
 use srm_learn::evaluate::Evaluate;
+use srm_learn::expectations::Expectations;
 use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, Test, TestedRules};
 use srm_learn::experiment::table::{LearnedSummary, Origin};
 use srm_learn::experiment::{Job, JobError, JobResult, Protocol, Report, Rules, Shard, figures};
@@ -100,6 +101,9 @@ struct Setup {
     learning_source: String,
     /// The rules learning starts from, tested beside the learned ones.
     apriori: RuleFile,
+    /// The expectations the learned rules should meet (`expect`), and
+    /// how their file is named.
+    expects: (Expectations, String),
     /// What learning runs its episodes on.
     evaluator: SimEvaluator,
     /// The rules the protocol names to test instead of learning (`rules`).
@@ -122,6 +126,7 @@ impl Setup {
         srm_learn::learn_rules::fingerprint(
             &self.learning,
             &self.apriori.rules,
+            &self.expects.0.written,
             self.evaluator.fingerprint(),
         )
     }
@@ -187,6 +192,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
     };
     let learning = learning::parse_config(&learning_src, &file, &dir)?;
     let apriori = crate::rule_file::apriori(&learning, &dir, &file, &learning_src)?;
+    let expects = crate::rule_file::expectations(&learning, &dir, &file, &learning_src)?;
     let vocab = srm_compiler::check::standard_vocabulary();
     let evaluator = learning::evaluator(&learning, &dir, &vocab)?;
     Ok(Setup {
@@ -201,6 +207,7 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
         protocol,
         learning,
         apriori,
+        expects,
         evaluator,
         given,
         tested_setups,
@@ -435,6 +442,7 @@ fn learn(out: &Path, setup: &Setup, args: &Args) -> Result<Checkpoint, Failure> 
         config,
         vocab: srm_compiler::check::standard_vocabulary(),
         apriori: &setup.apriori.rules,
+        expects: &setup.expects.0,
         evaluator: &setup.evaluator,
     };
     let state = match read_checkpoint(out, setup)? {
@@ -468,6 +476,7 @@ fn write_learning_outputs(out: &Path, state: &Checkpoint, setup: &Setup) -> Resu
     let outputs = learning::outputs(
         state,
         config,
+        &setup.expects,
         &format!("Learned by srmc experiment from {}", setup.learning_source),
         &format!(
             "srmc experiment: learning on {}, seed {}",

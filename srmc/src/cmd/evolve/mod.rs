@@ -13,6 +13,7 @@ use indicatif::MultiProgress;
 use srm_compiler::vocab::Vocabulary;
 use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, DEFAULT_TOML};
+use srm_learn::expectations::Expectations;
 use srm_learn::learn_rules::Learner;
 use srm_learn::sim_eval::SimEvaluator;
 
@@ -78,6 +79,8 @@ struct Context<'a> {
     /// The configuration, with `--seed` applied: run 0's.
     config: Config,
     apriori: RuleFile,
+    /// The expectations the result should meet, and how their file is named.
+    expects: (Expectations, String),
     vocab: std::sync::Arc<Vocabulary>,
 }
 
@@ -102,12 +105,14 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     learning::start_threads(args.threads)?;
 
     let apriori = crate::rule_file::apriori(&config, &dir, &name, &src)?;
+    let expects = crate::rule_file::expectations(&config, &dir, &name, &src)?;
     let cx = Context {
         args,
         name,
         dir,
         config,
         apriori,
+        expects,
         vocab: srm_compiler::check::standard_vocabulary(),
     };
     if args.runs > 1 {
@@ -124,6 +129,7 @@ fn learner<'a>(cx: &'a Context, config: &'a Config, evaluator: &'a SimEvaluator)
         config,
         vocab: cx.vocab.clone(),
         apriori: &cx.apriori.rules,
+        expects: &cx.expects.0,
         evaluator,
     }
 }
@@ -182,6 +188,7 @@ fn outputs(
     learning::outputs(
         state,
         config,
+        &cx.expects,
         &format!("Evolved by srmc evolve from {}", cx.name),
         &format!(
             "srmc evolve: {}, seed {}",

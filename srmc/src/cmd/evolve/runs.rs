@@ -90,7 +90,7 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
         .expect("runs, and episodes to compare them on");
     bar.finish_and_clear();
 
-    let best = learning::result_text(&pick.choice.rulebase, header(cx, &runs, &pick));
+    let best = learning::result_text(&pick.choice.rulebase, header(cx, &runs, &pick), &cx.expects);
     learning::write(&out.join(RUNS_CSV), table(&runs, &pick).as_bytes())?;
     learning::write(&out.join("best.srm"), best.as_bytes())?;
     print!("{best}");
