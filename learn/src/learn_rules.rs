@@ -22,6 +22,11 @@
 //! random stream is derived from the master seed and (purpose, generation,
 //! rulebase, episode), so results do not depend on the number of threads,
 //! and a run resumed from a checkpoint ends exactly as an uninterrupted one.
+//!
+//! With expectations (`expect` in the configuration; not in the paper),
+//! each rulebase that fails one after its RL episodes gets a rule that
+//! meets it before its fitness (`Learner::require`), and the final choice
+//! takes the best that meets them all.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -30,6 +35,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use srm_compiler::ast;
+use srm_compiler::verify::{self, Verdict};
 use srm_compiler::vocab::Vocabulary;
 
 use crate::checkpoint::Checkpoint;
@@ -58,6 +64,8 @@ pub(crate) enum Purpose {
     Pick = 7,
     /// The picked result scored once more, on episodes that chose nothing.
     HeldOut = 8,
+    /// Rules made to meet the expectations (`Learner::require`).
+    Require = 9,
 }
 
 /// A seed for one purpose and position, from the master seed.
@@ -354,6 +362,7 @@ impl Learner<'_> {
             };
             distribute_reward(&mut rb, paid, e.reward, c.rl.learning_rate);
         }
+        counts.created += self.require(&mut rb, g, i);
 
         let (rb, fitness_episodes) = self.rescore(rb, g, progress);
         counts.episodes += fitness_episodes.episodes;
@@ -537,6 +546,57 @@ fn fresh_name(rules: &[LearnedRule], base: String) -> String {
         .map(|n| format!("{base}_{n}"))
         .find(|name| !taken(name))
         .expect("a free name")
+}
+
+/// How far above the strongest rule doing what an expectation forbids the
+/// rule made to meet it starts.
+const REQUIRE_MARGIN: f64 = 0.05;
+
+impl Learner<'_> {
+    /// Makes `rb` meet each expectation it fails, in order, where a rule
+    /// can: one of the expectation's condition and an action it allows
+    /// (`create::require`), [`REQUIRE_MARGIN`] stronger than every rule
+    /// doing what it forbids (at most 1), in place of the rule an earlier
+    /// generation made for it. How many rules were made.
+    fn require(&self, rb: &mut Rulebase, g: usize, i: usize) -> usize {
+        if self.expects.is_empty() {
+            return 0;
+        }
+        let mut rng = rng(self.config.seed, Purpose::Require, &[g as u64, i as u64]);
+        let mut made = 0;
+        for e in &self.expects.checked {
+            let verdict = verify::verify(&rb.deciding(), e, &self.vocab, verify::DEFAULT_BUDGET);
+            if verdict == Verdict::Holds {
+                continue;
+            }
+            let forbidden = rb
+                .rules
+                .iter()
+                .filter(|r| !e.allows(Some(r.checked.action)))
+                .map(|r| r.strength)
+                .fold(0.0, f64::max);
+            let strength = ((forbidden + REQUIRE_MARGIN).min(1.0) * 1e6).round() / 1e6;
+            let name = fresh_name(&rb.rules, format!("Require_{}_{g}_{i}", e.name));
+            let Some(rule) = create::require(&self.vocab, e, &name, strength, &mut rng) else {
+                continue;
+            };
+            let lineage = Lineage {
+                operator: Operator::Require,
+                parent: Some(e.name.clone()),
+                born: g,
+            };
+            let Ok(rule) = LearnedRule::new(rule, &self.vocab, lineage) else {
+                continue;
+            };
+            rb.rules.retain(|r| {
+                r.lineage.operator != Operator::Require
+                    || r.lineage.parent.as_ref() != Some(&e.name)
+            });
+            rb.rules.push(rule);
+            made += 1;
+        }
+        made
+    }
 }
 
 /// A parent for mutation: drawn in proportion to strength among the rules

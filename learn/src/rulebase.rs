@@ -15,7 +15,8 @@ use crate::create::Operator;
 pub struct Lineage {
     /// The operator that made it.
     pub operator: Operator,
-    /// The rule it was derived from, if any.
+    /// The rule it was derived from, if any; for a rule made to meet an
+    /// expectation (`Operator::Require`), that expectation.
     pub parent: Option<String>,
     /// The generation it was created in (0: the initial population).
     pub born: usize,

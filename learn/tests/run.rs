@@ -310,6 +310,15 @@ fn run_k_is_the_configuration_k_seeds_on() {
 
 /// A learner over `c` starting from `apriori`, run to the end.
 fn run_to_the_end(c: &Config, apriori: &[srm_compiler::ast::Rule]) -> Checkpoint {
+    run_expecting(c, apriori, &Expectations::default())
+}
+
+/// [`run_to_the_end`], holding the rulebases to `expects`.
+fn run_expecting(
+    c: &Config,
+    apriori: &[srm_compiler::ast::Rule],
+    expects: &Expectations,
+) -> Checkpoint {
     let evaluator = ByStrength {
         episodes: Mutex::new(Vec::new()),
     };
@@ -317,7 +326,7 @@ fn run_to_the_end(c: &Config, apriori: &[srm_compiler::ast::Rule]) -> Checkpoint
         config: c,
         vocab: standard_vocabulary(),
         apriori,
-        expects: &Expectations::default(),
+        expects,
         evaluator: &evaluator,
     };
     learner
@@ -325,6 +334,45 @@ fn run_to_the_end(c: &Config, apriori: &[srm_compiler::ast::Rule]) -> Checkpoint
             Ok::<(), ()>(())
         })
         .unwrap()
+}
+
+#[test]
+fn rulebases_that_fail_an_expectation_get_a_rule_that_meets_it() {
+    let mut c = config(1);
+    c.ga.population = 3;
+    c.ga.generations = 3;
+    c.ga.elitism = 1;
+    c.ga.initial_random_rules = 0;
+    let src = "EXPECT Consume IF Target_in_gripper = true THEN Action = ConsumeTarget\n\
+               EXPECT Unstall IF Stall = true AND Target_in_gripper = false \
+               THEN NOT Action = {MoveStraight, ApproachTarget, ApproachOpening}";
+    let expects = expectations(src);
+    let apriori = vec![rulebase("Go", 0.8).rules.remove(0).rule];
+    let vocab = standard_vocabulary();
+    let state = run_expecting(&c, &apriori, &expects);
+    // Every rulebase scored in the last generation meets them: the elite
+    // was made to in an earlier one, the others in this one.
+    for rb in &state.population {
+        assert!(expects.met_by(rb, &vocab), "{}", rb.to_srm(&[]));
+        let made: Vec<&str> = rb
+            .rules
+            .iter()
+            .filter(|r| r.lineage.operator == Operator::Require)
+            .filter_map(|r| r.lineage.parent.as_deref())
+            .collect();
+        for e in ["Consume", "Unstall"] {
+            assert!(
+                made.iter().filter(|&&m| m == e).count() <= 1,
+                "the latest only"
+            );
+        }
+        assert!(made.contains(&"Consume"), "a rule was made to consume");
+    }
+    let (best, _) = state.result().unwrap();
+    assert!(expects.met_by(best, &vocab));
+    // The same run without them is the paper's, and fails them.
+    let plain = run_to_the_end(&c, &apriori);
+    assert!(!expects.met_by(plain.result().unwrap().0, &vocab));
 }
 
 #[test]

@@ -486,7 +486,10 @@ fn the_result_is_held_to_the_expectations_the_config_names() {
         .lines()
         .find(|l| l.contains("expectations of `requirements.srm`"))
         .unwrap_or_else(|| panic!("no line of the expectations in\n{best}"));
-    // What the header says is what `srmc check --expect` finds.
+    // Rules made to meet them (`require`) make the result meet them, as
+    // `srmc check --expect` finds too.
+    assert!(line.starts_with("// Meets the 3"), "{line}");
+    assert!(best.contains("made by require of "), "{best}");
     let check = srmc(
         &[
             "check",
@@ -496,12 +499,9 @@ fn the_result_is_held_to_the_expectations_the_config_names() {
         ],
         None,
     );
-    assert_eq!(
-        line.starts_with("// Meets the 3"),
-        check.status.success(),
-        "{line}\n{}",
-        stderr(&check)
-    );
+    assert!(check.status.success(), "{}", stderr(&check));
+    let one = evolve(&config, &dir.join("one_thread"), &["--threads", "1"]);
+    assert_eq!(stdout(&one), best, "the same whatever the threads");
 
     // Another file of expectations is another run.
     std::fs::write(

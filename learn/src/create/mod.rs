@@ -1,5 +1,6 @@
 //! Rule creation on the syntax tree: random rules, covering rules for states
-//! no rule matched, and mutants of parent rules (section 4.3 of the paper).
+//! no rule matched, and mutants of parent rules (section 4.3 of the paper);
+//! and rules that meet an expectation a rulebase fails.
 //!
 //! Every rule made here type-checks against the vocabulary by construction:
 //! names exist, each predicate fits its feature's type, literals lie inside
@@ -20,6 +21,7 @@ mod cover;
 mod draft;
 mod mutate;
 mod random;
+mod require;
 mod values;
 
 use serde::{Deserialize, Serialize};
@@ -28,6 +30,7 @@ use srm_compiler::vocab::Vocabulary;
 pub use cover::cover;
 pub use mutate::{mutate, mutate_with};
 pub use random::random_rule;
+pub use require::require;
 
 /// One recorded robot-step, as the experience pool stores it.
 #[derive(Clone, Copy, Debug)]
@@ -81,11 +84,14 @@ pub enum Operator {
     ChangeAction,
     /// The action's parameters moved within their ranges.
     MutateParams,
+    /// A rule made to meet an expectation the rulebase failed
+    /// (`require.rs`; not in the paper).
+    Require,
 }
 
 impl Operator {
     /// Every operator.
-    pub const ALL: [Operator; 11] = [
+    pub const ALL: [Operator; 12] = [
         Operator::Apriori,
         Operator::Random,
         Operator::Cover,
@@ -97,6 +103,7 @@ impl Operator {
         Operator::DropExist,
         Operator::ChangeAction,
         Operator::MutateParams,
+        Operator::Require,
     ];
 
     /// The operators [`mutate`] chooses from.
@@ -125,6 +132,7 @@ impl Operator {
             Operator::DropExist => "drop_exist",
             Operator::ChangeAction => "change_action",
             Operator::MutateParams => "mutate_params",
+            Operator::Require => "require",
         }
     }
 }
@@ -157,7 +165,7 @@ impl<T> PerMutation<T> {
     /// The value of `op`; `None` for the operators that are not mutations.
     pub fn get(&self, op: Operator) -> Option<&T> {
         match op {
-            Operator::Apriori | Operator::Random | Operator::Cover => None,
+            Operator::Apriori | Operator::Random | Operator::Cover | Operator::Require => None,
             Operator::WidenInterval => Some(&self.widen_interval),
             Operator::NarrowInterval => Some(&self.narrow_interval),
             Operator::AddPredicate => Some(&self.add_predicate),
@@ -173,7 +181,7 @@ impl<T> PerMutation<T> {
     /// mutations.
     pub fn get_mut(&mut self, op: Operator) -> Option<&mut T> {
         match op {
-            Operator::Apriori | Operator::Random | Operator::Cover => None,
+            Operator::Apriori | Operator::Random | Operator::Cover | Operator::Require => None,
             Operator::WidenInterval => Some(&mut self.widen_interval),
             Operator::NarrowInterval => Some(&mut self.narrow_interval),
             Operator::AddPredicate => Some(&mut self.add_predicate),

@@ -212,7 +212,7 @@ fn apply<R: Rng + ?Sized>(op: Operator, ctx: &Ctx, draft: &mut Draft, rng: &mut 
         Operator::DropExist => drop_exist(draft, rng),
         Operator::ChangeAction => change_action(ctx, draft, rng),
         Operator::MutateParams => mutate_params(ctx, draft, rng),
-        Operator::Apriori | Operator::Random | Operator::Cover => None,
+        Operator::Apriori | Operator::Random | Operator::Cover | Operator::Require => None,
     };
     done.is_some()
 }
