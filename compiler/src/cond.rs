@@ -349,10 +349,11 @@ impl CheckedRule {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn range(lo: f64, lo_closed: bool, hi: f64, hi_closed: bool) -> ValueSet {
+    /// A range of these ends, for tests.
+    pub(crate) fn range(lo: f64, lo_closed: bool, hi: f64, hi_closed: bool) -> ValueSet {
         ValueSet::Range(Interval {
             lo,
             lo_closed,

@@ -54,11 +54,16 @@ impl Groups {
         self.exist.iter().any(|g| forb.contains(g)) || self.not.iter().any(|g| req.contains(g))
     }
 
-    /// The ways left to make it fail: forbid an `EXIST` group that is not
-    /// required, or require a `NOT EXIST` group that is not forbidden.
-    fn ways(&self, req: &[usize], forb: &[usize]) -> usize {
-        self.exist.iter().filter(|g| !req.contains(g)).count()
-            + self.not.iter().filter(|g| !forb.contains(g)).count()
+    /// The ways left to make it fail, as (group, whether to forbid it):
+    /// forbid an `EXIST` group that is not required, or require a `NOT
+    /// EXIST` group that is not forbidden.
+    fn ways(&self, req: &[usize], forb: &[usize]) -> Vec<(usize, bool)> {
+        let forbid = self.exist.iter().filter(|g| !req.contains(g));
+        let require = self.not.iter().filter(|g| !forb.contains(g));
+        forbid
+            .map(|&g| (g, true))
+            .chain(require.map(|&g| (g, false)))
+            .collect()
     }
 }
 
@@ -87,28 +92,22 @@ impl Search<'_> {
         let next = inactive
             .iter()
             .filter(|g| !g.fails_under(req, forb))
-            .min_by_key(|g| g.ways(req, forb));
+            .min_by_key(|g| g.ways(req, forb).len());
         let Some(rule) = next else {
             return Ok(Some(cover));
         };
-        for &g in &rule.exist {
-            if req.contains(&g) {
-                continue;
+        for (g, forbid) in rule.ways(req, forb) {
+            if forbid {
+                forb.push(g)
+            } else {
+                req.push(g)
             }
-            forb.push(g);
             let found = self.tracks(req, forb, inactive, count);
-            forb.pop();
-            if let Some(kinds) = found? {
-                return Ok(Some(kinds));
-            }
-        }
-        for &g in &rule.not {
-            if forb.contains(&g) {
-                continue;
-            }
-            req.push(g);
-            let found = self.tracks(req, forb, inactive, count);
-            req.pop();
+            if forbid {
+                forb.pop()
+            } else {
+                req.pop()
+            };
             if let Some(kinds) = found? {
                 return Ok(Some(kinds));
             }

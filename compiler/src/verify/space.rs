@@ -155,16 +155,7 @@ pub(super) fn track_kinds(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cond::Interval;
-
-    fn range(lo: f64, lo_closed: bool, hi: f64, hi_closed: bool) -> ValueSet {
-        ValueSet::Range(Interval {
-            lo,
-            lo_closed,
-            hi,
-            hi_closed,
-        })
-    }
+    use crate::cond::tests::range;
 
     #[test]
     fn a_real_gets_a_value_per_point_and_per_gap() {
