@@ -172,7 +172,14 @@ fn failing_expectations_stop_a_build_but_not_an_explanation() {
     let state = states.join("rules.KeepAway.toml");
     let o = srmc(&["explain", path(&rules), "--state", path(&state)], None);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
-    assert!(stdout(&o).contains("fires: Seek"), "{}", stdout(&o));
+    let out = stdout(&o);
+    assert!(out.contains("fires: Seek"), "{out}");
+    assert!(
+        out.ends_with(
+            "expectations covering this state: 1 of 1\n  KeepAway: broken: Seek may fire here\n"
+        ),
+        "{out}"
+    );
     assert!(
         stderr(&o).contains("note: `") && stderr(&o).contains("fails 1 expectation of its own"),
         "{}",

@@ -16,11 +16,13 @@ use std::process::ExitCode;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use srm_compiler::check::Checked;
 use srm_compiler::codes::Code;
 use srm_compiler::cond::{CheckedRule, Group, Test, ValueSet};
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::lower::lower;
 use srm_compiler::render::{self, line_col};
+use srm_compiler::verify;
 use srm_compiler::vocab::{Feature, Vocabulary};
 use srm_runtime::{Percept, Program, Scratch, decide};
 
@@ -139,7 +141,7 @@ pub fn run(args: Args) -> ExitCode {
         &percept,
         &source.text,
         args.seed,
-    );
+    ) + &expectations_here(&checked, &percept);
     let mut header = format!(
         "rules `{}`, state `{state_name}`: {} sensors, {} tracks\n\n",
         source.name,
@@ -163,6 +165,52 @@ pub fn run(args: Args) -> ExitCode {
         .lock()
         .write_all((header + &report).as_bytes());
     ExitCode::SUCCESS
+}
+
+/// Which of the file's expectations cover `percept` (judged, as the rules
+/// are, with readings beyond a range at its bound), and whether the rules
+/// meet each there whatever the tie draws; nothing without expectations.
+fn expectations_here(checked: &Checked, percept: &Percept) -> String {
+    if checked.expects.is_empty() {
+        return String::new();
+    }
+    let vocab = &checked.vocab;
+    let mut p = percept.clone();
+    for (v, f) in p.sensors.iter_mut().zip(&vocab.sensors) {
+        *v = f.ty.as_declared(*v);
+    }
+    p.clear_tracks();
+    for t in 0..percept.n_tracks() {
+        let row: Vec<f64> = (percept.track(t).iter().zip(&vocab.tracks))
+            .map(|(&v, f)| f.ty.as_declared(v))
+            .collect();
+        p.push_track(&row);
+    }
+    let tracks: Vec<&[f64]> = (0..p.n_tracks()).map(|t| p.track(t)).collect();
+    let rules = &checked.rules;
+    let strongest = verify::strongest(rules, &p);
+    let covering: Vec<_> = (checked.expects.iter())
+        .filter(|e| e.condition.matches(&p.sensors, &tracks))
+        .collect();
+    let mut out = format!(
+        "\nexpectations covering this state: {} of {}\n",
+        covering.len(),
+        checked.expects.len()
+    );
+    for e in covering {
+        let breaking: Vec<&str> = (strongest.iter())
+            .filter(|&&r| !e.allows(Some(rules[r].action)))
+            .map(|&r| rules[r].name.as_str())
+            .collect();
+        let verdict = match (strongest.is_empty(), breaking.as_slice()) {
+            (true, _) if e.allows(None) => "met: no rule fires, as it allows".to_string(),
+            (true, _) => "broken: no rule fires here".to_string(),
+            (false, []) => "met".to_string(),
+            (false, names) => format!("broken: {} may fire here", names.join(" or ")),
+        };
+        let _ = writeln!(out, "  {}: {verdict}", e.name);
+    }
+    out
 }
 
 /// A recorded line: its number, robot, step and decision.
