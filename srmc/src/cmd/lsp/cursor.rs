@@ -13,6 +13,12 @@ pub enum Target {
         strength: f64,
         action: String,
     },
+    /// An expectation's name: what it asks of the rule that fires.
+    Expect {
+        name: String,
+        negated: bool,
+        actions: Vec<String>,
+    },
     Sensor(String),
     Track(String),
     /// A value of a sensor (`in_exist` false) or track attribute.
@@ -105,6 +111,12 @@ pub fn names(file: &ast::File) -> Vec<Name> {
                 }
             }
             Item::Expect(e) => {
+                let expect = Target::Expect {
+                    name: e.name.name.clone(),
+                    negated: e.negated,
+                    actions: e.actions.iter().map(|a| a.name.clone()).collect(),
+                };
+                name(&e.name, expect, true);
                 condition(&e.condition, false, &mut name);
                 for a in &e.actions {
                     name(a, Target::Action(a.name.clone()), false);

@@ -98,7 +98,7 @@ pub fn tokens(text: &str, file: &ast::File, index: &LineIndex) -> Vec<SemanticTo
 
 fn of(target: &Target) -> SemanticTokenType {
     match target {
-        Target::Rule { .. } => SemanticTokenType::FUNCTION,
+        Target::Rule { .. } | Target::Expect { .. } => SemanticTokenType::FUNCTION,
         Target::Sensor(_) => SemanticTokenType::VARIABLE,
         Target::Track(_) => SemanticTokenType::PROPERTY,
         Target::Value { .. } => SemanticTokenType::ENUM_MEMBER,

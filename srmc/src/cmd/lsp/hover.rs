@@ -1,7 +1,7 @@
 //! What a name under the cursor means: a sensor, track attribute, value,
 //! action or parameter as the vocabulary declares it (type, range, unit, and
-//! the comment beside or above its declaration), or a rule's strength and
-//! action.
+//! the comment beside or above its declaration), a rule's strength and
+//! action, or what an expectation asks.
 
 use srm_compiler::ast::{self, Span};
 use srm_compiler::check::describe;
@@ -31,6 +31,22 @@ pub fn at(
              stronger rule's does",
             describe::num(strength),
         ),
+        Target::Expect {
+            name,
+            negated,
+            actions,
+        } => {
+            let named: Vec<String> = actions.iter().map(|a| format!("`{a}`")).collect();
+            let does = match negated {
+                true => "does none of",
+                false => "does one of",
+            };
+            format!(
+                "expectation `{name}`: wherever its condition holds, the rule that fires {does} \
+                 {}, whatever the tie draws; `srmc check` proves it in every state",
+                named.join(", ")
+            )
+        }
         Target::Sensor(name) => {
             words.feature("SENSOR", vocab.sensors.iter().find(|f| f.name == name)?)
         }
@@ -203,7 +219,8 @@ mod tests {
     const RULES: &str = "RULE Go (strength = 0.8)\n\
         IF    Stall = false AND\n\
         EXIST ( Identity = {Target, Robot} AND Range < 2 )\n\
-        THEN  Action = ApproachTarget (Speed = 0.5)\n";
+        THEN  Action = ApproachTarget (Speed = 0.5)\n\n\
+        EXPECT Careful IF Stall = true THEN NOT Action = {ApproachTarget, MoveStraight}\n";
 
     fn hover(word: &str, nth: usize) -> String {
         let (file, checked) = check_source(RULES, &|p| Err(format!("no file {p}")));
@@ -234,6 +251,14 @@ mod tests {
         );
         assert!(hover("Speed", 0).contains("Speed : real [0, 0.7] m/s"));
         assert!(hover("Go", 0).starts_with("rule `Go`, strength 0.8"));
+        assert!(
+            hover("Careful", 0).starts_with(
+                "expectation `Careful`: wherever its condition holds, the rule that fires does \
+                 none of `ApproachTarget`, `MoveStraight`"
+            ),
+            "{}",
+            hover("Careful", 0)
+        );
         assert_eq!(
             hover("2", 0).split("\n\n").nth(1),
             Some("`2` m, within the track attribute's declared range")
