@@ -1,8 +1,10 @@
 //! Time to prove or refute an expectation, on random paper-like rulebases
 //! of 8 to 256 rules over the standard vocabulary and 16 random
 //! expectations each (conditions like a rule's, one or two actions, half of
-//! them `NOT`): the figure is for all 16 in turn, and the counts of those
-//! that hold, fail and are left undecided are printed once per size.
+//! them `NOT`): the figures are for all 16 at once, as `srmc check` proves
+//! a file's (`verify_all`, the classes of states made once), and one at a
+//! time (`verify`, made for each); the counts of those that hold, fail and
+//! are left undecided are printed once per size.
 //! `cargo bench -p srm-compiler --bench verify`.
 
 mod support {
@@ -17,7 +19,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use srm_compiler::ast::{Expect, File, Ident, Item};
 use srm_compiler::check::{check, standard_vocabulary};
-use srm_compiler::verify::{DEFAULT_BUDGET, Verdict, verify};
+use srm_compiler::verify::{DEFAULT_BUDGET, Verdict, verify, verify_all};
 use support::rulegen;
 
 fn no_files(_: &str) -> Result<String, String> {
@@ -66,16 +68,19 @@ fn proving(c: &mut Criterion) {
             tally(|v| matches!(v, Verdict::Fails(_))),
             tally(|v| *v == Verdict::Undecided),
         );
-        group.bench_function(
-            BenchmarkId::new("expectations", format!("{n} rules")),
-            |b| {
-                b.iter(|| {
-                    for e in &checked.expects {
-                        black_box(verify(&checked.rules, e, &vocab, DEFAULT_BUDGET));
-                    }
-                })
-            },
-        );
+        let (rules, expects) = (&checked.rules, &checked.expects);
+        let all = BenchmarkId::new("all at once", format!("{n} rules"));
+        group.bench_function(all, |b| {
+            b.iter(|| black_box(verify_all(rules, expects, &vocab, DEFAULT_BUDGET)))
+        });
+        let each = BenchmarkId::new("one at a time", format!("{n} rules"));
+        group.bench_function(each, |b| {
+            b.iter(|| {
+                for e in expects {
+                    black_box(verify(rules, e, &vocab, DEFAULT_BUDGET));
+                }
+            })
+        });
     }
     group.finish();
 }

@@ -37,10 +37,7 @@ impl Expectations {
 
     /// The verdict of each expectation on `rules`, in order.
     pub fn verdicts(&self, rules: &[CheckedRule], vocab: &Vocabulary) -> Vec<Verdict> {
-        self.checked
-            .iter()
-            .map(|e| verify::verify(rules, e, vocab, verify::DEFAULT_BUDGET))
-            .collect()
+        verify::verify_all(rules, &self.checked, vocab, verify::DEFAULT_BUDGET)
     }
 
     /// Whether `rulebase`, with its live strengths, meets every one.

@@ -302,9 +302,9 @@ impl<S: ?Sized> Pruner<'_, S> {
         let rules: Vec<_> = rules(candidate)
             .filter_map(|r| check_rule(r, self.vocab).ok())
             .collect();
-        self.expects.iter().find(|e| {
-            verify::verify(&rules, e, self.vocab, verify::DEFAULT_BUDGET) != Verdict::Holds
-        })
+        let verdicts = verify::verify_all(&rules, self.expects, self.vocab, verify::DEFAULT_BUDGET);
+        let broken = verdicts.iter().position(|v| *v != Verdict::Holds)?;
+        Some(&self.expects[broken])
     }
 }
 

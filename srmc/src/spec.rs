@@ -42,12 +42,12 @@ impl Spec {
     /// file called `name`, of the spec's vocabulary), with its diagnostic
     /// against the spec when it does not hold.
     pub fn judge(&self, checked: &Checked, name: &str) -> Vec<(Verdict, Option<Diagnostic>)> {
-        let vocab = &checked.vocab;
-        self.checked
-            .expects
+        let (vocab, expects) = (&checked.vocab, &self.checked.expects);
+        let verdicts = verify::verify_all(&checked.rules, expects, vocab, verify::DEFAULT_BUDGET);
+        expects
             .iter()
-            .map(|e| {
-                let verdict = verify::verify(&checked.rules, e, vocab, verify::DEFAULT_BUDGET);
+            .zip(verdicts)
+            .map(|(e, verdict)| {
                 let d = expect::diagnostic(&checked.rules, e, vocab, &verdict, Some(name));
                 (verdict, d)
             })

@@ -303,10 +303,9 @@ fn check_with(file: &ast::File, resolve: Resolver, unparsed: Unparsed) -> Checke
     // Expectations judge the rules as a whole: not while some are broken.
     let mut verdicts = Vec::new();
     if !diags.iter().any(Diagnostic::is_error) && !rules.is_empty() {
-        for e in &expects {
-            let verdict = verify::verify(&rules, e, &vocab, verify::DEFAULT_BUDGET);
-            diags.extend(expect::diagnostic(&rules, e, &vocab, &verdict, None));
-            verdicts.push(verdict);
+        verdicts = verify::verify_all(&rules, &expects, &vocab, verify::DEFAULT_BUDGET);
+        for (e, verdict) in expects.iter().zip(&verdicts) {
+            diags.extend(expect::diagnostic(&rules, e, &vocab, verdict, None));
         }
     }
     tidy(&mut diags);

@@ -84,12 +84,28 @@ pub fn verify(
     vocab: &Vocabulary,
     budget: u64,
 ) -> Verdict {
-    let mut budget = Budget(budget);
-    match Prover::new(rules, expect, vocab, &mut budget).and_then(|p| p.run(&mut budget)) {
-        Ok(Some(cx)) => Verdict::Fails(cx),
-        Ok(None) => Verdict::Holds,
-        Err(OutOfBudget) => Verdict::Undecided,
-    }
+    verify_all(rules, std::slice::from_ref(expect), vocab, budget).remove(0)
+}
+
+/// The verdict of each of `expects` on `rules`, as [`verify`] gives it,
+/// with the classes of the state space made once for all: building them
+/// and each expectation's search get `budget` steps each.
+pub fn verify_all(
+    rules: &[CheckedRule],
+    expects: &[CheckedExpect],
+    vocab: &Vocabulary,
+    budget: u64,
+) -> Vec<Verdict> {
+    let Ok(prover) = Prover::new(rules, expects, vocab, &mut Budget(budget)) else {
+        return vec![Verdict::Undecided; expects.len()];
+    };
+    (0..expects.len())
+        .map(|e| match prover.run(e, &mut Budget(budget)) {
+            Ok(Some(cx)) => Verdict::Fails(cx),
+            Ok(None) => Verdict::Holds,
+            Err(OutOfBudget) => Verdict::Undecided,
+        })
+        .collect()
 }
 
 /// The strongest rules active in `percept`, ascending (several when tied):
@@ -146,11 +162,11 @@ fn same_tests(a: &Conj, b: &Conj) -> bool {
 
 struct Prover<'a> {
     rules: &'a [CheckedRule],
-    expect: &'a CheckedExpect,
+    expects: &'a [CheckedExpect],
     vocab: &'a Vocabulary,
-    /// The groups of each rule, and of the expectation.
+    /// The groups of each rule, and of each expectation.
     rule_groups: Vec<Groups>,
-    expect_groups: Groups,
+    expect_groups: Vec<Groups>,
     kinds: Vec<space::TrackKind>,
     /// Per own sensor, the values to try.
     own_values: Vec<Vec<f64>>,
@@ -161,13 +177,13 @@ struct Prover<'a> {
 impl<'a> Prover<'a> {
     fn new(
         rules: &'a [CheckedRule],
-        expect: &'a CheckedExpect,
+        expects: &'a [CheckedExpect],
         vocab: &'a Vocabulary,
         budget: &mut Budget,
     ) -> Result<Self, OutOfBudget> {
         let mut ids = GroupIds::default();
         let rule_groups = rules.iter().map(|r| ids.of(&r.condition)).collect();
-        let expect_groups = ids.of(&expect.condition);
+        let expect_groups = expects.iter().map(|e| ids.of(&e.condition)).collect();
         let kinds = space::track_kinds(&vocab.tracks, &ids.conjs, budget)?;
         let count = vocab
             .sensor(TRACK_COUNT)
@@ -176,10 +192,7 @@ impl<'a> Prover<'a> {
                 _ => None,
             });
         let owns = || {
-            rules
-                .iter()
-                .map(|r| &r.condition.own)
-                .chain([&expect.condition.own])
+            (rules.iter().map(|r| &r.condition.own)).chain(expects.iter().map(|e| &e.condition.own))
         };
         let own_values = vocab
             .sensors
@@ -194,7 +207,7 @@ impl<'a> Prover<'a> {
             .collect();
         Ok(Prover {
             rules,
-            expect,
+            expects,
             vocab,
             rule_groups,
             expect_groups,
@@ -204,8 +217,8 @@ impl<'a> Prover<'a> {
         })
     }
 
-    /// A counterexample, or `None` when there is none.
-    fn run(&self, budget: &mut Budget) -> Result<Option<Counterexample>, OutOfBudget> {
+    /// A counterexample to expectation `e`, or `None` when there is none.
+    fn run(&self, e: usize, budget: &mut Budget) -> Result<Option<Counterexample>, OutOfBudget> {
         if self.own_values.iter().any(Vec::is_empty) {
             return Ok(None);
         }
@@ -213,7 +226,7 @@ impl<'a> Prover<'a> {
         let mut sensors: Vec<f64> = self.own_values.iter().map(|v| v[0]).collect();
         loop {
             budget.spend(1)?;
-            if let Some(cx) = self.at_reading(&sensors, budget)? {
+            if let Some(cx) = self.at_reading(e, &sensors, budget)? {
                 return Ok(Some(cx));
             }
             // The next own reading, the last sensor turning fastest.
@@ -232,13 +245,15 @@ impl<'a> Prover<'a> {
         }
     }
 
-    /// A counterexample with these own sensor values.
+    /// A counterexample to expectation `e` with these own sensor values.
     fn at_reading(
         &self,
+        e: usize,
         sensors: &[f64],
         budget: &mut Budget,
     ) -> Result<Option<Counterexample>, OutOfBudget> {
-        if !self.expect.condition.own.matches(sensors) {
+        let expect = &self.expects[e];
+        if !expect.condition.own.matches(sensors) {
             return Ok(None);
         }
         let count = match self.count {
@@ -254,9 +269,9 @@ impl<'a> Prover<'a> {
             kinds: &self.kinds,
             budget,
         };
-        let e = &self.expect_groups;
+        let e = &self.expect_groups[e];
         for &r in &own {
-            if self.expect.allows(Some(self.rules[r].action)) {
+            if expect.allows(Some(self.rules[r].action)) {
                 continue;
             }
             let s = self.rules[r].strength;
@@ -272,7 +287,7 @@ impl<'a> Prover<'a> {
                 return Ok(Some(self.counterexample(sensors, &kinds, count, Some(r))));
             }
         }
-        if !self.expect.allows(None) {
+        if !expect.allows(None) {
             let all: Vec<&Groups> = own.iter().map(|&q| &self.rule_groups[q]).collect();
             let (mut req, mut forb) = (e.exist.clone(), e.not.clone());
             if let Some(kinds) = search.tracks(&mut req, &mut forb, &all, count)? {

@@ -3,7 +3,6 @@
 //! of groups a track can satisfy).
 
 use std::collections::HashMap;
-use std::collections::hash_map::Entry;
 
 use srm_runtime::bitset;
 
@@ -128,16 +127,17 @@ pub(super) fn track_kinds(
             .collect();
         let mut next: HashMap<Vec<u64>, Vec<f64>> = HashMap::new();
         let mut order = Vec::new();
+        let mut sat = vec![0; bitset::words_for(groups.len())];
         for kind in &kinds {
             for (v, rep_sat) in &reps {
                 budget.spend(1)?;
-                let mut sat = kind.sat.clone();
+                sat.copy_from_slice(&kind.sat);
                 bitset::and_assign(&mut sat, rep_sat);
-                if let Entry::Vacant(e) = next.entry(sat) {
-                    order.push(e.key().clone());
+                if !next.contains_key(sat.as_slice()) {
+                    order.push(sat.clone());
                     let mut values = kind.values.clone();
                     values.push(*v);
-                    e.insert(values);
+                    next.insert(sat.clone(), values);
                 }
             }
         }
