@@ -2,8 +2,8 @@
 //! condition holds, the rule that fires does what it asks, whatever the
 //! tie draws. The answer is exact, over every state of declared values:
 //! either the expectation holds, or a state where it fails (a
-//! counterexample, which [`crate::reference`] confirms), or, when the search
-//! outgrows its budget, no answer.
+//! counterexample; the tests confirm each with [`crate::reference`]), or,
+//! when the search outgrows its budget, no answer.
 //!
 //! The state space is finite once cut into classes every test treats alike
 //! ([`space`]): a few values per own sensor, and a few kinds of track, each
@@ -32,8 +32,10 @@ use crate::vocab::{FeatureType, TRACK_COUNT, Vocabulary};
 
 use search::{Count, Groups, Search};
 
-/// Steps of search an expectation may take by default before the prover
-/// gives up: about a second.
+/// Steps an expectation's search may take by default before the prover
+/// gives up (a step: a partial track tried while making the kinds of
+/// track, a kind looked at or a union grown in a cover, a branch of the
+/// search, an own reading).
 pub const DEFAULT_BUDGET: u64 = 20_000_000;
 
 /// The most values a [`TRACK_COUNT`] sensor may have for the prover to
