@@ -197,3 +197,28 @@ fn failing_expectations_stop_a_build_but_not_an_explanation() {
     );
     assert!(!dir.join("rules.srmb").exists());
 }
+
+#[test]
+fn a_file_failing_its_own_expectations_is_still_held_to_the_specs() {
+    let dir = temp_dir("expect_both");
+    let rules = dir.join("rules.srm");
+    std::fs::write(&rules, format!("{RULES}\n{FAILS}")).unwrap();
+    let spec = dir.join("spec.srm");
+    std::fs::write(&spec, FAILS.replace("KeepAway", "KeepWellAway")).unwrap();
+    let o = srmc(
+        &[
+            "check",
+            "--color",
+            "never",
+            "--expect",
+            path(&spec),
+            path(&rules),
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    assert!(err.contains("expectation `KeepAway` fails"), "{err}");
+    assert!(err.contains("expectation `KeepWellAway` for `"), "{err}");
+    assert!(err.ends_with("2 errors, 0 warnings in 2 files\n"), "{err}");
+}

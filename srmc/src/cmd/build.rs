@@ -57,7 +57,7 @@ pub fn check_reported(source: &Source, color: Color) -> Result<Checked, ExitCode
     let (_, checked) = source.check();
     report(&checked.diagnostics, source, Format::Text, color.enabled());
     let failed = failed_expectations(&checked);
-    let n = checked.diagnostics.iter().filter(|d| d.is_error()).count() - failed;
+    let n = rule_errors(&checked);
     if n > 0 {
         eprintln!(
             "error: `{}` has {}",
@@ -74,6 +74,13 @@ pub fn check_reported(source: &Source, color: Color) -> Result<Checked, ExitCode
         );
     }
     Ok(checked)
+}
+
+/// How many errors a checked file has besides its failing expectations:
+/// those that leave its rules unusable.
+pub fn rule_errors(checked: &Checked) -> usize {
+    let errors = checked.diagnostics.iter().filter(|d| d.is_error()).count();
+    errors - failed_expectations(checked)
 }
 
 /// How many of its own expectations a checked file fails.

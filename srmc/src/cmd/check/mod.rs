@@ -13,6 +13,7 @@ use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
 
+use crate::cmd::build::rule_errors;
 use crate::load::{self, LoadError, Source};
 use crate::spec::Spec;
 
@@ -193,7 +194,7 @@ pub fn run(args: Args) -> ExitCode {
             }
         },
     };
-    if spec.as_ref().is_some_and(|s| s.checked.has_errors()) {
+    if spec.as_ref().is_some_and(|s| rule_errors(&s.checked) > 0) {
         if args.format == Format::Text {
             eprintln!("{tally}; the files were not checked against it");
         }
@@ -211,7 +212,7 @@ pub fn run(args: Args) -> ExitCode {
                 if let Some(dir) = dir {
                     states.extend(expect::own_states(dir, &source, &checked));
                 }
-                if let Some(spec) = spec.as_ref().filter(|_| !checked.has_errors()) {
+                if let Some(spec) = spec.as_ref().filter(|_| rule_errors(&checked) == 0) {
                     let judged = expect::judge(spec, &source, &file, &checked, dir);
                     report(&judged.on_file, &source, args.format, color);
                     report(&judged.on_spec, &spec.source, args.format, color);
