@@ -9,7 +9,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use srm_runtime::Percept;
+
 use crate::ast::Span;
+use crate::vocab::Vocabulary;
 
 /// An interval of the real line; either end may be open or infinite.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -245,6 +248,14 @@ impl Condition {
                 .groups
                 .iter()
                 .all(|g| tracks.iter().any(|t| g.conj.matches(t)) != g.negated)
+    }
+
+    /// Whether the condition holds in `percept`, its readings judged as the
+    /// rules judge them ([`Vocabulary::as_declared`]).
+    pub fn holds_in(&self, percept: &Percept, vocab: &Vocabulary) -> bool {
+        let p = vocab.as_declared(percept);
+        let tracks: Vec<&[f64]> = (0..p.n_tracks()).map(|t| p.track(t)).collect();
+        self.matches(&p.sensors, &tracks)
     }
 
     /// Whether the condition provably never holds: an own test or an `EXIST`

@@ -8,6 +8,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use srm_runtime::Percept;
+
 use crate::cond::{Conj, Interval, ValueSet};
 
 /// The text of the standard vocabulary, `stdlib/pioneer3at.srm`.
@@ -176,6 +178,23 @@ impl Vocabulary {
             tracks: Vec::new(),
             actions: Vec::new(),
         }
+    }
+
+    /// `percept` as the rules judge it: each number beyond its declared
+    /// range at its nearest bound ([`FeatureType::as_declared`]).
+    pub fn as_declared(&self, percept: &Percept) -> Percept {
+        let mut p = percept.clone();
+        for (v, f) in p.sensors.iter_mut().zip(&self.sensors) {
+            *v = f.ty.as_declared(*v);
+        }
+        p.clear_tracks();
+        for t in 0..percept.n_tracks() {
+            let row: Vec<f64> = (percept.track(t).iter().zip(&self.tracks))
+                .map(|(&v, f)| f.ty.as_declared(v))
+                .collect();
+            p.push_track(&row);
+        }
+        p
     }
 
     /// The id of the sensor called `name`.

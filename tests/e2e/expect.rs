@@ -222,3 +222,72 @@ fn a_file_failing_its_own_expectations_is_still_held_to_the_specs() {
     assert!(err.contains("expectation `KeepWellAway` for `"), "{err}");
     assert!(err.ends_with("2 errors, 0 warnings in 2 files\n"), "{err}");
 }
+
+#[test]
+fn recordings_are_held_to_the_expectations_the_rules_were_proved_to_meet() {
+    let dir = temp_dir("expect_replay");
+    let spec = crate::util::root().join("examples/requirements.srm");
+    let record = |rules: &str, name: &str| {
+        let run = dir.join(name);
+        let o = srmc(
+            &[
+                "sim",
+                rules,
+                "--setup",
+                "1",
+                "--scenario",
+                "1",
+                "--steps",
+                "300",
+                "--record",
+                path(&run),
+            ],
+            None,
+        );
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        run
+    };
+    // The a priori rules meet the requirements in every state, so no
+    // decision of their robots breaks them.
+    let apriori = crate::util::root().join("stdlib/apriori.srm");
+    let o = srmc(&["check", "--expect", path(&spec), path(&apriori)], None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let run = record(path(&apriori), "apriori.jsonl");
+    let args = [
+        "replay",
+        path(&apriori),
+        path(&run),
+        "--expect",
+        path(&spec),
+        "--format",
+        "json",
+    ];
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let each = report["expectations"]["each"].as_array().unwrap();
+    assert_eq!(each.len(), 3);
+    assert!(
+        each.iter()
+            .all(|e| e["broken"] == 0 && e["first"].is_null()),
+        "{each:?}"
+    );
+    let covered: u64 = each.iter().map(|e| e["covered"].as_u64().unwrap()).sum();
+    assert!(covered > 0, "the run meets what the expectations cover");
+
+    // Rules that fail them: their robots' decisions break them, and the
+    // first such line is named.
+    let avoid = crate::util::root().join("examples/avoid.srm");
+    let run = record(path(&avoid), "avoid.jsonl");
+    let o = srmc(
+        &["replay", path(&avoid), path(&run), "--expect", path(&spec)],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    let line = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("NoPushingWhenStalled"))
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(line.contains("broken, the first at line "), "{line}");
+}

@@ -175,22 +175,11 @@ fn expectations_here(checked: &Checked, percept: &Percept) -> String {
         return String::new();
     }
     let vocab = &checked.vocab;
-    let mut p = percept.clone();
-    for (v, f) in p.sensors.iter_mut().zip(&vocab.sensors) {
-        *v = f.ty.as_declared(*v);
-    }
-    p.clear_tracks();
-    for t in 0..percept.n_tracks() {
-        let row: Vec<f64> = (percept.track(t).iter().zip(&vocab.tracks))
-            .map(|(&v, f)| f.ty.as_declared(v))
-            .collect();
-        p.push_track(&row);
-    }
-    let tracks: Vec<&[f64]> = (0..p.n_tracks()).map(|t| p.track(t)).collect();
+    let p = vocab.as_declared(percept);
     let rules = &checked.rules;
     let strongest = verify::strongest(rules, &p);
     let covering: Vec<_> = (checked.expects.iter())
-        .filter(|e| e.condition.matches(&p.sensors, &tracks))
+        .filter(|e| e.condition.holds_in(&p, vocab))
         .collect();
     let mut out = format!(
         "\nexpectations covering this state: {} of {}\n",

@@ -10,12 +10,15 @@
 //! recorded one; with no rule matching, when the robot did nothing either.
 //! So the rules that made a recording replay it in full agreement, whatever
 //! the draws among tied rules; the draw that picks the rule reported as
-//! firing is one stream from `--seed`, in line order.
+//! firing is one stream from `--seed`, in line order. With `--expect
+//! SPEC.srm`, the recorded decisions are also held to SPEC's expectations
+//! (`expected`).
 
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use crate::cmd::build::checked_rules;
 use crate::cmd::check::{Color, Format};
 use crate::fsutil::{AtomicFile, cannot_write};
 use crate::program_file;
@@ -23,10 +26,12 @@ use crate::recording;
 
 pub mod alike;
 mod decisions;
+mod expected;
 mod report;
 mod tally;
 
 use decisions::Decisions;
+use expected::Expected;
 use report::Run;
 use tally::Tally;
 
@@ -54,6 +59,11 @@ pub struct Args {
     /// they are alike.
     #[arg(long, value_name = "FILE")]
     decisions: Option<PathBuf>,
+    /// Also count, for each expectation (`EXPECT`) of this file, the
+    /// recorded decisions it covers and those it does not allow: what the
+    /// robot did against the requirements, whatever the rules replayed.
+    #[arg(long, value_name = "SPEC.srm")]
+    expect: Option<String>,
     /// `json`: the whole report as one JSON object, every difference listed.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
@@ -71,6 +81,25 @@ pub fn run(args: Args) -> ExitCode {
 
 fn replay(args: &Args) -> Result<(), ExitCode> {
     let (program, vocab) = args.rules.load(args.color)?;
+    let spec = match &args.expect {
+        None => None,
+        Some(path) => {
+            let (source, checked) = checked_rules(path, args.color)?;
+            if checked.vocab.hash() != vocab.hash() {
+                eprintln!(
+                    "error: the expectations of `{path}` are of vocabulary `{}`, the rules of `{}`",
+                    checked.vocab.platform, vocab.platform
+                );
+                return Err(ExitCode::from(1));
+            }
+            if checked.expects.is_empty() {
+                eprintln!("error: {path} has no EXPECT (--expect)");
+                return Err(ExitCode::from(2));
+            }
+            Some((source.name, checked.expects))
+        }
+    };
+    let mut expected = spec.as_ref().map(|(_, e)| Expected::new(e, &vocab));
     let mut csv = match &args.decisions {
         None => None,
         Some(path) => {
@@ -96,12 +125,16 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
         beyond: 0,
         first_beyond: None,
         states: args.states.as_deref(),
+        expected: None,
     };
     // Every recording is read, so that all their errors are reported.
     let mut failed = None;
     for (k, path) in args.recordings.iter().enumerate() {
         let name = path.display().to_string();
         let read = recording::file::read(path, &vocab, args.color, |line| {
+            if let Some(expected) = &mut expected {
+                expected.line(k, &line);
+            }
             let (decision, alike) = tally.line(k, &line);
             if let Some(csv) = &mut csv {
                 csv.row(&name, &line, &tally.judge, decision.as_ref(), alike);
@@ -124,6 +157,7 @@ fn replay(args: &Args) -> Result<(), ExitCode> {
     if let Some(code) = failed {
         return Err(ExitCode::from(code));
     }
+    run.expected = spec.as_ref().map(|(name, _)| name.as_str()).zip(expected);
     let out = match args.format {
         Format::Text => report::text(&tally, &run),
         Format::Json => report::json(&tally, &run).to_string() + "\n",

@@ -8,12 +8,14 @@
 //!  "decisions", "recorded", "same", "beyond",
 //!  "differences": [{"decisions", "recorded", "replayed", "by_another_track",
 //!                   "first": {"file", "line", "robot", "step"}, "state"?}],
-//!  "usage": [{"rule", "strength", "fired", "matched"}]}
+//!  "usage": [{"rule", "strength", "fired", "matched"}],
+//!  "expectations"?: {"file", "each": [{"name", "covered", "broken", "first"}]}}
 //! ```
 //!
 //! `recorded` and `replayed` are `{"rule", "action", "params": {...}}`, or
 //! `null` for no rule; `robot` and `step` `null` where the line gives none;
-//! `state` only for the pairs `--states` wrote a file for.
+//! `state` only for the pairs `--states` wrote a file for; `expectations`
+//! only with `--expect`, `first` as the pairs' or `null` when none broke.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -21,6 +23,7 @@ use std::path::{Path, PathBuf};
 use serde_json::{Value, json};
 use srm_runtime::Decision;
 
+use super::expected::Expected;
 use super::tally::{Difference, Tally};
 use crate::cmd::assess::usage_table;
 use crate::recording::Fired;
@@ -48,6 +51,9 @@ pub struct Run<'a> {
     pub first_beyond: Option<(usize, usize, String)>,
     /// Where `--states` writes.
     pub states: Option<&'a Path>,
+    /// The file of `--expect` and the recorded decisions against its
+    /// expectations.
+    pub expected: Option<(&'a str, Expected<'a>)>,
 }
 
 impl Run<'_> {
@@ -147,10 +153,45 @@ pub fn text(t: &Tally, run: &Run) -> String {
         );
     }
     differences(t, run, &mut out);
+    expectations(run, &mut out);
     let over = format!("the {}", count(run.decisions(), "recorded decision"));
     out.push('\n');
     out.push_str(&usage_table(run.rules, program, &t.usage, &over));
     out
+}
+
+/// The recorded decisions against the expectations of `--expect`, added
+/// to `out`.
+fn expectations(run: &Run, out: &mut String) {
+    let Some((spec, expected)) = &run.expected else {
+        return;
+    };
+    let _ = writeln!(
+        out,
+        "\nthe recorded decisions against the expectations of `{spec}`:"
+    );
+    let width = expected
+        .expects
+        .iter()
+        .map(|e| e.name.len())
+        .max()
+        .unwrap_or(0);
+    for (e, c) in expected.expects.iter().zip(&expected.counts) {
+        let broken = match c.first {
+            None => "none broken".to_string(),
+            Some((file, line, robot, step)) => format!(
+                "{} broken, the first at {}",
+                c.broken,
+                run.place(file, line, robot, step)
+            ),
+        };
+        let _ = writeln!(
+            out,
+            "  {:width$}  {} covered, {broken}",
+            e.name,
+            count(c.covered as usize, "decision")
+        );
+    }
 }
 
 /// The share decided as recorded and the table of the pairs that differ,
@@ -254,7 +295,7 @@ pub fn json(t: &Tally, run: &Run) -> Value {
         }
         out
     };
-    json!({
+    let mut out = json!({
         "rules": {"file": run.rules, "rules": program.n_rules()},
         "recordings": run.recordings.iter().enumerate().map(|(k, (name, n))| json!({
             "file": name,
@@ -273,5 +314,15 @@ pub fn json(t: &Tally, run: &Run) -> Value {
             "fired": t.usage.fired[r],
             "matched": t.usage.active[r],
         })).collect::<Vec<_>>(),
-    })
+    });
+    if let Some((spec, expected)) = &run.expected {
+        let each = expected.expects.iter().zip(&expected.counts).map(|(e, c)| {
+            let first = c.first.map(|(file, line, robot, step)| {
+                json!({"file": run.recordings[file].0, "line": line, "robot": robot, "step": step})
+            });
+            json!({"name": e.name, "covered": c.covered, "broken": c.broken, "first": first})
+        });
+        out["expectations"] = json!({"file": spec, "each": each.collect::<Vec<_>>()});
+    }
+    out
 }
