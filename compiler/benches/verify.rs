@@ -54,6 +54,7 @@ fn proving(c: &mut Criterion) {
                 condition: rulegen::rule(&mut rng, &vocab, String::new()).condition,
                 negated: rng.random_bool(0.5),
                 actions,
+                params: Vec::new(),
                 then_span: 0..0,
                 span: 0..0,
             }));

@@ -126,15 +126,27 @@ pub fn rule() -> BoxedStrategy<Rule> {
 }
 
 /// An expectation, with an `IF` part or without one, of one action or a
-/// set of them, negated or not.
+/// set of them, negated or not, or of none, and tests of parameters (one
+/// at least without an action).
 pub fn expect() -> BoxedStrategy<Expect> {
     let condition = prop_oneof![1 => Just(Vec::new()), 4 => condition(2)];
-    (ident(), condition, any::<bool>(), vec(ident(), 1..4))
-        .prop_map(|(name, condition, negated, actions)| Expect {
+    let actions = prop_oneof![1 => Just(Vec::new()), 3 => vec(ident(), 1..4)];
+    (
+        ident(),
+        condition,
+        any::<bool>(),
+        actions,
+        vec(predicate(), 0..3),
+    )
+        .prop_filter("something asked", |(.., actions, params)| {
+            !actions.is_empty() || !params.is_empty()
+        })
+        .prop_map(|(name, condition, negated, actions, params)| Expect {
             name,
             condition,
-            negated,
+            negated: negated && !actions.is_empty(),
             actions,
+            params,
             then_span: 0..0,
             span: 0..0,
         })

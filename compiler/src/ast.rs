@@ -145,9 +145,11 @@ pub struct Rule {
 }
 
 /// An expectation: `EXPECT Name IF condition THEN Action = A`, `= {A, B}`,
-/// or `THEN NOT Action = ...`. Wherever the condition holds, the rule that
-/// fires must do one of the actions (with `NOT`: none of them), whatever
-/// the tie draws; no rule firing counts as no action.
+/// or `THEN NOT Action = ...`, and tests of parameters (`AND Speed <= 0.2`,
+/// or those alone). Wherever the condition holds, the rule that fires must
+/// do one of the actions (with `NOT`: none of them), whatever the tie
+/// draws, no rule firing counting as no action; and, if its action has a
+/// parameter tested, give it a value the test admits.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Expect {
     pub name: Ident,
@@ -156,8 +158,11 @@ pub struct Expect {
     pub condition: Vec<Conjunct>,
     /// `THEN NOT Action = ...`.
     pub negated: bool,
-    /// The actions named, in source order.
+    /// The actions named, in source order; empty when only parameters are
+    /// tested.
     pub actions: Vec<Ident>,
+    /// The tests of parameters, in source order.
+    pub params: Vec<Predicate>,
     /// The `THEN` part, from `THEN` to the end.
     pub then_span: Span,
     pub span: Span,
@@ -385,6 +390,7 @@ impl VisitSpans for Expect {
         self.name.visit_spans(f);
         self.condition.visit_spans(f);
         self.actions.visit_spans(f);
+        self.params.visit_spans(f);
         f(&mut self.then_span);
         f(&mut self.span);
     }

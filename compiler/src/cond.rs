@@ -315,24 +315,55 @@ pub struct CheckedRule {
 }
 
 /// An expectation after checking: wherever `condition` holds, the rule that
-/// fires does one of `actions` (with `negated`, none of them).
+/// fires does one of `actions` (with `negated`, none of them; any, when
+/// there are none), with parameters `params` admit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CheckedExpect {
     pub name: String,
     pub condition: Condition,
     pub negated: bool,
-    /// Action ids, without repeats, in source order.
+    /// Action ids, without repeats, in source order; empty when only
+    /// parameters are asked about.
     pub actions: Vec<usize>,
+    /// A test of a parameter for each action that has it.
+    pub params: Vec<ParamAsk>,
     pub name_span: Span,
     /// The `THEN` part in the source.
     pub then_span: Span,
 }
 
+/// A test an expectation makes of one action's parameter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParamAsk {
+    /// The action's id, and the parameter's index among its parameters.
+    pub action: usize,
+    pub param: usize,
+    pub set: ValueSet,
+}
+
 impl CheckedExpect {
-    /// Whether firing `action` (`None`: no rule fires, the robot stands
-    /// still) meets the expectation.
-    pub fn allows(&self, action: Option<usize>) -> bool {
-        action.is_some_and(|a| self.actions.contains(&a)) != self.negated
+    /// Whether firing `action` with `params` (`None`: no rule fires, the
+    /// robot stands still) meets the expectation.
+    pub fn allows(&self, call: Option<(usize, &[f64])>) -> bool {
+        let action = match call {
+            None => self.actions.is_empty() || self.negated,
+            Some((a, _)) => self.allows_action(a),
+        };
+        action
+            && call.is_none_or(|(a, values)| {
+                (self.params.iter().filter(|p| p.action == a))
+                    .all(|p| values.get(p.param).is_some_and(|&v| p.set.contains(v)))
+            })
+    }
+
+    /// Whether `rule` firing meets the expectation.
+    pub fn allows_rule(&self, rule: &CheckedRule) -> bool {
+        self.allows(Some((rule.action, &rule.params)))
+    }
+
+    /// Whether the expectation allows `action`, its parameters aside.
+    pub fn allows_action(&self, action: usize) -> bool {
+        self.actions.is_empty() || self.actions.contains(&action) != self.negated
     }
 }
 

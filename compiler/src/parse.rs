@@ -468,14 +468,27 @@ impl Builder {
             }
         }
         let then = then.expect("the grammar requires THEN");
-        let then_span = self.span(&then);
+        // From `THEN` to the end of what it asks, without the white space
+        // the grammar's last try of `AND` took.
+        let start = self.span(&then).start;
+        let end = then.clone().into_inner().last().map(|q| self.span(&q).end);
+        let then_span = start..end.unwrap_or(start);
         let mut negated = false;
         let mut actions = Vec::new();
+        let mut params = Vec::new();
         for q in then.into_inner() {
             match q.as_rule() {
-                Rule::not => negated = true,
-                Rule::ident => actions.push(self.ident(q)),
-                Rule::set => actions.extend(q.into_inner().map(|i| self.ident(i))),
+                Rule::action_ask => {
+                    for a in q.into_inner() {
+                        match a.as_rule() {
+                            Rule::not => negated = true,
+                            Rule::ident => actions.push(self.ident(a)),
+                            Rule::set => actions.extend(a.into_inner().map(|i| self.ident(i))),
+                            _ => {}
+                        }
+                    }
+                }
+                Rule::predicate => params.push(self.predicate(q)?),
                 _ => {}
             }
         }
@@ -484,6 +497,7 @@ impl Builder {
             condition,
             negated,
             actions,
+            params,
             then_span,
             span,
         })

@@ -29,7 +29,8 @@
 //!   aligned under the first one, with `AND` at the end of the line.
 //! - An expectation lays out as a rule does: its `EXPECT Name` line, its
 //!   condition, and `THEN  Action = A`, `THEN  Action = {A, B}` or
-//!   `THEN  NOT Action = A`.
+//!   `THEN  NOT Action = A`, then its tests of parameters, all on one line
+//!   joined by `AND`.
 //! - Declarations take one line each: `SENSOR Name : real [0, 4] m`,
 //!   `ACTION Name (P : real [0, 1] m/s) NEEDS EXIST (A = B AND C < 1)`.
 //! - Spacing: one space around `=`, `<`, `:` and after `,`; none inside
@@ -360,13 +361,7 @@ impl Layout {
             Some(Tok::Expect),
         );
         self.condition(&e.condition);
-        let names: Vec<&str> = e.actions.iter().map(|a| a.name.as_str()).collect();
-        let actions = match names.as_slice() {
-            [one] => one.to_string(),
-            many => format!("{{{}}}", many.join(", ")),
-        };
-        let not = if e.negated { "NOT " } else { "" };
-        let then = format!("{:KEYWORD_COLUMN$}{not}Action = {actions}", "THEN");
+        let then = format!("{:KEYWORD_COLUMN$}{}", "THEN", print_asks(e));
         self.push(then, e.then_span.start, Some(Tok::Then));
     }
 
@@ -511,6 +506,20 @@ fn action_decl(a: &ActionDecl) -> String {
         text.push_str(&format!(" NEEDS EXIST ({})", print_condition(needs)));
     }
     text
+}
+
+/// What an expectation asks, as its `THEN` part writes it after the
+/// keyword: `NOT Action = {A, B} AND Speed <= 0.2`.
+pub fn print_asks(e: &Expect) -> String {
+    let names: Vec<&str> = e.actions.iter().map(|a| a.name.as_str()).collect();
+    let not = if e.negated { "NOT " } else { "" };
+    let mut asks: Vec<String> = match names.as_slice() {
+        [] => Vec::new(),
+        [one] => vec![format!("{not}Action = {one}")],
+        many => vec![format!("{not}Action = {{{}}}", many.join(", "))],
+    };
+    asks.extend(e.params.iter().map(predicate));
+    asks.join(" AND ")
 }
 
 /// A condition (or part of one) on one line, as a message quotes it:

@@ -12,7 +12,9 @@ mod rulegen;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use srm_compiler::ast::{ActionCall, Expect, File, Ident, Item, Number, Rule};
+use srm_compiler::ast::{
+    ActionCall, Expect, File, Ident, Item, Number, Op, Predicate, Rule, Value,
+};
 use srm_compiler::check::{self, Checked, check_source, standard_vocabulary};
 use srm_compiler::codes::Code;
 use srm_compiler::print::print_file;
@@ -27,9 +29,9 @@ SENSOR Stall : bool
 SENSOR No_of_tracks : int [0, 3]
 TRACK Kind : enum { A, B, C }
 TRACK Near : int [0, 2]
-ACTION Go
+ACTION Go (Speed : int [0, 3])
 ACTION Stop
-ACTION Turn
+ACTION Turn (Speed : int [0, 3])
 ";
 
 fn ident(name: &str) -> Ident {
@@ -53,11 +55,31 @@ fn random_case(
         .into_iter()
         .map(|a| ident(&vocab.actions[a].name))
         .collect();
+    // Now and then a test of `Speed`, which both vocabularies' moving
+    // actions have: `Speed <= x` or `Speed > x`, x on a grid of the range.
+    let params = match rng.random_bool(0.4) {
+        false => Vec::new(),
+        true => {
+            let x = f64::from(rng.random_range(0..=3u8)) / 3.0 * speed_top(vocab);
+            let op = if rng.random_bool(0.5) { Op::Le } else { Op::Gt };
+            vec![Predicate {
+                feature: ident("Speed"),
+                op,
+                op_span: 0..0,
+                value: Value::Number(Number {
+                    value: x,
+                    span: 0..0,
+                }),
+                span: 0..0,
+            }]
+        }
+    };
     let expect = Expect {
         name: ident("E"),
         condition: rulegen::rule(rng, vocab, "E".into()).condition,
         negated: rng.random_bool(0.5),
         actions,
+        params,
         then_span: 0..0,
         span: 0..0,
     };
@@ -71,6 +93,30 @@ fn random_case(
     let none = |p: &str| Err(format!("no file {p}"));
     let (_, checked) = check_source(&src, &none);
     (rules, expect, checked)
+}
+
+/// The top of `Speed`'s range, rounded down to a tenth.
+fn speed_top(vocab: &Vocabulary) -> f64 {
+    let speed = vocab
+        .actions
+        .iter()
+        .flat_map(|a| &a.params)
+        .find(|p| p.name == "Speed");
+    let (_, hi) = speed.and_then(|p| p.ty.range()).expect("a Speed parameter");
+    (hi * 10.0).floor() / 10.0
+}
+
+/// Whether the number `v` passes the test `p`, as written.
+fn passes(p: &Predicate, v: f64) -> bool {
+    match (&p.op, &p.value) {
+        (Op::Lt, Value::Number(n)) => v < n.value,
+        (Op::Le, Value::Number(n)) => v <= n.value,
+        (Op::Gt, Value::Number(n)) => v > n.value,
+        (Op::Ge, Value::Number(n)) => v >= n.value,
+        (Op::Eq, Value::Number(n)) => v == n.value,
+        (Op::Eq, Value::Interval { lo, hi, .. }) => lo.value <= v && v <= hi.value,
+        _ => panic!("not a test of a number: {p:?}"),
+    }
 }
 
 /// Whether `percept` breaks the expectation, by the reference evaluator:
@@ -100,15 +146,28 @@ fn breaks(rules: &[Rule], expect: &Expect, vocab: &Vocabulary, percept: &Percept
         .iter()
         .map(|&r| rules[r].strength.value)
         .fold(f64::NEG_INFINITY, f64::max);
-    let allowed = |action: Option<&str>| {
-        action.is_some_and(|a| expect.actions.iter().any(|x| x.name == a)) != expect.negated
+    let allowed = |call: Option<&ActionCall>| {
+        let action = match (expect.actions.is_empty(), call) {
+            (true, _) => true,
+            (false, c) => {
+                c.is_some_and(|c| expect.actions.iter().any(|x| x.name == c.name.name))
+                    != expect.negated
+            }
+        };
+        let params = call.is_none_or(|c| {
+            expect.params.iter().all(|p| {
+                (c.args.iter().find(|a| a.name.name == p.feature.name))
+                    .is_none_or(|a| passes(p, a.value.value))
+            })
+        });
+        action && params
     };
     match active.is_empty() {
         true => !allowed(None),
         false => active
             .iter()
             .filter(|&&r| rules[r].strength.value == best)
-            .any(|&r| !allowed(Some(&rules[r].action.name.name))),
+            .any(|&r| !allowed(Some(&rules[r].action))),
     }
 }
 

@@ -572,7 +572,7 @@ impl Learner<'_> {
             let forbidden = rb
                 .rules
                 .iter()
-                .filter(|r| !e.allows(Some(r.checked.action)))
+                .filter(|r| !e.allows_rule(&r.checked))
                 .map(|r| r.strength)
                 .fold(0.0, f64::max);
             let strength = ((forbidden + REQUIRE_MARGIN).min(1.0) * 1e6).round() / 1e6;

@@ -4,7 +4,7 @@
 
 use crate::ast::{self, ActionCall, Conjunct, Ident, Predicate};
 use crate::codes::Code;
-use crate::cond::{CheckedExpect, CheckedRule, Condition, Group, ValueSet};
+use crate::cond::{CheckedExpect, CheckedRule, Condition, Group, ParamAsk, ValueSet};
 use crate::diag::Diagnostic;
 use crate::vocab::Feature;
 
@@ -70,11 +70,21 @@ pub(super) fn check_expect(
             actions.push(id);
         }
     }
+    // Parameters are of the actions that may fire: those named, or all.
+    let firing: Vec<usize> = match actions.is_empty() || e.negated {
+        true => (0..scope.vocab.actions.len()).collect(),
+        false => actions.clone(),
+    };
+    let mut params = Vec::new();
+    for p in &e.params {
+        params.extend(c.param_asks(p, &firing));
+    }
     let expect = (!c.failed).then(|| CheckedExpect {
         name: e.name.name.clone(),
         condition,
         negated: e.negated,
         actions,
+        params,
         name_span: e.name.span.clone(),
         then_span: e.then_span.clone(),
     });
@@ -298,6 +308,53 @@ impl Checker<'_> {
             None => self.failed = true,
         }
         None
+    }
+
+    /// The test `p` of a parameter, for each of the actions `firing` that
+    /// has it; none after reporting errors (no such action, or a value that
+    /// does not fit).
+    fn param_asks(&mut self, p: &Predicate, firing: &[usize]) -> Vec<ParamAsk> {
+        let v = self.scope.vocab;
+        let name = &p.feature.name;
+        let having: Vec<(usize, usize)> = (firing.iter())
+            .filter_map(|&a| {
+                let i = v.actions[a].params.iter().position(|q| q.name == *name)?;
+                Some((a, i))
+            })
+            .collect();
+        if having.is_empty() {
+            let mut names: Vec<&str> = (firing.iter())
+                .flat_map(|&a| v.actions[a].params.iter().map(|q| q.name.as_str()))
+                .collect();
+            names.sort_unstable();
+            names.dedup();
+            let d = Diagnostic::new(
+                Code::UnknownParam,
+                format!("no action the rule may fire has a parameter `{name}`"),
+            )
+            .primary(p.feature.span.clone(), "not a parameter of those actions");
+            self.error(match names.is_empty() {
+                true => d.help("the actions it allows take no parameters: delete this test"),
+                false => suggest::unknown(d, &p.feature, &names, "parameters"),
+            });
+            return Vec::new();
+        }
+        let mut asks = Vec::new();
+        for (action, param) in having {
+            let f = &v.actions[action].params[param];
+            match typing::value_set(p, f) {
+                Ok(set) => asks.push(ParamAsk {
+                    action,
+                    param,
+                    set: f.ty.normalize(set),
+                }),
+                Err(ds) => {
+                    ds.into_iter().for_each(|d| self.error(d));
+                    return Vec::new();
+                }
+            }
+        }
+        asks
     }
 
     /// The id of the action `name`, or `None` after reporting an unknown one.

@@ -273,7 +273,7 @@ impl<'a> Prover<'a> {
         };
         let e = &self.expect_groups[e];
         for &r in &own {
-            if expect.allows(Some(self.rules[r].action)) {
+            if expect.allows_rule(&self.rules[r]) {
                 continue;
             }
             let s = self.rules[r].strength;

@@ -11,10 +11,12 @@ use srm_compiler::vocab::Vocabulary;
 
 use super::draft::Draft;
 use super::random::random_params;
+use super::values::random_param_in;
 
 /// A rule called `name` of strength `strength` with `expect`'s condition
 /// and an action it allows, drawn among those whose `NEEDS` the condition
-/// ensures, with random parameters on the grid; `None` when there is none.
+/// ensures, with random parameters on the grid (within what the
+/// expectation asks of them); `None` when there is none.
 pub fn require<R: Rng + ?Sized>(
     vocab: &Vocabulary,
     expect: &CheckedExpect,
@@ -28,13 +30,17 @@ pub fn require<R: Rng + ?Sized>(
         params: Vec::new(),
     };
     let fits: Vec<usize> = (0..vocab.actions.len())
-        .filter(|&a| expect.allows(Some(a)) && draft(a).needs_met(vocab))
+        .filter(|&a| expect.allows_action(a) && draft(a).needs_met(vocab))
         .collect();
     if fits.is_empty() {
         return None;
     }
     let action = fits[rng.random_range(0..fits.len())];
-    let params = random_params(&vocab.actions[action], rng);
+    let def = &vocab.actions[action];
+    let mut params = random_params(def, rng);
+    for ask in expect.params.iter().filter(|p| p.action == action) {
+        params[ask.param] = random_param_in(&def.params[ask.param].ty, &ask.set, rng)?;
+    }
     Some(
         Draft {
             params,
@@ -67,7 +73,7 @@ mod tests {
         for _ in 0..20 {
             let rule = require(&vocab, &stalled, "Require_E", 0.9, &mut rng).unwrap();
             let checked = check_rule(&rule, &vocab).expect("it checks");
-            assert!(stalled.allows(Some(checked.action)));
+            assert!(stalled.allows_rule(&checked));
             assert_eq!(checked.condition.own.tests.len(), 1);
             assert_eq!(checked.strength, 0.9);
         }
@@ -77,5 +83,12 @@ mod tests {
         let seen = expect("EXPECT E IF EXIST (Identity = Target) THEN Action = ApproachTarget");
         let rule = require(&vocab, &seen, "R", 0.5, &mut rng).unwrap();
         assert!(check_rule(&rule, &vocab).is_ok());
+        // Its parameters within what is asked of them.
+        let slow = expect("EXPECT E IF EXIST (Range < 1) THEN Speed <= 0.2 AND Turn_rate > 25");
+        for _ in 0..20 {
+            let rule = require(&vocab, &slow, "R", 0.5, &mut rng).unwrap();
+            let checked = check_rule(&rule, &vocab).expect("it checks");
+            assert!(slow.allows_rule(&checked), "{rule:?}");
+        }
     }
 }

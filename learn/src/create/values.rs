@@ -504,6 +504,32 @@ pub(crate) fn random_param<R: Rng + ?Sized>(ty: &FeatureType, rng: &mut R) -> f6
     }
 }
 
+/// A random value of an action parameter of type `ty` that `set` admits:
+/// a grid point if one is, else an end or the middle of the set; `None`
+/// when the parameter can take no such value.
+pub(crate) fn random_param_in<R: Rng + ?Sized>(
+    ty: &FeatureType,
+    set: &ValueSet,
+    rng: &mut R,
+) -> Option<f64> {
+    let mut values: Vec<f64> = match (ty.cardinality(), Grid::for_param(ty)) {
+        (Some(n), _) => (0..n).map(|v| v as f64).collect(),
+        (None, Some(g)) => (0..g.len()).map(|i| g.at(i)).collect(),
+        (None, None) => ty.range().map(|(lo, _)| lo).into_iter().collect(),
+    };
+    values.retain(|&v| set.contains(v));
+    if values.is_empty()
+        && let ValueSet::Range(i) = set
+    {
+        let middle = i.lo + (i.hi - i.lo) / 2.0;
+        values = [i.lo, i.hi, middle, middle.round()]
+            .into_iter()
+            .filter(|&v| set.contains(v) && param_admits(ty, v))
+            .collect();
+    }
+    (!values.is_empty()).then(|| values[rng.random_range(0..values.len())])
+}
+
 /// Whether `v` is a value an action parameter of type `ty` may take.
 pub(crate) fn param_admits(ty: &FeatureType, v: f64) -> bool {
     match (ty.cardinality(), Domain::of(ty)) {

@@ -188,7 +188,7 @@ fn expectations_here(checked: &Checked, percept: &Percept) -> String {
     );
     for e in covering {
         let breaking: Vec<&str> = (strongest.iter())
-            .filter(|&&r| !e.allows(Some(rules[r].action)))
+            .filter(|&&r| !e.allows_rule(&rules[r]))
             .map(|&r| rules[r].name.as_str())
             .collect();
         let verdict = match (strongest.is_empty(), breaking.as_slice()) {

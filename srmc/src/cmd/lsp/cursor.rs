@@ -13,11 +13,11 @@ pub enum Target {
         strength: f64,
         action: String,
     },
-    /// An expectation's name: what it asks of the rule that fires.
+    /// An expectation's name, and what it asks of the rule that fires
+    /// (its `THEN` part as printed).
     Expect {
         name: String,
-        negated: bool,
-        actions: Vec<String>,
+        asks: String,
     },
     Sensor(String),
     Track(String),
@@ -113,8 +113,7 @@ pub fn names(file: &ast::File) -> Vec<Name> {
             Item::Expect(e) => {
                 let expect = Target::Expect {
                     name: e.name.name.clone(),
-                    negated: e.negated,
-                    actions: e.actions.iter().map(|a| a.name.clone()).collect(),
+                    asks: srm_compiler::print::print_asks(e),
                 };
                 name(&e.name, expect, true);
                 condition(&e.condition, false, &mut name);

@@ -31,22 +31,10 @@ pub fn at(
              stronger rule's does",
             describe::num(strength),
         ),
-        Target::Expect {
-            name,
-            negated,
-            actions,
-        } => {
-            let named: Vec<String> = actions.iter().map(|a| format!("`{a}`")).collect();
-            let does = match negated {
-                true => "does none of",
-                false => "does one of",
-            };
-            format!(
-                "expectation `{name}`: wherever its condition holds, the rule that fires {does} \
-                 {}, whatever the tie draws; `srmc check` proves it in every state",
-                named.join(", ")
-            )
-        }
+        Target::Expect { name, asks } => format!(
+            "expectation `{name}`: wherever its condition holds, the rule that fires meets \
+             `{asks}`, whatever the tie draws; `srmc check` proves it in every state"
+        ),
         Target::Sensor(name) => {
             words.feature("SENSOR", vocab.sensors.iter().find(|f| f.name == name)?)
         }
@@ -253,8 +241,8 @@ mod tests {
         assert!(hover("Go", 0).starts_with("rule `Go`, strength 0.8"));
         assert!(
             hover("Careful", 0).starts_with(
-                "expectation `Careful`: wherever its condition holds, the rule that fires does \
-                 none of `ApproachTarget`, `MoveStraight`"
+                "expectation `Careful`: wherever its condition holds, the rule that fires meets \
+                 `NOT Action = {ApproachTarget, MoveStraight}`"
             ),
             "{}",
             hover("Careful", 0)

@@ -147,9 +147,7 @@ impl Server {
                     &r.span,
                 ),
                 Item::Expect(e) => {
-                    let actions: Vec<&str> = e.actions.iter().map(|a| a.name.as_str()).collect();
-                    let not = if e.negated { "not " } else { "" };
-                    let detail = format!("expects {not}{}", actions.join(" or "));
+                    let detail = format!("expects {}", srm_compiler::print::print_asks(e));
                     symbol(&e.name, detail, lsp::SymbolKind::PROPERTY, &e.span)
                 }
                 Item::Sensor(d) => {

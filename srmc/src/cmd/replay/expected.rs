@@ -37,10 +37,10 @@ impl<'a> Expected<'a> {
 
     /// Counts `line` of recording `file`, if it says what the robot did.
     pub fn line(&mut self, file: usize, line: &Line) {
-        let action = match &line.decision {
+        let call = match &line.decision {
             None => return,
             Some(Logged::Nothing) => None,
-            Some(Logged::Fired(f)) => Some(f.action),
+            Some(Logged::Fired(f)) => Some((f.action, f.params.as_slice())),
         };
         let percept = self.vocab.as_declared(&line.percept);
         for (e, c) in self.expects.iter().zip(&mut self.counts) {
@@ -48,7 +48,7 @@ impl<'a> Expected<'a> {
                 continue;
             }
             c.covered += 1;
-            if !e.allows(action) {
+            if !e.allows(call) {
                 c.broken += 1;
                 c.first
                     .get_or_insert((file, line.number, line.robot, line.step));
