@@ -248,7 +248,9 @@ codes! {
     ExpectFails = "E501", Error, "expectation fails",
         "An `EXPECT Name IF condition THEN Action = A` asks that wherever the condition holds, \
          the rule that fires does A (`= {A, B}`: one of them; `THEN NOT Action = A`: not A), \
-         whatever the tie draws; no rule firing counts as no action. srmc proves it over every \
+         whatever the tie draws; no rule firing counts as no action. Tests of parameters \
+         (`AND Speed <= 0.2`, or alone) ask that a firing rule whose action has the parameter \
+         give it a value they admit. srmc proves it over every \
          state of declared values, and this one fails: the help shows a state where one of \
          the strongest matching rules does otherwise (or none matches). Check that state with \
          `srmc explain RULES.srm --state STATE.toml` (`srmc check --counterexamples DIR` \
