@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use srm_compiler::vocab::{FeatureType, Vocabulary};
+use srm_compiler::vocab::{FeatureType, TRACK_COUNT, Vocabulary};
 use srm_runtime::{Percept, Program, Scratch, decide};
 
 use crate::cmd::check::Color;
@@ -179,7 +179,7 @@ fn drawn(vocab: &Vocabulary, rng: &mut ChaCha8Rng) -> Percept {
         p.sort_tracks_by(range);
     }
     // As the simulator fills it: how many tracks there are.
-    if let Some(count) = vocab.sensors.iter().position(|f| f.name == "No_of_tracks") {
+    if let Some(count) = vocab.sensor(TRACK_COUNT) {
         p.sensors[count] = vocab.sensors[count].ty.as_declared(n as f64);
     }
     p
