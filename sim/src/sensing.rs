@@ -31,7 +31,6 @@
 //! `No_of_tracks` the number of tracks.
 
 use rand_chacha::ChaCha8Rng;
-use srm_compiler::vocab::TRACK_COUNT;
 use srm_runtime::Percept;
 
 use crate::geometry::{Point, Vec2, wrap};
@@ -41,7 +40,7 @@ use crate::robot::{RADIUS, Robot};
 use crate::spatial::Buckets;
 
 /// The own sensors the percept holds, in order (ids 0, 1, 2).
-pub const SENSORS: [&str; 3] = ["Stall", "Target_in_gripper", TRACK_COUNT];
+pub const SENSORS: [&str; 3] = ["Stall", "Target_in_gripper", "No_of_tracks"];
 /// The track attributes, in order.
 pub const TRACK_ATTRS: [&str; 4] = ["Range", "Bearing", "Orientation", "Identity"];
 /// The values of `Identity`, in order.
