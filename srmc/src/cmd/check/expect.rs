@@ -24,6 +24,8 @@ pub struct Judged {
     pub on_file: Vec<Diagnostic>,
     /// The state files of the failures, with their paths.
     pub states: Vec<(PathBuf, String)>,
+    /// How many of the spec's expectations hold for the file's rules.
+    pub proved: usize,
 }
 
 /// Proves the spec's expectations on the rules of `source` (checked
@@ -49,6 +51,7 @@ pub fn judge(
         .zip(spec.judge(checked, &source.name))
     {
         out.on_spec.extend(d);
+        out.proved += (verdict == Verdict::Holds) as usize;
         out.states
             .extend(dir.and_then(|d| state_file(d, source, of, checked, e, &verdict)));
     }

@@ -12,6 +12,7 @@ use clap::ValueEnum;
 use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
+use srm_compiler::verify::Verdict;
 
 use crate::cmd::build::rule_errors;
 use crate::load::{self, LoadError, Source};
@@ -98,6 +99,8 @@ pub struct Tally {
     pub files: usize,
     /// Files that could not be read at all.
     pub unread: usize,
+    /// Expectations proved to hold in every state.
+    pub proved: usize,
 }
 
 impl Tally {
@@ -116,7 +119,8 @@ impl Tally {
 }
 
 impl std::fmt::Display for Tally {
-    /// `2 errors, 1 warning in 3 files`, and `; 1 file not read` if any.
+    /// `2 errors, 1 warning in 3 files`, then `; 2 expectations proved`
+    /// and `; 1 file not read` if any.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let n = crate::words::count;
         write!(
@@ -126,6 +130,9 @@ impl std::fmt::Display for Tally {
             n(self.warnings, "warning"),
             n(self.files, "file")
         )?;
+        if self.proved > 0 {
+            write!(f, "; {} proved", n(self.proved, "expectation"))?;
+        }
         if self.unread > 0 {
             write!(f, "; {} not read", n(self.unread, "file"))?;
         }
@@ -208,6 +215,7 @@ pub fn run(args: Args) -> ExitCode {
                 let (file, checked) = source.check();
                 report(&checked.diagnostics, &source, args.format, color);
                 tally.add(&checked.diagnostics);
+                tally.proved += proved(&checked.verdicts);
                 let dir = args.counterexamples.as_deref();
                 if let Some(dir) = dir {
                     states.extend(expect::own_states(dir, &source, &checked));
@@ -218,6 +226,7 @@ pub fn run(args: Args) -> ExitCode {
                     report(&judged.on_spec, &spec.source, args.format, color);
                     tally.count(&judged.on_file);
                     tally.count(&judged.on_spec);
+                    tally.proved += judged.proved;
                     states.extend(judged.states);
                 }
                 read.push(arg.as_str());
@@ -248,6 +257,11 @@ pub fn run(args: Args) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// How many of `verdicts` say an expectation holds.
+fn proved(verdicts: &[Verdict]) -> usize {
+    verdicts.iter().filter(|v| **v == Verdict::Holds).count()
 }
 
 /// `--explain CODE`: the code, its summary and its explanation on standard
@@ -281,6 +295,7 @@ mod tests {
             warnings: 1,
             files: 3,
             unread: 0,
+            proved: 0,
         };
         assert_eq!(t.to_string(), "2 errors, 1 warning in 3 files");
         let t = Tally {
@@ -288,10 +303,11 @@ mod tests {
             warnings: 0,
             files: 1,
             unread: 2,
+            proved: 3,
         };
         assert_eq!(
             t.to_string(),
-            "0 errors, 0 warnings in 1 file; 2 files not read"
+            "0 errors, 0 warnings in 1 file; 3 expectations proved; 2 files not read"
         );
     }
 }
