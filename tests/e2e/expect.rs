@@ -43,7 +43,10 @@ fn a_files_own_expectations_are_proved_or_refuted() {
     std::fs::write(&ok, format!("{RULES}\n{HOLDS}")).unwrap();
     let o = srmc(&["check", path(&ok)], None);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
-    assert_eq!(stderr(&o), "0 errors, 0 warnings in 1 file; 1 expectation proved\n");
+    assert_eq!(
+        stderr(&o),
+        "0 errors, 0 warnings in 1 file; 1 expectation proved\n"
+    );
 
     let bad = dir.join("bad.srm");
     std::fs::write(&bad, format!("{RULES}\n{HOLDS}\n{FAILS}")).unwrap();
