@@ -298,3 +298,43 @@ fn recordings_are_held_to_the_expectations_the_rules_were_proved_to_meet() {
         .unwrap_or_else(|| panic!("{out}"));
     assert!(line.contains("broken, the first at line "), "{line}");
 }
+
+#[test]
+fn diff_says_which_expectations_each_side_meets() {
+    let spec = crate::util::root().join("examples/requirements.srm");
+    let apriori = crate::util::root().join("stdlib/apriori.srm");
+    let avoid = crate::util::root().join("examples/avoid.srm");
+    let args = [
+        "diff",
+        path(&apriori),
+        path(&avoid),
+        "--expect",
+        path(&spec),
+    ];
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    let line = |name: &str| {
+        out.lines()
+            .find(|l| l.trim_start().starts_with(name))
+            .unwrap_or_else(|| panic!("no {name} in\n{out}"))
+            .to_string()
+    };
+    assert!(
+        line("ConsumeWhatIsHeld").ends_with("old: holds; new: fails, `Wander` may fire  (lost)"),
+        "{out}"
+    );
+    assert!(
+        line("NoPushingWhenStalled").contains("new: fails, `Wander` may fire  (lost)"),
+        "{out}"
+    );
+    assert!(
+        line("GiveWayToRobots").ends_with("old: holds; new: holds"),
+        "{out}"
+    );
+    let o = srmc(&[&args[..], &["--format", "json"]].concat(), None);
+    let report: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let each = &report["expectations"]["each"];
+    assert_eq!(each[0]["old"], "holds");
+    assert_eq!(each[0]["new"], "fails");
+}

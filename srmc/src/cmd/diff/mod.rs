@@ -3,9 +3,12 @@
 //! removed, added; `srm_compiler::diff`), and with `--setup` what that does
 //! to the robots: each rulebase drives the simulated team in turn while the
 //! other is asked what it would have done (`srm_learn::compare`), and the
-//! rewards are compared as `srmc assess` compares them.
+//! rewards are compared as `srmc assess` compares them. With `--expect
+//! SPEC.srm`, whether each of SPEC's expectations holds on either side
+//! (`expected`).
 
 mod decisions;
+mod expected;
 mod json;
 mod rules;
 
@@ -54,6 +57,10 @@ pub struct Args {
     seeds: u64,
     #[command(flatten)]
     noise: NoiseArgs,
+    /// Also say, for each expectation (`EXPECT`) of this file, whether it
+    /// holds for the old rules and for the new ones.
+    #[arg(long, value_name = "SPEC.srm")]
+    expect: Option<String>,
     /// Exit with 1 when the rulebases may decide some state otherwise (as
     /// `git diff --exit-code`); 0 when they choose among the same actions in
     /// every state.
@@ -143,8 +150,32 @@ pub fn run(args: Args) -> ExitCode {
     }
     let diff = RuleDiff::of(&old.checked.rules, &new.checked.rules);
     let alike = decide_alike(&old.checked.rules, &new.checked.rules);
+    let expected = match &args.expect {
+        None => None,
+        Some(path) => {
+            let (source, checked) = match checked_rules(path, args.color) {
+                Ok(spec) => spec,
+                Err(code) => return code,
+            };
+            if checked.vocab.hash() != old.checked.vocab.hash() {
+                eprintln!(
+                    "error: the expectations of `{path}` are of vocabulary `{}`, the rules of `{}`",
+                    checked.vocab.platform, old.checked.vocab.platform
+                );
+                return ExitCode::from(1);
+            }
+            if checked.expects.is_empty() {
+                eprintln!("error: {path} has no EXPECT (--expect)");
+                return ExitCode::from(2);
+            }
+            Some(expected::Expected::of(source.name, checked, &old, &new))
+        }
+    };
     if args.format == Format::Text {
         print!("{}", rules::report(&old, &new, &diff, alike));
+        if let Some(e) = &expected {
+            print!("{}", e.text(&old, &new));
+        }
     }
     let simulated = match &args.setup {
         Some(setup) => match simulate(&args, setup, &old, &new) {
@@ -173,7 +204,11 @@ pub fn run(args: Args) -> ExitCode {
                 }
             }
             let sim = simulated.as_ref().map(|(c, e)| (c, e, states));
-            println!("{:#}", json::report(&old, &new, &diff, alike, sim));
+            let mut report = json::report(&old, &new, &diff, alike, sim);
+            if let Some(e) = &expected {
+                report["expectations"] = e.json();
+            }
+            println!("{report:#}");
         }
     }
     if args.exit_code && !alike {
