@@ -90,10 +90,11 @@ pub fn expectations(
     if written.is_empty() {
         return Err(fail(format!("{rel} has no EXPECT")));
     }
-    let expects = Expectations::new(written, &vocab).map_err(|d| {
-        let color = Color::Auto.enabled();
-        Failure::Report(render::to_text(&d, &source.name, &source.text, color))
-    })?;
+    // The file checked without error: its expectations, checked, are these.
+    let expects = Expectations {
+        written,
+        checked: checked.expects,
+    };
     Ok((expects, format!("`{rel}`")))
 }
 
