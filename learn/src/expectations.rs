@@ -1,7 +1,8 @@
 //! What a learned rulebase should do in every state: the expectations
-//! (`EXPECT`) of a learning configuration's `expect` file, which the final
-//! choice and the pick among runs hold the candidates to (`choose.rs`,
-//! `runs.rs`), proved as `srmc check` proves them.
+//! (`EXPECT`) of a learning configuration's `expect` file, which each
+//! rulebase failing one is given a rule to meet (`Learner::require`) and
+//! the final choice and the pick among runs hold the candidates to
+//! (`choose.rs`, `runs.rs`), proved as `srmc check` proves them.
 
 use srm_compiler::ast;
 use srm_compiler::check::check_expect;
