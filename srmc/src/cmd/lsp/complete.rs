@@ -66,6 +66,27 @@ pub fn at(text: &str, vocab: &Vocabulary, offset: usize) -> Vec<CompletionItem> 
                 features_of(open, CompletionItemKind::PROPERTY).collect()
             })
             .unwrap_or_default(),
+        Context::Asks { params_only } => {
+            let mut seen = Vec::new();
+            let params = (vocab.actions.iter().flat_map(|a| &a.params))
+                .filter(|p| {
+                    let new = !seen.contains(&&p.name);
+                    seen.push(&p.name);
+                    new
+                })
+                .collect::<Vec<_>>();
+            let words: &[&str] = if params_only {
+                &[]
+            } else {
+                &["Action", "NOT Action"]
+            };
+            keywords(words)
+                .chain(features_of(
+                    params.into_iter(),
+                    CompletionItemKind::PROPERTY,
+                ))
+                .collect()
+        }
         Context::AfterCondition => keywords(&["AND", "THEN"]).collect(),
         Context::RuleBody => keywords(&["IF", "THEN"]).collect(),
         Context::Items => std::iter::once(new_rule())
@@ -82,9 +103,20 @@ pub fn at(text: &str, vocab: &Vocabulary, offset: usize) -> Vec<CompletionItem> 
 enum Context {
     Sensors,
     TrackAttrs,
-    Values { feature: String, in_exist: bool },
+    Values {
+        feature: String,
+        in_exist: bool,
+    },
     Actions,
-    Params { action: String, given: Vec<String> },
+    Params {
+        action: String,
+        given: Vec<String>,
+    },
+    /// What an expectation may ask after `THEN` (the action, or tests of
+    /// parameters), or after `AND` there (`params_only`).
+    Asks {
+        params_only: bool,
+    },
     AfterCondition,
     RuleBody,
     Items,
@@ -197,6 +229,11 @@ fn action_context<'t>(after: &[lex::Token], word: &impl Fn(&lex::Token) -> &'t s
 /// The context after an expectation's `THEN`: `[NOT] Action =`, an action
 /// or a set of them.
 fn expected_actions(after: &[lex::Token]) -> Context {
+    match after.last() {
+        None => return Context::Asks { params_only: false },
+        Some(t) if t.tok == Tok::And => return Context::Asks { params_only: true },
+        _ => {}
+    }
     let after = match after.first() {
         Some(t) if t.tok == Tok::Not => &after[1..],
         _ => after,
@@ -357,5 +394,13 @@ mod tests {
         assert_eq!(labels("EXPECT E THEN NOT Action = {TurnLeft, |"), actions);
         assert_eq!(labels("EXPECT E THEN Action = TurnLeft\n|")[2], "EXPECT");
         assert_eq!(labels("EXPECT E THEN Action = {TurnLeft}\n|")[1], "RULE");
+        assert_eq!(
+            labels("EXPECT E IF Stall = true THEN |"),
+            ["Action", "NOT Action", "Speed", "Turn_rate"]
+        );
+        assert_eq!(
+            labels("EXPECT E THEN Action = TurnLeft AND |"),
+            ["Speed", "Turn_rate"]
+        );
     }
 }

@@ -120,6 +120,27 @@ pub fn names(file: &ast::File) -> Vec<Name> {
                 for a in &e.actions {
                     name(a, Target::Action(a.name.clone()), false);
                 }
+                // A tested parameter is of the first action named (hover
+                // finds another that has it when that one does not).
+                let of = match e.negated {
+                    true => None,
+                    false => e.actions.first(),
+                };
+                for p in &e.params {
+                    let param = Target::Param {
+                        action: of.map_or(String::new(), |a| a.name.clone()),
+                        param: p.feature.name.clone(),
+                    };
+                    name(&p.feature, param.clone(), false);
+                    match &p.value {
+                        Value::Number(n) => number(n, &param, &mut name),
+                        Value::Interval { lo, hi, .. } => {
+                            number(lo, &param, &mut name);
+                            number(hi, &param, &mut name);
+                        }
+                        Value::Ident(_) | Value::Set { .. } => {}
+                    }
+                }
             }
             Item::Sensor(d) | Item::Track(d) => {
                 let in_exist = matches!(item, Item::Track(_));

@@ -21,6 +21,15 @@ pub fn at(
     let (span, target) = cursor::at(file, offset)?;
     let words = Words { vocab, sources };
     let action = |name: &str| vocab.action(name).map(|a| &vocab.actions[a]);
+    // The action `a` and its parameter `param`; for an expectation's test,
+    // which may name no action or one without it, the first that has it.
+    let param_of = |a: &str, param: &str| {
+        let has = |d: &&ActionDef| d.params.iter().any(|p| p.name == param);
+        let def = action(a)
+            .filter(has)
+            .or_else(|| vocab.actions.iter().find(has))?;
+        Some((def, def.params.iter().find(|p| p.name == param)?))
+    };
     let text = match target {
         Target::Rule {
             name,
@@ -69,10 +78,11 @@ pub fn at(
         }
         Target::Action(name) => words.action(action(&name)?),
         Target::Param { action: a, param } => {
-            let p = action(&a)?.params.iter().find(|p| p.name == param)?;
+            let (def, p) = param_of(&a, &param)?;
             format!(
-                "{}\n\nparameter of `{a}`",
-                code(&format!("{} : {}", p.name, describe::ty(p)))
+                "{}\n\nparameter of `{}`",
+                code(&format!("{} : {}", p.name, describe::ty(p))),
+                def.name
             )
         }
         Target::Number { value, of } => {
@@ -82,10 +92,7 @@ pub fn at(
                     vocab.tracks.iter().find(|f| f.name == name)?,
                     "track attribute",
                 ),
-                Target::Param { action: a, param } => (
-                    action(&a)?.params.iter().find(|p| p.name == param)?,
-                    "parameter",
-                ),
+                Target::Param { action: a, param } => (param_of(&a, &param)?.1, "parameter"),
                 _ => return None,
             };
             let unit = f.unit.as_deref().map_or(String::new(), |u| format!(" {u}"));
@@ -208,7 +215,8 @@ mod tests {
         IF    Stall = false AND\n\
         EXIST ( Identity = {Target, Robot} AND Range < 2 )\n\
         THEN  Action = ApproachTarget (Speed = 0.5)\n\n\
-        EXPECT Careful IF Stall = true THEN NOT Action = {ApproachTarget, MoveStraight}\n";
+        EXPECT Careful IF Stall = true THEN NOT Action = {ApproachTarget, MoveStraight}\n\
+        EXPECT Slow IF Stall = true THEN Action = ConsumeTarget AND Turn_rate <= 20\n";
 
     fn hover(word: &str, nth: usize) -> String {
         let (file, checked) = check_source(RULES, &|p| Err(format!("no file {p}")));
@@ -247,6 +255,13 @@ mod tests {
             "{}",
             hover("Careful", 0)
         );
+        // A tested parameter, of an action that has it though the one
+        // named has not.
+        assert_eq!(
+            hover("Turn_rate", 0),
+            "```srm\nTurn_rate : real [0, 30] deg/s\n```\n\nparameter of `AvoidObstacle`"
+        );
+        assert!(hover("20", 0).contains("`20` deg/s, within the parameter's declared range"));
         assert_eq!(
             hover("2", 0).split("\n\n").nth(1),
             Some("`2` m, within the track attribute's declared range")
