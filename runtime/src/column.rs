@@ -16,6 +16,8 @@ use std::hint::select_unpredictable;
 
 use serde::{Deserialize, Serialize};
 
+use crate::build::Set;
+
 /// What the cells of a column are.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub(crate) enum Kind {
@@ -71,6 +73,26 @@ impl Kind {
         }
     }
 
+    /// The values of cells `first..=last` of a number column, as one range.
+    fn run(&self, first: usize, last: usize) -> Set {
+        let (lo, lo_closed) = match self.cell(first) {
+            Cell::Point(p) => (p, true),
+            Cell::Between(a, _) => (a, false),
+            _ => (f64::NEG_INFINITY, true),
+        };
+        let (hi, hi_closed) = match self.cell(last) {
+            Cell::Point(p) => (p, true),
+            Cell::Between(_, b) => (b, false),
+            _ => (f64::INFINITY, true),
+        };
+        Set::Range {
+            lo,
+            lo_closed,
+            hi,
+            hi_closed,
+        }
+    }
+
     /// Cell `i`, for `i < n_cells()`.
     pub fn cell(&self, i: usize) -> Cell {
         match self {
@@ -88,6 +110,21 @@ impl Kind {
             Kind::Values(_) => Cell::Value(i),
         }
     }
+}
+
+/// What one owner of a column (a rule, or a track group) admits, read back
+/// from the cells whose bit it sets.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Admitted {
+    /// Every cell: the owner does not test the feature.
+    All,
+    /// A bool or enum: bit `i` admits value index `i` (the cell of
+    /// non-values aside).
+    Members(u64),
+    /// A number: the maximal runs of admitted cells, ascending, each as a
+    /// [`Set::Range`] (the cell below the first point reaches down to -∞,
+    /// the one above the last up to +∞, both included); NaN's cell aside.
+    Ranges(Vec<Set>),
 }
 
 impl Column {
@@ -123,6 +160,41 @@ impl Column {
     /// The bit set of cell `i`, to fill it.
     pub fn cell_bits_mut(&mut self, i: usize) -> &mut [u64] {
         &mut self.cells[i * self.width..(i + 1) * self.width]
+    }
+
+    /// What owner `bit` admits ([`Admitted`]).
+    pub fn admitted(&self, bit: usize) -> Admitted {
+        let admits = |i: usize| crate::bitset::contains(self.cell_bits(i), bit);
+        let n = self.kind.n_cells();
+        if (0..n).all(admits) {
+            return Admitted::All;
+        }
+        // The last cell is NaN's (or the non-values').
+        let values = 0..n - 1;
+        match &self.kind {
+            Kind::Values(_) => Admitted::Members(
+                values
+                    .filter(|&i| admits(i))
+                    .fold(0, |m, i| m | 1u64.checked_shl(i as u32).unwrap_or(0)),
+            ),
+            Kind::Points(_) => {
+                let mut runs = Vec::new();
+                let mut i = 0;
+                while i < n - 1 {
+                    if !admits(i) {
+                        i += 1;
+                        continue;
+                    }
+                    let first = i;
+                    while i + 1 < n - 1 && admits(i + 1) {
+                        i += 1;
+                    }
+                    runs.push(self.kind.run(first, i));
+                    i += 1;
+                }
+                Admitted::Ranges(runs)
+            }
+        }
     }
 
     /// The bits that some cell lacks: the owners (rules or groups) whose

@@ -5,8 +5,8 @@
 
 use std::fmt::Write as _;
 
-use crate::bitset;
-use crate::column::{Cell, Column, Kind};
+use crate::build::Set;
+use crate::column::{Admitted, Column};
 use crate::program::{FORMAT_VERSION, FeatureInfo, Program};
 
 impl Program {
@@ -121,17 +121,12 @@ fn action_text(p: &Program, r: usize) -> String {
 
 /// What bit `bit` admits in column `c`: `-` when everything (untested).
 fn describe(c: &Column, feature: &FeatureInfo, bit: usize) -> String {
-    let admitted: Vec<bool> = (0..c.kind.n_cells())
-        .map(|i| bitset::contains(c.cell_bits(i), bit))
-        .collect();
-    if admitted.iter().all(|&a| a) {
-        return "-".to_string();
-    }
-    let parts: Vec<String> = match &c.kind {
-        Kind::Values(_) => {
-            let names: Vec<&str> = (0..admitted.len() - 1)
-                .filter(|&i| admitted[i])
-                .map(|i| feature.values[i].as_str())
+    let parts: Vec<String> = match c.admitted(bit) {
+        Admitted::All => return "-".to_string(),
+        Admitted::Members(m) => {
+            let names: Vec<&str> = (feature.values.iter().enumerate())
+                .filter(|&(i, _)| i < 64 && m >> i & 1 == 1)
+                .map(|(_, v)| v.as_str())
                 .collect();
             match names.as_slice() {
                 [] => Vec::new(),
@@ -139,23 +134,7 @@ fn describe(c: &Column, feature: &FeatureInfo, bit: usize) -> String {
                 many => vec![format!("{{{}}}", many.join(", "))],
             }
         }
-        Kind::Points(_) => {
-            let mut runs = Vec::new();
-            let mut i = 0;
-            while i + 1 < admitted.len() {
-                if !admitted[i] {
-                    i += 1;
-                    continue;
-                }
-                let start = i;
-                while i + 2 < admitted.len() && admitted[i + 1] {
-                    i += 1;
-                }
-                runs.push(interval_text(c.kind.cell(start), c.kind.cell(i)));
-                i += 1;
-            }
-            runs
-        }
+        Admitted::Ranges(runs) => runs.iter().map(interval_text).collect(),
     };
     if parts.is_empty() {
         "none".to_string()
@@ -164,17 +143,16 @@ fn describe(c: &Column, feature: &FeatureInfo, bit: usize) -> String {
     }
 }
 
-/// The interval from the start of cell `first` to the end of cell `last`.
-fn interval_text(first: Cell, last: Cell) -> String {
-    let (lo, lo_closed) = match first {
-        Cell::Point(p) => (p, true),
-        Cell::Between(a, _) => (a, false),
-        _ => (f64::NEG_INFINITY, false),
-    };
-    let (hi, hi_closed) = match last {
-        Cell::Point(p) => (p, true),
-        Cell::Between(_, b) => (b, false),
-        _ => (f64::INFINITY, false),
+/// A range as a test reads: `< 2.5`, `>= 1`, `= 0`, `[1, 2)`.
+fn interval_text(set: &Set) -> String {
+    let Set::Range {
+        lo,
+        lo_closed,
+        hi,
+        hi_closed,
+    } = *set
+    else {
+        unreachable!("a number column reads back as ranges")
     };
     let op =
         |closed: bool, strict: &str, loose: &str| if closed { loose } else { strict }.to_string();

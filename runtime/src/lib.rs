@@ -7,6 +7,7 @@
 //! - [`load`]: reading and validating a program file;
 //! - [`engine`]: matching, firing and the witness ([`decide`]);
 //! - [`disasm`]: a program as a readable table;
+//! - [`specs`]: a program's rules read back from its table;
 //! - `scan`: the track scan, which track groups some track satisfies;
 //! - `ranking`: the rules by strength, which [`decide`] fires from;
 //! - [`percept`]: what a robot perceives, laid out for the engine;
@@ -94,6 +95,7 @@ pub mod program;
 mod ranking;
 pub mod record;
 mod scan;
+pub mod specs;
 
 pub use build::{GroupSpec, RuleSpec, Set, TestSpec};
 pub use engine::{Decision, Scratch, decide, fire, match_rules, witness};

@@ -329,3 +329,31 @@ proptest! {
 }
 
 use rand::Rng as _;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// A program's rules read back from its table mean what they were
+    /// built from: in random states each holds exactly when the original
+    /// does, and built again they disassemble alike.
+    #[test]
+    fn rules_read_back_from_the_table_mean_what_was_built(seed in any::<u64>(), n in 0usize..150) {
+        let rules = random_rules(seed, n);
+        let p = program(&rules);
+        let back = p.rule_specs().map_err(TestCaseError::fail)?;
+        prop_assert_eq!(back.len(), n);
+        for (b, r) in back.iter().zip(&rules) {
+            prop_assert_eq!((&b.name, b.strength, b.action), (&r.name, r.strength, r.action));
+            prop_assert_eq!((&b.params, b.witness), (&r.params, r.witness));
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        for _ in 0..20 {
+            let tracks = rng.random_range(0..20);
+            let view = random_percept(&mut rng, tracks);
+            for (b, r) in back.iter().zip(&rules) {
+                prop_assert_eq!(naive_holds(b, &view), naive_holds(r, &view), "{}", r.name);
+            }
+        }
+        prop_assert_eq!(program(&back).disasm(), p.disasm());
+    }
+}
