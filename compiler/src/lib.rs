@@ -24,5 +24,6 @@ pub use parse::parse;
 pub mod cond;
 pub mod diff;
 pub mod render;
+pub mod unparse;
 pub mod verify;
 pub mod vocab;

@@ -7,7 +7,8 @@
 //! ints have closed integral bounds, and no test admits the whole domain.
 
 use rand::Rng;
-use srm_compiler::cond::{Interval, ValueSet};
+use srm_compiler::cond::ValueSet;
+use srm_compiler::unparse::{Bound, Bounds, Domain, all_members};
 use srm_compiler::vocab::FeatureType;
 
 /// Roughly how many grid steps a tested feature's domain is cut into.
@@ -16,31 +17,6 @@ const TEST_DIVISIONS: f64 = 30.0;
 const PARAM_DIVISIONS: f64 = 14.0;
 /// The most grid steps a bound moves, or a drawn bound lies from a value.
 const MAX_STEPS: usize = 4;
-
-/// The values a number may take: `[first, last]`, ints rounded inwards.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Domain {
-    pub first: f64,
-    pub last: f64,
-    pub integral: bool,
-}
-
-impl Domain {
-    /// The domain of an int or real feature; `None` for bools, enums and
-    /// domains with fewer than two values.
-    pub fn of(ty: &FeatureType) -> Option<Domain> {
-        let (lo, hi, integral) = match *ty {
-            FeatureType::Int { lo, hi } => (lo.ceil(), hi.floor(), true),
-            FeatureType::Real { lo, hi } => (lo, hi, false),
-            FeatureType::Bool | FeatureType::Enum(_) => return None,
-        };
-        (lo.is_finite() && hi.is_finite() && lo < hi).then_some(Domain {
-            first: lo,
-            last: hi,
-            integral,
-        })
-    }
-}
 
 /// The round numbers of a domain, ascending, from `first` to `last`.
 #[derive(Clone, Debug)]
@@ -156,59 +132,6 @@ fn nice_step(x: f64) -> (f64, i32) {
     } else {
         (best, exponent as i32)
     }
-}
-
-/// One end of a numeric test.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Bound {
-    pub value: f64,
-    pub closed: bool,
-}
-
-/// A numeric test as its bounds inside the domain; `None` is no bound.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Bounds {
-    pub lo: Option<Bound>,
-    pub hi: Option<Bound>,
-}
-
-impl Bounds {
-    /// The bounds of a normal-form interval: a bound at or beyond the
-    /// domain's end that admits the end is no bound.
-    pub fn of(iv: &Interval, d: &Domain) -> Bounds {
-        let lo = (iv.lo > d.first || (iv.lo == d.first && !iv.lo_closed)).then_some(Bound {
-            value: iv.lo,
-            closed: iv.lo_closed,
-        });
-        let hi = (iv.hi < d.last || (iv.hi == d.last && !iv.hi_closed)).then_some(Bound {
-            value: iv.hi,
-            closed: iv.hi_closed,
-        });
-        Bounds { lo, hi }
-    }
-
-    /// The test as a normal-form value set of a feature of type `ty`, or
-    /// `None` if it admits the whole domain.
-    pub fn set(&self, ty: &FeatureType) -> Option<ValueSet> {
-        let (lo, lo_closed) = self
-            .lo
-            .map_or((f64::NEG_INFINITY, false), |b| (b.value, b.closed));
-        let (hi, hi_closed) = self
-            .hi
-            .map_or((f64::INFINITY, false), |b| (b.value, b.closed));
-        let raw = ValueSet::Range(Interval {
-            lo,
-            lo_closed,
-            hi,
-            hi_closed,
-        });
-        (self.lo.is_some() || self.hi.is_some()).then(|| ty.normalize(raw))
-    }
-}
-
-/// The bit set of every value of a bool or enum with `n` values.
-pub(crate) fn all_members(n: usize) -> u64 {
-    if n >= 64 { u64::MAX } else { (1u64 << n) - 1 }
 }
 
 /// The index of a bool or enum value `v`, if it is one of the `n` values.
@@ -574,6 +497,7 @@ pub(crate) fn perturb_param<R: Rng + ?Sized>(
 mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+    use srm_compiler::cond::Interval;
 
     use super::*;
 
@@ -646,47 +570,6 @@ mod tests {
         assert_eq!(g.down(-1.0, false), None);
         assert_eq!(g.up(4.5, false), None);
         assert_eq!(g.nearest(1.26), 13);
-    }
-
-    #[test]
-    fn bounds_follow_the_normal_form() {
-        let d = Domain::of(&COUNT).unwrap();
-        // `> 0` on an int is `[1, 32]`; read back it has a lower bound only.
-        let b = Bounds {
-            lo: Some(Bound {
-                value: 0.0,
-                closed: false,
-            }),
-            hi: None,
-        };
-        let Some(ValueSet::Range(iv)) = b.set(&COUNT) else {
-            panic!("a range")
-        };
-        assert_eq!(iv, Interval::closed(1.0, 32.0));
-        let back = Bounds::of(&iv, &d);
-        assert_eq!(
-            (back.lo, back.hi),
-            (
-                Some(Bound {
-                    value: 1.0,
-                    closed: true
-                }),
-                None
-            )
-        );
-        assert_eq!(Bounds { lo: None, hi: None }.set(&COUNT), None);
-        // `Range < 2.5` is `[0, 2.5)`, with no lower bound.
-        let Some(ValueSet::Range(iv)) = Bounds {
-            lo: None,
-            hi: Some(Bound {
-                value: 2.5,
-                closed: false,
-            }),
-        }
-        .set(&RANGE) else {
-            panic!("a range")
-        };
-        assert_eq!(Bounds::of(&iv, &Domain::of(&RANGE).unwrap()).lo, None);
     }
 
     /// Runs `each` 2000 times on one random stream.
