@@ -10,6 +10,7 @@ pub mod ast;
 pub mod check;
 pub mod codes;
 pub mod comments;
+pub mod decompile;
 pub mod diag;
 pub mod fmt;
 pub mod lex;

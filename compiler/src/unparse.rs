@@ -26,11 +26,19 @@ pub fn rule(
         .map(Conjunct::Pred)
         .collect();
     conjuncts.extend(condition.groups.iter().map(|g| {
+        let mut body: Vec<Conjunct> = conjunction(&g.conj, &vocab.tracks)
+            .map(Conjunct::Pred)
+            .collect();
+        // `EXIST ()` is no group to write: any track is one whose first
+        // attribute has any value.
+        if body.is_empty()
+            && let Some(first) = vocab.tracks.first()
+        {
+            body.push(Conjunct::Pred(any_value(first)));
+        }
         Conjunct::Exist(ast::Exist {
             negated: g.negated,
-            body: conjunction(&g.conj, &vocab.tracks)
-                .map(Conjunct::Pred)
-                .collect(),
+            body,
             span: 0..0,
         })
     }));
@@ -168,6 +176,11 @@ fn predicates(feature: &Feature, set: &ValueSet) -> Vec<Predicate> {
                 .collect();
             if mask == all_members(names.len()) {
                 Vec::new()
+            } else if let ([], [first, second, ..]) = (members.as_slice(), names.as_slice()) {
+                // No value: `{}` is no set to write, two values at once are.
+                [first, second]
+                    .map(|v| predicate(name, Op::Eq, Value::Ident(ident(v))))
+                    .to_vec()
             } else if let [one] = members.as_slice() {
                 vec![predicate(name, Op::Eq, Value::Ident(one.clone()))]
             } else {
@@ -194,6 +207,26 @@ fn predicates(feature: &Feature, set: &ValueSet) -> Vec<Predicate> {
     }
 }
 
+/// A test of `feature` that every declared value passes (which the
+/// checker warns about and drops): `Range >= 0`, `Identity = {Robot, ...}`.
+fn any_value(feature: &Feature) -> Predicate {
+    let name = feature.name.as_str();
+    match (&feature.ty, Domain::of(&feature.ty)) {
+        (_, Some(d)) => predicate(name, Op::Ge, Value::Number(number(d.first))),
+        (FeatureType::Int { lo, .. } | FeatureType::Real { lo, .. }, None) => {
+            predicate(name, Op::Ge, Value::Number(number(*lo)))
+        }
+        (ty, None) => predicate(
+            name,
+            Op::Eq,
+            Value::Set {
+                items: ty.value_names().into_iter().map(ident).collect(),
+                span: 0..0,
+            },
+        ),
+    }
+}
+
 /// The predicates of numeric bounds; an int's one-sided test is written
 /// strictly (`No_of_tracks > 0` rather than `>= 1`).
 fn numeric(name: &str, b: Bounds, int: bool) -> Vec<Predicate> {
@@ -215,7 +248,9 @@ fn numeric(name: &str, b: Bounds, int: bool) -> Vec<Predicate> {
         (Some(lo), Some(hi)) if lo.closed && hi.closed && lo.value == hi.value => {
             vec![predicate(name, Op::Eq, num(lo.value))]
         }
-        (Some(lo), Some(hi)) if lo.closed && hi.closed => vec![predicate(
+        // An empty interval is said as two one-sided tests: `[3, 2]` is no
+        // interval to write.
+        (Some(lo), Some(hi)) if lo.closed && hi.closed && lo.value < hi.value => vec![predicate(
             name,
             Op::Eq,
             Value::Interval {
