@@ -395,6 +395,13 @@ codes! {
          passes. One of them changed since it was written (or an earlier srm wrote it, in a \
          format without the agreement column), so its scores do not belong to this pruning: run \
          with the inputs it was written for, give another `-o`, or start over with `--fresh`.";
+    /// A program whose table cannot be read back as rules.
+    ProgramRules = "E713", Error, "program not readable as rules",
+        "Commands that read rules (`srmc check`, `explain`, `diff`, `prune`, ...) take a \
+         compiled `.srmb` by reading its rules back from the decision table (`srmc disasm \
+         --rules` prints them). This program loads and runs, but some test of its table is no \
+         range or set of values a rule can say (a range with a hole in it), or a strength lies \
+         outside [0, 1]: it was not written by `srmc build`. Build it again from its rules.";
 
     /// A configuration that is not TOML, or has an unknown key or a value of the wrong type.
     ConfigSyntax = "E801", Error, "configuration not readable",

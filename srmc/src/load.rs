@@ -29,10 +29,12 @@ pub struct Source {
 pub enum LoadError {
     /// The file could not be read at all: an I/O error (exit code 2).
     Io { name: String, error: std::io::Error },
-    /// The bytes are not UTF-8. `diagnostic` is `E004` at the first bad byte;
-    /// `source` holds a lossy copy of the text (identical up to that byte),
-    /// against which to render it.
-    NotUtf8 {
+    /// The file was read but cannot be used (exit code 1), with a
+    /// diagnostic to render against `source`: `E004` at the first byte that
+    /// is not UTF-8, `source` a lossy copy of the text (identical up to that
+    /// byte); or a compiled program that does not load or read back as
+    /// rules (`E7xx`), `source` its bytes shown as fields.
+    Diagnosed {
         source: Source,
         diagnostic: Diagnostic,
     },
@@ -42,7 +44,7 @@ impl std::fmt::Display for LoadError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             LoadError::Io { name, error } => write!(f, "cannot read `{name}`: {error}"),
-            LoadError::NotUtf8 { source, diagnostic } => {
+            LoadError::Diagnosed { source, diagnostic } => {
                 write!(f, "{}: {}", source.name, diagnostic.message)
             }
         }
@@ -102,8 +104,8 @@ pub fn decode(name: &str, dir: PathBuf, bytes: Vec<u8>) -> Result<Source, LoadEr
                         "the magic of a `.srmb` program",
                     )
                     .help(
-                        "this reads `.srm` rule files; `srmc disasm` prints a program, and \
-                         `srmc sim` and `srmc assess` run one",
+                        "this reads `.srm` rule files; `srmc disasm` prints a program, \
+                         `srmc disasm --rules` its rules as a rule file",
                     )
             } else {
                 Diagnostic::new(
@@ -113,7 +115,7 @@ pub fn decode(name: &str, dir: PathBuf, bytes: Vec<u8>) -> Result<Source, LoadEr
                 .primary(bad, format!("{bad_len} byte(s) that are not UTF-8"))
                 .help("re-save the file as UTF-8")
             };
-            Err(LoadError::NotUtf8 {
+            Err(LoadError::Diagnosed {
                 source: Source {
                     name: name.to_string(),
                     dir,
@@ -157,7 +159,7 @@ mod tests {
         assert_eq!(ok.text, "// 30°\n");
         let mut bytes = b"RULE A\n// caf".to_vec();
         bytes.extend([0xe9, b'!', b'\n']);
-        let Err(LoadError::NotUtf8 { source, diagnostic }) =
+        let Err(LoadError::Diagnosed { source, diagnostic }) =
             decode("b.srm", PathBuf::from("."), bytes)
         else {
             panic!("not UTF-8 expected")
@@ -175,7 +177,7 @@ mod tests {
     fn a_compiled_program_is_named_as_one() {
         let mut program = srm_runtime::MAGIC.to_vec();
         program.extend([2, 0, 0, 0, 0xff, 0xfe]);
-        let Err(LoadError::NotUtf8 { source, diagnostic }) =
+        let Err(LoadError::Diagnosed { source, diagnostic }) =
             decode("r.srmb", PathBuf::from("."), program)
         else {
             panic!("a program is not rules")

@@ -11,10 +11,12 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use srm_compiler::ast::Item;
-use srm_compiler::check::standard_vocabulary;
+use srm_compiler::check::{check_source, standard_vocabulary};
 use srm_compiler::codes::Code;
+use srm_compiler::decompile::{confirm, decompile, to_file};
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::lower::lower;
+use srm_compiler::print::print_file;
 use srm_compiler::render;
 use srm_compiler::vocab::Vocabulary;
 use srm_runtime::program::{HEADER_LEN, MAGIC};
@@ -23,7 +25,7 @@ use srm_runtime::{LoadError, Program};
 use crate::byte_view::{Field, Shown, View};
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
-use crate::load::Source;
+use crate::load::{self, Source};
 use srm_compiler::check::Checked;
 
 /// A rulebase to run on the simulated robots: checked and compiled from a
@@ -140,6 +142,106 @@ pub fn simulated(source: &Source, checked: &Checked, color: Color) -> Result<Pro
         render::to_text(&[d], &source.name, &source.text, color.enabled())
     );
     Err(ExitCode::from(1))
+}
+
+/// The rules named on the command line: a rule file, as [`load::read`]
+/// reads it; or a compiled `.srmb` of the standard vocabulary, its rules
+/// read back ([`program_rules`]), so that every command that reads rules
+/// reads what a robot runs.
+#[allow(
+    clippy::result_large_err,
+    reason = "one per file read, on the way to an error report"
+)]
+pub fn read_rules(arg: &str) -> Result<Source, load::LoadError> {
+    if !arg.ends_with(".srmb") {
+        return load::read(arg);
+    }
+    program_rules(arg, &standard_vocabulary(), None, &|path| {
+        Err(format!("no vocabulary file `{path}`"))
+    })
+}
+
+/// The rules of the program file `arg`, of `vocab`, read back as
+/// [`rules_text`] prints them under `header`, checked with `resolve`: a
+/// source named `FILE as rules`. A program that does not load, or does not
+/// read back, is [`load::LoadError::Diagnosed`] against its bytes shown as
+/// fields.
+#[allow(
+    clippy::result_large_err,
+    reason = "one per file read, on the way to an error report"
+)]
+pub fn program_rules(
+    arg: &str,
+    vocab: &Vocabulary,
+    header: Option<Item>,
+    resolve: srm_compiler::check::Resolver,
+) -> Result<Source, load::LoadError> {
+    let path = Path::new(arg);
+    let bytes = crate::fsutil::read(path).map_err(|error| load::LoadError::Io {
+        name: arg.to_string(),
+        error,
+    })?;
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
+    let view = View::new(&bytes, FIELDS);
+    let rejected = |diagnostic: Diagnostic| load::LoadError::Diagnosed {
+        source: Source {
+            name: format!("{arg} as fields"),
+            dir: dir.clone(),
+            text: view.text().to_string(),
+        },
+        diagnostic,
+    };
+    let program = Program::from_bytes(&bytes, Some(vocab.hash())).map_err(|e| {
+        let d = diagnostic(&e, &view);
+        rejected(match e {
+            LoadError::Vocabulary { .. } => d.help(format!(
+                "name its vocabulary: `srmc disasm --rules {arg} --vocab VOCAB.srm` prints its \
+                 rules as a rule file of that vocabulary"
+            )),
+            _ => d,
+        })
+    })?;
+    let text = rules_text(&program, vocab, arg, header, resolve).map_err(|why| {
+        rejected(
+            Diagnostic::new(
+                Code::ProgramRules,
+                format!("`{arg}` cannot be read as rules"),
+            )
+            .primary(view.span(&(HEADER_LEN..bytes.len())), why)
+            .help("`srmc disasm` prints its table as it is"),
+        )
+    })?;
+    Ok(Source {
+        name: format!("{arg} as rules"),
+        dir,
+        text,
+    })
+}
+
+/// The rules of `program` (from the file `name`) as rule text under
+/// `header` (the `USE` of its vocabulary, if not the standard one): read
+/// back from the table ([`decompile`]), printed canonically, and checked
+/// again with `resolve` to the same rules ([`confirm`]); the reason
+/// otherwise. What `srmc disasm --rules` prints.
+pub fn rules_text(
+    program: &Program,
+    vocab: &Vocabulary,
+    name: &str,
+    header: Option<Item>,
+    resolve: srm_compiler::check::Resolver,
+) -> Result<String, String> {
+    let rules = decompile(program, vocab)?;
+    let text = format!(
+        "// The rules of {name}, read back from its decision table.\n\n{}",
+        print_file(&to_file(&rules, vocab, header))
+    );
+    let (_, checked) = check_source(&text, resolve);
+    confirm(&rules, &checked)?;
+    Ok(text)
 }
 
 /// Reports `e`, the error loading program file `path` of `bytes`, on

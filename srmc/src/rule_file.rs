@@ -142,7 +142,7 @@ fn checked_file(
     let color = Color::Auto;
     let source = match crate::load::read(&path) {
         Ok(source) => source,
-        Err(LoadError::NotUtf8 { source, diagnostic }) => {
+        Err(LoadError::Diagnosed { source, diagnostic }) => {
             let text = render::to_text(&[diagnostic], &source.name, &source.text, color.enabled());
             return Err(Failure::Report(text));
         }

@@ -16,6 +16,7 @@ mod explain;
 mod fmt;
 mod lsp;
 mod prune;
+mod read_back;
 mod readme;
 mod replay;
 mod setup;

@@ -11,7 +11,7 @@ use srm_compiler::lower::lower;
 
 use crate::cmd::check::{Color, Format, report};
 use crate::fsutil::write_atomic;
-use crate::load::{self, LoadError, Source};
+use crate::load::{LoadError, Source};
 
 /// Compile a rule file to bytecode (`.srmb`), after checking it.
 #[derive(clap::Args)]
@@ -30,13 +30,14 @@ pub struct Args {
     color: Color,
 }
 
-/// Reads and checks the rule file `arg`, reporting its diagnostics on
+/// Reads and checks the rule file `arg` (or a `.srmb`'s rules,
+/// [`crate::program_file::read_rules`]), reporting its diagnostics on
 /// standard error. The exit code to stop with if it cannot be read (2) or
 /// has errors (1); see [`check_reported`] for failing expectations.
 pub fn checked_rules(arg: &str, color: Color) -> Result<(Source, Checked), ExitCode> {
-    let source = match load::read(arg) {
+    let source = match crate::program_file::read_rules(arg) {
         Ok(source) => source,
-        Err(LoadError::NotUtf8 { source, diagnostic }) => {
+        Err(LoadError::Diagnosed { source, diagnostic }) => {
             report(&[diagnostic], &source, Format::Text, color.enabled());
             return Err(ExitCode::from(1));
         }

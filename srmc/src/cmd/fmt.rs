@@ -68,7 +68,7 @@ fn format_one(arg: &str, check: bool, color: bool) -> Outcome {
             super::check::report_unreadable(&e, super::check::Format::Text);
             return Outcome::Io;
         }
-        Err(LoadError::NotUtf8 { source, diagnostic }) => {
+        Err(LoadError::Diagnosed { source, diagnostic }) => {
             eprint!(
                 "{}",
                 render::to_text(&[diagnostic], &source.name, &source.text, color)

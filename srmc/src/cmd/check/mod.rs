@@ -191,7 +191,7 @@ pub fn run(args: Args) -> ExitCode {
                 }
                 Some(Spec { source, checked })
             }
-            Err(LoadError::NotUtf8 { source, diagnostic }) => {
+            Err(LoadError::Diagnosed { source, diagnostic }) => {
                 report(&[diagnostic], &source, args.format, color);
                 return ExitCode::from(1);
             }
@@ -210,7 +210,7 @@ pub fn run(args: Args) -> ExitCode {
     let mut states = Vec::new();
     let mut read = Vec::new();
     for arg in &args.files {
-        match load::read(arg) {
+        match crate::program_file::read_rules(arg) {
             Ok(source) => {
                 let (file, checked) = source.check();
                 report(&checked.diagnostics, &source, args.format, color);
@@ -231,7 +231,7 @@ pub fn run(args: Args) -> ExitCode {
                 }
                 read.push(arg.as_str());
             }
-            Err(LoadError::NotUtf8 { source, diagnostic }) => {
+            Err(LoadError::Diagnosed { source, diagnostic }) => {
                 let diags = [diagnostic];
                 report(&diags, &source, args.format, color);
                 tally.add(&diags);
