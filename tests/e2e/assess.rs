@@ -258,19 +258,26 @@ fn ablation_scores_the_rules_without_each_on_the_same_episodes() {
         reward(&stdout(&alone)),
         "{out}"
     );
-    // One rule file as written.
-    for bad in [
-        &["assess", rules, rules, "--ablate"][..],
-        &["assess", "x.srmb", "--ablate"],
-    ] {
-        let o = srmc(bad, None);
-        assert_eq!(code(&o), 2, "{bad:?}");
-        assert!(
-            stderr(&o).contains("--ablate takes one rule file"),
-            "{}",
-            stderr(&o)
-        );
-    }
+    // A compiled program is ablated as the rules it reads back as.
+    let program = crate::util::build(&dir, "built", &format!("{apriori}{dead}"));
+    let o = srmc(
+        &[&["assess", &program, "--ablate"][..], &setup].concat(),
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let rows = |text: &str| -> Vec<String> {
+        let from = text.find("rules of ").unwrap();
+        text[from..].lines().skip(1).map(String::from).collect()
+    };
+    assert_eq!(rows(&stdout(&o)), rows(&out));
+    // One rule file.
+    let o = srmc(&["assess", rules, rules, "--ablate"], None);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("--ablate takes one rule file"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]

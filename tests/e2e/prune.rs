@@ -273,10 +273,7 @@ fn prune_refuses_what_it_cannot_use() {
         assert!(stderr(&o).contains(says), "{}", stderr(&o));
     }
 
-    // Programs have no syntax tree; flags are checked before any work.
-    let o = srmc(&["prune", "go.srmb"], None);
-    assert_eq!(code(&o), 1);
-    assert!(stderr(&o).contains("compiled program"), "{}", stderr(&o));
+    // Flags are checked before any work.
     for flags in [
         &["--tolerance", "2"][..],
         &["--passes", "0"],
@@ -420,4 +417,26 @@ fn expectations_keep_what_they_ask_for() {
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("[E501]"), "{}", stderr(&o));
     assert!(stderr(&o).contains("must meet the expectations before they are pruned"));
+}
+
+/// A compiled program prunes as the rules it reads back as: the same
+/// pruned rules as from the file it was built from.
+#[test]
+fn a_program_prunes_as_its_rules() {
+    let dir = temp_dir("prune-program");
+    let rules = rules_with_a_dead_one(&dir);
+    let program = crate::util::build(&dir, "built", &std::fs::read_to_string(&rules).unwrap());
+    let (from_rules, from_program) = (dir.join("from_rules.srm"), dir.join("from_program.srm"));
+    for (input, out) in [(&rules, &from_rules), (&program, &from_program)] {
+        let o = prune(input, out, &[]);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+    }
+    let body = |path: &Path| {
+        let text = std::fs::read_to_string(path).unwrap();
+        text.split_once('\n').unwrap().1.to_string()
+    };
+    let pruned = body(&from_program);
+    assert!(!pruned.contains("RULE Dead"), "{pruned}");
+    // The same, but for the a priori file's `USE` of the standard vocabulary.
+    assert_eq!(pruned, body(&from_rules).replace("USE Pioneer3AT\n\n", ""));
 }

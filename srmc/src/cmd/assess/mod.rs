@@ -66,8 +66,8 @@ pub fn run(args: Args) -> ExitCode {
         eprintln!("error: standard input (`-`) can be read only once");
         return ExitCode::from(2);
     }
-    if args.ablate && (args.files.len() != 1 || args.files[0].ends_with(".srmb")) {
-        eprintln!("error: --ablate takes one rule file (.srm), whose rules it leaves out in turn");
+    if args.ablate && args.files.len() != 1 {
+        eprintln!("error: --ablate takes one rule file, whose rules it leaves out in turn");
         return ExitCode::from(2);
     }
     let mut programs: Vec<Program> = Vec::with_capacity(args.files.len());

@@ -114,12 +114,6 @@ pub fn run(args: Args) -> ExitCode {
 }
 
 fn prune_file(args: &Args) -> Result<(), Failure> {
-    if args.file.ends_with(".srmb") {
-        return Err(Failure::Input(format!(
-            "`{}` is a compiled program, which keeps no syntax tree to prune: prune the rules it was built from",
-            args.file
-        )));
-    }
     let (source, checked) = checked_rules(&args.file, args.color).map_err(Failure::Reported)?;
     let program = simulated(&source, &checked, args.color).map_err(Failure::Reported)?;
     let (mut file, _) = source.check();
