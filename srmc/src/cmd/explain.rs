@@ -36,7 +36,8 @@ use crate::state::{self, State};
 /// Explain what the rules decide in one state, and why.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The rule file; `-` reads standard input.
+    /// The rule file (`-` reads standard input), or a compiled `.srmb` of
+    /// the standard vocabulary, as the rules it reads back as.
     file: String,
 
     /// The perceived state: a `.toml` or `.json` file, or a recording

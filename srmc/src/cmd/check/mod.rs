@@ -22,7 +22,8 @@ use crate::spec::Spec;
 /// about rules that can never fire, and whether their expectations hold.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The files to check; `-` reads standard input.
+    /// The files to check; `-` reads standard input. A compiled `.srmb` (of
+    /// the standard vocabulary) is checked as the rules it reads back as.
     #[arg(required_unless_present = "explain", conflicts_with = "explain")]
     files: Vec<String>,
 

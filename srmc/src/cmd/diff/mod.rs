@@ -36,9 +36,10 @@ use crate::world_files;
 /// --setup how often they decide alike on the simulated robots.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The rule file compared from (`-` reads standard input).
+    /// The rule file compared from (`-` reads standard input), or a compiled
+    /// `.srmb` of the standard vocabulary, as the rules it reads back as.
     old: String,
-    /// The rule file compared to (`-` reads standard input), over the same
+    /// The rule file compared to (`-` reads standard input, or a `.srmb`), over the same
     /// vocabulary.
     new: String,
     /// Also run both on this setup (as `srmc assess --setup`), each driving

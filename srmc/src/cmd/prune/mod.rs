@@ -47,7 +47,8 @@ use crate::world_files;
 /// what is left.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The rule file (`-` reads standard input).
+    /// The rule file (`-` reads standard input), or a compiled `.srmb` of
+    /// the standard vocabulary, as the rules it reads back as.
     file: String,
     /// The Table 1 setup scored on: 1, 2, 3 (or 3-15 .. 3-35), 4a, 4b, 4c,
     /// 5a, 5b, 5c, 6; or a setup file (FILE.toml, as `srmc setup` writes).
