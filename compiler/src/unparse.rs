@@ -291,14 +291,16 @@ fn predicate(name: &str, op: Op, value: Value) -> Predicate {
     }
 }
 
-fn ident(name: &str) -> Ident {
+/// A name no one wrote (its span `0..0`).
+pub fn ident(name: &str) -> Ident {
     Ident {
         name: name.to_string(),
         span: 0..0,
     }
 }
 
-fn number(value: f64) -> Number {
+/// A number no one wrote (its span `0..0`).
+pub fn number(value: f64) -> Number {
     Number { value, span: 0..0 }
 }
 

@@ -181,20 +181,22 @@ mod tests {
         assert_eq!(p.rule_specs().unwrap(), rules);
     }
 
-    #[test]
-    fn a_test_that_admits_nothing_reads_back_as_an_empty_range() {
-        let rules = vec![RuleSpec {
-            name: "Never".into(),
+    /// A rule `name` of one test of `Count`.
+    fn counting(name: &str, set: Set) -> Vec<RuleSpec> {
+        vec![RuleSpec {
+            name: name.into(),
             strength: 0.5,
             action: 0,
             params: vec![0.0],
-            own: vec![TestSpec {
-                feature: 1,
-                set: range(3.0, true, 2.0, true),
-            }],
+            own: vec![TestSpec { feature: 1, set }],
             groups: vec![],
             witness: None,
-        }];
+        }]
+    }
+
+    #[test]
+    fn a_test_that_admits_nothing_reads_back_as_an_empty_range() {
+        let rules = counting("Never", range(3.0, true, 2.0, true));
         let p = Program::build(1, signature(), &rules).unwrap();
         let back = p.rule_specs().unwrap();
         let Set::Range { lo, hi, .. } = back[0].own[0].set else {
@@ -205,18 +207,7 @@ mod tests {
 
     #[test]
     fn a_range_with_a_hole_is_named() {
-        let rules = vec![RuleSpec {
-            name: "Holey".into(),
-            strength: 0.5,
-            action: 0,
-            params: vec![0.0],
-            own: vec![TestSpec {
-                feature: 1,
-                set: range(0.0, true, 4.0, true),
-            }],
-            groups: vec![],
-            witness: None,
-        }];
+        let rules = counting("Holey", range(0.0, true, 4.0, true));
         let mut p = Program::build(1, signature(), &rules).unwrap();
         // Clear the rule's bit in the cell of the open interval (0, 4): a
         // table `Program::build` never makes.

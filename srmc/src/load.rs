@@ -68,11 +68,15 @@ pub fn read(arg: &str) -> Result<Source, LoadError> {
     }
     let path = Path::new(arg);
     let bytes = crate::fsutil::read(path).map_err(io)?;
-    let dir = path
-        .parent()
+    decode(arg, dir_of(path), bytes)
+}
+
+/// The folder `USE "path"` is resolved from in the file at `path`: its own.
+pub fn dir_of(path: &Path) -> PathBuf {
+    path.parent()
         .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    decode(arg, dir.to_path_buf(), bytes)
+        .unwrap_or(Path::new("."))
+        .to_path_buf()
 }
 
 /// Makes a [`Source`] of `bytes`, or `E004` if they are not UTF-8.

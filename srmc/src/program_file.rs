@@ -181,11 +181,7 @@ pub fn program_rules(
         name: arg.to_string(),
         error,
     })?;
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."))
-        .to_path_buf();
+    let dir = load::dir_of(path);
     let view = View::new(&bytes, FIELDS);
     let rejected = |diagnostic: Diagnostic| load::LoadError::Diagnosed {
         source: Source {

@@ -13,25 +13,13 @@
 
 use rand::Rng;
 use rand::seq::IndexedRandom;
-use srm_compiler::ast::{
-    ActionCall, Arg, Conjunct, Exist, Ident, Number, Op, Predicate, Rule, Value,
-};
+use srm_compiler::ast::{ActionCall, Arg, Conjunct, Exist, Op, Predicate, Rule, Value};
 use srm_compiler::check::check_rule;
 use srm_compiler::cond::{Conj, ValueSet};
 use srm_compiler::lower::lower;
+use srm_compiler::unparse::{ident, number};
 use srm_compiler::vocab::{Feature, FeatureType, Vocabulary};
 use srm_runtime::{Percept, Program};
-
-fn ident(name: &str) -> Ident {
-    Ident {
-        name: name.to_string(),
-        span: 0..0,
-    }
-}
-
-fn number(value: f64) -> Number {
-    Number { value, span: 0..0 }
-}
 
 fn pred(f: &Feature, op: Op, value: Value) -> Conjunct {
     Conjunct::Pred(Predicate {
