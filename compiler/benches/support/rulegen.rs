@@ -13,7 +13,7 @@
 
 use rand::Rng;
 use rand::seq::IndexedRandom;
-use srm_compiler::ast::{ActionCall, Arg, Conjunct, Exist, Op, Predicate, Rule, Value};
+use srm_compiler::ast::{ActionCall, Arg, Conjunct, Exist, Ident, Op, Predicate, Rule, Value};
 use srm_compiler::check::check_rule;
 use srm_compiler::cond::{Conj, ValueSet};
 use srm_compiler::lower::lower;
