@@ -1,7 +1,9 @@
 //! Compiled program files (`.srmb`) as `srmc` reads them: a rulebase to run
 //! from rules or from a program, in the simulator (`rulebase`) or on
 //! percepts (`PerceptRules`: of any vocabulary, a `.srmb`'s named by
-//! `--vocab`), and a program that does not load as a
+//! `--vocab`), a program's rules read back as a source for the commands
+//! that read rules (`read_rules`, `program_rules`), and a program that does
+//! not load as a
 //! diagnostic, the runtime's [`LoadError`] with its code (`E701` to `E706`)
 //! and labels in a [`View`] of the file.
 
@@ -223,7 +225,7 @@ pub fn program_rules(
 /// back from the table ([`decompile`]), printed canonically, and checked
 /// again with `resolve` to the same rules ([`confirm`]); the reason
 /// otherwise. What `srmc disasm --rules` prints.
-pub fn rules_text(
+fn rules_text(
     program: &Program,
     vocab: &Vocabulary,
     name: &str,

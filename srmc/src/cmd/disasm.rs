@@ -3,16 +3,15 @@
 //! bytecode itself; with `--rules`, as the rule file it reads back as.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use srm_compiler::ast::{Item, UseDecl, UseTarget};
 use srm_compiler::check::standard_vocabulary;
 use srm_compiler::render;
 
-use crate::cmd::build::checked_rules;
 use crate::cmd::check::Color;
-use crate::load::LoadError;
+use crate::load::{LoadError, Source};
 use crate::program_file;
 
 /// Print a compiled program (`.srmb`) as a table, after validating it.
@@ -41,12 +40,9 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    let vocab = match &args.vocab {
-        None => standard_vocabulary(),
-        Some(file) => match checked_rules(file, args.color) {
-            Ok((_, checked)) => checked.vocab,
-            Err(code) => return code,
-        },
+    let vocab = match program_file::vocabulary(args.vocab.as_deref(), args.color) {
+        Ok(vocab) => vocab,
+        Err(code) => return code,
     };
     if !args.rules {
         return match program_file::compiled(&args.file, vocab, args.color) {
@@ -66,12 +62,13 @@ pub fn run(args: Args) -> ExitCode {
             })
         });
     // The `USE` path is relative to the current folder, as given.
-    let resolve = |path: &str| {
-        let bytes = crate::fsutil::read(Path::new(path)).map_err(|e| format!("{path}: {e}"))?;
-        String::from_utf8(bytes).map_err(|_| format!("{path}: not UTF-8"))
+    let here = Source {
+        name: String::new(),
+        dir: PathBuf::from("."),
+        text: String::new(),
     };
     let file = args.file.display().to_string();
-    match program_file::program_rules(&file, &vocab, header, &resolve) {
+    match program_file::program_rules(&file, &vocab, header, &|path| here.resolve(path)) {
         Ok(source) => print(&source.text),
         Err(LoadError::Diagnosed { source, diagnostic }) => {
             eprint!(
