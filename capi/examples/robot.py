@@ -2,11 +2,14 @@
 robot.c: bind the vocabulary by name once, then each control step fill the
 percept and decide.
 
-    cargo build --release -p srm-capi
     cargo run --release -p srmc -- build stdlib/apriori.srm -o apriori.srmb
-    PYTHONPATH=capi/python python3 capi/examples/robot.py apriori.srmb target/release/libsrm.so [run.jsonl]
+    pip install capi/python && python3 capi/examples/robot.py apriori.srmb [run.jsonl]
 
-Given a third file, each decision is recorded there with its percept
+or, without installing: `cargo build --release -p srm-capi`, then
+`PYTHONPATH=capi/python python3 capi/examples/robot.py apriori.srmb` (or
+`--library PATH` for a libsrm elsewhere).
+
+Given a recording's file, each decision is recorded there with its percept
 (Robot.record), for `srmc replay OTHER.srm run.jsonl`.
 
 The readings are made up (a real controller reads them from its laser,
@@ -14,13 +17,14 @@ camera and bumpers): a wall and a target ahead; the target closer, with a
 robot beside it; the target in the gripper.
 """
 
+import argparse
 import sys
 from typing import Optional
 
 from srm_robot import Robot, SrmError
 
 
-def main(rules: str, library: str, recording: Optional[str] = None) -> int:
+def main(rules: str, library: Optional[str], recording: Optional[str] = None) -> int:
     try:
         robot = Robot(rules, seed=1, library=library)
         stall, in_gripper = robot.sensor("Stall"), robot.sensor("Target_in_gripper")
@@ -75,6 +79,9 @@ def main(rules: str, library: str, recording: Optional[str] = None) -> int:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) not in (3, 4):
-        sys.exit("usage: robot.py RULES.srmb LIBSRM.so [RECORDING.jsonl]")
-    sys.exit(main(*sys.argv[1:]))
+    parser = argparse.ArgumentParser(description="Drive by RULES.srmb on made-up percepts.")
+    parser.add_argument("rules", metavar="RULES.srmb")
+    parser.add_argument("recording", metavar="RECORDING.jsonl", nargs="?")
+    parser.add_argument("--library", metavar="LIBSRM", help="libsrm, if not the module's own")
+    args = parser.parse_intermixed_args()
+    sys.exit(main(args.rules, args.library, args.recording))

@@ -1,9 +1,10 @@
 """The srm rule engine for robot controllers in Python (ROS nodes, say).
 
-A thin ctypes wrapper of libsrm (``cargo build --release -p srm-capi``
-builds ``target/release/libsrm.so``, which the module finds when it sits in
-the source tree; else pass ``library=`` or set ``SRM_LIBRARY``); it needs
-nothing but the standard library. The decisions are the Rust engine's, tie breaks included::
+A thin ctypes wrapper of libsrm; it needs nothing but the standard library.
+``pip install capi/python`` (from a checkout, with cargo) builds libsrm and
+installs it beside the module; in the source tree, ``cargo build --release
+-p srm-capi`` builds ``target/release/libsrm.so``, which the module finds
+there; else pass ``library=`` or set ``SRM_LIBRARY``. The decisions are the Rust engine's, tie breaks included::
 
     from srm_robot import Robot
 
@@ -31,6 +32,7 @@ with the loader's reason. A ``Robot`` is used by one thread at a time.
 """
 
 import ctypes
+import importlib.machinery
 import os
 import sys
 from typing import NamedTuple, Optional, Sequence, Tuple
@@ -107,13 +109,23 @@ def _file_name() -> str:
     return "srm.dll" if os.name == "nt" else "libsrm.so"
 
 
+#: The file name, without its platform's suffix, of the library that
+#: `pip install capi/python` builds and installs beside this module.
+BUNDLED = "_srm_robot_libsrm"
+
+
 def _find(path: Optional[str]) -> str:
-    """libsrm: `path`, else $SRM_LIBRARY, else the release build of the
-    source tree this module sits in (`cargo build --release -p srm-capi`),
-    else the name alone, for the loader's search path."""
+    """libsrm: `path`, else $SRM_LIBRARY, else the one installed beside this
+    module (`pip install capi/python`), else the release build of the source
+    tree this module sits in (`cargo build --release -p srm-capi`), else the
+    name alone, for the loader's search path."""
     if path or os.environ.get("SRM_LIBRARY"):
         return path or os.environ["SRM_LIBRARY"]
     here = os.path.dirname(os.path.abspath(__file__))
+    for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+        bundled = os.path.join(here, BUNDLED + suffix)
+        if os.path.exists(bundled):
+            return bundled
     built = os.path.join(here, "..", "..", "target", "release", _file_name())
     return built if os.path.exists(built) else _file_name()
 

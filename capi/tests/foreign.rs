@@ -183,6 +183,7 @@ fn the_python_example_controller_prints_as_the_c_one() {
             .env("PYTHONPATH", workspace().join("capi/python"))
             .arg(workspace().join("capi/examples/robot.py"))
             .arg(rules)
+            .arg("--library")
             .arg(library("libsrm.so"));
         python
     });
@@ -361,10 +362,47 @@ fn the_python_module_finds_the_release_build_beside_it() {
     let out = run(Command::new("python3")
         .env("PYTHONPATH", &python)
         .env_remove("SRM_LIBRARY")
+        .env_remove("LD_LIBRARY_PATH")
         .current_dir(&dir)
         .args(["-c", script])
         .arg(&rules));
     assert_eq!(String::from_utf8(out.stdout).unwrap(), "8\n");
+}
+
+/// Installed (`pip install capi/python`), the module sits in
+/// site-packages with the library beside it under its extension-module
+/// name, and uses that one: here that layout is made by hand, away from
+/// any source tree, and the example controller drives by it.
+#[test]
+fn the_python_module_uses_the_library_installed_beside_it() {
+    let dir = temp_dir("python-installed");
+    let site = dir.join("site-packages");
+    std::fs::create_dir_all(&site).unwrap();
+    std::fs::copy(
+        workspace().join("capi/python/srm_robot.py"),
+        site.join("srm_robot.py"),
+    )
+    .unwrap();
+    let suffix = run(Command::new("python3").args([
+        "-c",
+        "import importlib.machinery as m; print(m.EXTENSION_SUFFIXES[0])",
+    ]))
+    .stdout;
+    let suffix = String::from_utf8(suffix).unwrap();
+    let bundled = site.join(format!("_srm_robot_libsrm{}", suffix.trim()));
+    std::fs::copy(library("libsrm.so"), &bundled).unwrap();
+    example_prints_the_decisions("example-python-installed", |rules| {
+        let mut python = Command::new("python3");
+        python
+            .env("PYTHONPATH", &site)
+            .env_remove("SRM_LIBRARY")
+            // cargo puts its build folders on the loader's path.
+            .env_remove("LD_LIBRARY_PATH")
+            .current_dir(&dir)
+            .arg(workspace().join("capi/examples/robot.py"))
+            .arg(rules);
+        python
+    });
 }
 
 #[test]
