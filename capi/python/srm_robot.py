@@ -8,7 +8,7 @@ there; else pass ``library=`` or set ``SRM_LIBRARY``. The decisions are the Rust
 
     from srm_robot import Robot
 
-    robot = Robot("rules.srmb", seed=1)  # libsrm from target/release, or library=...
+    robot = Robot("rules.srmb", seed=1)  # the libsrm found (see above), or library=...
     stall = robot.sensor("Stall")
     rng, identity = robot.track_attr("Range"), robot.track_attr("Identity")
     target = robot.track_value(identity, "Target")
