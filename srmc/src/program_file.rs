@@ -404,6 +404,45 @@ mod tests {
             located(&bytes)?;
         }
 
+        /// A valid file with a payload byte changed and its checksum made
+        /// good again, so that it may load, as another table: read back as
+        /// rules, it is a source of rules that check, or a coded error
+        /// labelled in the file's fields, never a panic.
+        #[test]
+        fn changed_programs_read_back_or_are_located(
+            at in any::<prop::sample::Index>(),
+            flip in 1..=255u8,
+        ) {
+            let mut bytes = valid();
+            let i = HEADER_LEN + at.index(bytes.len() - HEADER_LEN);
+            bytes[i] ^= flip;
+            let sum = srm_runtime::hash(&bytes[HEADER_LEN..]);
+            bytes[24..HEADER_LEN].copy_from_slice(&sum.to_le_bytes());
+            let dir = std::env::temp_dir().join(format!("srm-read-back-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).unwrap();
+            let path = dir.join(format!("changed-{i}-{flip}.srmb"));
+            std::fs::write(&path, &bytes).unwrap();
+            let read = read_rules(path.to_str().unwrap());
+            std::fs::remove_file(&path).unwrap();
+            match read {
+                Ok(source) => {
+                    let (_, checked) = check_source(&source.text, &|_| Err("no files".into()));
+                    prop_assert!(!checked.has_errors(), "{}", source.text);
+                }
+                Err(load::LoadError::Diagnosed { source, diagnostic }) => {
+                    let code = diagnostic.code.as_str();
+                    // The header holds: the payload decodes short (E704),
+                    // not at all or inconsistently (E706), or is no rules.
+                    prop_assert!(["E704", "E706", "E713"].contains(&code), "{code}");
+                    for label in &diagnostic.labels {
+                        prop_assert!(label.span.end <= source.text.len());
+                        prop_assert!(!label.message.is_empty());
+                    }
+                }
+                Err(e) => prop_assert!(false, "{e}"),
+            }
+        }
+
         /// A valid file with a byte changed, cut short or lengthened.
         #[test]
         fn errors_of_damaged_programs_are_located(
