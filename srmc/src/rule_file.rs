@@ -140,7 +140,7 @@ fn checked_file(
 ) -> Result<(Source, Checked), Failure> {
     let path = dir.join(rel).display().to_string();
     let color = Color::Auto;
-    let source = match crate::load::read(&path) {
+    let source = match crate::program_file::read_rules(&path) {
         Ok(source) => source,
         Err(LoadError::Diagnosed { source, diagnostic }) => {
             let text = render::to_text(&[diagnostic], &source.name, &source.text, color.enabled());

@@ -431,6 +431,27 @@ fn learning_starts_from_the_a_priori_rules_the_config_names() {
     );
 }
 
+/// The rules on a robot, its compiled `.srmb`, are a starting point too:
+/// read back as rules, they learn as the file they were built from does.
+#[test]
+fn learning_starts_from_a_compiled_program_as_from_its_rules() {
+    let dir = temp_dir("evolve-apriori-program");
+    let program = crate::util::build(&dir, "mine", MINE);
+    let from = |apriori: &str, out: &str| {
+        let config = write_config(&dir, &format!("apriori = \"{apriori}\"\n{TINY}"));
+        let o = evolve(&config, &dir.join(out), &[]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o)
+    };
+    assert!(program.ends_with("mine.srmb"));
+    let best = from("mine.srmb", "from_program");
+    assert!(
+        best.contains("MyConsume") || best.contains("MyWander"),
+        "{best}"
+    );
+    assert_eq!(best, from("mine.srm", "from_rules"));
+}
+
 #[test]
 fn a_priori_rules_that_cannot_be_learned_from_are_reported() {
     let dir = temp_dir("evolve-apriori-bad");
