@@ -91,6 +91,90 @@ fn several_rulebases_are_compared_on_the_same_episodes() {
     assert!(stderr(&o).contains("only once"), "{}", stderr(&o));
 }
 
+/// `--format json` holds what the text says, and every episode's reward:
+/// the means, the test against the first, usage and the ablation table.
+#[test]
+fn the_json_report_holds_every_reward_and_the_texts_figures() {
+    let setup = ["--setup", "6", "--seeds", "2"];
+    let files = ["stdlib/apriori.srm", "examples/avoid.srm"];
+    let run = |extra: &[&str]| {
+        let o = srmc(&[&["assess"][..], &files, &setup, extra].concat(), None);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        stdout(&o)
+    };
+    let text = run(&[]);
+    let json: serde_json::Value =
+        serde_json::from_str(&run(&["--format", "json", "--usage"])).unwrap();
+    assert_eq!(json["setup"], "6");
+    assert_eq!(json["noise"], serde_json::Value::Null);
+    assert_eq!(
+        (
+            json["scenarios"].as_u64(),
+            json["seeds"].as_array().unwrap().len()
+        ),
+        (Some(5), 2)
+    );
+    let bases = json["rulebases"].as_array().unwrap();
+    assert_eq!(bases.len(), 2);
+    for (base, file) in bases.iter().zip(files) {
+        assert_eq!(base["file"], file);
+        let rewards = base["rewards"].as_array().unwrap();
+        assert_eq!(rewards.len(), 5);
+        let all: Vec<f64> = rewards
+            .iter()
+            .flat_map(|s| s.as_array().unwrap().iter().map(|r| r.as_f64().unwrap()))
+            .collect();
+        assert_eq!(all.len(), 10);
+        let mean = all.iter().sum::<f64>() / 10.0;
+        assert!((base["mean"].as_f64().unwrap() - mean).abs() < 1e-12);
+        // The text's row of this file shows the same mean.
+        let row = text.lines().find(|l| l.starts_with(file)).unwrap();
+        assert!(row.contains(&format!("{mean:.3} ± ")), "{row}\n{base}");
+        let usage = base["usage"].as_array().unwrap();
+        assert_eq!(usage.len(), base["rules"].as_u64().unwrap() as usize);
+        assert!(
+            usage
+                .iter()
+                .all(|u| u["fired"].as_u64() <= u["matched"].as_u64())
+        );
+    }
+    assert!(bases[0].get("against_first").is_none());
+    let p = bases[1]["against_first"]["p"].as_f64().unwrap();
+    assert!(text.contains(&format!("p = {p:.3}")), "{text}");
+
+    // The ablation: the text table's rows, in its order.
+    let ablate = |extra: &[&str]| {
+        let args = [&["assess", files[0], "--ablate"][..], &setup, extra].concat();
+        let o = srmc(&args, None);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        stdout(&o)
+    };
+    let text = ablate(&[]);
+    let json: serde_json::Value = serde_json::from_str(&ablate(&["--format", "json"])).unwrap();
+    let rows = json["ablation"].as_array().unwrap();
+    let table: Vec<&str> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("rules of "))
+        .skip(2)
+        .take_while(|l| !l.starts_with('('))
+        .collect();
+    assert_eq!(rows.len(), table.len(), "{text}");
+    for (row, line) in rows.iter().zip(&table) {
+        let cells: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(row["rule"], cells[0], "{line}");
+        assert_eq!(
+            format!("{:.3}", row["reward"].as_f64().unwrap()),
+            cells[1],
+            "{line}"
+        );
+        match row["p"].as_f64() {
+            Some(p) => assert_eq!(format!("{p:.3}"), cells[3], "{line}"),
+            None => assert!(["same", "-"].contains(&cells[3]), "{line}"),
+        }
+        assert_eq!(row["same"].as_bool().unwrap(), cells[3] == "same", "{line}");
+    }
+}
+
 /// What leaving shadowed rules out of a learned rulebase relies on: a rule
 /// that `srmc check` says can never fire (W404) changes no reward.
 #[test]

@@ -37,9 +37,44 @@ pub fn without_each(
         .collect()
 }
 
+/// One rule left out: its index, the mean reward without it, the change
+/// from the whole rulebase's, and the paired t test's p (`None` when every
+/// episode went as with it, or with one scenario: no test).
+pub struct Row {
+    pub rule: usize,
+    pub reward: f64,
+    pub change: f64,
+    pub same: bool,
+    pub p: Option<f64>,
+}
+
+/// The rows of the rules left out (`without[r]`) against `whole`'s
+/// rewards, most costly absence first; `per` seeds per scenario.
+pub fn rows(whole: &[f64], without: &[Vec<f64>], per: usize) -> Vec<Row> {
+    let base = scenario_means(whole, per);
+    let mean = Summary::of(whole).mean;
+    let mut rows: Vec<Row> = (without.iter().enumerate())
+        .map(|(rule, rw)| {
+            let same = rw == whole;
+            Row {
+                rule,
+                reward: Summary::of(rw).mean,
+                change: Summary::of(rw).mean - mean,
+                same,
+                p: (!same)
+                    .then(|| paired(&scenario_means(rw, per), &base, Alternative::TwoSided))
+                    .flatten()
+                    .map(|t| t.p),
+            }
+        })
+        .collect();
+    rows.sort_by(|a, b| a.change.total_cmp(&b.change).then(a.rule.cmp(&b.rule)));
+    rows
+}
+
 /// The table of `file`'s rules (named `names`), each row the mean reward
 /// without that rule (`without[r]`) and its change from `whole`'s, most
-/// costly absence first; `per` seeds per scenario.
+/// costly absence first ([`rows`]); `per` seeds per scenario.
 pub fn table(
     file: &str,
     names: &[&str],
@@ -48,15 +83,8 @@ pub fn table(
     usage: &Usage,
     per: usize,
 ) -> String {
-    let base = scenario_means(whole, per);
     let mean = Summary::of(whole).mean;
     let fired_all: u64 = usage.fired.iter().sum();
-    let mut rows: Vec<(f64, usize)> = without
-        .iter()
-        .enumerate()
-        .map(|(r, rw)| (Summary::of(rw).mean - mean, r))
-        .collect();
-    rows.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let width = names
         .iter()
         .map(|n| n.chars().count())
@@ -72,24 +100,21 @@ pub fn table(
         "p",
         "fired",
     );
-    for (change, r) in rows {
-        let rw = &without[r];
-        let p = if rw == whole {
-            "same".to_string()
-        } else {
-            paired(&scenario_means(rw, per), &base, Alternative::TwoSided)
-                .map_or("-".to_string(), |t| format!("{:.3}", t.p))
+    for row in rows(whole, without, per) {
+        let p = match (row.same, row.p) {
+            (true, _) => "same".to_string(),
+            (false, Some(p)) => format!("{p:.3}"),
+            (false, None) => "-".to_string(),
         };
-        let fired = usage.fired.get(r).copied().unwrap_or(0);
+        let fired = usage.fired.get(row.rule).copied().unwrap_or(0);
         let share = if fired_all == 0 {
             0.0
         } else {
             100.0 * fired as f64 / fired_all as f64
         };
         out.push_str(&format!(
-            "{:<width$}  {:>6.3}  {change:>+7.3}  {p:>7}  {share:>5.1}%\n",
-            names[r],
-            Summary::of(rw).mean,
+            "{:<width$}  {:>6.3}  {:>+7.3}  {p:>7}  {share:>5.1}%\n",
+            names[row.rule], row.reward, row.change,
         ));
     }
     out.push_str(

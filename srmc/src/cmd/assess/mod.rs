@@ -6,6 +6,7 @@
 //! simulator, seeds only redraw tie breaks).
 
 mod ablate;
+mod json;
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -16,7 +17,7 @@ use srm_learn::experiment::stats::{Alternative, paired};
 use srm_learn::sim_eval::SimEvaluator;
 use srm_runtime::Program;
 
-use crate::cmd::check::Color;
+use crate::cmd::check::{Color, Format};
 use srm_compiler::check::Checked;
 
 use crate::cmd::build::checked_rules;
@@ -52,6 +53,10 @@ pub struct Args {
     /// episodes: what each rule contributes (one rule file, as written).
     #[arg(long)]
     ablate: bool,
+    /// The report as text, or as one JSON object (every episode's reward,
+    /// the statistics, and with `--usage` and `--ablate` their tables).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
     /// Colour in diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
@@ -120,6 +125,22 @@ pub fn run(args: Args) -> ExitCode {
         .as_ref()
         .map(|rules| ablate::without_each(rules, &vocab, &eval, &seeds, &|| bar.inc(1)));
     bar.finish_and_clear();
+    if args.format == Format::Json {
+        let report = json::report(&json::Assessed {
+            setup: &args.setup,
+            noise: args.noise.name(),
+            scenarios: n,
+            seeds: &seeds,
+            files: &args.files,
+            programs: &programs,
+            rewards: &all,
+            usages: &usages,
+            usage: args.usage,
+            without: without.as_deref(),
+        });
+        println!("{report}");
+        return ExitCode::SUCCESS;
+    }
     let setup = format!(
         "setup {}{}",
         args.setup,
