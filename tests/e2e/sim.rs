@@ -45,6 +45,23 @@ fn an_episode_reports_cleared_detected_time_and_the_reward_of_equation_2() {
     assert!((reward - expected).abs() < 5e-4, "{reward} vs {expected}");
     // The same seed gives the same episode.
     assert_eq!(stdout(&srmc(&args, None)), report);
+
+    // As JSON, the same episode, its reward exact.
+    let o = srmc(&[&args[..], &["--format", "json"]].concat(), None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(json["scenario"], "setup 1 scenario 5");
+    assert_eq!(
+        (json["seed"].as_u64(), json["robots"].as_u64()),
+        (Some(2), Some(10))
+    );
+    let count = |key: &str| json[key].as_u64().unwrap() as usize;
+    assert_eq!(
+        (count("cleared"), count("detected"), count("steps")),
+        (cleared, detected, steps)
+    );
+    assert_eq!(json["reward"].as_f64().unwrap(), expected);
+    assert_eq!(json["noise"], serde_json::Value::Null);
 }
 
 #[test]

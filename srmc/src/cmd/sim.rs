@@ -10,7 +10,7 @@ use srm_sim::animation::Labels;
 use srm_sim::{RuleController, Scenario, SimConfig, World};
 
 use crate::capture::{Capture, Moment};
-use crate::cmd::check::Color;
+use crate::cmd::check::{Color, Format};
 use crate::decision_log::DecisionLog;
 use crate::fsutil::{AtomicFile, cannot_write, write_atomic};
 use crate::noise_args::NoiseArgs;
@@ -93,6 +93,11 @@ pub struct Args {
     /// --state FILE` reads; may be given several times.
     #[arg(long, num_args = 2, value_names = ["ROBOT:STEP", "FILE"], action = clap::ArgAction::Append)]
     state_at: Vec<String>,
+    /// The outcome as text, or as one JSON object (`scenario`, `seed`,
+    /// `noise`, `robots`, `targets`, `cleared`, `detected`, `steps`,
+    /// `t_max`, `seconds`, `reward`, `baseline`), for scripts.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
     /// Colour in diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
@@ -236,16 +241,34 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
             (out, None, seen)
         }
     };
-    let noise = args
-        .noise
-        .name()
-        .map_or(String::new(), |n| format!(", {n} on"));
-    print_outcome(
-        &scenario,
-        &out,
-        config.dt,
-        &format!("seed {}{noise}", args.seed),
-    );
+    let noise = (args.noise.name()).map_or(String::new(), |n| format!(", {n} on"));
+    match args.format {
+        Format::Text => {
+            print_outcome(
+                &scenario,
+                &out,
+                config.dt,
+                &format!("seed {}{noise}", args.seed),
+            );
+        }
+        Format::Json => println!(
+            "{}",
+            serde_json::json!({
+                "scenario": scenario.name,
+                "seed": args.seed,
+                "noise": args.noise.name(),
+                "robots": scenario.robots.len(),
+                "targets": out.total,
+                "cleared": out.cleared,
+                "detected": out.detected,
+                "steps": out.steps,
+                "t_max": out.t_max,
+                "seconds": out.steps as f64 * config.dt,
+                "reward": out.reward,
+                "baseline": srm_sim::BASELINE,
+            })
+        ),
+    }
     if let Some(path) = &args.svg {
         write(path, &srm_sim::svg::render(&world), "drew")?;
     }
