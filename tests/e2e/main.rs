@@ -21,4 +21,5 @@ mod readme;
 mod replay;
 mod setup;
 mod sim;
+mod snippets;
 mod util;
