@@ -17,6 +17,104 @@ fn states_are_explained_rule_by_rule() {
     });
 }
 
+/// `--format json` says what the text says: the same active set in the
+/// same order, the same rule firing with its action, the same reasons; and
+/// the expectations covering the state.
+#[test]
+fn the_json_report_says_what_the_text_says() {
+    insta::glob!("states/*.toml", |path| {
+        let state = path.strip_prefix(root()).unwrap().to_str().unwrap();
+        let text = stdout(&srmc(&["explain", TEAM, "--state", state], None));
+        let o = srmc(
+            &["explain", TEAM, "--state", state, "--format", "json"],
+            None,
+        );
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        let json: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert_eq!(json["rules"], TEAM);
+        let names = |key: &str| -> Vec<String> {
+            (json[key].as_array().unwrap().iter())
+                .map(|r| r["rule"].as_str().unwrap().to_string())
+                .collect()
+        };
+        let active: Vec<String> = text
+            .lines()
+            .skip_while(|l| !l.starts_with("matching rules"))
+            .skip(1)
+            .take_while(|l| !l.is_empty())
+            .map(|l| l.split_whitespace().next().unwrap().to_string())
+            .collect();
+        assert_eq!(names("active"), active, "{text}");
+        match json["fires"].as_object() {
+            None => assert!(text.contains("fires: nothing"), "{text}"),
+            Some(f) => {
+                let rule = f["rule"].as_str().unwrap();
+                let line = f["line"].as_u64().unwrap();
+                assert!(
+                    text.contains(&format!("fires: {rule} (line {line}), ")),
+                    "{text}"
+                );
+                assert!(text.contains(&format!("  Action = {}", f["action"].as_str().unwrap())));
+            }
+        }
+        for r in json["not_matching"].as_array().unwrap() {
+            let (rule, line) = (r["rule"].as_str().unwrap(), r["line"].as_u64().unwrap());
+            let reason = r["reason"].as_str().unwrap();
+            assert!(
+                text.contains(&format!("  {rule} (line {line}): {reason}")),
+                "{text}"
+            );
+            for t in r["tracks"].as_array().unwrap() {
+                let (track, why) = (t["track"].as_u64().unwrap(), t["reason"].as_str().unwrap());
+                assert!(text.contains(&format!("track {track}: {why}")), "{text}");
+            }
+        }
+        assert_eq!(json["expectations"]["total"], 0);
+    });
+
+    // The expectations covering a state, met or broken there.
+    let dir = temp_dir("explain_json_expect");
+    let (rules, state) = (dir.join("r.srm"), dir.join("s.toml"));
+    std::fs::write(
+        &rules,
+        "RULE Go (strength = 0.5) THEN Action = MoveStraight (Speed = 0.5)
+         EXPECT Slow IF Stall = false THEN Speed <= 0.2
+         EXPECT Moves THEN Action = MoveStraight
+         EXPECT StallsStill IF Stall = true THEN NOT Action = MoveStraight
+",
+    )
+    .unwrap();
+    std::fs::write(
+        &state,
+        "Stall = false
+Target_in_gripper = false
+No_of_tracks = 0
+",
+    )
+    .unwrap();
+    let (rules, state) = (rules.to_str().unwrap(), state.to_str().unwrap());
+    let o = srmc(
+        &["explain", rules, "--state", state, "--format", "json"],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(json["expectations"]["total"], 3);
+    let covering: Vec<(String, bool)> = (json["expectations"]["covering"].as_array().unwrap())
+        .iter()
+        .map(|c| {
+            (
+                c["name"].as_str().unwrap().to_string(),
+                c["met"].as_bool().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        covering,
+        [("Slow".to_string(), false), ("Moves".to_string(), true)]
+    );
+}
+
 #[test]
 fn json_states_mean_the_same_as_toml() {
     let dir = temp_dir("explain_json");

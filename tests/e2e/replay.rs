@@ -205,6 +205,18 @@ fn rules_without_one_differ_exactly_where_it_fired() {
     );
     assert!(here.contains(&format!("fires: {rule} (line")), "{here}");
     assert!(explain("stdlib/apriori.srm").contains("; these rules could decide so\n"));
+    let args = [
+        "explain", less, "--state", &path, "--line", line, "--format", "json",
+    ];
+    let json: serde_json::Value = serde_json::from_str(&stdout(&srmc(&args, None))).unwrap();
+    let recorded = &json["recorded"];
+    assert_eq!(recorded["line"].as_u64(), line.parse().ok());
+    assert_eq!(
+        recorded["fired"],
+        "TurnBeforeWall: TurnRight (Speed = 0.2, Turn_rate = 30)"
+    );
+    assert_eq!(recorded["could_decide"], false);
+    assert_eq!(json["fires"]["rule"], rule);
     for (args, why) in [
         (
             vec!["--state", &path],
