@@ -303,7 +303,7 @@ fn an_editor_sees_diagnostics_hovers_completes_and_formats() {
     assert_eq!(refused["error"]["code"], -32803, "{refused}");
 
     // What it does not do, and files it was not given, are errors.
-    let unknown = client.request("textDocument/rename", at(&uri, 0, 0));
+    let unknown = client.request("textDocument/signatureHelp", at(&uri, 0, 0));
     assert_eq!(unknown["error"]["code"], -32601);
     let unopened = client.request("textDocument/hover", at("file:///nowhere.srm", 0, 0));
     assert_eq!(unopened["error"]["code"], -32602);
@@ -357,6 +357,73 @@ fn editing_an_open_vocabulary_rechecks_the_rules_using_it() {
         }
     };
     assert_eq!(diags[0]["code"], "E201", "{diags:?}");
+    client.request("shutdown", Value::Null);
+    client.notify("exit", Value::Null);
+    assert!(client.child.wait().unwrap().success());
+}
+
+/// References and renaming through the protocol: the sensor's uses in a
+/// vocabulary file with rules, renamed there in one edit that leaves the
+/// file checking; a name of the vocabulary a file uses is refused, with why.
+#[test]
+fn names_are_found_where_used_and_renamed_where_owned() {
+    let uri = "file:///tmp/rover.srm";
+    let text = "PLATFORM Rover\nSENSOR Docked : bool\nACTION Wait\nACTION Roam\n\
+                RULE Rest (strength = 0.9) IF Docked = true THEN Action = Wait\n\
+                RULE Go (strength = 0.1) IF Docked = false THEN Action = Roam\n";
+    let mut client = Client::start();
+    let init = initialize(&mut client);
+    let caps = &init["result"]["capabilities"];
+    assert_eq!(caps["referencesProvider"], true);
+    assert_eq!(caps["renameProvider"]["prepareProvider"], true);
+    open(&mut client, uri, text);
+    // `Docked` in the first rule (line 4): both uses, and the declaration
+    // when asked for.
+    let refs = |declaration: bool, client: &mut Client| {
+        let mut p = at(uri, 4, 31);
+        p["context"] = json!({"includeDeclaration": declaration});
+        let found = client.request("textDocument/references", p);
+        let lines: Vec<u64> = (found["result"].as_array().unwrap().iter())
+            .map(|l| l["range"]["start"]["line"].as_u64().unwrap())
+            .collect();
+        lines
+    };
+    assert_eq!(refs(false, &mut client), [4, 5]);
+    assert_eq!(refs(true, &mut client), [1, 4, 5]);
+    let prepared = client.request("textDocument/prepareRename", at(uri, 1, 9));
+    assert_eq!(
+        prepared["result"],
+        json!({"start": {"line": 1, "character": 7}, "end": {"line": 1, "character": 13}})
+    );
+    let mut p = at(uri, 1, 9);
+    p["newName"] = json!("AtBase");
+    let edit = client.request("textDocument/rename", p);
+    let edits = edit["result"]["changes"][uri].as_array().unwrap();
+    assert_eq!(edits.len(), 3, "{edit}");
+    assert!(edits.iter().all(|e| e["newText"] == "AtBase"));
+
+    // In a file using the standard vocabulary, its names are its own.
+    let rules = "file:///tmp/rules.srm";
+    open(
+        &mut client,
+        rules,
+        "RULE Go (strength = 0.5) IF Stall = false THEN Action = MoveStraight (Speed = 0.3)
+",
+    );
+    let mut p = at(rules, 0, 30);
+    p["newName"] = json!("Stuck");
+    let refused = client.request("textDocument/rename", p);
+    assert!(
+        refused["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("declared in the vocabulary this file uses"),
+        "{refused}"
+    );
+    let mut p = at(rules, 0, 6);
+    p["newName"] = json!("Cruise");
+    let renamed = client.request("textDocument/rename", p);
+    assert_eq!(renamed["result"]["changes"][rules][0]["newText"], "Cruise");
     client.request("shutdown", Value::Null);
     client.notify("exit", Value::Null);
     assert!(client.child.wait().unwrap().success());

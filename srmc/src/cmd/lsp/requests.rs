@@ -1,5 +1,6 @@
 //! The requests an editor makes of an open document: hover, completion,
-//! definition, outline, colours, quick fixes and formatting.
+//! definition, references, renaming, outline, colours, quick fixes and
+//! formatting.
 
 use lsp_server::{ErrorCode, Request, Response};
 use lsp_types as lsp;
@@ -8,7 +9,7 @@ use srm_compiler::vocab::STANDARD_SOURCE;
 
 use super::server::{Document, Server, standard_file};
 use super::text::LineIndex;
-use super::{complete, definition, diagnostics, highlight, hover, uri};
+use super::{complete, definition, diagnostics, highlight, hover, references, uri};
 
 /// A request's answer: its result, or the protocol's error code and a message.
 type Answer<R> = Result<R, (ErrorCode, String)>;
@@ -24,6 +25,9 @@ impl Server {
             "textDocument/definition" => self.handle(request, Self::definition),
             "textDocument/documentSymbol" => self.handle(request, Self::symbols),
             "textDocument/semanticTokens/full" => self.handle(request, Self::highlight),
+            "textDocument/references" => self.handle(request, Self::references),
+            "textDocument/prepareRename" => self.handle(request, Self::prepare_rename),
+            "textDocument/rename" => self.handle(request, Self::rename),
             method => Err((
                 ErrorCode::MethodNotFound,
                 format!("srmc lsp does not do `{method}`"),
@@ -117,6 +121,54 @@ impl Server {
             let range = LineIndex::new(f.text, self.encoding).range(&span);
             Some(lsp::Location::new(f.uri.clone()?, range))
         }))
+    }
+
+    /// Where in the document the name under the cursor is used (and
+    /// declared, if the editor asks and it is declared here).
+    fn references(&self, p: lsp::ReferenceParams) -> Answer<Option<Vec<lsp::Location>>> {
+        let at = p.text_document_position;
+        let doc = self.doc(&at.text_document.uri)?;
+        let (file, _) = srm_compiler::parse(&doc.text);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        let spans = references::at(
+            &file,
+            index.offset(at.position),
+            p.context.include_declaration,
+        );
+        Ok((!spans.is_empty()).then(|| {
+            (spans.iter())
+                .map(|s| lsp::Location::new(doc.uri.clone(), index.range(s)))
+                .collect()
+        }))
+    }
+
+    /// The range of the name to rename, or why it cannot be renamed here.
+    fn prepare_rename(
+        &self,
+        p: lsp::TextDocumentPositionParams,
+    ) -> Answer<Option<lsp::PrepareRenameResponse>> {
+        let doc = self.doc(&p.text_document.uri)?;
+        let (file, _) = srm_compiler::parse(&doc.text);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        let span = references::renamable(&file, index.offset(p.position))
+            .map_err(|why| (ErrorCode::InvalidRequest, why))?;
+        Ok(Some(lsp::PrepareRenameResponse::Range(index.range(&span))))
+    }
+
+    /// The edits renaming the name under the cursor everywhere in the
+    /// document ([`references::rename`]).
+    fn rename(&self, p: lsp::RenameParams) -> Answer<Option<lsp::WorkspaceEdit>> {
+        let at = p.text_document_position;
+        let doc = self.doc(&at.text_document.uri)?;
+        let (file, _) = srm_compiler::parse(&doc.text);
+        let index = LineIndex::new(&doc.text, self.encoding);
+        let spans = references::rename(&file, index.offset(at.position), &p.new_name)
+            .map_err(|why| (ErrorCode::InvalidRequest, why))?;
+        let edits = (spans.iter())
+            .map(|s| lsp::TextEdit::new(index.range(s), p.new_name.clone()))
+            .collect();
+        let changes = std::collections::HashMap::from([(doc.uri.clone(), edits)]);
+        Ok(Some(lsp::WorkspaceEdit::new(changes)))
     }
 
     /// The file's items, for the editor's outline: rules with their
