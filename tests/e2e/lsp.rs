@@ -398,7 +398,9 @@ fn names_are_found_where_used_and_renamed_where_owned() {
     let mut p = at(uri, 1, 9);
     p["newName"] = json!("AtBase");
     let edit = client.request("textDocument/rename", p);
-    let edits = edit["result"]["changes"][uri].as_array().unwrap();
+    let change = &edit["result"]["documentChanges"][0];
+    assert_eq!(change["textDocument"], json!({"uri": uri, "version": 1}));
+    let edits = change["edits"].as_array().unwrap();
     assert_eq!(edits.len(), 3, "{edit}");
     assert!(edits.iter().all(|e| e["newText"] == "AtBase"));
 
@@ -423,7 +425,10 @@ fn names_are_found_where_used_and_renamed_where_owned() {
     let mut p = at(rules, 0, 6);
     p["newName"] = json!("Cruise");
     let renamed = client.request("textDocument/rename", p);
-    assert_eq!(renamed["result"]["changes"][rules][0]["newText"], "Cruise");
+    assert_eq!(
+        renamed["result"]["documentChanges"][0]["edits"][0]["newText"],
+        "Cruise"
+    );
     client.request("shutdown", Value::Null);
     client.notify("exit", Value::Null);
     assert!(client.child.wait().unwrap().success());

@@ -165,10 +165,20 @@ impl Server {
         let spans = references::rename(&file, index.offset(at.position), &p.new_name)
             .map_err(|why| (ErrorCode::InvalidRequest, why))?;
         let edits = (spans.iter())
-            .map(|s| lsp::TextEdit::new(index.range(s), p.new_name.clone()))
+            .map(|s| lsp::OneOf::Left(lsp::TextEdit::new(index.range(s), p.new_name.clone())))
             .collect();
-        let changes = std::collections::HashMap::from([(doc.uri.clone(), edits)]);
-        Ok(Some(lsp::WorkspaceEdit::new(changes)))
+        // Of this version of the document: an editor refuses them on another.
+        let edit = lsp::TextDocumentEdit {
+            text_document: lsp::OptionalVersionedTextDocumentIdentifier {
+                uri: doc.uri.clone(),
+                version: Some(doc.version),
+            },
+            edits,
+        };
+        Ok(Some(lsp::WorkspaceEdit {
+            document_changes: Some(lsp::DocumentChanges::Edits(vec![edit])),
+            ..Default::default()
+        }))
     }
 
     /// The file's items, for the editor's outline: rules with their

@@ -29,7 +29,7 @@ pub(super) fn standard_file() -> Option<(lsp::Uri, String)> {
 /// An open file: the editor's text of it.
 pub(super) struct Document {
     pub(super) uri: lsp::Uri,
-    version: i32,
+    pub(super) version: i32,
     pub(super) text: String,
 }
 
