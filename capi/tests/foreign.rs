@@ -342,18 +342,20 @@ fn cpp_decides_as_the_rust_engine() {
     decides_as_the_rust_engine(&dir, || Command::new(&exe));
 }
 
+/// A copy of the Python module in the new folder `dir`, which it returns.
+fn module_in(dir: &Path) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let module = workspace().join("capi/python/srm_robot.py");
+    std::fs::copy(module, dir.join("srm_robot.py")).unwrap();
+    dir.to_path_buf()
+}
+
 /// Without `library=` or `SRM_LIBRARY`, the module takes the release build
 /// of the source tree it sits in.
 #[test]
 fn the_python_module_finds_the_release_build_beside_it() {
     let dir = temp_dir("python-finds");
-    let python = dir.join("capi/python");
-    std::fs::create_dir_all(&python).unwrap();
-    std::fs::copy(
-        workspace().join("capi/python/srm_robot.py"),
-        python.join("srm_robot.py"),
-    )
-    .unwrap();
+    let python = module_in(&dir.join("capi/python"));
     let release = dir.join("target/release");
     std::fs::create_dir_all(&release).unwrap();
     std::fs::copy(library("libsrm.so"), release.join("libsrm.so")).unwrap();
@@ -376,13 +378,7 @@ fn the_python_module_finds_the_release_build_beside_it() {
 #[test]
 fn the_python_module_uses_the_library_installed_beside_it() {
     let dir = temp_dir("python-installed");
-    let site = dir.join("site-packages");
-    std::fs::create_dir_all(&site).unwrap();
-    std::fs::copy(
-        workspace().join("capi/python/srm_robot.py"),
-        site.join("srm_robot.py"),
-    )
-    .unwrap();
+    let site = module_in(&dir.join("site-packages"));
     let suffix = run(Command::new("python3").args([
         "-c",
         "import importlib.machinery as m; print(m.EXTENSION_SUFFIXES[0])",

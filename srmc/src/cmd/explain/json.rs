@@ -19,18 +19,14 @@
 //! fault) has `reason` null.
 
 use serde_json::{Map, Value, json};
-use srm_compiler::cond::CheckedRule;
-use srm_compiler::vocab::Vocabulary;
-use srm_runtime::{Percept, Program};
 
 use super::RecordedAt;
-use super::matching::{Covering, Explanation, line};
+use super::matching::{Case, Covering, Explanation, line};
 
-/// What one explanation is of, and what it found.
+/// What one explanation is of, and what it found, beside its [`Case`].
 pub struct Report<'a> {
     pub rules_file: &'a str,
     pub state: &'a str,
-    pub percept: &'a Percept,
     pub notes: &'a [String],
     pub recorded: Option<&'a RecordedAt>,
     pub explained: &'a Explanation,
@@ -39,21 +35,16 @@ pub struct Report<'a> {
     pub expectations: usize,
 }
 
-/// The report as one JSON object.
-pub fn report(
-    r: &Report,
-    program: &Program,
-    rules: &[CheckedRule],
-    vocab: &Vocabulary,
-    src: &str,
-) -> Value {
+/// The report of `case` as one JSON object.
+pub fn report(r: &Report, case: &Case) -> Value {
+    let (program, rules, vocab, src) = (case.program, case.rules, case.vocab, case.src);
     let e = r.explained;
     let strength = |k: usize| program.strengths()[k];
     let mut out = json!({
         "rules": r.rules_file,
         "state": r.state,
-        "sensors": r.percept.sensors.len(),
-        "tracks": r.percept.n_tracks(),
+        "sensors": case.percept.sensors.len(),
+        "tracks": case.percept.n_tracks(),
         "notes": r.notes,
         "active": e.active.iter().map(|&(k, witness)| json!({
             "rule": rules[k].name, "line": line(rules, k, src),

@@ -37,16 +37,27 @@ pub struct Fired {
     pub witness: Option<usize>,
 }
 
-/// What `program` (of `rules`, written in `src`) decides in `percept`, ties
-/// drawn with `seed`, and why.
-pub fn explanation(
-    program: &Program,
-    rules: &[CheckedRule],
-    vocab: &Vocabulary,
-    percept: &Percept,
-    src: &str,
-    seed: u64,
-) -> Explanation {
+/// What is explained: `rules` (written in `src`, of `vocab`) compiled to
+/// `program`, in `percept`, ties drawn with `seed`.
+pub struct Case<'a> {
+    pub program: &'a Program,
+    pub rules: &'a [CheckedRule],
+    pub vocab: &'a Vocabulary,
+    pub percept: &'a Percept,
+    pub src: &'a str,
+    pub seed: u64,
+}
+
+/// What the case's program decides, and why.
+pub fn explanation(case: &Case) -> Explanation {
+    let Case {
+        program,
+        rules,
+        vocab,
+        percept,
+        src,
+        seed,
+    } = *case;
     let mut scratch = Scratch::new(program);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let decision = decide(program, percept, &mut rng, &mut scratch);
@@ -105,16 +116,16 @@ pub fn track_text(vocab: &Vocabulary, percept: &Percept, t: usize) -> String {
 }
 
 impl Explanation {
-    /// The explanation as text.
-    pub fn text(
-        &self,
-        program: &Program,
-        rules: &[CheckedRule],
-        vocab: &Vocabulary,
-        percept: &Percept,
-        src: &str,
-        seed: u64,
-    ) -> String {
+    /// The explanation of `case` as text.
+    pub fn text(&self, case: &Case) -> String {
+        let Case {
+            program,
+            rules,
+            vocab,
+            percept,
+            src,
+            seed,
+        } = *case;
         let mut out = String::new();
         let width = rules.iter().map(|r| r.name.len()).max().unwrap_or(0);
         let _ = writeln!(

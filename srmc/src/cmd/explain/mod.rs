@@ -28,7 +28,7 @@ use srm_compiler::lower::lower;
 use srm_compiler::render;
 use srm_runtime::{Percept, Scratch, decide};
 
-use self::matching::explanation;
+use self::matching::{Case, explanation};
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::{Color, Format};
 use crate::cmd::replay::alike::Judge;
@@ -144,7 +144,15 @@ pub fn run(args: Args) -> ExitCode {
     };
     let program = lower(&checked.rules, &checked.vocab);
     let (rules, vocab) = (&checked.rules, &checked.vocab);
-    let explained = explanation(&program, rules, vocab, &percept, &source.text, args.seed);
+    let case = Case {
+        program: &program,
+        rules,
+        vocab,
+        percept: &percept,
+        src: &source.text,
+        seed: args.seed,
+    };
+    let explained = explanation(&case);
     let judge = Judge {
         program: &program,
         vocab,
@@ -155,14 +163,13 @@ pub fn run(args: Args) -> ExitCode {
             let report = json::Report {
                 rules_file: &source.name,
                 state: &state_name,
-                percept: &percept,
                 notes: &notes,
                 recorded: recorded.as_ref(),
                 explained: &explained,
                 covering: &matching::expectations_here(&checked, &percept),
                 expectations: checked.expects.len(),
             };
-            json::report(&report, &program, rules, vocab, &source.text).to_string() + "\n"
+            json::report(&report, &case).to_string() + "\n"
         }
         Format::Text => {
             let mut header = format!(
@@ -180,9 +187,7 @@ pub fn run(args: Args) -> ExitCode {
             if !notes.is_empty() {
                 header.push('\n');
             }
-            header
-                + &explained.text(&program, rules, vocab, &percept, &source.text, args.seed)
-                + &matching::expectations_text(&checked, &percept)
+            header + &explained.text(&case) + &matching::expectations_text(&checked, &percept)
         }
     };
     let _ = std::io::stdout().lock().write_all(out.as_bytes());
