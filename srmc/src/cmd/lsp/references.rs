@@ -54,38 +54,43 @@ fn matching(file: &ast::File, offset: usize) -> Vec<Name> {
 /// The span of the name at `offset`, if this document can rename it; else
 /// why not.
 pub fn renamable(file: &ast::File, offset: usize) -> Result<Span, String> {
-    let Some((span, target)) = cursor::at(file, offset) else {
-        return Err("there is no name here to rename".to_string());
-    };
+    owned(file, offset).map(|(span, _)| span)
+}
+
+/// The name at `offset` and what it names, if this document owns it (see
+/// the module's documentation); else why not.
+fn owned(file: &ast::File, offset: usize) -> Result<(Span, Target), String> {
+    let nothing = || "there is no name here to rename".to_string();
+    let (span, target) = cursor::at(file, offset).ok_or_else(nothing)?;
     let owned = matches!(target, Target::Rule { .. } | Target::Expect { .. })
         || matching(file, offset).iter().any(|n| n.declared);
     match target {
-        Target::Use | Target::Number { .. } => Err("there is no name here to rename".to_string()),
+        Target::Use | Target::Number { .. } => Err(nothing()),
         _ if !owned => Err(format!(
             "`{}` is declared in the vocabulary this file uses: rename it there",
             name_of(&target)
         )),
-        _ => Ok(span),
+        _ => Ok((span, target)),
     }
 }
 
 /// The spans to replace with `new` to rename the name at `offset`
-/// everywhere in `file`; why not, when [`renamable`] refuses, `new` is no
-/// name (or a keyword), or another name of the same kind is already `new`.
+/// everywhere in `file`; why not, when the document does not own it, `new`
+/// is no name (or a keyword), or another name of the same kind is already
+/// `new`.
 pub fn rename(file: &ast::File, offset: usize, new: &str) -> Result<Vec<Span>, String> {
-    renamable(file, offset)?;
+    let (_, target) = owned(file, offset)?;
     let ident = srm_compiler::lex::tokens(new);
     if ident.len() != 1 || ident[0].tok != Tok::Ident || KEYWORDS.contains(&new) {
         return Err(format!(
             "`{new}` is not a name (a letter or `_`, then letters, digits and `_`, no keyword)"
         ));
     }
-    let (_, target) = cursor::at(file, offset).expect("renamable found a name");
-    let taken = cursor::names(file).into_iter().any(|n| {
-        n.declared && !same(&n.target, &target) && kind(&n.target) == kind(&target) && {
-            let renamed = renamed_to(&target, new);
-            renamed.as_ref().is_some_and(|r| same(&n.target, r))
-        }
+    let renamed = renamed_to(&target, new);
+    let taken = cursor::names(file).iter().any(|n| {
+        n.declared
+            && !same(&n.target, &target)
+            && renamed.as_ref().is_some_and(|r| same(&n.target, r))
     });
     if taken {
         return Err(format!("`{new}` already names another {}", kind(&target)));
