@@ -429,6 +429,39 @@ fn names_are_found_where_used_and_renamed_where_owned() {
         renamed["result"]["documentChanges"][0]["edits"][0]["newText"],
         "Cruise"
     );
+
+    // A vocabulary's name, renamed in its file, is renamed in the open
+    // files that use it too, each at its version; they are references.
+    let vocab = "file:///tmp/lsp-rename/arm.srm";
+    let user = "file:///tmp/lsp-rename/rules/grab.srm";
+    open(
+        &mut client,
+        vocab,
+        "PLATFORM Arm
+SENSOR Holding : bool
+ACTION Grab
+",
+    );
+    open(
+        &mut client,
+        user,
+        "USE \"../arm.srm\"\nRULE G (strength = 0.5) IF Holding = false THEN Action = Grab\n",
+    );
+    let mut p = at(vocab, 1, 8);
+    p["context"] = json!({"includeDeclaration": false});
+    let found = client.request("textDocument/references", p);
+    assert_eq!(found["result"][0]["uri"], user, "{found}");
+    assert_eq!(
+        found["result"][0]["range"]["start"],
+        json!({"line": 1, "character": 27})
+    );
+    let mut p = at(vocab, 1, 8);
+    p["newName"] = json!("Gripping");
+    let renamed = client.request("textDocument/rename", p);
+    let changes = renamed["result"]["documentChanges"].as_array().unwrap();
+    let uris: Vec<&Value> = changes.iter().map(|c| &c["textDocument"]["uri"]).collect();
+    assert_eq!(uris, [vocab, user], "{renamed}");
+    assert_eq!(changes[1]["edits"].as_array().unwrap().len(), 1);
     client.request("shutdown", Value::Null);
     client.notify("exit", Value::Null);
     assert!(client.child.wait().unwrap().success());

@@ -8,7 +8,9 @@
 //! document owns: its rules and expectations, and what it declares itself
 //! (a vocabulary file's sensors, attributes, values, actions and
 //! parameters). A name declared in the vocabulary a rule file uses is
-//! renamed there, since every file using it would change meaning.
+//! renamed there, since every file using it would change meaning; the
+//! server then renames its uses in the open files that use that vocabulary
+//! too ([`vocabulary_name`], [`uses`]), and lists them among its references.
 
 use srm_compiler::ast::{self, Span};
 use srm_compiler::lex::{KEYWORDS, Tok};
@@ -36,6 +38,28 @@ pub fn at(file: &ast::File, offset: usize, declarations: bool) -> Vec<Span> {
     matching(file, offset)
         .into_iter()
         .filter(|n| declarations || !n.declared)
+        .map(|n| n.span)
+        .collect()
+}
+
+/// What the name at `offset` names, if it is a vocabulary's name (a
+/// sensor, track attribute, value, action or parameter) that `file`
+/// declares: files using `file` use it too.
+pub fn vocabulary_name(file: &ast::File, offset: usize) -> Option<Target> {
+    let (_, target) = cursor::at(file, offset)?;
+    let vocabulary = !matches!(
+        target,
+        Target::Rule { .. } | Target::Expect { .. } | Target::Use | Target::Number { .. }
+    );
+    (vocabulary && matching(file, offset).iter().any(|n| n.declared)).then_some(target)
+}
+
+/// The places of `file` that use what `target` names (its declarations
+/// aside), in source order.
+pub fn uses(file: &ast::File, target: &Target) -> Vec<Span> {
+    cursor::names(file)
+        .into_iter()
+        .filter(|n| !n.declared && same(&n.target, target))
         .map(|n| n.span)
         .collect()
 }

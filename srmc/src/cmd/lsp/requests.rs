@@ -130,16 +130,40 @@ impl Server {
         let doc = self.doc(&at.text_document.uri)?;
         let (file, _) = srm_compiler::parse(&doc.text);
         let index = LineIndex::new(&doc.text, self.encoding);
-        let spans = references::at(
-            &file,
-            index.offset(at.position),
-            p.context.include_declaration,
-        );
-        Ok((!spans.is_empty()).then(|| {
-            (spans.iter())
-                .map(|s| lsp::Location::new(doc.uri.clone(), index.range(s)))
-                .collect()
-        }))
+        let offset = index.offset(at.position);
+        let spans = references::at(&file, offset, p.context.include_declaration);
+        let mut found: Vec<lsp::Location> = (spans.iter())
+            .map(|s| lsp::Location::new(doc.uri.clone(), index.range(s)))
+            .collect();
+        for (user, spans) in self.used_in_users(doc, &file, offset) {
+            let index = LineIndex::new(&user.text, self.encoding);
+            found.extend(
+                spans
+                    .iter()
+                    .map(|s| lsp::Location::new(user.uri.clone(), index.range(s))),
+            );
+        }
+        Ok((!found.is_empty()).then_some(found))
+    }
+
+    /// For a vocabulary name `doc` declares at `offset`, its uses in each
+    /// other open document that uses `doc` as its vocabulary.
+    fn used_in_users<'s>(
+        &'s self,
+        doc: &Document,
+        file: &ast::File,
+        offset: usize,
+    ) -> Vec<(&'s Document, Vec<ast::Span>)> {
+        let Some(target) = references::vocabulary_name(file, offset) else {
+            return Vec::new();
+        };
+        (self.users(doc).into_iter())
+            .map(|user| {
+                let (used, _) = srm_compiler::parse(&user.text);
+                (user, references::uses(&used, &target))
+            })
+            .filter(|(_, spans)| !spans.is_empty())
+            .collect()
     }
 
     /// The range of the name to rename, or why it cannot be renamed here.
@@ -162,21 +186,29 @@ impl Server {
         let doc = self.doc(&at.text_document.uri)?;
         let (file, _) = srm_compiler::parse(&doc.text);
         let index = LineIndex::new(&doc.text, self.encoding);
-        let spans = references::rename(&file, index.offset(at.position), &p.new_name)
+        let offset = index.offset(at.position);
+        let spans = references::rename(&file, offset, &p.new_name)
             .map_err(|why| (ErrorCode::InvalidRequest, why))?;
-        let edits = (spans.iter())
-            .map(|s| lsp::OneOf::Left(lsp::TextEdit::new(index.range(s), p.new_name.clone())))
-            .collect();
-        // Of this version of the document: an editor refuses them on another.
-        let edit = lsp::TextDocumentEdit {
-            text_document: lsp::OptionalVersionedTextDocumentIdentifier {
-                uri: doc.uri.clone(),
-                version: Some(doc.version),
-            },
-            edits,
+        // Each of a version of its document: an editor refuses it on another.
+        let edit = |d: &Document, spans: &[ast::Span]| {
+            let index = LineIndex::new(&d.text, self.encoding);
+            let edits = (spans.iter())
+                .map(|s| lsp::OneOf::Left(lsp::TextEdit::new(index.range(s), p.new_name.clone())))
+                .collect();
+            lsp::TextDocumentEdit {
+                text_document: lsp::OptionalVersionedTextDocumentIdentifier {
+                    uri: d.uri.clone(),
+                    version: Some(d.version),
+                },
+                edits,
+            }
         };
+        let mut edits = vec![edit(doc, &spans)];
+        for (user, spans) in self.used_in_users(doc, &file, offset) {
+            edits.push(edit(user, &spans));
+        }
         Ok(Some(lsp::WorkspaceEdit {
-            document_changes: Some(lsp::DocumentChanges::Edits(vec![edit])),
+            document_changes: Some(lsp::DocumentChanges::Edits(edits)),
             ..Default::default()
         }))
     }

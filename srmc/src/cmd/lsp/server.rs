@@ -85,6 +85,21 @@ impl Server {
         (file, checked, used)
     }
 
+    /// The other open documents that use `doc` as their vocabulary
+    /// (`USE "path"` naming its file).
+    pub(super) fn users(&self, doc: &Document) -> Vec<&Document> {
+        let Some(path) = doc.path().map(|p| lexical(&p)) else {
+            return Vec::new();
+        };
+        (self.docs.values())
+            .filter(|d| d.uri != doc.uri)
+            .filter(|d| {
+                let (_, _, used) = self.check(d);
+                used.is_some_and(|(p, _)| lexical(&p) == path)
+            })
+            .collect()
+    }
+
     fn diagnostics(&self, doc: &Document) -> Notification {
         let (_, checked, _) = self.check(doc);
         let index = LineIndex::new(&doc.text, self.encoding);
