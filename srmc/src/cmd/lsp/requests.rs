@@ -124,7 +124,8 @@ impl Server {
     }
 
     /// Where in the document the name under the cursor is used (and
-    /// declared, if the editor asks and it is declared here).
+    /// declared, if the editor asks and it is declared here), and, for a
+    /// vocabulary name the document declares, in the open documents using it.
     fn references(&self, p: lsp::ReferenceParams) -> Answer<Option<Vec<lsp::Location>>> {
         let at = p.text_document_position;
         let doc = self.doc(&at.text_document.uri)?;
@@ -180,7 +181,8 @@ impl Server {
     }
 
     /// The edits renaming the name under the cursor everywhere in the
-    /// document ([`references::rename`]).
+    /// document ([`references::rename`]), and in the open documents using a
+    /// vocabulary name it declares.
     fn rename(&self, p: lsp::RenameParams) -> Answer<Option<lsp::WorkspaceEdit>> {
         let at = p.text_document_position;
         let doc = self.doc(&at.text_document.uri)?;
