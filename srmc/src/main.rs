@@ -10,6 +10,7 @@ mod byte_view;
 mod capture;
 mod cmd;
 mod decision_log;
+mod doc_comment;
 mod fsutil;
 mod learning;
 mod load;
@@ -68,6 +69,8 @@ enum Command {
     Setup(cmd::setup::Args),
     /// Run one simulated episode with a rulebase and report the reward.
     Sim(cmd::sim::Args),
+    /// List a vocabulary: sensors, track attributes and actions, with their types and units.
+    Vocab(cmd::vocab::Args),
 }
 
 fn main() -> ExitCode {
@@ -89,5 +92,6 @@ fn main() -> ExitCode {
         Command::Replay(args) => cmd::replay::run(args),
         Command::Setup(args) => cmd::setup::run(args),
         Command::Sim(args) => cmd::sim::run(args),
+        Command::Vocab(args) => cmd::vocab::run(args),
     }
 }

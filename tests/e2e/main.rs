@@ -23,3 +23,4 @@ mod setup;
 mod sim;
 mod snippets;
 mod util;
+mod vocab;

@@ -19,3 +19,4 @@ pub mod prune;
 pub mod replay;
 pub mod setup;
 pub mod sim;
+pub mod vocab;

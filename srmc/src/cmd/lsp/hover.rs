@@ -167,37 +167,11 @@ impl Words<'_> {
         )
     }
 
-    /// The comment beside a declaration, or the comment lines just above it,
-    /// in the first source that declares `name`, as a paragraph.
+    /// The comment of a declaration ([`crate::doc_comment::of`]), as a
+    /// paragraph after the description.
     fn comment(&self, kind: &str, name: &str) -> String {
-        for source in self.sources {
-            let lines: Vec<&str> = source.lines().collect();
-            let declares = |line: &str| {
-                let mut words = line.split(|c: char| c.is_whitespace() || c == '(' || c == ':');
-                words.next() == Some(kind) && words.find(|w| !w.is_empty()) == Some(name)
-            };
-            let Some(i) = lines.iter().position(|l| declares(l)) else {
-                continue;
-            };
-            if let Some((_, beside)) = lines[i].split_once("//") {
-                return format!("\n\n{}", beside.trim());
-            }
-            let above: Vec<&str> = lines[..i]
-                .iter()
-                .rev()
-                .map_while(|l| l.trim().strip_prefix("//"))
-                .map(str::trim)
-                .collect();
-            return if above.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    "\n\n{}",
-                    above.into_iter().rev().collect::<Vec<_>>().join(" ")
-                )
-            };
-        }
-        String::new()
+        crate::doc_comment::of(self.sources, kind, name)
+            .map_or(String::new(), |c| format!("\n\n{c}"))
     }
 }
 
