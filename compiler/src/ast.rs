@@ -32,6 +32,20 @@ pub struct File {
     pub items: Vec<Item>,
 }
 
+impl File {
+    /// The path of the vocabulary file the file uses (`USE "path"`), as
+    /// written; `None` for the standard or a built-in vocabulary.
+    pub fn used_path(&self) -> Option<&str> {
+        self.items.iter().find_map(|item| match item {
+            Item::Use(UseDecl {
+                target: UseTarget::Path { path, .. },
+                ..
+            }) => Some(path.as_str()),
+            _ => None,
+        })
+    }
+}
+
 /// One top-level item.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Item {

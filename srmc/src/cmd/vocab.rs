@@ -9,7 +9,6 @@ use std::io::Write as _;
 use std::process::ExitCode;
 
 use serde_json::{Value, json};
-use srm_compiler::ast::{Item, UseTarget};
 use srm_compiler::check::describe;
 use srm_compiler::vocab::{Feature, FeatureType, STANDARD_SOURCE, Vocabulary};
 
@@ -38,14 +37,8 @@ pub fn run(args: Args) -> ExitCode {
             Err(code) => return code,
             Ok((source, checked)) => {
                 // The texts that may declare it: the file, and the file it uses.
-                let (parsed, _) = source.check();
-                let used = parsed.items.iter().find_map(|item| match item {
-                    Item::Use(u) => match &u.target {
-                        UseTarget::Path { path, .. } => source.resolve(path).ok(),
-                        UseTarget::Builtin(_) => None,
-                    },
-                    _ => None,
-                });
+                let (parsed, _) = srm_compiler::parse(&source.text);
+                let used = parsed.used_path().and_then(|p| source.resolve(p).ok());
                 (
                     checked.vocab,
                     [Some(source.text), used].into_iter().flatten().collect(),

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use lsp_server::Notification;
 use lsp_types as lsp;
-use srm_compiler::ast::{self, Item, UseTarget};
+use srm_compiler::ast;
 use srm_compiler::check::{Checked, check_source};
 use srm_compiler::vocab::STANDARD_SOURCE;
 
@@ -75,13 +75,8 @@ impl Server {
             open.map_or_else(|| source.resolve(path), |d| Ok(d.text.clone()))
         };
         let (file, checked) = check_source(&doc.text, &resolve);
-        let used = file.items.iter().find_map(|item| match item {
-            Item::Use(u) => match &u.target {
-                UseTarget::Path { path, .. } => Some((source.dir.join(path), resolve(path).ok()?)),
-                UseTarget::Builtin(_) => None,
-            },
-            _ => None,
-        });
+        let used =
+            (file.used_path()).and_then(|path| Some((source.dir.join(path), resolve(path).ok()?)));
         (file, checked, used)
     }
 
