@@ -151,6 +151,13 @@ impl Source {
     pub fn check(&self) -> (File, Checked) {
         check::check_source(&self.text, &|path| self.resolve(path))
     }
+
+    /// The syntax tree alone, as [`Source::check`] gives it, for a source
+    /// already checked: parsing again, not checking again (which proves
+    /// the file's expectations).
+    pub fn tree(&self) -> File {
+        srm_compiler::parse(&self.text).0
+    }
 }
 
 #[cfg(test)]

@@ -126,7 +126,7 @@ pub fn simulated(source: &Source, checked: &Checked, color: Color) -> Result<Pro
     let Err(why) = srm_sim::rules::check_signature(program.signature()) else {
         return Ok(program);
     };
-    let (ast, _) = source.check();
+    let ast = source.tree();
     // The vocabulary is where the file names or declares it.
     let span = ast
         .items

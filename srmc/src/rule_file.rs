@@ -78,8 +78,7 @@ pub fn expectations(
         )));
     }
     let written: Vec<ast::Expect> = source
-        .check()
-        .0
+        .tree()
         .items
         .into_iter()
         .filter_map(|item| match item {
@@ -113,8 +112,7 @@ pub fn read(
     let (source, checked) = checked_file(rel, dir, key, span, name, src)?;
     crate::program_file::simulated(&source, &checked, Color::Auto).map_err(Failure::Reported)?;
     let rules = source
-        .check()
-        .0
+        .tree()
         .items
         .into_iter()
         .filter_map(|item| match item {

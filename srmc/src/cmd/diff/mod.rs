@@ -89,7 +89,7 @@ impl Side {
     /// Reads and checks rule file `file`, reporting its diagnostics.
     fn read(file: &str, color: Color) -> Result<Side, ExitCode> {
         let (source, checked) = checked_rules(file, color)?;
-        let (ast, _) = source.check();
+        let ast = source.tree();
         Ok(Side {
             name: source.name.clone(),
             written: written_rules(&ast, &checked),

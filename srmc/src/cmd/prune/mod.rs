@@ -117,7 +117,7 @@ pub fn run(args: Args) -> ExitCode {
 fn prune_file(args: &Args) -> Result<(), Failure> {
     let (source, checked) = checked_rules(&args.file, args.color).map_err(Failure::Reported)?;
     let program = simulated(&source, &checked, args.color).map_err(Failure::Reported)?;
-    let (mut file, _) = source.check();
+    let mut file = source.tree();
     let (expects, spec_text) = expectations(args, &source, &file, &checked)?;
     if let Some(output) = &args.output {
         use_from(&mut file, Path::new(&args.file), output);
