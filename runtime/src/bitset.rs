@@ -2,6 +2,8 @@
 //! position `i % 64`. The engine keeps its sets in [`crate::Scratch`] and
 //! works on them in place, so nothing here allocates.
 
+use alloc::{vec, vec::Vec};
+
 /// The number of words that hold `bits` bits.
 pub const fn words_for(bits: usize) -> usize {
     bits.div_ceil(64)
@@ -42,7 +44,7 @@ pub fn and_assign(set: &mut [u64], other: &[u64]) {
 pub fn ones(set: &[u64]) -> impl Iterator<Item = usize> + '_ {
     set.iter().enumerate().flat_map(|(i, &word)| {
         let mut w = word;
-        std::iter::from_fn(move || {
+        core::iter::from_fn(move || {
             (w != 0).then(|| {
                 let bit = w.trailing_zeros() as usize;
                 w &= w - 1;

@@ -11,6 +11,7 @@ use crate::bitset;
 use crate::column::{Cell, Column, Kind};
 use crate::load::LoadError;
 use crate::program::{Program, RuleEntry, Signature, Table};
+use alloc::{format, string::String, vec::Vec};
 
 /// The values a test admits.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -12,7 +12,8 @@
 //! column; a rule (or group) that does not test a column's feature has its
 //! bit set in every cell, the last one included.
 
-use std::hint::select_unpredictable;
+use alloc::{vec, vec::Vec};
+use core::hint::select_unpredictable;
 
 use serde::{Deserialize, Serialize};
 

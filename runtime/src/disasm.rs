@@ -3,7 +3,8 @@
 //! the decision table itself, from the cells whose bit the rule sets, so it
 //! shows what the engine will do: `-` is an untested feature.
 
-use std::fmt::Write as _;
+use alloc::{format, string::String, string::ToString, vec, vec::Vec};
+use core::fmt::Write as _;
 
 use crate::build::Set;
 use crate::column::{Admitted, Column};

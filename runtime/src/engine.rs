@@ -26,6 +26,7 @@
 //! a decision allocates nothing. Cell look-ups do not branch on the values
 //! (`column.rs`), so unpredictable percepts cost no mispredictions there.
 
+use alloc::{vec, vec::Vec};
 use rand::Rng;
 
 use crate::Percept;

@@ -1,6 +1,8 @@
 //! The rule engine a robot runs: a compact decision-table bytecode and a tiny
 //! interpreter for it. It depends on neither the compiler nor the simulator,
-//! does no I/O, and allocates nothing per decision.
+//! does no I/O, and allocates nothing per decision. It is `no_std`: it
+//! needs a heap (`alloc`) and nothing of an operating system, so it runs on
+//! a microcontroller too.
 //!
 //! - [`program`]: a compiled rulebase and its file format;
 //! - [`build`]: compiling rules in normal form into the table;
@@ -83,6 +85,10 @@
 //! assert_eq!((program.params(d.rule), d.witness), (&[0.5][..], Some(0)));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+
+#![cfg_attr(not(test), no_std)]
+
+extern crate alloc;
 
 pub mod bitset;
 pub mod build;

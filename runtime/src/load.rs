@@ -9,6 +9,7 @@
 use crate::bitset;
 use crate::column::{Column, Kind};
 use crate::program::{FORMAT_VERSION, FeatureInfo, HEADER_LEN, MAGIC, Program, Table};
+use alloc::{format, string::String, string::ToString, vec};
 
 /// Why a program could not be loaded (or built).
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -46,8 +47,8 @@ pub enum LoadError {
 impl LoadError {
     /// The bytes of a file of `file_len` bytes that the error is about: a
     /// header field (see [`crate::program`]), the payload, or what follows it.
-    pub fn bytes(&self, file_len: usize) -> std::ops::Range<usize> {
-        let field = |r: std::ops::Range<usize>| r.start.min(file_len)..r.end.min(file_len);
+    pub fn bytes(&self, file_len: usize) -> core::ops::Range<usize> {
+        let field = |r: core::ops::Range<usize>| r.start.min(file_len)..r.end.min(file_len);
         match self {
             LoadError::TooShort { .. } => 0..file_len,
             LoadError::BadMagic => field(0..MAGIC.len()),

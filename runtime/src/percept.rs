@@ -6,6 +6,8 @@
 //! track as a rule's witness, so this order makes the witness the nearest.
 //! A percept is allocated once and refilled every step.
 
+use alloc::{vec, vec::Vec};
+
 /// One robot's perceived state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Percept {

@@ -19,6 +19,7 @@
 //! ([`Program::from_bytes`]) checks the header, then every index and length
 //! in the payload, so a loaded program can never read out of bounds.
 
+use alloc::{string::String, vec, vec::Vec};
 use serde::{Deserialize, Serialize};
 
 use crate::bitset;

@@ -8,6 +8,7 @@
 //! differ from the ones held, bit for bit. Ranking allocates nothing: every
 //! buffer has room for all rules.
 
+use alloc::vec::Vec;
 use rand::Rng;
 
 /// The strength a rule is ranked by: a NaN counts as -∞.

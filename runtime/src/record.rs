@@ -99,7 +99,7 @@ fn write_decision(out: &mut impl Write, program: &Program, d: &Decision) -> fmt:
 /// A value of feature `f`: a bool or enum value by name when it is one,
 /// else a number.
 fn write_value(out: &mut impl Write, f: &FeatureInfo, v: f64) -> fmt::Result {
-    let named = (v >= 0.0 && v.fract() == 0.0)
+    let named = (v >= 0.0 && integral(v))
         .then(|| f.values.get(v as usize))
         .flatten();
     match named {
@@ -117,12 +117,17 @@ fn write_number(out: &mut impl Write, v: f64) -> fmt::Result {
         out.write_str("null")
     } else if v.is_infinite() {
         write!(out, "{:?}", f64::MAX.copysign(v))
-    } else if v.fract() == 0.0 && v.abs() < 1e15 {
+    } else if integral(v) {
         // As an integer: the same digits, written without float formatting.
         write!(out, "{}", v as i64)
     } else {
         write!(out, "{v:?}")
     }
+}
+
+/// Whether `v` is an integer of at most 15 digits (written as one).
+fn integral(v: f64) -> bool {
+    v.abs() < 1e15 && v == (v as i64) as f64
 }
 
 #[cfg(test)]

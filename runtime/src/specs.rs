@@ -13,6 +13,7 @@
 use crate::build::{GroupSpec, RuleSpec, Set, TestSpec};
 use crate::column::{Admitted, Column};
 use crate::program::{FeatureInfo, Program};
+use alloc::{format, string::String, string::ToString, vec::Vec};
 
 impl Program {
     /// The rules as specs, in program order, with the strengths compiled in;

@@ -15,6 +15,7 @@
 use crate::Percept;
 use crate::column::Column;
 use crate::program::Program;
+use alloc::{vec, vec::Vec};
 
 /// Tracks scanned together.
 const CHUNK: usize = 16;
