@@ -9,6 +9,19 @@
  *
  * Given a second file, each decision is recorded there with its percept
  * (srm_record), for `srmc replay OTHER.srm run.jsonl` to run other rules on.
+ *
+ * Built with -DSRM_EMBEDDED, the rules are compiled in, as a firmware
+ * without files has them, and loaded from memory (srm_robot_load); the
+ * arguments are then only [run.jsonl]:
+ *
+ *   cargo run --release -p srmc -- build stdlib/apriori.srm -o rules.h
+ *   cc -DSRM_EMBEDDED -I. -Icapi/include capi/examples/robot.c target/release/libsrm.a \
+ *     -lm -lpthread -ldl -o robot
+ *
+ * That is how it runs on a microcontroller, with libsrm.a built for it
+ * without the standard library (README.md, "On a robot"); there the steps
+ * would print to a serial port.
+ *
  * The readings are made up (a real controller reads them from its laser,
  * camera and bumpers): a wall and a target ahead; the target closer, with
  * a robot beside it; the target in the gripper.
@@ -17,6 +30,24 @@
 #include <stdlib.h>
 
 #include "srm.h"
+
+/* The rules, ties broken by a stream of seed 1: compiled in, or read from
+ * the file the first argument names. */
+#ifdef SRM_EMBEDDED
+#include "rules.h" /* srmc build RULES.srm -o rules.h: the array rules_srmb */
+#define USAGE "[RECORDING.jsonl]"
+#define N_ARGS 0
+static srm_robot *open_rules(char **argv, char *error, size_t len) {
+    (void)argv;
+    return srm_robot_load(rules_srmb, sizeof rules_srmb, 1, error, len);
+}
+#else
+#define USAGE "RULES.srmb [RECORDING.jsonl]"
+#define N_ARGS 1
+static srm_robot *open_rules(char **argv, char *error, size_t len) {
+    return srm_robot_open(argv[1], 1, error, len);
+}
+#endif
 
 /* The ids this controller uses, bound once at start. */
 struct bindings {
@@ -101,20 +132,21 @@ static void step(srm_robot *r, const struct bindings *b, FILE *recording, uint64
 }
 
 int main(int argc, char **argv) {
-    if (argc != 2 && argc != 3) {
-        fprintf(stderr, "usage: %s RULES.srmb [RECORDING.jsonl]\n", argv[0]);
+    if (argc != N_ARGS + 1 && argc != N_ARGS + 2) {
+        fprintf(stderr, "usage: %s " USAGE "\n", argv[0]);
         return 2;
     }
     char error[512];
-    srm_robot *r = srm_robot_open(argv[1], 1, error, sizeof error);
+    srm_robot *r = open_rules(argv, error, sizeof error);
     if (!r) {
         fprintf(stderr, "error: %s\n", error);
         return 1;
     }
     struct bindings b = bind(r);
-    FILE *recording = argc == 3 ? fopen(argv[2], "w") : NULL;
-    if (argc == 3 && !recording) {
-        perror(argv[2]);
+    const char *recording_path = argc == N_ARGS + 2 ? argv[N_ARGS + 1] : NULL;
+    FILE *recording = recording_path ? fopen(recording_path, "w") : NULL;
+    if (recording_path && !recording) {
+        perror(recording_path);
         return 1;
     }
     printf("%d rules\n", srm_n_rules(r));
@@ -127,7 +159,7 @@ int main(int argc, char **argv) {
 
     srm_robot_free(r);
     if (recording && fclose(recording) != 0) {
-        perror(argv[2]);
+        perror(recording_path);
         return 1;
     }
     return 0;

@@ -14,9 +14,22 @@
 //! `include/srm.hpp` wraps the library for C++ and `python/srm_robot.py`
 //! for Python (`ctypes`), each with its example.
 //!
+//! Built without its default feature `std` (`--no-default-features`), the
+//! library needs no operating system: for a microcontroller's firmware,
+//! which compiles the program in (`srmc build rules.srm -o rules.h`) and
+//! loads it from memory, `srm_robot_load` (there is no `srm_robot_open`).
+//! It then takes its memory from the C heap and ends a panic in `abort`
+//! ([`bare`]).
+//!
 //! - [`robot`]: one robot's engine, percept and tie-break stream, in Rust;
 //! - [`ffi`]: the C functions, which check every pointer and id.
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
+extern crate alloc;
+
+#[cfg(any(test, not(feature = "std")))]
+pub mod bare;
 pub mod ffi;
 pub mod robot;
 

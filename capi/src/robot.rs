@@ -2,8 +2,11 @@
 //! percept the controller fills each step, the engine's working memory, the
 //! tie-break stream, and the names as C strings.
 
-use std::ffi::CString;
-use std::fmt;
+use alloc::ffi::CString;
+use alloc::format;
+use alloc::string::{String, ToString};
+use alloc::vec::Vec;
+use core::fmt;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

@@ -14,6 +14,7 @@ use std::process::{Command, Output};
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use srm_compiler::c_header::{array_name, c_header};
 use srm_compiler::check::{check_source, standard_vocabulary};
 use srm_compiler::lower::lower;
 use srm_runtime::record::write_line;
@@ -58,8 +59,8 @@ fn run(command: &mut Command) -> Output {
 }
 
 /// Compiles and links a C (`.c`, C99) or C++ (`.cpp`, C++17) program
-/// against `include/` and `libsrm.a`, warnings as errors.
-fn compile_c(source: &Path, dir: &Path) -> PathBuf {
+/// against `include/` and `libsrm.a`, warnings as errors, with `flags`.
+fn compile_c(source: &Path, dir: &Path, flags: &[String]) -> PathBuf {
     let exe = dir.join(source.file_stem().unwrap());
     let (compiler, std) = match source.extension().and_then(|e| e.to_str()) {
         Some("cpp") => (
@@ -74,6 +75,7 @@ fn compile_c(source: &Path, dir: &Path) -> PathBuf {
     run(Command::new(compiler)
         .args([std, "-Wall", "-Wextra", "-Werror", "-I"])
         .arg(workspace().join("capi/include"))
+        .args(flags)
         .arg(source)
         .arg(library("libsrm.a"))
         .args(["-lm", "-lpthread", "-ldl", "-o"])
@@ -162,11 +164,34 @@ fn example_prints_the_decisions(name: &str, example: impl Fn(&Path) -> Command) 
     }
 }
 
+/// Built with the rules compiled in, from the C header `srmc build -o
+/// rules.h` writes, the C example loads them from memory and decides and
+/// records as from the file.
+#[test]
+fn the_c_example_with_the_rules_compiled_in_decides_as_from_the_file() {
+    let dir = temp_dir("build-embedded");
+    let bytes = apriori().to_bytes();
+    let header = c_header(&array_name("rules"), "The a priori rules.", &bytes);
+    std::fs::write(dir.join("rules.h"), header).unwrap();
+    let source = workspace().join("capi/examples/robot.c");
+    let flags = ["-DSRM_EMBEDDED".to_string(), format!("-I{}", dir.display())];
+    let exe = compile_c(&source, &dir, &flags);
+    let out = run(&mut Command::new(&exe));
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), EXAMPLE_OUTPUT);
+    let recording = dir.join("run.jsonl");
+    run(Command::new(&exe).arg(&recording));
+    let recorded = std::fs::read_to_string(&recording).unwrap();
+    assert_eq!(recorded, example_recording(&apriori()));
+    let out = Command::new(&exe).args(["a", "b"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains(" [RECORDING.jsonl]\n"));
+}
+
 #[test]
 fn the_c_and_cpp_example_controllers_drive_by_the_apriori_rules() {
     for example in ["robot.c", "robot.cpp"] {
         let source = workspace().join("capi/examples").join(example);
-        let exe = compile_c(&source, &temp_dir(&format!("build-{example}")));
+        let exe = compile_c(&source, &temp_dir(&format!("build-{example}")), &[]);
         example_prints_the_decisions(&format!("example-{example}"), |rules| {
             let mut c = Command::new(&exe);
             c.arg(rules);
@@ -331,14 +356,14 @@ fn decides_as_the_rust_engine(dir: &Path, replayer: impl Fn() -> Command) {
 #[test]
 fn c_decides_as_the_rust_engine() {
     let dir = temp_dir("replay-c");
-    let exe = compile_c(&workspace().join("capi/tests/replay.c"), &dir);
+    let exe = compile_c(&workspace().join("capi/tests/replay.c"), &dir, &[]);
     decides_as_the_rust_engine(&dir, || Command::new(&exe));
 }
 
 #[test]
 fn cpp_decides_as_the_rust_engine() {
     let dir = temp_dir("replay-cpp");
-    let exe = compile_c(&workspace().join("capi/tests/replay.cpp"), &dir);
+    let exe = compile_c(&workspace().join("capi/tests/replay.cpp"), &dir, &[]);
     decides_as_the_rust_engine(&dir, || Command::new(&exe));
 }
 

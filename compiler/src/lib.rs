@@ -7,6 +7,7 @@
 #[cfg(feature = "arbitrary")]
 pub mod arbitrary;
 pub mod ast;
+pub mod c_header;
 pub mod check;
 pub mod codes;
 pub mod comments;

@@ -27,6 +27,38 @@ fn a_clean_file_builds_a_program_that_loads() {
     );
 }
 
+/// `-o NAME.h` writes the program as a C header: an array named after the
+/// file, holding the bytes `-o NAME.srmb` writes.
+#[test]
+fn an_output_named_h_is_a_c_header_of_the_same_bytes() {
+    let dir = temp_dir("build_header");
+    let (srmb, header) = (dir.join("rules.srmb"), dir.join("my-rules.h"));
+    for out in [&srmb, &header] {
+        let o = srmc(
+            &["build", "stdlib/apriori.srm", "-o", out.to_str().unwrap()],
+            None,
+        );
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+    }
+    let bytes = std::fs::read(&srmb).unwrap();
+    let text = std::fs::read_to_string(&header).unwrap();
+    let decl = format!("static const uint8_t my_rules_srmb[{}] = {{\n", bytes.len());
+    let (head, body) = text.split_once(&decl).expect("the array");
+    assert!(
+        head.contains("built from `stdlib/apriori.srm`: 8 rules,"),
+        "{head}"
+    );
+    assert!(head.contains("srm_robot_load(my_rules_srmb, sizeof my_rules_srmb,"));
+    let (body, tail) = body.split_once("};").unwrap();
+    let read: Vec<u8> = body
+        .split([',', '\n', ' '])
+        .filter(|b| !b.is_empty())
+        .map(|b| u8::from_str_radix(b.trim_start_matches("0x"), 16).unwrap())
+        .collect();
+    assert_eq!(read, bytes);
+    assert_eq!(tail, "\n\n#endif /* SRM_MY_RULES_SRMB_H */\n");
+}
+
 #[test]
 fn the_output_defaults_to_the_rule_file_with_srmb() {
     let dir = temp_dir("build_default");

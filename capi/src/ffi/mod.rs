@@ -14,17 +14,23 @@
 //! string, or `len` readable (or writable, for the error buffer) elements. A
 //! robot is used by one thread at a time.
 
-use std::ffi::{CStr, c_char};
+use alloc::boxed::Box;
+use alloc::string::String;
+use core::ffi::{CStr, c_char};
 
 use crate::robot::Robot;
 
 mod load;
 mod names;
+#[cfg(feature = "std")]
+mod open;
 mod record;
 mod step;
 
 pub use load::*;
 pub use names::*;
+#[cfg(feature = "std")]
+pub use open::*;
 pub use record::*;
 pub use step::*;
 
@@ -52,7 +58,7 @@ impl Default for SrmDecision {
             action: -1,
             witness: -1,
             n_params: 0,
-            params: std::ptr::null(),
+            params: core::ptr::null(),
         }
     }
 }
@@ -88,7 +94,7 @@ unsafe fn slice_in<'a, T>(p: *const T, len: usize) -> Option<&'a [T]> {
         return (len == 0).then_some(&[]);
     }
     // SAFETY: `len` readable elements at `p`, by the caller's contract.
-    Some(unsafe { std::slice::from_raw_parts(p, len) })
+    Some(unsafe { core::slice::from_raw_parts(p, len) })
 }
 
 /// Writes `message` into the caller's buffer, cut at a character boundary to
@@ -106,7 +112,7 @@ unsafe fn write_error(buf: *mut c_char, len: usize, message: &str) {
     }
     // SAFETY: `len` writable bytes at `buf`, and `n < len`.
     unsafe {
-        std::ptr::copy_nonoverlapping(message.as_ptr(), buf.cast::<u8>(), n);
+        core::ptr::copy_nonoverlapping(message.as_ptr(), buf.cast::<u8>(), n);
         *buf.add(n) = 0;
     }
 }
@@ -121,7 +127,7 @@ unsafe fn robot_out(result: Result<Robot, String>, error: *mut c_char, len: usiz
         Err(message) => {
             // SAFETY: the caller's buffer.
             unsafe { write_error(error, len, &message) };
-            std::ptr::null_mut()
+            core::ptr::null_mut()
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The vocabulary and the rules, by name and by id.
 
-use std::ffi::c_char;
+use core::ffi::c_char;
 
 use srm_runtime::{FeatureInfo, Signature};
 
@@ -167,12 +167,12 @@ pub unsafe extern "C" fn srm_vocab_hash(robot: *const Robot) -> u64 {
 /// As the module's.
 unsafe fn name_out(
     robot: *const Robot,
-    name: impl FnOnce(&Robot) -> Option<&std::ffi::CString>,
+    name: impl FnOnce(&Robot) -> Option<&alloc::ffi::CString>,
 ) -> *const c_char {
     // SAFETY: the caller's pointer; the string lives as long as the robot.
     unsafe { robot.as_ref() }
         .and_then(name)
-        .map_or(std::ptr::null(), |s| s.as_ptr())
+        .map_or(core::ptr::null(), |s| s.as_ptr())
 }
 
 /// Rule `rule`'s name, or NULL.

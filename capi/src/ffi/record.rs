@@ -1,8 +1,8 @@
 //! Recording a decision, for `srmc replay` to run other rules on what the
 //! robot perceived.
 
-use std::ffi::c_char;
-use std::fmt::{self, Write};
+use core::ffi::c_char;
+use core::fmt::{self, Write};
 
 use super::{SrmDecision, id_in};
 use crate::robot::Robot;
@@ -52,7 +52,7 @@ pub unsafe extern "C" fn srm_record(
         &mut []
     } else {
         // SAFETY: `len` writable bytes at `buf`, by the caller's contract.
-        unsafe { std::slice::from_raw_parts_mut(buf.cast::<u8>(), len) }
+        unsafe { core::slice::from_raw_parts_mut(buf.cast::<u8>(), len) }
     };
     let mut line = Truncating { out, written: 0 };
     robot

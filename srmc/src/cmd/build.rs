@@ -1,6 +1,8 @@
 //! `srmc build RULES.srm -o RULES.srmb`: check a rule file, then compile it
 //! to the decision-table bytecode the rule engine runs. A file with errors
-//! is not compiled, nor one that fails its own expectations.
+//! is not compiled, nor one that fails its own expectations. An output
+//! named `.h` is a C header holding the program's bytes, for a firmware
+//! without files.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -20,7 +22,9 @@ pub struct Args {
     file: String,
 
     /// Where to write the program; by default the rule file's path with the
-    /// extension `.srmb`.
+    /// extension `.srmb`. A name ending in `.h` gets a C header holding the
+    /// program as an array, for a controller without files (a
+    /// microcontroller) to load with `srm_robot_load`.
     #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
 
@@ -122,16 +126,31 @@ pub fn run(args: Args) -> ExitCode {
     }
     let program = lower(&checked.rules, &checked.vocab);
     let bytes = program.to_bytes();
-    if let Err(e) = write_atomic(&output, &bytes) {
-        return crate::fsutil::cannot_write(&output, &e);
-    }
-    eprintln!(
-        "built `{}` from `{}`: {}, {} bytes, vocabulary {}",
-        output.display(),
+    let about = format!(
+        "`{}`: {}, {} bytes, vocabulary {}",
         source.name,
         crate::words::count(program.n_rules(), "rule"),
         bytes.len(),
         checked.vocab.platform
     );
+    let header = output.extension().is_some_and(|e| e == "h");
+    let written = match header {
+        true => c_header(&output, &about, &bytes).into_bytes(),
+        false => bytes,
+    };
+    if let Err(e) = write_atomic(&output, &written) {
+        return crate::fsutil::cannot_write(&output, &e);
+    }
+    let what = if header { " (a C header)" } else { "" };
+    eprintln!("built `{}`{what} from {about}", output.display());
     ExitCode::SUCCESS
+}
+
+/// The C header `output` of a program of `bytes`, built from what `about`
+/// says; its array is named after the file.
+fn c_header(output: &Path, about: &str, bytes: &[u8]) -> String {
+    let stem = output.file_stem().unwrap_or_default().to_string_lossy();
+    let name = srm_compiler::c_header::array_name(&stem);
+    let about = format!("The srm program built from {about}.");
+    srm_compiler::c_header::c_header(&name, &about, bytes)
 }
