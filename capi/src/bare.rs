@@ -109,7 +109,10 @@ mod tests {
     /// # Safety
     /// `p` is null or valid for `n` bytes.
     unsafe fn check_and_fill(p: *mut u8, align: usize, kept: usize, n: usize) {
-        assert!(!p.is_null() && p.addr().is_multiple_of(align), "{align} {n}");
+        assert!(
+            !p.is_null() && p.addr().is_multiple_of(align),
+            "{align} {n}"
+        );
         // SAFETY: the caller's.
         unsafe {
             assert!((0..kept).all(|i| p.add(i).read() == i as u8), "{align} {n}");
