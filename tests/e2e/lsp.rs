@@ -112,9 +112,14 @@ fn read_message(r: &mut impl BufRead) -> Option<Value> {
 }
 
 fn initialize(client: &mut Client) -> Value {
+    initialize_in(client, Value::Null)
+}
+
+/// Initializes a session with `folders` as the workspace's (null: none).
+fn initialize_in(client: &mut Client, folders: Value) -> Value {
     let response = client.request(
         "initialize",
-        json!({"processId": null, "rootUri": null, "capabilities": {
+        json!({"processId": null, "rootUri": null, "workspaceFolders": folders, "capabilities": {
             "general": {"positionEncodings": ["utf-16"]}
         }}),
     );
@@ -462,6 +467,106 @@ ACTION Grab
     let uris: Vec<&Value> = changes.iter().map(|c| &c["textDocument"]["uri"]).collect();
     assert_eq!(uris, [vocab, user], "{renamed}");
     assert_eq!(changes[1]["edits"].as_array().unwrap().len(), 1);
+    client.request("shutdown", Value::Null);
+    client.notify("exit", Value::Null);
+    assert!(client.child.wait().unwrap().success());
+}
+
+/// A vocabulary's name renamed in its file is renamed in the rule files of
+/// the workspace that use it, open (at their version) or not (at none,
+/// their text on disk, which then checks); those are its references too.
+/// Files in hidden folders and `target` are not looked at, nor files using
+/// another vocabulary.
+#[test]
+fn renaming_a_vocabulary_name_reaches_the_files_not_open() {
+    let dir = temp_dir("lsp_workspace");
+    let uri = |file: &str| format!("file://{}/{file}", dir.display());
+    let vocab = "PLATFORM Arm\nSENSOR Holding : bool\nACTION Grab\nACTION Drop\n";
+    let uses = |path: &str| {
+        format!(
+            "USE \"{path}\"\nRULE G (strength = 0.5) IF Holding = false THEN Action = Grab\n\
+             RULE D (strength = 0.5) IF Holding = true THEN Action = Drop\n"
+        )
+    };
+    let files = [
+        ("arm.srm", vocab.to_string()),
+        ("rules/closed.srm", uses("../arm.srm")),
+        ("rules/open.srm", uses("../arm.srm")),
+        ("elsewhere.srm", uses("other/arm.srm")),
+        ("other/arm.srm", vocab.to_string()),
+        ("target/built.srm", uses("../arm.srm")),
+        (".hidden/old.srm", uses("../arm.srm")),
+    ];
+    for (file, text) in &files {
+        let path = dir.join(file);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, text).unwrap();
+    }
+    let mut client = Client::start();
+    initialize_in(&mut client, json!([{"uri": uri(""), "name": "arms"}]));
+    open(&mut client, &uri("arm.srm"), vocab);
+    open(&mut client, &uri("rules/open.srm"), &uses("../arm.srm"));
+
+    let mut p = at(&uri("arm.srm"), 1, 8);
+    p["context"] = json!({"includeDeclaration": false});
+    let found = client.request("textDocument/references", p);
+    let places: Vec<(String, u64)> = (found["result"].as_array().unwrap().iter())
+        .map(|l| {
+            let line = l["range"]["start"]["line"].as_u64().unwrap();
+            (l["uri"].as_str().unwrap().to_string(), line)
+        })
+        .collect();
+    let (open_uri, closed_uri) = (uri("rules/open.srm"), uri("rules/closed.srm"));
+    let expected = [
+        (&open_uri, 1),
+        (&open_uri, 2),
+        (&closed_uri, 1),
+        (&closed_uri, 2),
+    ];
+    let expected: Vec<(String, u64)> = expected.iter().map(|(u, l)| (u.to_string(), *l)).collect();
+    assert_eq!(places, expected, "{found}");
+
+    let mut p = at(&uri("arm.srm"), 1, 8);
+    p["newName"] = json!("Gripping");
+    let renamed = client.request("textDocument/rename", p);
+    let changes = renamed["result"]["documentChanges"].as_array().unwrap();
+    let documents: Vec<&Value> = changes.iter().map(|c| &c["textDocument"]).collect();
+    assert_eq!(
+        documents,
+        [
+            &json!({"uri": uri("arm.srm"), "version": 1}),
+            &json!({"uri": open_uri, "version": 1}),
+            &json!({"uri": closed_uri, "version": null}),
+        ],
+        "{renamed}"
+    );
+    // The closed file, edited as the editor would, checks against the
+    // renamed vocabulary.
+    let mut text = uses("../arm.srm");
+    let edits = changes[2]["edits"].as_array().unwrap();
+    for e in edits.iter().rev() {
+        let (line, from) = (
+            &e["range"]["start"]["line"],
+            &e["range"]["start"]["character"],
+        );
+        let (line, from) = (
+            line.as_u64().unwrap() as usize,
+            from.as_u64().unwrap() as usize,
+        );
+        let start = text.lines().take(line).map(|l| l.len() + 1).sum::<usize>() + from;
+        text.replace_range(
+            start..start + "Holding".len(),
+            e["newText"].as_str().unwrap(),
+        );
+    }
+    assert_eq!(text, uses("../arm.srm").replace("Holding", "Gripping"));
+    std::fs::write(dir.join("arm.srm"), vocab.replace("Holding", "Gripping")).unwrap();
+    std::fs::write(dir.join("rules/closed.srm"), &text).unwrap();
+    let o = srmc(
+        &["check", dir.join("rules/closed.srm").to_str().unwrap()],
+        None,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
     client.request("shutdown", Value::Null);
     client.notify("exit", Value::Null);
     assert!(client.child.wait().unwrap().success());

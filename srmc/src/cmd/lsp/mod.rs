@@ -7,9 +7,10 @@
 //! type, range, unit and comment; an action's parameters and `NEEDS`);
 //! completes sensors, track attributes, values, actions and parameters where
 //! each may stand; offers the checker's fixes (a misspelt name's likely
-//! intent) as quick fixes; goes to a name's declaration; outlines a file's
-//! rules with their strengths and actions; and colours names by what they
-//! name (semantic tokens). A `USE "vocab.srm"` that names an open file reads the
+//! intent) as quick fixes; goes to a name's declaration; finds a name's
+//! references and renames it (a vocabulary's names in the workspace's rule
+//! files using it too); outlines a file's rules with their strengths and
+//! actions; and colours names by what they name (semantic tokens). A `USE "vocab.srm"` that names an open file reads the
 //! editor's text of it, so editing a vocabulary re-checks the rules using it.
 
 mod complete;
@@ -23,6 +24,7 @@ mod requests;
 mod server;
 mod text;
 mod uri;
+mod workspace;
 
 use std::collections::BTreeMap;
 use std::error::Error;
@@ -87,6 +89,7 @@ pub fn serve(connection: &Connection) -> Result<Ended, Failure> {
         started => started?,
     };
     let params: lsp::InitializeParams = serde_json::from_value(params)?;
+    let roots = workspace::roots(&params);
     let offered = params
         .capabilities
         .general
@@ -106,6 +109,7 @@ pub fn serve(connection: &Connection) -> Result<Ended, Failure> {
     let mut server = Server {
         encoding,
         docs: BTreeMap::new(),
+        roots,
     };
     for message in &connection.receiver {
         match message {

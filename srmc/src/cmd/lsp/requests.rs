@@ -7,7 +7,7 @@ use lsp_types as lsp;
 use srm_compiler::ast::{self, Item};
 use srm_compiler::vocab::STANDARD_SOURCE;
 
-use super::server::{Document, Server, standard_file};
+use super::server::{Document, Server, User, standard_file};
 use super::text::LineIndex;
 use super::{complete, definition, diagnostics, highlight, hover, references, uri};
 
@@ -125,7 +125,8 @@ impl Server {
 
     /// Where in the document the name under the cursor is used (and
     /// declared, if the editor asks and it is declared here), and, for a
-    /// vocabulary name the document declares, in the open documents using it.
+    /// vocabulary name the document declares, in the rule files using it,
+    /// open or in the workspace's folders.
     fn references(&self, p: lsp::ReferenceParams) -> Answer<Option<Vec<lsp::Location>>> {
         let at = p.text_document_position;
         let doc = self.doc(&at.text_document.uri)?;
@@ -148,13 +149,14 @@ impl Server {
     }
 
     /// For a vocabulary name `doc` declares at `offset`, its uses in each
-    /// other open document that uses `doc` as its vocabulary.
-    fn used_in_users<'s>(
-        &'s self,
+    /// other rule file that uses `doc` as its vocabulary, open or in the
+    /// workspace's folders.
+    fn used_in_users(
+        &self,
         doc: &Document,
         file: &ast::File,
         offset: usize,
-    ) -> Vec<(&'s Document, Vec<ast::Span>)> {
+    ) -> Vec<(User<'_>, Vec<ast::Span>)> {
         let Some(target) = references::vocabulary_name(file, offset) else {
             return Vec::new();
         };
@@ -181,8 +183,8 @@ impl Server {
     }
 
     /// The edits renaming the name under the cursor everywhere in the
-    /// document ([`references::rename`]), and in the open documents using a
-    /// vocabulary name it declares.
+    /// document ([`references::rename`]), and in the rule files using a
+    /// vocabulary name it declares, open or in the workspace's folders.
     fn rename(&self, p: lsp::RenameParams) -> Answer<Option<lsp::WorkspaceEdit>> {
         let at = p.text_document_position;
         let doc = self.doc(&at.text_document.uri)?;
@@ -191,23 +193,24 @@ impl Server {
         let offset = index.offset(at.position);
         let spans = references::rename(&file, offset, &p.new_name)
             .map_err(|why| (ErrorCode::InvalidRequest, why))?;
-        // Each of a version of its document: an editor refuses it on another.
-        let edit = |d: &Document, spans: &[ast::Span]| {
-            let index = LineIndex::new(&d.text, self.encoding);
+        // Each of a version of its document (an editor refuses it on
+        // another), or of none for a file not open: the text on disk.
+        let edit = |uri: &lsp::Uri, text: &str, version, spans: &[ast::Span]| {
+            let index = LineIndex::new(text, self.encoding);
             let edits = (spans.iter())
                 .map(|s| lsp::OneOf::Left(lsp::TextEdit::new(index.range(s), p.new_name.clone())))
                 .collect();
             lsp::TextDocumentEdit {
                 text_document: lsp::OptionalVersionedTextDocumentIdentifier {
-                    uri: d.uri.clone(),
-                    version: Some(d.version),
+                    uri: uri.clone(),
+                    version,
                 },
                 edits,
             }
         };
-        let mut edits = vec![edit(doc, &spans)];
+        let mut edits = vec![edit(&doc.uri, &doc.text, Some(doc.version), &spans)];
         for (user, spans) in self.used_in_users(doc, &file, offset) {
-            edits.push(edit(user, &spans));
+            edits.push(edit(&user.uri, &user.text, user.version, &spans));
         }
         Ok(Some(lsp::WorkspaceEdit {
             document_changes: Some(lsp::DocumentChanges::Edits(edits)),

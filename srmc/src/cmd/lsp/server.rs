@@ -1,8 +1,9 @@
 //! The server's state: the open documents, each the editor's text of a file,
-//! checked as `srmc check` does; and the notifications that keep them in
-//! step (open, change, save, close), each answered with every open
-//! document's diagnostics.
+//! checked as `srmc check` does, and the workspace's folders; and the
+//! notifications that keep the documents in step (open, change, save,
+//! close), each answered with every open document's diagnostics.
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -14,7 +15,7 @@ use srm_compiler::vocab::STANDARD_SOURCE;
 
 use super::diagnostics;
 use super::text::{Encoding, LineIndex};
-use super::uri;
+use super::{uri, workspace};
 use crate::load::Source;
 
 /// The standard vocabulary's file, `stdlib/pioneer3at.srm`, when srmc runs
@@ -56,9 +57,19 @@ impl Document {
     }
 }
 
+/// A rule file using a vocabulary: an open document, or a file of the
+/// workspace the editor has not opened (no version: its text on disk).
+pub(super) struct User<'s> {
+    pub(super) uri: lsp::Uri,
+    pub(super) text: Cow<'s, str>,
+    pub(super) version: Option<i32>,
+}
+
 pub(super) struct Server {
     pub(super) encoding: Encoding,
     pub(super) docs: BTreeMap<lsp::Uri, Document>,
+    /// The workspace's folders, whose rule files may use an open vocabulary.
+    pub(super) roots: Vec<PathBuf>,
 }
 
 impl Server {
@@ -80,19 +91,36 @@ impl Server {
         (file, checked, used)
     }
 
-    /// The other open documents that use `doc` as their vocabulary
-    /// (`USE "path"` naming its file).
-    pub(super) fn users(&self, doc: &Document) -> Vec<&Document> {
-        let Some(path) = doc.path().map(|p| lexical(&p)) else {
+    /// The other rule files that use `doc` as their vocabulary (`USE
+    /// "path"` naming its file): the open documents, then the files of the
+    /// workspace's folders not open, in path order.
+    pub(super) fn users(&self, doc: &Document) -> Vec<User<'_>> {
+        let Some(vocab) = doc.path().map(|p| lexical(&p)) else {
             return Vec::new();
         };
-        (self.docs.values())
+        let open = (self.docs.values())
             .filter(|d| d.uri != doc.uri)
-            .filter(|d| {
-                let (_, _, used) = self.check(d);
-                used.is_some_and(|(p, _)| lexical(&p) == path)
-            })
-            .collect()
+            .filter(|d| d.path().is_some_and(|p| uses(&p, &d.text, &vocab)))
+            .map(|d| User {
+                uri: d.uri.clone(),
+                text: Cow::Borrowed(&d.text),
+                version: Some(d.version),
+            });
+        let open_paths: Vec<PathBuf> = (self.docs.values())
+            .filter_map(|d| Some(lexical(&d.path()?)))
+            .collect();
+        let closed = workspace::srm_files(&self.roots)
+            .into_iter()
+            .filter(|p| !open_paths.contains(&lexical(p)))
+            .filter_map(|p| {
+                let text = crate::fsutil::read_text(&p).ok()?;
+                uses(&p, &text, &vocab).then_some(User {
+                    uri: uri::from_path(&p)?,
+                    text: Cow::Owned(text),
+                    version: None,
+                })
+            });
+        open.chain(closed).collect()
     }
 
     fn diagnostics(&self, doc: &Document) -> Notification {
@@ -178,6 +206,15 @@ impl Server {
             _ => vec![],
         }
     }
+}
+
+/// Whether the rule file at `path`, of `text`, uses the vocabulary file
+/// `vocab` (a lexical path).
+fn uses(path: &Path, text: &str, vocab: &Path) -> bool {
+    let (file, _) = srm_compiler::parse(text);
+    let dir = path.parent().unwrap_or(Path::new("."));
+    file.used_path()
+        .is_some_and(|used| lexical(&dir.join(used)) == vocab)
 }
 
 /// `path` with its `.` and `..` components resolved as text (no link is
