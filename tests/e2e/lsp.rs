@@ -572,6 +572,60 @@ fn renaming_a_vocabulary_name_reaches_the_files_not_open() {
     assert!(client.child.wait().unwrap().success());
 }
 
+/// `workspace/symbol`: the names of the workspace's rule files that match
+/// the query (its characters in order, case aside), open files as the
+/// editor has them, the others as on disk; none from hidden folders.
+#[test]
+fn symbols_are_found_in_every_rule_file_of_the_workspace() {
+    let dir = temp_dir("lsp_symbols");
+    let rule = |name: &str| {
+        format!(
+            "RULE {name} (strength = 0.5) IF Stall = false THEN Action = MoveStraight (Speed = 0.3)\n"
+        )
+    };
+    for (file, text) in [
+        ("a.srm", rule("AvoidRobot")),
+        ("runs/seed-1/best.srm", rule("AvoidWall") + &rule("Wander")),
+        (".git/old.srm", rule("AvoidOld")),
+    ] {
+        let path = dir.join(file);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, text).unwrap();
+    }
+    let a = format!("file://{}/a.srm", dir.display());
+    let mut client = Client::start();
+    let init = initialize_in(
+        &mut client,
+        json!([{"uri": format!("file://{}", dir.display()), "name": "runs"}]),
+    );
+    assert_eq!(
+        init["result"]["capabilities"]["workspaceSymbolProvider"],
+        true
+    );
+    // Open, and edited in the editor: its text is the editor's.
+    open(&mut client, &a, &rule("AvoidRobots"));
+    let names = |query: &str, client: &mut Client| -> Vec<(String, String)> {
+        let found = client.request("workspace/symbol", json!({"query": query}));
+        (found["result"].as_array().unwrap().iter())
+            .map(|s| {
+                let file = s["containerName"].as_str().unwrap().to_string();
+                (s["name"].as_str().unwrap().to_string(), file)
+            })
+            .collect()
+    };
+    let pair = |n: &str, f: &str| (n.to_string(), f.to_string());
+    assert_eq!(
+        names("avd", &mut client),
+        [pair("AvoidRobots", "a.srm"), pair("AvoidWall", "best.srm")]
+    );
+    assert_eq!(names("WANDER", &mut client), [pair("Wander", "best.srm")]);
+    assert_eq!(names("", &mut client).len(), 3);
+    assert!(names("xyz", &mut client).is_empty());
+    client.request("shutdown", Value::Null);
+    client.notify("exit", Value::Null);
+    assert!(client.child.wait().unwrap().success());
+}
+
 #[test]
 fn garbage_is_an_error_not_a_panic() {
     let o = srmc(&["lsp"], Some("Content-Length: 5\r\n\r\n{oops"));

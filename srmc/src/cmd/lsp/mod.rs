@@ -22,6 +22,7 @@ mod hover;
 mod references;
 mod requests;
 mod server;
+mod symbols;
 mod text;
 mod uri;
 mod workspace;
@@ -155,6 +156,7 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
             work_done_progress_options: Default::default(),
         })),
         document_symbol_provider: Some(lsp::OneOf::Left(true)),
+        workspace_symbol_provider: Some(lsp::OneOf::Left(true)),
         semantic_tokens_provider: Some(
             lsp::SemanticTokensOptions {
                 legend: highlight::legend(),

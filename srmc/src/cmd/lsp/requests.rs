@@ -4,15 +4,19 @@
 
 use lsp_server::{ErrorCode, Request, Response};
 use lsp_types as lsp;
-use srm_compiler::ast::{self, Item};
+use srm_compiler::ast;
 use srm_compiler::vocab::STANDARD_SOURCE;
 
-use super::server::{Document, Server, User, standard_file};
+use super::server::{Document, RuleFile, Server, standard_file};
 use super::text::LineIndex;
-use super::{complete, definition, diagnostics, highlight, hover, references, uri};
+use super::{complete, definition, diagnostics, highlight, hover, references, symbols, uri};
 
 /// A request's answer: its result, or the protocol's error code and a message.
 type Answer<R> = Result<R, (ErrorCode, String)>;
+
+/// The most names `workspace/symbol` answers with: an editor shows a list
+/// to narrow by typing, not thousands.
+const MAX_SYMBOLS: usize = 1_000;
 
 impl Server {
     pub(super) fn respond(&self, request: Request) -> Response {
@@ -28,6 +32,7 @@ impl Server {
             "textDocument/references" => self.handle(request, Self::references),
             "textDocument/prepareRename" => self.handle(request, Self::prepare_rename),
             "textDocument/rename" => self.handle(request, Self::rename),
+            "workspace/symbol" => self.handle(request, Self::workspace_symbols),
             method => Err((
                 ErrorCode::MethodNotFound,
                 format!("srmc lsp does not do `{method}`"),
@@ -156,7 +161,7 @@ impl Server {
         doc: &Document,
         file: &ast::File,
         offset: usize,
-    ) -> Vec<(User<'_>, Vec<ast::Span>)> {
+    ) -> Vec<(RuleFile<'_>, Vec<ast::Span>)> {
         let Some(target) = references::vocabulary_name(file, offset) else {
             return Vec::new();
         };
@@ -218,55 +223,60 @@ impl Server {
         }))
     }
 
+    /// The named items of every rule file of the session whose name
+    /// matches the query ([`symbols::matches`]), open or in the workspace's
+    /// folders, each with its file's name; at most [`MAX_SYMBOLS`].
+    fn workspace_symbols(
+        &self,
+        p: lsp::WorkspaceSymbolParams,
+    ) -> Answer<Option<lsp::WorkspaceSymbolResponse>> {
+        let mut found = Vec::new();
+        for f in self.files() {
+            let (file, _) = srm_compiler::parse(&f.text);
+            let index = LineIndex::new(&f.text, self.encoding);
+            let container = uri::to_path(&f.uri)
+                .and_then(|p| Some(p.file_name()?.to_string_lossy().into_owned()));
+            let entries = symbols::outline(&file).into_iter();
+            #[allow(deprecated, reason = "`deprecated` is a field the type still requires")]
+            found.extend(
+                entries
+                    .filter(|e| symbols::matches(&p.query, &e.name.name))
+                    .map(|e| lsp::SymbolInformation {
+                        name: e.name.name.clone(),
+                        kind: e.kind,
+                        tags: None,
+                        deprecated: None,
+                        location: lsp::Location::new(f.uri.clone(), index.range(&e.name.span)),
+                        container_name: container.clone(),
+                    }),
+            );
+            if found.len() >= MAX_SYMBOLS {
+                found.truncate(MAX_SYMBOLS);
+                break;
+            }
+        }
+        Ok(Some(lsp::WorkspaceSymbolResponse::Flat(found)))
+    }
+
     /// The file's items, for the editor's outline: rules with their
     /// strength and action, and declarations.
     fn symbols(&self, p: lsp::DocumentSymbolParams) -> Answer<lsp::DocumentSymbolResponse> {
         let doc = self.doc(&p.text_document.uri)?;
         let (file, _) = srm_compiler::parse(&doc.text);
         let index = LineIndex::new(&doc.text, self.encoding);
-        let symbol = |name: &ast::Ident, detail: String, kind, span: &ast::Span| {
-            #[allow(deprecated, reason = "`deprecated` is a field the type still requires")]
-            lsp::DocumentSymbol {
-                name: name.name.clone(),
-                detail: Some(detail),
-                kind,
+        #[allow(deprecated, reason = "`deprecated` is a field the type still requires")]
+        let symbols = symbols::outline(&file)
+            .into_iter()
+            .map(|e| lsp::DocumentSymbol {
+                name: e.name.name.clone(),
+                detail: Some(e.detail),
+                kind: e.kind,
                 tags: None,
                 deprecated: None,
-                range: index.range(span),
-                selection_range: index.range(&name.span),
+                range: index.range(e.span),
+                selection_range: index.range(&e.name.span),
                 children: None,
-            }
-        };
-        let symbols = file.items.iter().filter_map(|item| {
-            Some(match item {
-                Item::Rule(r) => symbol(
-                    &r.name,
-                    format!("{} → {}", r.strength.value, r.action.name.name),
-                    lsp::SymbolKind::FUNCTION,
-                    &r.span,
-                ),
-                Item::Expect(e) => {
-                    let detail = format!("expects {}", srm_compiler::print::print_asks(e));
-                    symbol(&e.name, detail, lsp::SymbolKind::PROPERTY, &e.span)
-                }
-                Item::Sensor(d) => {
-                    symbol(&d.name, "sensor".into(), lsp::SymbolKind::FIELD, &d.span)
-                }
-                Item::Track(d) => symbol(
-                    &d.name,
-                    "track attribute".into(),
-                    lsp::SymbolKind::FIELD,
-                    &d.span,
-                ),
-                Item::Action(a) => {
-                    symbol(&a.name, "action".into(), lsp::SymbolKind::METHOD, &a.span)
-                }
-                Item::Platform(id) => {
-                    symbol(id, "platform".into(), lsp::SymbolKind::NAMESPACE, &id.span)
-                }
-                Item::Use(_) => return None,
-            })
-        });
+            });
         Ok(lsp::DocumentSymbolResponse::Nested(symbols.collect()))
     }
 

@@ -57,9 +57,9 @@ impl Document {
     }
 }
 
-/// A rule file using a vocabulary: an open document, or a file of the
-/// workspace the editor has not opened (no version: its text on disk).
-pub(super) struct User<'s> {
+/// A rule file: an open document, or a file of the workspace the editor
+/// has not opened (no version: its text on disk).
+pub(super) struct RuleFile<'s> {
     pub(super) uri: lsp::Uri,
     pub(super) text: Cow<'s, str>,
     pub(super) version: Option<i32>,
@@ -91,21 +91,14 @@ impl Server {
         (file, checked, used)
     }
 
-    /// The other rule files that use `doc` as their vocabulary (`USE
-    /// "path"` naming its file): the open documents, then the files of the
-    /// workspace's folders not open, in path order.
-    pub(super) fn users(&self, doc: &Document) -> Vec<User<'_>> {
-        let Some(vocab) = doc.path().map(|p| lexical(&p)) else {
-            return Vec::new();
-        };
-        let open = (self.docs.values())
-            .filter(|d| d.uri != doc.uri)
-            .filter(|d| d.path().is_some_and(|p| uses(&p, &d.text, &vocab)))
-            .map(|d| User {
-                uri: d.uri.clone(),
-                text: Cow::Borrowed(&d.text),
-                version: Some(d.version),
-            });
+    /// The rule files of the session: the open documents, then the `.srm`
+    /// files of the workspace's folders not open, in path order.
+    pub(super) fn files(&self) -> Vec<RuleFile<'_>> {
+        let open = self.docs.values().map(|d| RuleFile {
+            uri: d.uri.clone(),
+            text: Cow::Borrowed(&d.text),
+            version: Some(d.version),
+        });
         let open_paths: Vec<PathBuf> = (self.docs.values())
             .filter_map(|d| Some(lexical(&d.path()?)))
             .collect();
@@ -113,14 +106,25 @@ impl Server {
             .into_iter()
             .filter(|p| !open_paths.contains(&lexical(p)))
             .filter_map(|p| {
-                let text = crate::fsutil::read_text(&p).ok()?;
-                uses(&p, &text, &vocab).then_some(User {
+                Some(RuleFile {
                     uri: uri::from_path(&p)?,
-                    text: Cow::Owned(text),
+                    text: Cow::Owned(crate::fsutil::read_text(&p).ok()?),
                     version: None,
                 })
             });
         open.chain(closed).collect()
+    }
+
+    /// The other rule files that use `doc` as their vocabulary (`USE
+    /// "path"` naming its file), open or not ([`Server::files`]).
+    pub(super) fn users(&self, doc: &Document) -> Vec<RuleFile<'_>> {
+        let Some(vocab) = doc.path().map(|p| lexical(&p)) else {
+            return Vec::new();
+        };
+        (self.files().into_iter())
+            .filter(|f| f.uri != doc.uri)
+            .filter(|f| uri::to_path(&f.uri).is_some_and(|p| uses(&p, &f.text, &vocab)))
+            .collect()
     }
 
     fn diagnostics(&self, doc: &Document) -> Notification {
