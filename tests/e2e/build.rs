@@ -57,6 +57,15 @@ fn an_output_named_h_is_a_c_header_of_the_same_bytes() {
         .collect();
     assert_eq!(read, bytes);
     assert_eq!(tail, "\n\n#endif /* SRM_MY_RULES_SRMB_H */\n");
+    // C++ names its headers so too.
+    let cpp = dir.join("rules.HPP");
+    let o = srmc(
+        &["build", "stdlib/apriori.srm", "-o", cpp.to_str().unwrap()],
+        None,
+    );
+    assert!(stderr(&o).contains("(a C header)"), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&cpp).unwrap();
+    assert!(text.contains("static const uint8_t rules_srmb["), "{text}");
 }
 
 #[test]

@@ -22,9 +22,9 @@ pub struct Args {
     file: String,
 
     /// Where to write the program; by default the rule file's path with the
-    /// extension `.srmb`. A name ending in `.h` gets a C header holding the
-    /// program as an array, for a controller without files (a
-    /// microcontroller) to load with `srm_robot_load`.
+    /// extension `.srmb`. A name ending in `.h` (or `.hpp`, `.hh`, `.hxx`)
+    /// gets a C header holding the program as an array, for a controller
+    /// without files (a microcontroller) to load with `srm_robot_load`.
     #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
 
@@ -133,7 +133,11 @@ pub fn run(args: Args) -> ExitCode {
         bytes.len(),
         checked.vocab.platform
     );
-    let header = output.extension().is_some_and(|e| e == "h");
+    let header = output.extension().is_some_and(|e| {
+        ["h", "hh", "hpp", "hxx"]
+            .iter()
+            .any(|h| e.eq_ignore_ascii_case(h))
+    });
     let written = match header {
         true => c_header(&output, &about, &bytes).into_bytes(),
         false => bytes,
