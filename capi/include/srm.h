@@ -51,7 +51,8 @@ typedef struct srm_decision {
 
 /* Loading: NULL on failure, with the reason, NUL-terminated, in `error`
  * (error_len bytes; may be NULL). Ties break by a ChaCha8 stream seeded
- * with `seed`. A library built without the standard library (for a
+ * with `seed`. srm_robot_load reads the bytes at load and keeps nothing
+ * of them. A library built without the standard library (for a
  * microcontroller) has no srm_robot_open: load the bytes `srmc build
  * RULES.srm -o rules.h` compiles into the firmware. */
 srm_robot *srm_robot_open(const char *path, uint64_t seed, char *error, size_t error_len);
