@@ -46,6 +46,8 @@ enum Command {
     Check(cmd::check::Args),
     /// Print the completion script of a shell (bash, zsh, fish, elvish, powershell) for srmc.
     Completions(cmd::completions::Args),
+    /// Decide on each state read from standard input (a JSON line each), as a robot's engine does, answering each at once: the rule engine behind a pipe.
+    Decide(cmd::decide::Args),
     /// Compare two rulebases: rules alike, changed, removed and added; with --setup, how often they decide alike on the simulated robots.
     Diff(cmd::diff::Args),
     /// Print a compiled program (`.srmb`) as a table, after validating it.
@@ -80,6 +82,7 @@ fn main() -> ExitCode {
         Command::Build(args) => cmd::build::run(args),
         Command::Check(args) => cmd::check::run(args),
         Command::Completions(args) => cmd::completions::run(args, &mut Cli::command()),
+        Command::Decide(args) => cmd::decide::run(args),
         Command::Diff(args) => cmd::diff::run(args),
         Command::Disasm(args) => cmd::disasm::run(args),
         Command::Assess(args) => cmd::assess::run(args),

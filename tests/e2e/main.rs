@@ -6,6 +6,7 @@ mod bench;
 mod build;
 mod check;
 mod completions;
+mod decide;
 mod diff;
 mod disasm;
 mod evolve;

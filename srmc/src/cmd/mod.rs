@@ -8,6 +8,7 @@ pub mod bench;
 pub mod build;
 pub mod check;
 pub mod completions;
+pub mod decide;
 pub mod diff;
 pub mod disasm;
 pub mod evolve;

@@ -144,6 +144,18 @@ pub fn read_one(
     Some(line.ok_or(errors))
 }
 
+/// `text`, a line received alone as line `number` (from 1; `srmc
+/// decide`'s standard input), read as [`read`] reads each; its errors are
+/// labelled in `text`.
+pub fn read_received(
+    text: &str,
+    number: usize,
+    vocab: &Vocabulary,
+) -> Result<Line, Vec<Diagnostic>> {
+    let mut errors = Vec::new();
+    read_line(text, 0..text.len(), number, vocab, &mut errors).ok_or(errors)
+}
+
 /// Line `number` of `text`, at `span`, read the quick way if it can be
 /// (`fast`), else carefully; its errors go to `errors`.
 fn read_line(

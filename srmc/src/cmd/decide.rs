@@ -1,0 +1,346 @@
+//! `srmc decide RULES`: the rule engine behind a pipe, for a controller (or
+//! a simulator's robot) in any language that can write a line and read
+//! one. Each line of standard input is a state as a recording line holds
+//! it (`{"state": {...}}`, with `robot` and `step` if the sender likes;
+//! a recorded decision is ignored), and each answer, written and flushed at
+//! once, is that line as a recording holds it with the rules' decision, so
+//! that the answers are a recording of the session for `srmc replay`. A
+//! line that is no state gets `{"line": N, "errors": [...]}` instead, its
+//! diagnostics on standard error, and the session goes on.
+
+use std::io::{BufRead, ErrorKind, Read, Write};
+use std::process::ExitCode;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use srm_compiler::diag::Diagnostic;
+use srm_compiler::vocab::Vocabulary;
+use srm_runtime::record::write_line;
+use srm_runtime::{Program, Scratch, decide};
+
+use crate::cmd::check::Color;
+use crate::program_file;
+use crate::recording;
+
+/// Decide on each state read from standard input, a JSON line each, as a
+/// robot's engine does; answer each with the decision, a recording line.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    rules: program_file::PerceptRules,
+    /// The seed of the draws among rules of equal highest strength: one
+    /// stream, in line order.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Colour in diagnostics.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+}
+
+/// The longest line read: a state of 32 tracks takes some 3 KB.
+const MAX_LINE: usize = 1 << 20;
+
+pub fn run(args: Args) -> ExitCode {
+    if args.rules.rules == "-" {
+        eprintln!("error: the states come on standard input: give the rules as a file");
+        return ExitCode::from(2);
+    }
+    let (program, vocab) = match args.rules.load(args.color) {
+        Ok(loaded) => loaded,
+        Err(code) => return code,
+    };
+    let color = args.color.enabled();
+    let mut report = |number: usize, text: &str, errors: &[Diagnostic]| {
+        let name = format!("line {number} of standard input");
+        let rendered = srm_compiler::render::to_text(errors, &name, text, color);
+        let _ = std::io::stderr().lock().write_all(rendered.as_bytes());
+    };
+    let session = Session::new(&program, &vocab, args.seed);
+    match session.serve(
+        std::io::stdin().lock(),
+        std::io::stdout().lock(),
+        &mut report,
+    ) {
+        Ok(0) => ExitCode::SUCCESS,
+        Ok(refused) => {
+            eprintln!(
+                "error: {} of standard input {} no state",
+                crate::words::count(refused, "line"),
+                if refused == 1 { "was" } else { "were" }
+            );
+            ExitCode::from(1)
+        }
+        // The reader went away: nothing more to answer.
+        Err(e) if e.kind() == ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: srmc decide: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// One engine answering states in turn.
+struct Session<'p> {
+    program: &'p Program,
+    vocab: &'p Vocabulary,
+    scratch: Scratch,
+    ties: ChaCha8Rng,
+}
+
+impl<'p> Session<'p> {
+    fn new(program: &'p Program, vocab: &'p Vocabulary, seed: u64) -> Self {
+        Session {
+            program,
+            vocab,
+            scratch: Scratch::new(program),
+            ties: ChaCha8Rng::seed_from_u64(seed),
+        }
+    }
+
+    /// Answers each line of `input` on `output` until the input ends,
+    /// handing a refused line's errors to `report` (its number, text and
+    /// diagnostics); returns how many lines were refused. Blank lines are
+    /// skipped and answered by nothing.
+    fn serve(
+        mut self,
+        mut input: impl BufRead,
+        mut output: impl Write,
+        report: &mut impl FnMut(usize, &str, &[Diagnostic]),
+    ) -> std::io::Result<usize> {
+        let (mut bytes, mut answer) = (Vec::new(), String::new());
+        let (mut number, mut decided, mut refused) = (0, 0u64, 0);
+        while let Some(whole) = next_line(&mut input, &mut bytes)? {
+            number += 1;
+            answer.clear();
+            let text = String::from_utf8_lossy(&bytes);
+            if whole && text.trim().is_empty() {
+                continue;
+            }
+            let read = match (whole, std::str::from_utf8(&bytes)) {
+                (false, _) => Err(vec![too_long(number)]),
+                (true, Err(e)) => Err(vec![not_utf8(number, e.valid_up_to()..text.len())]),
+                (true, Ok(text)) => recording::read_received(text.trim_end(), number, self.vocab),
+            };
+            match read {
+                Ok(line) => {
+                    let (p, percept) = (self.program, &line.percept);
+                    let d = decide(p, percept, &mut self.ties, &mut self.scratch);
+                    let (robot, step) = (line.robot.unwrap_or(0), line.step.unwrap_or(decided));
+                    write_line(&mut answer, p, robot, step, percept, d.as_ref())
+                        .expect("a String takes any text");
+                    decided += 1;
+                }
+                Err(errors) => {
+                    refused += 1;
+                    report(number, &text, &errors);
+                    answer = error_line(number, &errors);
+                }
+            }
+            answer.push('\n');
+            output.write_all(answer.as_bytes())?;
+            output.flush()?;
+        }
+        Ok(refused)
+    }
+}
+
+/// Reads the next line of `input` into `bytes`, without its line ending:
+/// `None` at the end of the input, else whether the line was whole (a line
+/// longer than [`MAX_LINE`] is cut there, the rest of it skipped).
+fn next_line(input: &mut impl BufRead, bytes: &mut Vec<u8>) -> std::io::Result<Option<bool>> {
+    bytes.clear();
+    let n = input
+        .by_ref()
+        .take(MAX_LINE as u64 + 1)
+        .read_until(b'\n', bytes)?;
+    if n == 0 {
+        return Ok(None);
+    }
+    if bytes.last() == Some(&b'\n') || bytes.len() <= MAX_LINE {
+        while matches!(bytes.last(), Some(b'\n' | b'\r')) {
+            bytes.pop();
+        }
+        return Ok(Some(true));
+    }
+    bytes.truncate(MAX_LINE);
+    input.skip_until(b'\n')?;
+    Ok(Some(false))
+}
+
+fn too_long(number: usize) -> Diagnostic {
+    Diagnostic::new(
+        srm_compiler::codes::Code::RecordingLine,
+        format!("line {number} is longer than {} MiB", MAX_LINE >> 20),
+    )
+    .primary(0..0, "a line this long is no state")
+    .help("each line is one state, `{\"state\": {...}}`, as a recording holds it")
+}
+
+fn not_utf8(number: usize, at: std::ops::Range<usize>) -> Diagnostic {
+    Diagnostic::new(
+        srm_compiler::codes::Code::StateSyntax,
+        format!("line {number} is not UTF-8"),
+    )
+    .primary(at.start..at.start, "not UTF-8 from here")
+}
+
+/// The answer to a line refused: its number and each error's code and
+/// message, as a JSON line.
+fn error_line(number: usize, errors: &[Diagnostic]) -> String {
+    let errors: Vec<serde_json::Value> = (errors.iter())
+        .map(|d| serde_json::json!({"code": d.code.as_str(), "message": d.message}))
+        .collect();
+    format!(
+        "{{\"line\":{number},\"errors\":{}}}",
+        serde_json::Value::from(errors)
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    /// The lines `next_line` reads from `input`: text, and whether whole.
+    fn lines(input: &[u8]) -> Vec<(String, bool)> {
+        let (mut input, mut bytes, mut out) = (input, Vec::new(), Vec::new());
+        while let Some(whole) = next_line(&mut input, &mut bytes).unwrap() {
+            out.push((String::from_utf8_lossy(&bytes).into_owned(), whole));
+        }
+        out
+    }
+
+    #[test]
+    fn lines_end_at_a_newline_and_no_further_than_the_limit() {
+        let line = |s: &str, whole| (s.to_string(), whole);
+        assert_eq!(
+            lines(b"a\r\nb\n\nc"),
+            [
+                line("a", true),
+                line("b", true),
+                line("", true),
+                line("c", true)
+            ]
+        );
+        let mut long = vec![b'x'; MAX_LINE + 10];
+        long.extend(b"\nnext\n");
+        let read = lines(&long);
+        assert_eq!((read[0].0.len(), read[0].1), (MAX_LINE, false));
+        assert_eq!(read[1..], [line("next", true)]);
+        // Exactly at the limit, a line is whole.
+        let mut exact = vec![b'y'; MAX_LINE];
+        exact.push(b'\n');
+        assert!(lines(&exact)[0].1);
+        assert!(lines(b"").is_empty());
+    }
+
+    /// The a priori rules, compiled.
+    fn apriori() -> Program {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../stdlib/apriori.srm"
+        ))
+        .unwrap();
+        let (_, checked) = srm_compiler::check::check_source(&text, &|_| Err("no".into()));
+        srm_compiler::lower::lower(&checked.rules, &checked.vocab)
+    }
+
+    proptest! {
+        /// Whatever the input (states, states cut or with a byte changed,
+        /// any bytes), no line makes the session fail or end early: each
+        /// line that is not blank gets one answer, a decision or errors,
+        /// and the errors are counted.
+        #[test]
+        fn any_input_gets_an_answer_per_line(
+            lines in prop::collection::vec(
+                prop_oneof![
+                    Just(SEES.as_bytes().to_vec()),
+                    (0..SEES.len()).prop_map(|n| SEES.as_bytes()[..n].to_vec()),
+                    (0..SEES.len(), any::<u8>()).prop_map(|(i, b)| {
+                        let mut line = SEES.as_bytes().to_vec();
+                        line[i] = b;
+                        line
+                    }),
+                    prop::collection::vec(any::<u8>(), 0..40),
+                ],
+                0..12,
+            )
+        ) {
+            let (program, vocab) = (apriori(), srm_compiler::check::standard_vocabulary());
+            let input: Vec<u8> = lines.iter().flat_map(|l| l.iter().chain(b"\n")).copied().collect();
+            let mut output = Vec::new();
+            let mut reported = 0;
+            let refused = Session::new(&program, &vocab, 0)
+                .serve(&input[..], &mut output, &mut |_, _: &str, e: &[Diagnostic]| {
+                    assert!(!e.is_empty());
+                    reported += 1;
+                })
+                .unwrap();
+            let expected = input
+                .split(|&b| b == b'\n')
+                .filter(|l| !String::from_utf8_lossy(l).trim().is_empty())
+                .count();
+            let output = String::from_utf8(output).unwrap();
+            prop_assert_eq!(output.lines().count(), expected);
+            let errors = output.lines().filter(|l| l.starts_with("{\"line\":")).count();
+            prop_assert_eq!((refused, reported), (errors, errors));
+            for answer in output.lines() {
+                let v: serde_json::Value = serde_json::from_str(answer).unwrap();
+                prop_assert!(v.get("decision").is_some() != v.get("errors").is_some());
+            }
+        }
+    }
+
+    const SEES: &str = r#"{"state":{"Stall":false,"Target_in_gripper":false,"No_of_tracks":1,"tracks":[{"Range":2,"Bearing":-20,"Orientation":0,"Identity":"Target"}]}}"#;
+
+    #[test]
+    fn each_line_is_answered_and_a_bad_one_does_not_end_the_session() {
+        let vocab = srm_compiler::check::standard_vocabulary();
+        let program = apriori();
+        let state =
+            r#"{"state":{"Stall":false,"Target_in_gripper":true,"No_of_tracks":0,"tracks":[]}}"#;
+        let placed = format!(r#"{{"robot":2,"step":7,{}"#, &state[1..]);
+        let mut input = Vec::new();
+        for line in [state.as_bytes(), b"", b"[1]", b"\xff{", placed.as_bytes()] {
+            input.extend(line);
+            input.push(b'\n');
+        }
+        let mut output = Vec::new();
+        let mut reported = Vec::new();
+        let refused = Session::new(&program, &vocab, 0)
+            .serve(
+                &input[..],
+                &mut output,
+                &mut |n, _: &str, e: &[Diagnostic]| reported.push((n, e[0].code.as_str())),
+            )
+            .unwrap();
+        let output = String::from_utf8(output).unwrap();
+        let answers: Vec<&str> = output.lines().collect();
+        assert_eq!(refused, 2);
+        assert_eq!(reported, [(3, "E606"), (4, "E601")]);
+        assert_eq!(answers.len(), 4, "{output}");
+        let consume =
+            r#""decision":{"rule":"ConsumeInGripper","action":"ConsumeTarget","params":{}}"#;
+        assert!(
+            answers[0].starts_with(&format!("{{\"robot\":0,\"step\":0,{consume}")),
+            "{}",
+            answers[0]
+        );
+        assert!(
+            answers[1].starts_with(r#"{"line":3,"errors":[{"code":"E606","#),
+            "{}",
+            answers[1]
+        );
+        assert!(
+            answers[2].starts_with(r#"{"line":4,"errors":[{"code":"E601","#),
+            "{}",
+            answers[2]
+        );
+        assert!(
+            answers[3].starts_with(&format!("{{\"robot\":2,\"step\":7,{consume}")),
+            "{}",
+            answers[3]
+        );
+    }
+}
