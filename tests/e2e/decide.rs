@@ -158,3 +158,22 @@ fn a_line_that_is_no_state_is_answered_with_its_errors() {
         "{err}"
     );
 }
+
+/// `examples/pipe/controller.py` drives the engine through the pipe and
+/// prints what the C example controller prints for the same percepts.
+#[test]
+fn the_python_controller_on_the_pipe_decides_as_the_c_one() {
+    let o = Command::new("python3")
+        .arg("examples/pipe/controller.py")
+        .args(["stdlib/apriori.srm", "--srmc", env!("CARGO_BIN_EXE_srmc")])
+        .current_dir(root())
+        .output()
+        .expect("python3 runs");
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(
+        stdout(&o),
+        "ApproachSeenTarget: ApproachTarget (Speed = 0.5), by the track 2 m away at -20 deg\n\
+         AvoidNearRobot: AvoidObstacle (Speed = 0.1, Turn_rate = 30), by the track 0.9 m away at 25 deg\n\
+         ConsumeInGripper: ConsumeTarget\n"
+    );
+}
