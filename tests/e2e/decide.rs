@@ -177,3 +177,19 @@ fn the_python_controller_on_the_pipe_decides_as_the_c_one() {
          ConsumeInGripper: ConsumeTarget\n"
     );
 }
+
+/// Only the first 20 refused lines are rendered on standard error, so
+/// that a client piping it unread is not stalled; every line is answered.
+#[test]
+fn a_stream_of_bad_lines_is_answered_and_shown_in_part() {
+    let o = srmc(&["decide", "stdlib/apriori.srm"], Some(&"x\n".repeat(25)));
+    assert_eq!(code(&o), 1);
+    assert_eq!(stdout(&o).lines().count(), 25);
+    let err = stderr(&o);
+    assert_eq!(err.matches("[E601] Error").count(), 20, "{err}");
+    assert_eq!(err.matches("further lines refused").count(), 1, "{err}");
+    assert!(
+        err.ends_with("error: 25 lines of standard input were no state\n"),
+        "{err}"
+    );
+}

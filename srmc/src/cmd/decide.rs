@@ -40,6 +40,11 @@ pub struct Args {
 /// The longest line read: a state of 32 tracks takes some 3 KB.
 const MAX_LINE: usize = 1 << 20;
 
+/// The refused lines whose errors are rendered on standard error too: so
+/// many, and no more, so that a client that pipes standard error without
+/// reading it is not stalled by a stream of bad lines.
+const SHOWN: usize = 20;
+
 pub fn run(args: Args) -> ExitCode {
     if args.rules.rules == "-" {
         eprintln!("error: the states come on standard input: give the rules as a file");
@@ -50,10 +55,20 @@ pub fn run(args: Args) -> ExitCode {
         Err(code) => return code,
     };
     let color = args.color.enabled();
+    let mut shown = 0;
     let mut report = |number: usize, text: &str, errors: &[Diagnostic]| {
-        let name = format!("line {number} of standard input");
-        let rendered = srm_compiler::render::to_text(errors, &name, text, color);
-        let _ = std::io::stderr().lock().write_all(rendered.as_bytes());
+        shown += 1;
+        let mut stderr = std::io::stderr().lock();
+        if shown <= SHOWN {
+            let name = format!("line {number} of standard input");
+            let rendered = srm_compiler::render::to_text(errors, &name, text, color);
+            let _ = stderr.write_all(rendered.as_bytes());
+        } else if shown == SHOWN + 1 {
+            let _ = writeln!(
+                stderr,
+                "note: further lines refused are answered on standard output only"
+            );
+        }
     };
     let session = Session::new(&program, &vocab, args.seed);
     match session.serve(
@@ -132,7 +147,8 @@ impl<'p> Session<'p> {
                 }
                 Err(errors) => {
                     refused += 1;
-                    report(number, &text, &errors);
+                    // A line cut at the limit is not shown: a megabyte of it.
+                    report(number, if whole { &text } else { "" }, &errors);
                     answer = error_line(number, &errors);
                 }
             }
