@@ -621,6 +621,31 @@ fn symbols_are_found_in_every_rule_file_of_the_workspace() {
     assert_eq!(names("WANDER", &mut client), [pair("Wander", "best.srm")]);
     assert_eq!(names("", &mut client).len(), 3);
     assert!(names("xyz", &mut client).is_empty());
+    // Folders the editor adds and removes are searched, or no longer.
+    let caps = &init["result"]["capabilities"]["workspace"]["workspaceFolders"];
+    assert_eq!(
+        caps,
+        &json!({"supported": true, "changeNotifications": true})
+    );
+    let folder = |path: &std::path::Path| json!([{"uri": format!("file://{}", path.display()), "name": "f"}]);
+    client.notify(
+        "workspace/didChangeWorkspaceFolders",
+        json!({"event": {"added": folder(&dir.join("runs")), "removed": folder(&dir)}}),
+    );
+    assert_eq!(
+        names("", &mut client),
+        [
+            pair("AvoidRobots", "a.srm"),
+            pair("AvoidWall", "best.srm"),
+            pair("Wander", "best.srm")
+        ],
+        "the open file, and the added folder's"
+    );
+    client.notify(
+        "workspace/didChangeWorkspaceFolders",
+        json!({"event": {"added": [], "removed": folder(&dir.join("runs"))}}),
+    );
+    assert_eq!(names("", &mut client), [pair("AvoidRobots", "a.srm")]);
     client.request("shutdown", Value::Null);
     client.notify("exit", Value::Null);
     assert!(client.child.wait().unwrap().success());

@@ -207,6 +207,13 @@ impl Server {
                 out
             }
             "textDocument/didSave" => self.all_diagnostics(),
+            "workspace/didChangeWorkspaceFolders" => {
+                let method = "workspace/didChangeWorkspaceFolders";
+                if let Ok(p) = n.extract::<lsp::DidChangeWorkspaceFoldersParams>(method) {
+                    workspace::change(&mut self.roots, &p.event);
+                }
+                vec![]
+            }
             _ => vec![],
         }
     }

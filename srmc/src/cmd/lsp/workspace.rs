@@ -25,6 +25,21 @@ pub(super) fn roots(params: &lsp_types::InitializeParams) -> Vec<PathBuf> {
     roots
 }
 
+/// `roots` after the editor added and removed folders
+/// (`workspace/didChangeWorkspaceFolders`).
+pub(super) fn change(roots: &mut Vec<PathBuf>, event: &lsp_types::WorkspaceFoldersChangeEvent) {
+    let paths = |folders: &[lsp_types::WorkspaceFolder]| -> Vec<PathBuf> {
+        (folders.iter())
+            .filter_map(|f| super::uri::to_path(&f.uri))
+            .collect()
+    };
+    let removed = paths(&event.removed);
+    roots.retain(|r| !removed.contains(r));
+    roots.extend(paths(&event.added));
+    roots.sort();
+    roots.dedup();
+}
+
 /// The `.srm` files under `roots`, sorted, each once: hidden folders and
 /// files (`.git`), `target` and `node_modules` skipped, no link followed,
 /// at most [`MAX_FILES`].
