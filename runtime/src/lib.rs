@@ -31,6 +31,12 @@
 //! into any [`core::fmt::Write`], allocating nothing), which `srmc replay`
 //! runs other rules on.
 //!
+//! A firmware without files compiles the program in, `static RULES: &[u8] =
+//! include_bytes!("rules.srmb");`, and loads it from there; the crate needs
+//! only a global allocator of the firmware's (it is `no_std`; `libsrm`,
+//! the C interface, built without its `std` feature, brings one over C's
+//! heap).
+//!
 //! ```
 //! # use srm_runtime::*;
 //! # fn compiled() -> Vec<u8> {
