@@ -19,7 +19,7 @@
 //! which compiles the program in (`srmc build rules.srm -o rules.h`) and
 //! loads it from memory, `srm_robot_load` (there is no `srm_robot_open`).
 //! It then takes its memory from the C heap and ends a panic in `abort`
-//! ([`bare`]).
+//! (`src/bare.rs`).
 //!
 //! - [`robot`]: one robot's engine, percept and tie-break stream, in Rust;
 //! - [`ffi`]: the C functions, which check every pointer and id.

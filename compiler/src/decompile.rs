@@ -5,7 +5,7 @@
 //! The runtime reads each rule's tests back from the decision table
 //! ([`Program::rule_specs`]); here they are narrowed from the readings the
 //! table admits to the declared range (the inverse of
-//! [`FeatureType::widen_to_readings`]), tests that then admit the whole
+//! [`FeatureType::widen_to_readings`](crate::vocab::FeatureType::widen_to_readings)), tests that then admit the whole
 //! range dropped, as the checker's normal form has them. A program that
 //! `srmc build` made reads back to rules that compile to the same bytes.
 //! [`confirm`] holds the printed rules, checked again, to the program's, so

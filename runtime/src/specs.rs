@@ -7,7 +7,7 @@
 //! built from rule specs always reads back; one whose bits no single range
 //! or value set can say (a range with a hole, made by another tool) does
 //! not, and the error names the rule and the feature. NaN's cell is not
-//! read: no test admits NaN, but one left out does (see [`crate::column`]),
+//! read: no test admits NaN, but one left out does (see the `column` module),
 //! and a spec cannot say otherwise.
 
 use crate::build::{GroupSpec, RuleSpec, Set, TestSpec};

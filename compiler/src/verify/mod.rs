@@ -6,13 +6,13 @@
 //! when the search outgrows its budget, no answer.
 //!
 //! The state space is finite once cut into classes every test treats alike
-//! ([`space`]): a few values per own sensor, and a few kinds of track, each
+//! (`space`): a few values per own sensor, and a few kinds of track, each
 //! kind the set of groups its tracks satisfy. The prover walks every own
 //! reading (product of the sensors' classes) where the expectation's own
 //! tests hold; there, for each active-by-own-tests rule whose action breaks
 //! the expectation, strongest first, it asks for tracks that make that rule
 //! active, the expectation's groups hold, and every strictly stronger rule
-//! inactive ([`search`]); then, if standing still breaks it, for tracks that
+//! inactive (`search`); then, if standing still breaks it, for tracks that
 //! leave every rule inactive.
 //!
 //! A sensor called [`TRACK_COUNT`] (an int) counts the tracks, as the
