@@ -6,8 +6,11 @@
 //! once, is that line as a recording holds it with the rules' decision, so
 //! that the answers are a recording of the session for `srmc replay`. A
 //! line that is no state gets `{"line": N, "errors": [...]}` instead, its
-//! diagnostics on standard error, and the session goes on.
+//! diagnostics on standard error, and the session goes on. Each robot's
+//! ties are drawn from a stream of its own, so that its decisions do not
+//! depend on how the robots' lines interleave.
 
+use std::collections::BTreeMap;
 use std::io::{BufRead, ErrorKind, Read, Write};
 use std::process::ExitCode;
 
@@ -28,8 +31,8 @@ use crate::recording;
 pub struct Args {
     #[command(flatten)]
     rules: program_file::PerceptRules,
-    /// The seed of the draws among rules of equal highest strength: one
-    /// stream, in line order.
+    /// The seed of the draws among rules of equal highest strength: a
+    /// stream per robot (the line's `robot`, else 0), in its lines' order.
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Colour in diagnostics.
@@ -39,6 +42,10 @@ pub struct Args {
 
 /// The longest line read: a state of 32 tracks takes some 3 KB.
 const MAX_LINE: usize = 1 << 20;
+
+/// The most robots one session decides for, each with its own tie-break
+/// stream.
+const MAX_ROBOTS: usize = 4096;
 
 /// The refused lines whose errors are rendered on standard error too: so
 /// many, and no more, so that a client that pipes standard error without
@@ -94,12 +101,14 @@ pub fn run(args: Args) -> ExitCode {
     }
 }
 
-/// One engine answering states in turn.
+/// One engine answering states in turn, for one robot or several.
 struct Session<'p> {
     program: &'p Program,
     vocab: &'p Vocabulary,
     scratch: Scratch,
-    ties: ChaCha8Rng,
+    seed: u64,
+    /// Per robot, the stream its ties are drawn from.
+    ties: BTreeMap<u64, ChaCha8Rng>,
 }
 
 impl<'p> Session<'p> {
@@ -108,8 +117,24 @@ impl<'p> Session<'p> {
             program,
             vocab,
             scratch: Scratch::new(program),
-            ties: ChaCha8Rng::seed_from_u64(seed),
+            seed,
+            ties: BTreeMap::new(),
         }
+    }
+
+    /// The tie-break stream of `robot`: ChaCha8 of the seed, stream number
+    /// `robot` (robot 0's is the C interface's for the same seed), so that
+    /// each robot's decisions are the same however the robots' lines
+    /// interleave; `None` beyond [`MAX_ROBOTS`] robots.
+    fn ties(&mut self, robot: u64) -> Option<&mut ChaCha8Rng> {
+        if !self.ties.contains_key(&robot) && self.ties.len() >= MAX_ROBOTS {
+            return None;
+        }
+        Some(self.ties.entry(robot).or_insert_with(|| {
+            let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+            rng.set_stream(robot);
+            rng
+        }))
     }
 
     /// Answers each line of `input` on `output` until the input ends,
@@ -136,11 +161,16 @@ impl<'p> Session<'p> {
                 (true, Err(e)) => Err(vec![not_utf8(number, e.valid_up_to()..text.len())]),
                 (true, Ok(text)) => recording::read_received(text.trim_end(), number, self.vocab),
             };
+            let read = read.and_then(|line| match line.robot.unwrap_or(0) {
+                robot if self.ties(robot).is_none() => Err(vec![too_many_robots(number)]),
+                _ => Ok(line),
+            });
             match read {
                 Ok(line) => {
-                    let (p, percept) = (self.program, &line.percept);
-                    let d = decide(p, percept, &mut self.ties, &mut self.scratch);
                     let (robot, step) = (line.robot.unwrap_or(0), line.step.unwrap_or(decided));
+                    let (p, percept) = (self.program, &line.percept);
+                    let ties = self.ties.get_mut(&robot).expect("made above");
+                    let d = decide(p, percept, ties, &mut self.scratch);
                     write_line(&mut answer, p, robot, step, percept, d.as_ref())
                         .expect("a String takes any text");
                     decided += 1;
@@ -181,6 +211,15 @@ fn next_line(input: &mut impl BufRead, bytes: &mut Vec<u8>) -> std::io::Result<O
     bytes.truncate(MAX_LINE);
     input.skip_until(b'\n')?;
     Ok(Some(false))
+}
+
+fn too_many_robots(number: usize) -> Diagnostic {
+    Diagnostic::new(
+        srm_compiler::codes::Code::RecordingLine,
+        format!("line {number} names a robot beyond the first {MAX_ROBOTS} of the session"),
+    )
+    .primary(0..0, "one robot too many")
+    .help("start another `srmc decide` for more robots")
 }
 
 fn too_long(number: usize) -> Diagnostic {
@@ -306,6 +345,100 @@ mod tests {
                 prop_assert!(v.get("decision").is_some() != v.get("errors").is_some());
             }
         }
+    }
+
+    /// Two robots' decisions are the same whether their lines come in turn
+    /// or one robot's after the other's: each has its own tie-break stream,
+    /// robot 0's that of the C interface (and of the runtime given
+    /// `ChaCha8Rng::seed_from_u64(seed)`).
+    #[test]
+    fn each_robot_draws_its_ties_from_its_own_stream() {
+        let text = "RULE A (strength = 0.5) IF Stall = false THEN Action = MoveStraight (Speed = 0.3)\n\
+                    RULE B (strength = 0.5) IF Stall = false THEN Action = TurnLeft (Speed = 0, Turn_rate = 10)\n";
+        let (_, checked) = srm_compiler::check::check_source(text, &|_| Err("no".into()));
+        let program = srm_compiler::lower::lower(&checked.rules, &checked.vocab);
+        let vocab = srm_compiler::check::standard_vocabulary();
+        let line = |robot: u64| {
+            format!(
+                r#"{{"robot":{robot},"state":{{"Stall":false,"Target_in_gripper":false,"No_of_tracks":0,"tracks":[]}}}}"#
+            )
+        };
+        let rules_of = |robots: &[u64]| -> Vec<(u64, String)> {
+            let input: String = robots.iter().map(|&r| line(r) + "\n").collect();
+            let mut output = Vec::new();
+            Session::new(&program, &vocab, 9)
+                .serve(
+                    input.as_bytes(),
+                    &mut output,
+                    &mut |_, _: &str, _: &[Diagnostic]| {},
+                )
+                .unwrap();
+            let mut rules: Vec<(u64, String)> = (String::from_utf8(output).unwrap().lines())
+                .map(|l| {
+                    let v: serde_json::Value = serde_json::from_str(l).unwrap();
+                    let rule = v["decision"]["rule"].as_str().unwrap().to_string();
+                    (v["robot"].as_u64().unwrap(), rule)
+                })
+                .collect();
+            rules.sort_by_key(|(robot, _)| *robot);
+            rules
+        };
+        let in_turn = rules_of(&[0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1]);
+        let one_after = rules_of(&[1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0]);
+        assert_eq!(in_turn, one_after);
+        let robot0: Vec<&str> = (in_turn.iter())
+            .filter(|(r, _)| *r == 0)
+            .map(|(_, n)| n.as_str())
+            .collect();
+        assert!(
+            robot0.contains(&"A") && robot0.contains(&"B"),
+            "ties are drawn: {robot0:?}"
+        );
+        // Robot 0 draws as the engine does from the seed's stream.
+        let mut ties = ChaCha8Rng::seed_from_u64(9);
+        let mut scratch = Scratch::new(&program);
+        let percept = srm_runtime::Percept::new(3, 4, 0);
+        let engine: Vec<&str> = (0..6)
+            .map(|_| decide(&program, &percept, &mut ties, &mut scratch).unwrap())
+            .map(|d| program.rule_name(d.rule))
+            .collect();
+        assert_eq!(robot0, engine);
+    }
+
+    #[test]
+    fn a_session_decides_for_so_many_robots_and_refuses_more() {
+        let (program, vocab) = (apriori(), srm_compiler::check::standard_vocabulary());
+        let input: String = (0..=MAX_ROBOTS as u64 + 1)
+            .map(|robot| {
+                format!(
+                    "{{\"robot\":{},{}\n",
+                    robot % (MAX_ROBOTS as u64 + 1),
+                    &SEES[1..]
+                )
+            })
+            .collect();
+        let mut output = Vec::new();
+        let mut refused_lines = Vec::new();
+        let refused = Session::new(&program, &vocab, 0)
+            .serve(
+                input.as_bytes(),
+                &mut output,
+                &mut |n, _: &str, e: &[Diagnostic]| {
+                    refused_lines.push((n, e[0].message.clone()));
+                },
+            )
+            .unwrap();
+        // Robot 4096 is one too many; robot 0 again is one of the first.
+        assert_eq!(refused, 1);
+        assert_eq!(refused_lines[0].0, MAX_ROBOTS + 1);
+        assert!(
+            refused_lines[0].1.contains("beyond the first 4096"),
+            "{refused_lines:?}"
+        );
+        assert_eq!(
+            String::from_utf8(output).unwrap().lines().count(),
+            MAX_ROBOTS + 2
+        );
     }
 
     const SEES: &str = r#"{"state":{"Stall":false,"Target_in_gripper":false,"No_of_tracks":1,"tracks":[{"Range":2,"Bearing":-20,"Orientation":0,"Identity":"Target"}]}}"#;
