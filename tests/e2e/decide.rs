@@ -121,9 +121,11 @@ fn a_recording_piped_through_comes_out_as_one_the_rules_replay() {
     assert_eq!(report["decisions"], input.lines().count());
 }
 
+/// Refused before any state is read (so none is sent: the pipe would be
+/// closed under the writer).
 #[test]
 fn rules_from_standard_input_are_refused() {
-    let o = srmc(&["decide", "-"], Some(IN_GRIPPER));
+    let o = srmc(&["decide", "-"], None);
     assert_eq!(code(&o), 2);
     assert!(
         stderr(&o).contains("the states come on standard input"),
