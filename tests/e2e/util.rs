@@ -24,7 +24,12 @@ pub fn srmc(args: &[&str], stdin: Option<&str>) -> Output {
         .expect("srmc starts");
     let mut pipe = child.stdin.take().unwrap();
     if let Some(text) = stdin {
-        pipe.write_all(text.as_bytes()).unwrap();
+        // A command may stop before it reads all of its input (a usage
+        // error, say): the pipe is then closed under the writer.
+        match pipe.write_all(text.as_bytes()) {
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+            written => written.unwrap(),
+        }
     }
     drop(pipe);
     child.wait_with_output().expect("srmc runs")
