@@ -2,7 +2,7 @@
 //! recorded percepts, a row per group of track counts. What is checked is
 //! the report's shape and counts, not the times (which vary by machine).
 
-use crate::util::{code, srmc, stderr, stdout, temp_dir};
+use crate::util::{code, record, srmc, stderr, stdout, temp_dir};
 
 /// The report's rows: tracks, percepts, and ns per decision (`None`: the
 /// group is empty).
@@ -51,20 +51,7 @@ fn drawn_percepts_are_timed_by_their_tracks() {
 #[test]
 fn recorded_percepts_are_timed_and_bad_input_refused() {
     let dir = temp_dir("bench_recorded");
-    let path = dir.join("run.jsonl");
-    let path = path.to_str().unwrap();
-    let o = srmc(
-        &[
-            "sim",
-            "stdlib/apriori.srm",
-            "--setup",
-            "6",
-            "--record",
-            path,
-        ],
-        None,
-    );
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let path = &record(&dir, "stdlib/apriori.srm", "run.jsonl", "0");
     let lines = std::fs::read_to_string(path).unwrap().lines().count();
     let o = srmc(
         &[

@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use serde_json::Value;
 
-use crate::util::{code, root, srmc, stderr, stdout, temp_dir};
+use crate::util::{code, record, root, srmc, stderr, stdout, temp_dir};
 
 const IN_GRIPPER: &str =
     r#"{"state":{"Stall":false,"Target_in_gripper":true,"No_of_tracks":0,"tracks":[]}}"#;
@@ -71,19 +71,7 @@ fn each_state_is_answered_before_the_next_is_sent() {
 #[test]
 fn a_recording_piped_through_comes_out_as_one_the_rules_replay() {
     let dir = temp_dir("decide_recording");
-    let recorded = dir.join("run.jsonl");
-    let o = srmc(
-        &[
-            "sim",
-            "stdlib/apriori.srm",
-            "--setup",
-            "6",
-            "--record",
-            recorded.to_str().unwrap(),
-        ],
-        None,
-    );
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let recorded = record(&dir, "stdlib/apriori.srm", "run.jsonl", "0");
     let input = std::fs::read_to_string(&recorded).unwrap();
     // From the file: the answers fill a pipe long before it is all written.
     let o = Command::new(env!("CARGO_BIN_EXE_srmc"))

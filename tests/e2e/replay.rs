@@ -3,28 +3,7 @@
 //! agreement (ties included), other rules differ exactly where they would
 //! decide otherwise, and a bad recording is refused, every error at once.
 
-use std::path::Path;
-
-use crate::util::{build, code, root, srmc, stderr, stdout, temp_dir};
-
-/// Records setup 6, scenario 0 (5 robots) with `rules` into `dir/name`;
-/// the recording's path.
-fn record(dir: &Path, rules: &str, name: &str, seed: &str) -> String {
-    let path = dir.join(name).to_str().unwrap().to_string();
-    let o = srmc(
-        &[
-            "sim", rules, "--setup", "6", "--seed", seed, "--record", &path,
-        ],
-        None,
-    );
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("recorded the decisions to"),
-        "{}",
-        stderr(&o)
-    );
-    path
-}
+use crate::util::{build, code, record, root, srmc, stderr, stdout, temp_dir};
 
 fn replay(args: &[&str]) -> String {
     let mut all = vec!["replay"];

@@ -75,3 +75,22 @@ pub fn build(dir: &Path, name: &str, src: &str) -> String {
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     out.to_str().unwrap().to_string()
 }
+
+/// Records setup 6, scenario 0 (5 robots) with `rules` into `dir/name`;
+/// the recording's path.
+pub fn record(dir: &Path, rules: &str, name: &str, seed: &str) -> String {
+    let path = dir.join(name).to_str().unwrap().to_string();
+    let o = srmc(
+        &[
+            "sim", rules, "--setup", "6", "--seed", seed, "--record", &path,
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("recorded the decisions to"),
+        "{}",
+        stderr(&o)
+    );
+    path
+}
