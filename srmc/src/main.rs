@@ -47,6 +47,12 @@ enum Command {
     /// Print the completion script of a shell (bash, zsh, fish, elvish, powershell) for srmc.
     Completions(cmd::completions::Args),
     /// Decide on each state read from standard input (a JSON line each), as a robot's engine does, answering each at once: the rule engine behind a pipe.
+    ///
+    /// A line is `{"state": {"Stall": false, ..., "tracks": [{"Range": 1.2, ...}]}}`, with
+    /// `"robot"` and `"step"` if you like; its answer, flushed at once, is `{"robot": 0, "step":
+    /// 0, "decision": {"rule", "action", "params", "track"} or null, "state": {...}}`. A line that
+    /// is no state is answered `{"line": N, "errors": [{"code", "message"}]}`. The rules come
+    /// from a file: standard input carries the states.
     Decide(cmd::decide::Args),
     /// Compare two rulebases: rules alike, changed, removed and added; with --setup, how often they decide alike on the simulated robots.
     Diff(cmd::diff::Args),
