@@ -120,6 +120,13 @@ fn rules_from_standard_input_are_refused() {
         "{}",
         stderr(&o)
     );
+    let help = srmc(&["decide", "--help"], None);
+    assert!(
+        stdout(&help).contains("not `-`, as standard input carries the states")
+            && !stdout(&help).contains("reads standard input"),
+        "{}",
+        stdout(&help)
+    );
 }
 
 /// A refused line: its errors answered on standard output as a JSON line,

@@ -28,6 +28,10 @@ use crate::recording;
 /// Decide on each state read from standard input, a JSON line each, as a
 /// robot's engine does; answer each with the decision, a recording line.
 #[derive(clap::Args)]
+#[command(mut_arg("rules", |a| a.help(
+    "The rules: a rule file or a compiled `.srmb` (of the standard vocabulary, \
+     or of `--vocab`'s); not `-`, as standard input carries the states"
+)))]
 pub struct Args {
     #[command(flatten)]
     rules: program_file::PerceptRules,
