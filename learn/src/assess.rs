@@ -180,6 +180,7 @@ mod tests {
                 active: Vec::new(),
                 fired: Vec::new(),
                 states: Vec::new(),
+                robots: Vec::new(),
             }
         }
     }

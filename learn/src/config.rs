@@ -134,6 +134,33 @@ pub struct RlConfig {
     pub default_strength: f64,
     /// Which rules equation (1) pays after an episode.
     pub payoff: Payoff,
+    /// What it pays them. Left out of the fingerprint when it is the
+    /// team's, so that runs checkpointed before there was a choice resume.
+    #[serde(default, skip_serializing_if = "Reward::is_team")]
+    pub reward: Reward,
+}
+
+/// What equation (1) pays a rule after an episode: the paper's team reward,
+/// or its robots' own (the "distributed individual payoff schemes" of the
+/// paper's future work).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Reward {
+    /// Equation (2), the same for every rule paid: the paper's.
+    #[default]
+    Team,
+    /// Each robot's difference reward (equation (2) less what it would be
+    /// without the robot's part) times the team's size, at most 1: a robot
+    /// doing its even share of the team's work earns the team's reward. A
+    /// rule is paid the mean over the robot-steps it is paid for
+    /// (`rl.payoff`) of their robots' payoffs.
+    Difference,
+}
+
+impl Reward {
+    fn is_team(&self) -> bool {
+        *self == Reward::Team
+    }
 }
 
 /// Which rules receive an episode's reward as the payoff of equation (1).
@@ -146,6 +173,17 @@ pub enum Payoff {
     /// Only the rules that fired in some step: a rule that was active but
     /// always overridden did not act, so it is neither credited nor blamed.
     Fired,
+}
+
+impl Payoff {
+    /// Of a rule's robot-steps `active` and `fired` (per rule), the ones
+    /// it is paid for.
+    pub fn steps<'a>(self, active: &'a [u64], fired: &'a [u64]) -> &'a [u64] {
+        match self {
+            Payoff::Active => active,
+            Payoff::Fired => fired,
+        }
+    }
 }
 
 /// A configuration error: the key, where it is, and what is wrong.
@@ -212,6 +250,7 @@ struct RawRl {
     learning_rate: Option<Spanned<f64>>,
     default_strength: Option<Spanned<f64>>,
     payoff: Option<Spanned<Payoff>>,
+    reward: Option<Spanned<Reward>>,
 }
 
 impl Default for Config {
@@ -240,6 +279,7 @@ impl Default for Config {
                 learning_rate: 0.2,
                 default_strength: 0.5,
                 payoff: Payoff::Active,
+                reward: Reward::Team,
             },
             operators: OperatorRates::default(),
             noise: false,
@@ -566,6 +606,7 @@ impl Config {
             unit_interval,
         );
         errors.take(&mut r.payoff, &rr.payoff, "rl.payoff", any);
+        errors.take(&mut r.reward, &rr.reward, "rl.reward", any);
 
         if let Some(ops) = &raw.operators {
             let mut all_ok = true;
@@ -952,6 +993,31 @@ mod tests {
         let mut c = a.clone();
         c.rl.payoff = Payoff::Fired;
         assert_ne!(a.fingerprint(), c.fingerprint());
+        let mut d = a.clone();
+        d.rl.reward = Reward::Difference;
+        assert_ne!(a.fingerprint(), d.fingerprint());
+    }
+
+    /// The default configuration's fingerprint as it was before `rl.reward`
+    /// was a choice: runs checkpointed then still resume.
+    #[test]
+    fn the_team_reward_leaves_the_fingerprint_as_it_was() {
+        assert_eq!(Config::default().fingerprint(), 0xf0e5_fc13_8a3b_d7b4);
+    }
+
+    #[test]
+    fn the_reward_is_the_team_s_unless_told_the_robots_differences() {
+        assert_eq!(Config::parse("", SETUPS).unwrap().rl.reward, Reward::Team);
+        let d = Config::parse("[rl]\nreward = \"difference\"\n", SETUPS).unwrap();
+        assert_eq!(d.rl.reward, Reward::Difference);
+        let src = "[rl]\nreward = \"local\"\n";
+        let e = &Config::parse(src, SETUPS).unwrap_err()[0];
+        assert_eq!(&src[e.span.clone().unwrap()], "\"local\"");
+        assert!(
+            e.message.contains("expected `team` or `difference`"),
+            "{}",
+            e.message
+        );
     }
 
     #[test]

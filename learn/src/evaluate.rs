@@ -71,6 +71,21 @@ pub struct Evaluation {
     /// A bounded sample of recorded states, including states that no rule
     /// matched when there were any.
     pub states: Vec<State>,
+    /// Each robot's part, for payoffs of its own (`rl.reward =
+    /// "difference"`); an evaluator that has no robots leaves it empty.
+    pub robots: Vec<RobotShare>,
+}
+
+/// One robot's part in an episode.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RobotShare {
+    /// Its difference reward: equation (2) less what it would be without
+    /// the robot's part (`srm_sim::evaluator::Evaluator::difference_rewards`).
+    pub difference: f64,
+    /// Per rule: this robot's steps in which it was active.
+    pub active: Vec<u64>,
+    /// Per rule: this robot's steps in which it fired.
+    pub fired: Vec<u64>,
 }
 
 /// Runs episodes. Implementations must be deterministic in

@@ -39,13 +39,13 @@ use srm_compiler::verify::{self, Verdict};
 use srm_compiler::vocab::Vocabulary;
 
 use crate::checkpoint::Checkpoint;
-use crate::config::{Config, Payoff};
+use crate::config::Config;
 use crate::create::{self, Operator};
 use crate::delete::{DeletePolicy, delete_rules};
 use crate::evaluate::{Episode, Evaluate, Evaluation};
 use crate::expectations::Expectations;
 use crate::report::GenerationRecord;
-use crate::rl::distribute_reward;
+use crate::rl::{distribute_reward, payoffs};
 use crate::rulebase::{LearnedRule, Lineage, RuleStats, Rulebase};
 use crate::select::{crossover, roulette, select};
 
@@ -356,11 +356,8 @@ impl Learner<'_> {
         // Lines 7–10.
         for k in 1..=c.rl.max_episodes {
             let e = run(&rb, explore(k));
-            let paid = match c.rl.payoff {
-                Payoff::Active => &e.active,
-                Payoff::Fired => &e.fired,
-            };
-            distribute_reward(&mut rb, paid, e.reward, c.rl.learning_rate);
+            let paid = payoffs(&e, c.rl.payoff, c.rl.reward);
+            distribute_reward(&mut rb, &paid, c.rl.learning_rate);
         }
         counts.created += self.require(&mut rb, g, i);
 

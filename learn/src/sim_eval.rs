@@ -9,7 +9,7 @@ use srm_sim::rules::RuleController;
 use srm_sim::{NoiseConfig, Scenario, Setup, SimConfig, World};
 
 use crate::config::Config;
-use crate::evaluate::{Episode, Evaluate, Evaluation, State};
+use crate::evaluate::{Episode, Evaluate, Evaluation, RobotShare, State};
 
 /// States sampled per episode, of each kind (some rule matched / none did).
 const SAMPLED_STATES: usize = 256;
@@ -148,11 +148,19 @@ impl Evaluate for SimEvaluator {
         let outcome = world.run_episode(&mut controller);
         let pool = controller.take_pool().expect("the pool was attached");
         let states = pool.matched().chain(pool.unmatched()).map(owned).collect();
+        let robots = (world.difference_rewards().into_iter().enumerate())
+            .map(|(i, difference)| RobotShare {
+                difference,
+                active: pool.robot_active(i).to_vec(),
+                fired: pool.robot_fired(i).to_vec(),
+            })
+            .collect();
         Evaluation {
             reward: outcome.reward,
             active: pool.active_steps.clone(),
             fired: pool.fired.clone(),
             states,
+            robots,
         }
     }
 }

@@ -169,7 +169,7 @@ fn equation_one_moves_only_active_rules_towards_the_reward() {
         "RULE A (strength = 0.5) IF Stall = true THEN Action = ConsumeTarget
          RULE B (strength = 0.5) IF Stall = false THEN Action = ConsumeTarget",
     );
-    distribute_reward(&mut rb, &[3, 0], 0.9, 0.25);
+    distribute_reward(&mut rb, &[Some(0.9), None], 0.25);
     assert!((rb.rules[0].strength - 0.6).abs() < 1e-12);
     assert_eq!(rb.rules[1].strength, 0.5);
 }

@@ -34,6 +34,7 @@ impl Evaluate for ByStrength {
             active: vec![3; n],
             fired: vec![1; n],
             states: Vec::new(),
+            robots: Vec::new(),
         }
     }
 }

@@ -600,8 +600,8 @@ mod tests {
     fn robots_take_the_colour_of_the_rule_they_fire_and_targets_change_when_found() {
         let mut world = world(30);
         // Pretend target 0 was detected in step 9 and cleared in step 19.
-        world.evaluator_mut().detect(0, 9);
-        world.evaluator_mut().clear(0, 19);
+        world.evaluator_mut().detect(0, 1, 9);
+        world.evaluator_mut().clear(0, 1, 19);
         let names = vec!["Often".to_string(), "Rare".to_string(), "Never".to_string()];
         let n = world.robots().len();
         let fired: Vec<Vec<Option<usize>>> = (0..n)

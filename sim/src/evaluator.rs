@@ -1,5 +1,6 @@
 //! The Evaluator (section 4.4): which targets are detected and cleared, and
-//! the team reward of equation (2).
+//! by whom; the team reward of equation (2), and each robot's difference
+//! reward (what the team would lose without its part).
 
 /// The operational baseline: 70% of the targets cleared at `t_max` scores
 /// `0.7 / 2 = 0.35` by equation (2).
@@ -63,6 +64,11 @@ pub struct Evaluator {
     pub detected_at: Vec<Option<usize>>,
     /// Per target, the step in which it was cleared, if it was.
     pub cleared_at: Vec<Option<usize>>,
+    /// Per target, the first two robots that detected it (the second
+    /// another than the first), which is all a difference reward needs.
+    detectors: Vec<[Option<u32>; 2]>,
+    /// Per target, the robot that cleared it.
+    cleared_by: Vec<Option<u32>>,
     n_detected: usize,
     n_cleared: usize,
 }
@@ -74,6 +80,8 @@ impl Evaluator {
             cleared: vec![false; targets],
             detected_at: vec![None; targets],
             cleared_at: vec![None; targets],
+            detectors: vec![[None; 2]; targets],
+            cleared_by: vec![None; targets],
             n_detected: 0,
             n_cleared: 0,
         }
@@ -85,30 +93,77 @@ impl Evaluator {
         self.cleared.fill(false);
         self.detected_at.fill(None);
         self.cleared_at.fill(None);
+        self.detectors.fill([None; 2]);
+        self.cleared_by.fill(None);
         self.n_detected = 0;
         self.n_cleared = 0;
     }
 
-    /// A fiducial sensed target `k` in step `t`.
-    pub fn detect(&mut self, k: usize, t: usize) {
+    /// Robot `robot`'s fiducial sensed target `k` in step `t`.
+    pub fn detect(&mut self, k: usize, robot: usize, t: usize) {
         if !self.detected[k] {
             self.detected[k] = true;
             self.detected_at[k] = Some(t);
             self.n_detected += 1;
         }
+        let who = Some(robot as u32);
+        match &mut self.detectors[k] {
+            [first @ None, _] => *first = who,
+            [Some(first), second @ None] if *first != robot as u32 => *second = who,
+            _ => {}
+        }
     }
 
-    /// Target `k` was consumed (and so detected) in step `t`; `false` if it
-    /// already was.
-    pub fn clear(&mut self, k: usize, t: usize) -> bool {
+    /// Robot `robot` consumed target `k` (and so detected it) in step `t`;
+    /// `false` if it was already cleared.
+    pub fn clear(&mut self, k: usize, robot: usize, t: usize) -> bool {
         if self.cleared[k] {
             return false;
         }
-        self.detect(k, t);
+        self.detect(k, robot, t);
         self.cleared[k] = true;
         self.cleared_at[k] = Some(t);
+        self.cleared_by[k] = Some(robot as u32);
         self.n_cleared += 1;
         true
+    }
+
+    /// Each of `robots` robots' difference reward `r - r_without`, after
+    /// `t` steps of at most `t_max`: `r` is equation (2) for the episode,
+    /// `r_without` equation (2) for it without the robot's part, that is
+    /// with the targets it cleared not cleared, those only it detected not
+    /// detected and, if it cleared any, the team not done before `t_max`
+    /// (its time without them is unknown; `t_max` is the time of a team
+    /// that does not finish). So a robot is credited with what the others
+    /// did not do too; a target several robots saw credits none of them
+    /// for its detection. Each is in `[0, r]`.
+    pub fn difference_rewards(&self, robots: usize, t: usize, t_max: usize) -> Vec<f64> {
+        let (mut cleared, mut sole) = (vec![0usize; robots], vec![0usize; robots]);
+        let robot = |who: Option<u32>| who.map(|i| i as usize).filter(|&i| i < robots);
+        for (by, d) in self.cleared_by.iter().zip(&self.detectors) {
+            if let Some(i) = robot(*by) {
+                cleared[i] += 1;
+            }
+            if let (Some(i), None) = (robot(d[0]), d[1]) {
+                sole[i] += 1;
+            }
+        }
+        let total = self.cleared.len();
+        let r = reward(
+            self.n_cleared,
+            self.n_detected - self.n_cleared,
+            total,
+            t,
+            t_max,
+        );
+        (0..robots)
+            .map(|i| {
+                let n_c = self.n_cleared - cleared[i];
+                let n_d = self.n_detected - sole[i];
+                let t = if cleared[i] > 0 { t_max.max(t) } else { t };
+                r - reward(n_c, n_d - n_c, total, t, t_max)
+            })
+            .collect()
     }
 
     pub fn n_detected(&self) -> usize {
@@ -127,6 +182,31 @@ impl Evaluator {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Any detections and clearings of robots 0 to 3 of a team of 5,
+        /// at any time: each difference reward is in [0, r], and robot 4,
+        /// which did nothing, is credited with nothing.
+        #[test]
+        fn difference_rewards_lie_between_nothing_and_the_team_s(
+            events in proptest::collection::vec((0usize..6, 0usize..4, any::<bool>()), 0..40),
+            t in 0usize..200,
+        ) {
+            let mut e = Evaluator::new(6);
+            for (k, robot, clears) in events {
+                if clears {
+                    e.clear(k, robot, t);
+                } else {
+                    e.detect(k, robot, t);
+                }
+            }
+            let r = reward(e.n_cleared(), e.n_detected() - e.n_cleared(), 6, t, 100);
+            let d = e.difference_rewards(5, t, 100);
+            prop_assert!(d.iter().all(|&d| (0.0..=r).contains(&d)), "{d:?} of {r}");
+            prop_assert_eq!(d[4], 0.0);
+        }
+    }
 
     #[test]
     fn equation_2_within_half_the_time_is_completeness_alone() {
@@ -159,10 +239,10 @@ mod tests {
     #[test]
     fn the_evaluator_counts_detections_and_clearances_once() {
         let mut e = Evaluator::new(3);
-        e.detect(0, 4);
-        e.detect(0, 9);
-        assert!(e.clear(1, 7));
-        assert!(!e.clear(1, 8));
+        e.detect(0, 0, 4);
+        e.detect(0, 1, 9);
+        assert!(e.clear(1, 0, 7));
+        assert!(!e.clear(1, 1, 8));
         assert_eq!((e.n_detected(), e.n_cleared()), (2, 1));
         // The first step of each counts.
         assert_eq!(e.detected_at, [Some(4), Some(7), None]);
@@ -175,5 +255,32 @@ mod tests {
             (0, 0, false)
         );
         assert_eq!(e.detected_at, [None; 3]);
+        assert_eq!(e.difference_rewards(2, 1000, 1000), [0.0, 0.0]);
+    }
+
+    #[test]
+    fn a_robot_is_credited_with_what_only_it_did() {
+        let mut e = Evaluator::new(4);
+        assert!(e.clear(0, 0, 10));
+        e.detect(1, 1, 20);
+        e.detect(2, 0, 30);
+        e.detect(2, 1, 31);
+        e.detect(2, 0, 32);
+        // r = (1 + 0.5 * 2) / 4 / 2 = 0.25. Without robot 0, target 0 is
+        // neither cleared nor detected: (0 + 0.5 * 2) / 4 / 2 = 0.125.
+        // Without robot 1, target 1 is not detected: (1 + 0.5) / 4 / 2.
+        // Target 2 both saw: neither is credited with it.
+        assert_eq!(e.difference_rewards(3, 100, 100), [0.125, 0.0625, 0.0]);
+    }
+
+    #[test]
+    fn clearing_a_target_of_a_team_that_finished_early_is_credited_with_its_time() {
+        let mut e = Evaluator::new(2);
+        e.detect(0, 1, 5);
+        assert!(e.clear(0, 0, 10));
+        assert!(e.clear(1, 0, 30));
+        // r = 1 at step 30 of 100. Without robot 0 nothing is cleared and
+        // the team runs to t_max: target 0 robot 1 saw, 0.5 / 2 / 2.
+        assert_eq!(e.difference_rewards(2, 30, 100), [0.875, 0.0]);
     }
 }

@@ -2,7 +2,8 @@
 //! (Evaluate, lines 20-27 of the paper's listing), for the learner.
 //!
 //! Every robot-step's ⟨state, active set⟩ is counted per rule (steps
-//! active, times fired), which is all the strength update needs. The states
+//! active, times fired), in all and per robot, which is all the strength
+//! update needs. The states
 //! themselves go into two bounded reservoirs (uniform samples, Algorithm R):
 //! one for steps where some rule matched and one, of equal size, for steps
 //! where none did. Unmatched states are rare, so they are kept at a far
@@ -104,6 +105,9 @@ pub struct ExperiencePool {
     pub active_steps: Vec<u64>,
     /// Robot-steps in which each rule fired.
     pub fired: Vec<u64>,
+    /// The same two counts per robot, robot after robot.
+    robot_active: Vec<u64>,
+    robot_fired: Vec<u64>,
     /// Robot-steps recorded.
     pub steps: u64,
     /// Robot-steps in which no rule matched.
@@ -114,12 +118,13 @@ pub struct ExperiencePool {
 }
 
 impl ExperiencePool {
-    /// A pool for a program of `n_rules` rules over percepts of `n_sensors`
-    /// sensors and tracks of `n_attrs` attributes (at most `max_tracks`
-    /// tracks are kept per state), sampling up to `capacity` states of
-    /// each kind (matched, unmatched).
+    /// A pool for a program of `n_rules` rules run by `robots` robots over
+    /// percepts of `n_sensors` sensors and tracks of `n_attrs` attributes
+    /// (at most `max_tracks` tracks are kept per state), sampling up to
+    /// `capacity` states of each kind (matched, unmatched).
     pub fn new(
         n_rules: usize,
+        robots: usize,
         n_sensors: usize,
         n_attrs: usize,
         max_tracks: usize,
@@ -134,6 +139,8 @@ impl ExperiencePool {
             words,
             active_steps: vec![0; n_rules],
             fired: vec![0; n_rules],
+            robot_active: vec![0; n_rules * robots],
+            robot_fired: vec![0; n_rules * robots],
             steps: 0,
             unmatched_steps: 0,
             matched: Reservoir::new(capacity, state_len, words),
@@ -147,6 +154,8 @@ impl ExperiencePool {
     pub fn clear(&mut self, seed: u64, episode: u64) {
         self.active_steps.fill(0);
         self.fired.fill(0);
+        self.robot_active.fill(0);
+        self.robot_fired.fill(0);
         self.steps = 0;
         self.unmatched_steps = 0;
         for r in [&mut self.matched, &mut self.unmatched] {
@@ -154,6 +163,22 @@ impl ExperiencePool {
             r.len = 0;
         }
         self.rng = stream(seed, episode, 0, Purpose::Experience);
+    }
+
+    /// Robot-steps of robot `robot` in which each rule was active (empty
+    /// for a robot beyond those the pool was made for).
+    pub fn robot_active(&self, robot: usize) -> &[u64] {
+        self.of_robot(&self.robot_active, robot)
+    }
+
+    /// Robot-steps of robot `robot` in which each rule fired.
+    pub fn robot_fired(&self, robot: usize) -> &[u64] {
+        self.of_robot(&self.robot_fired, robot)
+    }
+
+    fn of_robot<'a>(&self, counts: &'a [u64], robot: usize) -> &'a [u64] {
+        let n = self.active_steps.len();
+        counts.get(robot * n..(robot + 1) * n).unwrap_or(&[])
     }
 
     /// Records one robot-step: its percept, active set and fired rule.
@@ -166,6 +191,8 @@ impl ExperiencePool {
         fired: Option<usize>,
     ) {
         self.steps += 1;
+        let n = self.active_steps.len();
+        let mine = robot * n..(robot + 1) * n;
         let mut any = false;
         for (w, &word) in active.iter().enumerate() {
             let mut bits = word;
@@ -175,11 +202,17 @@ impl ExperiencePool {
                 if let Some(c) = self.active_steps.get_mut(r) {
                     *c += 1;
                     any = true;
+                    if let Some(c) = self.robot_active.get_mut(mine.clone()) {
+                        c[r] += 1;
+                    }
                 }
             }
         }
-        if let Some(c) = fired.and_then(|r| self.fired.get_mut(r)) {
-            *c += 1;
+        if let Some(r) = fired.filter(|&r| r < n) {
+            self.fired[r] += 1;
+            if let Some(c) = self.robot_fired.get_mut(mine) {
+                c[r] += 1;
+            }
         }
         if !any {
             self.unmatched_steps += 1;
@@ -256,7 +289,7 @@ mod tests {
 
     #[test]
     fn counts_every_step_and_samples_both_kinds_within_capacity() {
-        let mut pool = ExperiencePool::new(70, 3, 4, 2, 8);
+        let mut pool = ExperiencePool::new(70, 2, 3, 4, 2, 8);
         let mut active = [0u64; 2];
         active[0] = 0b101;
         active[1] = 1 << 5; // rule 69
@@ -277,6 +310,12 @@ mod tests {
             (100, 0, 100, 100)
         );
         assert_eq!(pool.fired[2], 100);
+        // Per robot: robot 0 had t = 0, 3, ..., 99; robot 2 is beyond the
+        // pool's two, counted in all only.
+        assert_eq!(pool.robot_active(0)[..3], [34, 0, 34]);
+        assert_eq!((pool.robot_active(1)[69], pool.robot_fired(1)[2]), (33, 33));
+        assert_eq!(pool.robot_fired(0)[2], 34);
+        assert!(pool.robot_active(2).is_empty() && pool.robot_fired(2).is_empty());
         assert_eq!(pool.matched().count(), 8);
         let unmatched: Vec<_> = pool.unmatched().collect();
         assert_eq!(
@@ -305,12 +344,13 @@ mod tests {
             (pool.steps, pool.matched().count(), pool.active_steps[0]),
             (0, 0, 0)
         );
+        assert_eq!(pool.robot_active(0)[0] + pool.robot_fired(1)[2], 0);
     }
 
     #[test]
     fn sampling_is_seeded() {
         let run = |seed| {
-            let mut pool = ExperiencePool::new(1, 3, 4, 2, 4);
+            let mut pool = ExperiencePool::new(1, 1, 3, 4, 2, 4);
             pool.clear(seed, 0);
             for t in 0..200 {
                 pool.record(0, t, &percept(0.0, &[]), &[1], Some(0));

@@ -118,6 +118,7 @@ impl<'a> RuleController<'a> {
     pub fn new_pool(&self, capacity: usize) -> ExperiencePool {
         ExperiencePool::new(
             self.program.n_rules(),
+            self.scratch.len(),
             SENSORS.len(),
             TRACK_ATTRS.len(),
             32,

@@ -188,7 +188,7 @@ impl World {
                 |k| seen.push(k),
             );
             for &k in &self.seen {
-                self.evaluator.detect(k, self.t);
+                self.evaluator.detect(k, i, self.t);
             }
             self.grippers[i] = sensed.gripper;
             let command = controller.decide(i, self.t, &self.percept, &mut self.decide_rngs[i]);
@@ -212,7 +212,7 @@ impl World {
             if m.consume
                 && let Some(k) = self.grippers[i]
             {
-                self.evaluator.clear(k, self.t);
+                self.evaluator.clear(k, i, self.t);
             }
             self.advance(i, m);
         }
@@ -273,6 +273,14 @@ impl World {
             self.t,
             self.scenario.max_steps,
         )
+    }
+
+    /// Each robot's difference reward so far (final once [`World::done`]):
+    /// equation (2) less what it would be without the robot's part
+    /// ([`Evaluator::difference_rewards`]).
+    pub fn difference_rewards(&self) -> Vec<f64> {
+        let (robots, t_max) = (self.robots.len(), self.scenario.max_steps);
+        self.evaluator.difference_rewards(robots, self.t, t_max)
     }
 
     /// Steps taken so far.

@@ -138,3 +138,34 @@ fn an_animated_episode_shows_each_target_cleared_when_it_was() {
         }
     }
 }
+
+/// Each robot's part of an episode: its counts add up to the pool's, and
+/// its difference reward lies in [0, r], positive for some robot when the
+/// team cleared anything (the a priori rules clear targets of setup 1).
+#[test]
+fn each_robot_s_part_adds_up_to_the_team_s() {
+    let program = compile("stdlib/apriori.srm", true);
+    let strengths = program.strengths().to_vec();
+    let s = &builtin_setup("1").unwrap().scenarios[0];
+    let c = RuleController::new(&program, &strengths, s.robots.len()).unwrap();
+    let pool = c.new_pool(16);
+    let mut c = c.with_pool(pool);
+    let mut world = World::new(s, &SimConfig::default());
+    let out = world.run_episode(&mut c);
+    let pool = c.take_pool().unwrap();
+    let robots = s.robots.len();
+    for r in 0..program.n_rules() {
+        let active: u64 = (0..robots).map(|i| pool.robot_active(i)[r]).sum();
+        let fired: u64 = (0..robots).map(|i| pool.robot_fired(i)[r]).sum();
+        assert_eq!((active, fired), (pool.active_steps[r], pool.fired[r]));
+    }
+    for i in 0..robots {
+        let steps: u64 = pool.robot_fired(i).iter().sum();
+        assert_eq!(steps, out.steps as u64, "robot {i} fired a rule every step");
+    }
+    assert!(out.cleared > 0, "{out:?}");
+    let d = world.difference_rewards();
+    assert_eq!(d.len(), robots);
+    assert!(d.iter().all(|&d| (0.0..=out.reward).contains(&d)), "{d:?}");
+    assert!(d.iter().any(|&d| d > 0.0), "{d:?}");
+}
