@@ -149,11 +149,11 @@ pub enum Reward {
     /// Equation (2), the same for every rule paid: the paper's.
     #[default]
     Team,
-    /// Each robot's difference reward (equation (2) less what it would be
-    /// without the robot's part) times the team's size, at most 1: a robot
-    /// doing its even share of the team's work earns the team's reward. A
-    /// rule is paid the mean over the robot-steps it is paid for
-    /// (`rl.payoff`) of their robots' payoffs.
+    /// The team's reward shared among its robots in proportion to their
+    /// difference rewards (equation (2) less what it would be without the
+    /// robot's part), at most 1 each: robots of equal parts earn the team's
+    /// reward. A rule is paid the mean over the robot-steps it is paid for
+    /// (`rl.payoff`) of their robots' payoffs ([`crate::rl::payoffs`]).
     Difference,
 }
 

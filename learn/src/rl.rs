@@ -18,20 +18,28 @@ pub fn quantize(s: f64) -> f64 {
 /// does not pay: one never active (`Payoff::Active`) or never fired
 /// (`Payoff::Fired`).
 ///
-/// With the team reward every rule paid gets equation (2), as in the paper.
-/// With difference rewards robot `i` of `n` earns `min(1, n · D_i)`, `D_i`
-/// its [`crate::evaluate::RobotShare::difference`], and a rule gets the
-/// mean of its robots' payoffs weighted by the steps it was paid for in
-/// each; an evaluation without robots pays no rule.
+/// With the team reward every rule paid gets equation (2), `r`, as in the
+/// paper. With difference rewards the team's `n r` is shared among its `n`
+/// robots in proportion to their difference rewards `D_i`
+/// ([`crate::evaluate::RobotShare::difference`]): robot `i` earns
+/// `min(1, n r D_i / ΣD)`, or `r` if no robot has a part of its own
+/// (`ΣD = 0`), and a rule gets the mean of its robots' payoffs weighted by
+/// the steps it was paid for in each. An evaluation without robots pays no
+/// rule.
 pub fn payoffs(e: &Evaluation, payoff: Payoff, reward: Reward) -> Vec<Option<f64>> {
     let paid = payoff.steps(&e.active, &e.fired);
     match reward {
         Reward::Team => paid.iter().map(|&n| (n > 0).then_some(e.reward)).collect(),
         Reward::Difference => {
-            let team = e.robots.len() as f64;
+            let pot = e.robots.len() as f64 * e.reward;
+            let parts: f64 = e.robots.iter().map(|r| r.difference).sum();
             let (mut sum, mut steps) = (vec![0.0; paid.len()], vec![0u64; paid.len()]);
             for robot in &e.robots {
-                let earned = (team * robot.difference).min(1.0);
+                let earned = if parts > 0.0 {
+                    (pot * robot.difference / parts).min(1.0)
+                } else {
+                    e.reward
+                };
                 let mine = payoff.steps(&robot.active, &robot.fired);
                 for ((s, n), &k) in sum.iter_mut().zip(&mut steps).zip(mine) {
                     *s += k as f64 * earned;
@@ -101,20 +109,35 @@ mod tests {
     #[test]
     fn difference_rewards_pay_a_rule_its_robots_share_by_its_steps() {
         let e = episode();
-        // Robot 0 earns 2 * 0.1 = 0.2, robot 1 nothing.
+        // Robot 0 has all the parts, so all of 2 * 0.3; robot 1 nothing.
         let paid = payoffs(&e, Payoff::Active, Reward::Difference);
-        assert_eq!(paid[0], Some(0.2));
+        assert_eq!(paid[0], Some(0.6));
         let second = paid[1].unwrap();
-        assert!((second - 0.2 * 2.0 / 6.0).abs() < 1e-15, "{second}");
+        assert!((second - 0.6 * 2.0 / 6.0).abs() < 1e-15, "{second}");
         let fired = payoffs(&e, Payoff::Fired, Reward::Difference);
         assert_eq!(fired[0], None);
-        assert!((fired[1].unwrap() - 0.2 / 5.0).abs() < 1e-15);
+        assert!((fired[1].unwrap() - 0.6 / 5.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn robots_of_equal_parts_earn_the_team_s_reward() {
+        let mut e = episode();
+        e.robots[1].difference = 0.1;
+        let paid = payoffs(&e, Payoff::Active, Reward::Difference);
+        assert_eq!(paid, [Some(0.3), Some(0.3)]);
+        e.robots.iter_mut().for_each(|r| r.difference = 0.0);
+        let paid = payoffs(&e, Payoff::Active, Reward::Difference);
+        assert_eq!(
+            paid,
+            [Some(0.3), Some(0.3)],
+            "no part of its own: all alike"
+        );
     }
 
     #[test]
     fn a_robot_s_payoff_is_at_most_one() {
         let mut e = episode();
-        e.robots[0].difference = 0.875;
+        e.reward = 0.9;
         assert_eq!(
             payoffs(&e, Payoff::Active, Reward::Difference)[0],
             Some(1.0)

@@ -217,6 +217,31 @@ fn results_do_not_depend_on_the_thread_count() {
     }
 }
 
+/// `rl.reward = "difference"` pays the rules otherwise than the team's
+/// reward, so the learned strengths differ; the run is as deterministic.
+#[test]
+fn difference_rewards_learn_their_own_strengths_on_any_thread_count() {
+    let dir = temp_dir("evolve-difference");
+    let team = dir.join("team");
+    assert!(
+        evolve(&write_config(&dir, TINY), &team, &[])
+            .status
+            .success()
+    );
+    let config = write_config(&dir, &format!("{TINY}reward = \"difference\"\n"));
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    assert!(evolve(&config, &one, &["--threads", "1"]).status.success());
+    assert!(evolve(&config, &two, &["--threads", "2"]).status.success());
+    let read = |d: &Path| std::fs::read_to_string(d.join("best.srm")).unwrap();
+    assert_eq!(read(&one), read(&two));
+    let strengths = |d: &Path| -> Vec<String> {
+        (read(d).lines())
+            .filter_map(|l| l.split_once("(strength = ").map(|(_, s)| s.to_string()))
+            .collect()
+    };
+    assert_ne!(strengths(&one), strengths(&team), "{}", read(&one));
+}
+
 #[test]
 fn a_killed_run_resumes_to_the_uninterrupted_result() {
     let dir = temp_dir("evolve-resume");
