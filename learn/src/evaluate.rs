@@ -80,7 +80,7 @@ pub struct Evaluation {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RobotShare {
     /// Its difference reward: equation (2) less what it would be without
-    /// the robot's part (`srm_sim::evaluator::Evaluator::difference_rewards`).
+    /// the robot's part (`srm_sim::evaluator::Evaluator::robot_parts`).
     pub difference: f64,
     /// Per rule: this robot's steps in which it was active.
     pub active: Vec<u64>,

@@ -148,9 +148,9 @@ impl Evaluate for SimEvaluator {
         let outcome = world.run_episode(&mut controller);
         let pool = controller.take_pool().expect("the pool was attached");
         let states = pool.matched().chain(pool.unmatched()).map(owned).collect();
-        let robots = (world.difference_rewards().into_iter().enumerate())
-            .map(|(i, difference)| RobotShare {
-                difference,
+        let robots = (world.robot_parts().iter().enumerate())
+            .map(|(i, part)| RobotShare {
+                difference: part.difference,
                 active: pool.robot_active(i).to_vec(),
                 fired: pool.robot_fired(i).to_vec(),
             })

@@ -55,6 +55,21 @@ impl Outcome {
     }
 }
 
+/// What one robot did in an episode ([`Evaluator::robot_parts`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RobotPart {
+    /// Targets it cleared.
+    pub cleared: usize,
+    /// Targets it detected before any other robot (in a step, robots count
+    /// in their order).
+    pub first_detected: usize,
+    /// Targets no other robot detected.
+    pub alone_detected: usize,
+    /// Its difference reward: equation (2) less what it would be without
+    /// the robot's part.
+    pub difference: f64,
+}
+
 /// Tracks every target's state during an episode.
 #[derive(Clone, Debug, Default)]
 pub struct Evaluator {
@@ -128,24 +143,26 @@ impl Evaluator {
         true
     }
 
-    /// Each of `robots` robots' difference reward `r - r_without`, after
-    /// `t` steps of at most `t_max`: `r` is equation (2) for the episode,
-    /// `r_without` equation (2) for it without the robot's part, that is
-    /// with the targets it cleared not cleared, those only it detected not
-    /// detected and, if it cleared any, the team not done before `t_max`
-    /// (its time without them is unknown; `t_max` is the time of a team
-    /// that does not finish). So a robot is credited with what the others
-    /// did not do too; a target several robots saw credits none of them
-    /// for its detection. Each is in `[0, r]`.
-    pub fn difference_rewards(&self, robots: usize, t: usize, t_max: usize) -> Vec<f64> {
-        let (mut cleared, mut sole) = (vec![0usize; robots], vec![0usize; robots]);
+    /// What each of `robots` robots did, after `t` steps of at most
+    /// `t_max`: the targets it cleared, first detected and alone detected,
+    /// and its difference reward `r - r_without`. `r` is equation (2) for
+    /// the episode, `r_without` equation (2) for it without the robot's
+    /// part, that is with the targets it cleared not cleared, those only it
+    /// detected not detected and, if it cleared any, the team not done
+    /// before `t_max` (its time without them is unknown; `t_max` is the
+    /// time of a team that does not finish). So a robot is credited with
+    /// what the others did not do too; a target several robots saw credits
+    /// none of them for its detection. Each difference is in `[0, r]`.
+    pub fn robot_parts(&self, robots: usize, t: usize, t_max: usize) -> Vec<RobotPart> {
+        let mut parts = vec![RobotPart::default(); robots];
         let robot = |who: Option<u32>| who.map(|i| i as usize).filter(|&i| i < robots);
         for (by, d) in self.cleared_by.iter().zip(&self.detectors) {
             if let Some(i) = robot(*by) {
-                cleared[i] += 1;
+                parts[i].cleared += 1;
             }
-            if let (Some(i), None) = (robot(d[0]), d[1]) {
-                sole[i] += 1;
+            if let Some(i) = robot(d[0]) {
+                parts[i].first_detected += 1;
+                parts[i].alone_detected += usize::from(d[1].is_none());
             }
         }
         let total = self.cleared.len();
@@ -156,14 +173,13 @@ impl Evaluator {
             t,
             t_max,
         );
-        (0..robots)
-            .map(|i| {
-                let n_c = self.n_cleared - cleared[i];
-                let n_d = self.n_detected - sole[i];
-                let t = if cleared[i] > 0 { t_max.max(t) } else { t };
-                r - reward(n_c, n_d - n_c, total, t, t_max)
-            })
-            .collect()
+        for part in &mut parts {
+            let n_c = self.n_cleared - part.cleared;
+            let n_d = self.n_detected - part.alone_detected;
+            let t = if part.cleared > 0 { t_max.max(t) } else { t };
+            part.difference = r - reward(n_c, n_d - n_c, total, t, t_max);
+        }
+        parts
     }
 
     pub fn n_detected(&self) -> usize {
@@ -202,9 +218,12 @@ mod tests {
                 }
             }
             let r = reward(e.n_cleared(), e.n_detected() - e.n_cleared(), 6, t, 100);
-            let d = e.difference_rewards(5, t, 100);
-            prop_assert!(d.iter().all(|&d| (0.0..=r).contains(&d)), "{d:?} of {r}");
-            prop_assert_eq!(d[4], 0.0);
+            let parts = e.robot_parts(5, t, 100);
+            prop_assert!(parts.iter().all(|p| (0.0..=r).contains(&p.difference)), "{parts:?} of {r}");
+            prop_assert_eq!(parts[4], RobotPart::default());
+            let cleared: usize = parts.iter().map(|p| p.cleared).sum();
+            let first: usize = parts.iter().map(|p| p.first_detected).sum();
+            prop_assert_eq!((cleared, first), (e.n_cleared(), e.n_detected()));
         }
     }
 
@@ -255,7 +274,7 @@ mod tests {
             (0, 0, false)
         );
         assert_eq!(e.detected_at, [None; 3]);
-        assert_eq!(e.difference_rewards(2, 1000, 1000), [0.0, 0.0]);
+        assert_eq!(e.robot_parts(2, 1000, 1000), [RobotPart::default(); 2]);
     }
 
     #[test]
@@ -270,7 +289,13 @@ mod tests {
         // neither cleared nor detected: (0 + 0.5 * 2) / 4 / 2 = 0.125.
         // Without robot 1, target 1 is not detected: (1 + 0.5) / 4 / 2.
         // Target 2 both saw: neither is credited with it.
-        assert_eq!(e.difference_rewards(3, 100, 100), [0.125, 0.0625, 0.0]);
+        let parts = e.robot_parts(3, 100, 100);
+        let differences: Vec<f64> = parts.iter().map(|p| p.difference).collect();
+        assert_eq!(differences, [0.125, 0.0625, 0.0]);
+        let counts = |p: &RobotPart| (p.cleared, p.first_detected, p.alone_detected);
+        assert_eq!(counts(&parts[0]), (1, 2, 1));
+        assert_eq!(counts(&parts[1]), (0, 1, 1));
+        assert_eq!(counts(&parts[2]), (0, 0, 0));
     }
 
     #[test]
@@ -281,6 +306,8 @@ mod tests {
         assert!(e.clear(1, 0, 30));
         // r = 1 at step 30 of 100. Without robot 0 nothing is cleared and
         // the team runs to t_max: target 0 robot 1 saw, 0.5 / 2 / 2.
-        assert_eq!(e.difference_rewards(2, 30, 100), [0.875, 0.0]);
+        let parts = e.robot_parts(2, 30, 100);
+        assert_eq!((parts[0].difference, parts[1].difference), (0.875, 0.0));
+        assert_eq!((parts[0].cleared, parts[1].first_detected), (2, 1));
     }
 }

@@ -58,7 +58,7 @@ pub mod world;
 pub use action::{ACTIONS, ActionKind, Command};
 pub use control::Controller;
 pub use error::SimError;
-pub use evaluator::{BASELINE, Outcome, reward};
+pub use evaluator::{BASELINE, Outcome, RobotPart, reward};
 pub use experience::ExperiencePool;
 pub use geometry::{Point, Pose, Vec2};
 pub use layout::{Layout, load_layout, parse_layout};

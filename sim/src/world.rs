@@ -13,7 +13,7 @@ use srm_runtime::Percept;
 
 use crate::action::ActionKind;
 use crate::control::Controller;
-use crate::evaluator::{Evaluator, Outcome};
+use crate::evaluator::{Evaluator, Outcome, RobotPart};
 use crate::geometry::{Point, Pose, wrap};
 use crate::noise::NoiseConfig;
 use crate::robot::{MAX_SPEED, MAX_TURN_RATE_DEG, Motion, RADIUS, Robot};
@@ -275,12 +275,12 @@ impl World {
         )
     }
 
-    /// Each robot's difference reward so far (final once [`World::done`]):
-    /// equation (2) less what it would be without the robot's part
-    /// ([`Evaluator::difference_rewards`]).
-    pub fn difference_rewards(&self) -> Vec<f64> {
+    /// What each robot did so far (final once [`World::done`]): targets
+    /// cleared and detected, and its difference reward
+    /// ([`Evaluator::robot_parts`]).
+    pub fn robot_parts(&self) -> Vec<RobotPart> {
         let (robots, t_max) = (self.robots.len(), self.scenario.max_steps);
-        self.evaluator.difference_rewards(robots, self.t, t_max)
+        self.evaluator.robot_parts(robots, self.t, t_max)
     }
 
     /// Steps taken so far.

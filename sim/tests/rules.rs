@@ -164,7 +164,7 @@ fn each_robot_s_part_adds_up_to_the_team_s() {
         assert_eq!(steps, out.steps as u64, "robot {i} fired a rule every step");
     }
     assert!(out.cleared > 0, "{out:?}");
-    let d = world.difference_rewards();
+    let d: Vec<f64> = world.robot_parts().iter().map(|p| p.difference).collect();
     assert_eq!(d.len(), robots);
     assert!(d.iter().all(|&d| (0.0..=out.reward).contains(&d)), "{d:?}");
     assert!(d.iter().any(|&d| d > 0.0), "{d:?}");

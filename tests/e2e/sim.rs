@@ -64,6 +64,40 @@ fn an_episode_reports_cleared_detected_time_and_the_reward_of_equation_2() {
     assert_eq!(json["noise"], serde_json::Value::Null);
 }
 
+/// `--by-robot`: a row per robot, in text and in JSON, that adds up to
+/// the team's counts, each difference reward between 0 and the team's.
+#[test]
+fn each_robot_s_part_adds_up_to_the_team_s() {
+    let args = ["sim", "stdlib/apriori.srm", "--scenario", "4", "--by-robot"];
+    let text = srmc(&args, None);
+    assert_eq!(code(&text), 0, "{}", stderr(&text));
+    let report = stdout(&text);
+    let header = "robot  cleared  detected first  detected alone  difference reward";
+    let rows: Vec<Vec<f64>> = (report.lines())
+        .skip_while(|l| *l != header)
+        .skip(1)
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 10, "{report}");
+    let o = srmc(&[&args[..], &["--format", "json"]].concat(), None);
+    let json: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let parts = json["by_robot"].as_array().unwrap();
+    let sum = |key: &str| parts.iter().map(|p| p[key].as_u64().unwrap()).sum::<u64>();
+    assert_eq!(sum("cleared"), json["cleared"].as_u64().unwrap());
+    assert_eq!(sum("first_detected"), json["detected"].as_u64().unwrap());
+    let reward = json["reward"].as_f64().unwrap();
+    for (row, part) in rows.iter().zip(parts) {
+        let d = part["difference"].as_f64().unwrap();
+        assert!((0.0..=reward).contains(&d), "{part}");
+        assert_eq!(row[1], part["cleared"].as_f64().unwrap());
+        assert_eq!(row[3], part["alone_detected"].as_f64().unwrap());
+        assert!((row[4] - d).abs() <= 5e-4, "{row:?} against {part}");
+    }
+    assert!(parts.iter().any(|p| p["difference"].as_f64().unwrap() > 0.0));
+    let plain = srmc(&["sim", "stdlib/apriori.srm", "--format", "json"], None);
+    assert!(!stdout(&plain).contains("by_robot"));
+}
+
 #[test]
 fn the_svg_draws_every_robot_and_target() {
     let dir = temp_dir("sim_svg");

@@ -93,9 +93,17 @@ pub struct Args {
     /// --state FILE` reads; may be given several times.
     #[arg(long, num_args = 2, value_names = ["ROBOT:STEP", "FILE"], action = clap::ArgAction::Append)]
     state_at: Vec<String>,
+    /// Also show what each robot did: the targets it cleared, detected
+    /// first and detected alone, and its difference reward, equation (2)
+    /// less what it would be without its part (as `rl.reward =
+    /// "difference"` pays it).
+    #[arg(long)]
+    by_robot: bool,
     /// The outcome as text, or as one JSON object (`scenario`, `seed`,
     /// `noise`, `robots`, `targets`, `cleared`, `detected`, `steps`,
-    /// `t_max`, `seconds`, `reward`, `baseline`), for scripts.
+    /// `t_max`, `seconds`, `reward`, `baseline`; with `--by-robot`,
+    /// `by_robot`: per robot `cleared`, `first_detected`, `alone_detected`,
+    /// `difference`), for scripts.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
     /// Colour in diagnostics.
@@ -242,6 +250,7 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
         }
     };
     let noise = (args.noise.name()).map_or(String::new(), |n| format!(", {n} on"));
+    let parts = args.by_robot.then(|| world.robot_parts());
     match args.format {
         Format::Text => {
             print_outcome(
@@ -250,10 +259,12 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
                 config.dt,
                 &format!("seed {}{noise}", args.seed),
             );
+            if let Some(parts) = &parts {
+                print_parts(parts);
+            }
         }
-        Format::Json => println!(
-            "{}",
-            serde_json::json!({
+        Format::Json => {
+            let mut json = serde_json::json!({
                 "scenario": scenario.name,
                 "seed": args.seed,
                 "noise": args.noise.name(),
@@ -266,8 +277,20 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
                 "seconds": out.steps as f64 * config.dt,
                 "reward": out.reward,
                 "baseline": srm_sim::BASELINE,
-            })
-        ),
+            });
+            if let Some(parts) = &parts {
+                let rows = parts.iter().map(|p| {
+                    serde_json::json!({
+                        "cleared": p.cleared,
+                        "first_detected": p.first_detected,
+                        "alone_detected": p.alone_detected,
+                        "difference": p.difference,
+                    })
+                });
+                json["by_robot"] = rows.collect();
+            }
+            println!("{json}");
+        }
     }
     if let Some(path) = &args.svg {
         write(path, &srm_sim::svg::render(&world), "drew")?;
@@ -389,6 +412,17 @@ fn print_outcome(scenario: &Scenario, out: &srm_sim::Outcome, dt: f64, run: &str
             "not above"
         }
     );
+}
+
+/// What each robot did, a row each, on standard output.
+fn print_parts(parts: &[srm_sim::RobotPart]) {
+    println!("\nrobot  cleared  detected first  detected alone  difference reward");
+    for (i, p) in parts.iter().enumerate() {
+        println!(
+            "{i:>5}  {:>7}  {:>14}  {:>14}  {:>17.3}",
+            p.cleared, p.first_detected, p.alone_detected, p.difference
+        );
+    }
 }
 
 /// Writes `text` to `path` atomically and says so ("drew `run.svg`"), or
