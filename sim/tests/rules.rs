@@ -4,7 +4,7 @@
 use srm_compiler::check::check_source;
 use srm_compiler::lower::lower;
 use srm_runtime::Program;
-use srm_sim::{RuleController, SimConfig, World, builtin_setup};
+use srm_sim::{RuleController, Scenario, SimConfig, World, builtin_setup};
 
 /// Compiles a rule file of the repository; `clean`: not even a warning.
 fn compile(path: &str, clean: bool) -> Program {
@@ -40,15 +40,20 @@ fn the_a_priori_rules_beat_a_random_rulebase_on_setup_1() {
     assert!(a > r + 0.2, "a priori {a:.3} vs random {r:.3}");
 }
 
+/// A controller of `program` recording into a pool of `capacity` states,
+/// and the world of `s`.
+fn pooled<'p>(program: &'p Program, s: &Scenario, capacity: usize) -> (RuleController<'p>, World) {
+    let strengths = program.strengths().to_vec();
+    let c = RuleController::new(program, &strengths, s.robots.len()).unwrap();
+    let pool = c.new_pool(capacity);
+    (c.with_pool(pool), World::new(s, &SimConfig::default()))
+}
+
 #[test]
 fn every_decision_is_recorded_in_the_experience_pool() {
     let program = compile("stdlib/apriori.srm", true);
-    let strengths = program.strengths().to_vec();
     let s = &builtin_setup("6").unwrap().scenarios[0];
-    let c = RuleController::new(&program, &strengths, s.robots.len()).unwrap();
-    let pool = c.new_pool(256);
-    let mut c = c.with_pool(pool);
-    let mut world = World::new(s, &SimConfig::default());
+    let (mut c, mut world) = pooled(&program, s, 256);
     world.reset(3, 0);
     for _ in 0..200 {
         world.step(&mut c);
@@ -145,12 +150,8 @@ fn an_animated_episode_shows_each_target_cleared_when_it_was() {
 #[test]
 fn each_robot_s_part_adds_up_to_the_team_s() {
     let program = compile("stdlib/apriori.srm", true);
-    let strengths = program.strengths().to_vec();
     let s = &builtin_setup("1").unwrap().scenarios[0];
-    let c = RuleController::new(&program, &strengths, s.robots.len()).unwrap();
-    let pool = c.new_pool(16);
-    let mut c = c.with_pool(pool);
-    let mut world = World::new(s, &SimConfig::default());
+    let (mut c, mut world) = pooled(&program, s, 16);
     let out = world.run_episode(&mut c);
     let pool = c.take_pool().unwrap();
     let robots = s.robots.len();

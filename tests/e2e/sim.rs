@@ -93,7 +93,11 @@ fn each_robot_s_part_adds_up_to_the_team_s() {
         assert_eq!(row[3], part["alone_detected"].as_f64().unwrap());
         assert!((row[4] - d).abs() <= 5e-4, "{row:?} against {part}");
     }
-    assert!(parts.iter().any(|p| p["difference"].as_f64().unwrap() > 0.0));
+    assert!(
+        parts
+            .iter()
+            .any(|p| p["difference"].as_f64().unwrap() > 0.0)
+    );
     let plain = srmc(&["sim", "stdlib/apriori.srm", "--format", "json"], None);
     assert!(!stdout(&plain).contains("by_robot"));
 }
