@@ -1,10 +1,12 @@
 //! Evaluate on the simulator: one episode of a scenario with every robot
 //! running its own copy of the rule engine, experience pooled over all
-//! robots and steps (LearnRules lines 20–27).
+//! robots and steps (LearnRules lines 20–27). With companions, some of the
+//! robots run other, fixed rules, and the experience is the rest's.
 
 use srm_compiler::vocab::Vocabulary;
 use srm_runtime::Program;
 use srm_sim::experience::Record;
+use srm_sim::mixed::{Mixed, spread};
 use srm_sim::rules::RuleController;
 use srm_sim::{NoiseConfig, Scenario, Setup, SimConfig, World};
 
@@ -29,6 +31,15 @@ pub struct SimEvaluator {
     scenarios: Vec<Scenario>,
     sim: SimConfig,
     seed: u64,
+    companions: Option<Companions>,
+}
+
+/// Fixed rules that some robots of every team run: a mixed team.
+pub struct Companions {
+    program: Program,
+    strengths: Vec<f64>,
+    /// How many robots of each scenario run them ([`spread`] says which).
+    robots: usize,
 }
 
 impl SimEvaluator {
@@ -104,7 +115,37 @@ impl SimEvaluator {
             scenarios,
             sim,
             seed,
+            companions: None,
         })
+    }
+
+    /// The evaluator with `robots` robots of every team running `program`
+    /// (at its own strengths) instead of the rules evaluated, spread over
+    /// the team ([`spread`]). Fails if the simulator cannot run `program`,
+    /// or if some scenario has no robot left for the rules evaluated.
+    pub fn with_companions(mut self, program: Program, robots: usize) -> Result<Self, String> {
+        srm_sim::rules::check_signature(program.signature())?;
+        if let Some(s) = (self.scenarios.iter()).find(|s| s.robots.len() <= robots) {
+            return Err(format!(
+                "{} has {} robots: {robots} running other rules leave none",
+                s.name,
+                s.robots.len()
+            ));
+        }
+        let strengths = program.strengths().to_vec();
+        self.companions = Some(Companions {
+            program,
+            strengths,
+            robots,
+        });
+        Ok(self)
+    }
+
+    /// Which robots of scenario `scenario` run the companions' rules (none
+    /// without companions).
+    pub fn companions_of(&self, scenario: usize) -> Vec<bool> {
+        let robots = self.scenarios[scenario].robots.len();
+        spread(robots, self.companions.as_ref().map_or(0, |c| c.robots))
     }
 
     /// The number of scenarios.
@@ -133,9 +174,19 @@ pub fn builtin(id: &str) -> Result<Setup, String> {
 }
 
 impl Evaluate for SimEvaluator {
-    /// The scenarios' digests, in order (`Scenario::digest`).
+    /// The scenarios' digests, in order (`Scenario::digest`), and the
+    /// companions' program and count if there are any.
     fn fingerprint(&self) -> u64 {
-        srm_sim::scenario::digest_of(&self.scenarios)
+        let scenarios = srm_sim::scenario::digest_of(&self.scenarios);
+        match &self.companions {
+            None => scenarios,
+            Some(c) => {
+                let mut key = c.program.to_bytes();
+                key.extend(scenarios.to_le_bytes());
+                key.extend((c.robots as u64).to_le_bytes());
+                srm_runtime::hash(&key)
+            }
+        }
     }
 
     fn evaluate(&self, program: &Program, strengths: &[f64], episode: Episode) -> Evaluation {
@@ -145,7 +196,16 @@ impl Evaluate for SimEvaluator {
         let mut pool = controller.new_pool(SAMPLED_STATES);
         pool.clear(self.seed, episode.key);
         let mut controller = controller.with_pool(pool);
-        let outcome = world.run_episode(&mut controller);
+        let outcome = match &self.companions {
+            None => world.run_episode(&mut controller),
+            Some(c) => {
+                let robots = world.robots().len();
+                let mut others = RuleController::new(&c.program, &c.strengths, robots)
+                    .expect("the companions were checked against the simulator");
+                let is_other = self.companions_of(episode.scenario);
+                world.run_episode(&mut Mixed::new(&mut controller, &mut others, &is_other))
+            }
+        };
         let pool = controller.take_pool().expect("the pool was attached");
         let states = pool.matched().chain(pool.unmatched()).map(owned).collect();
         let robots = (world.robot_parts().iter().enumerate())
@@ -195,5 +255,71 @@ mod tests {
             fingerprint("1", Some(&[0, 1])),
             "in order"
         );
+    }
+}
+
+#[cfg(test)]
+mod companion_tests {
+    use super::*;
+
+    fn program(path: &str) -> Program {
+        let text =
+            std::fs::read_to_string(format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let (_, checked) = srm_compiler::check::check_source(&text, &|p| Err(p.to_string()));
+        srm_compiler::lower::lower(&checked.rules, &checked.vocab)
+    }
+
+    fn setup_1() -> SimEvaluator {
+        let vocab = srm_compiler::check::standard_vocabulary();
+        SimEvaluator::for_setup("1", Some(&[0]), None, 1, &vocab).unwrap()
+    }
+
+    /// Companions running the rules evaluated change nothing the team
+    /// does; only their robots' experience is left out.
+    #[test]
+    fn companions_of_the_same_rules_are_the_same_team() {
+        let apriori = program("stdlib/apriori.srm");
+        let episode = Episode {
+            scenario: 0,
+            key: 3,
+        };
+        let alone = setup_1().evaluate(&apriori, apriori.strengths(), episode);
+        let mixed = setup_1().with_companions(apriori.clone(), 4).unwrap();
+        let is_other = mixed.companions_of(0);
+        assert_eq!(is_other.iter().filter(|&&o| o).count(), 4);
+        let e = mixed.evaluate(&apriori, apriori.strengths(), episode);
+        assert_eq!(e.reward, alone.reward);
+        for (share, &other) in e.robots.iter().zip(&is_other) {
+            assert_eq!(share.active.iter().sum::<u64>() == 0, other, "{share:?}");
+        }
+        assert!(e.active.iter().sum::<u64>() < alone.active.iter().sum::<u64>());
+        assert_ne!(mixed.fingerprint(), setup_1().fingerprint());
+    }
+
+    #[test]
+    fn companions_of_other_rules_change_the_outcome() {
+        let apriori = program("stdlib/apriori.srm");
+        let random = program("examples/random_rulebase.srm");
+        let rewards = |eval: &SimEvaluator| -> Vec<f64> {
+            (0..4)
+                .map(|key| {
+                    let episode = Episode { scenario: 0, key };
+                    eval.evaluate(&apriori, apriori.strengths(), episode).reward
+                })
+                .collect()
+        };
+        let mixed = setup_1().with_companions(random, 5).unwrap();
+        assert_ne!(rewards(&mixed), rewards(&setup_1()));
+    }
+
+    #[test]
+    fn companions_must_leave_the_team_a_robot() {
+        let apriori = program("stdlib/apriori.srm");
+        let e = setup_1()
+            .with_companions(apriori.clone(), 10)
+            .err()
+            .unwrap();
+        assert!(e.contains("has 10 robots"), "{e}");
+        assert!(setup_1().with_companions(apriori, 9).is_ok());
     }
 }

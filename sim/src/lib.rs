@@ -16,6 +16,7 @@
 //! | [`experience`] | the experience pool the learner reads |
 //! | [`rules`], [`control`] | controllers: a compiled rulebase, or scripted ones for tests |
 //! | [`shadow`] | one rulebase drives, another is asked what it would do, decisions tallied |
+//! | [`mixed`] | mixed teams: some robots run other rules than the rest |
 //! | [`noise`], [`streams`] | the seeded noise model; random streams keyed by (seed, episode, robot) |
 //! | [`spatial`] | buckets so that sensing and collisions cost what is near, not the team size |
 //! | [`svg`], [`animation`] | drawing an episode; playing it as an animated SVG |
@@ -44,6 +45,7 @@ pub mod experience;
 pub mod generate;
 pub mod geometry;
 pub mod layout;
+pub mod mixed;
 pub mod noise;
 pub mod robot;
 pub mod rules;

@@ -14,6 +14,7 @@ mod doc_comment;
 mod fsutil;
 mod learning;
 mod load;
+mod mix_args;
 mod noise_args;
 mod number_arg;
 mod program_file;

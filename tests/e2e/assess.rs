@@ -410,3 +410,68 @@ fn noise_scaled_by_0_is_no_noise_and_by_1_is_the_noise_model() {
         assert!(stderr(&o).contains("from 0 to 10"), "{}", stderr(&o));
     }
 }
+
+/// `--mix FILE:COUNT`: robots on the same rules change nothing; on other
+/// rules, the team's reward; the mix is named in the report and the JSON;
+/// a mix leaving no robot, or not FILE:COUNT, is refused before any work.
+#[test]
+fn a_mixed_team_is_assessed_beside_its_other_robots() {
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = srmc(
+            &[&["assess", "--seeds", "1", "--format", "json"], args].concat(),
+            None,
+        );
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        serde_json::from_str(&stdout(&o)).unwrap()
+    };
+    let mean = |v: &serde_json::Value| v["rulebases"][0]["mean"].as_f64().unwrap();
+    let alone = json(&["stdlib/apriori.srm"]);
+    assert!(alone["mix"].is_null());
+    let same = json(&["stdlib/apriori.srm", "--mix", "stdlib/apriori.srm:4"]);
+    assert_eq!(
+        same["rulebases"][0]["rewards"],
+        alone["rulebases"][0]["rewards"]
+    );
+    assert_eq!(same["mix"]["robots"], 4);
+    let other = json(&[
+        "stdlib/apriori.srm",
+        "--mix",
+        "examples/random_rulebase.srm:5",
+    ]);
+    assert_eq!(other["mix"]["file"], "examples/random_rulebase.srm");
+    assert!(
+        mean(&other) < mean(&alone),
+        "{} against {}",
+        mean(&other),
+        mean(&alone)
+    );
+
+    let text = srmc(
+        &[
+            "assess",
+            "stdlib/apriori.srm",
+            "--seeds",
+            "1",
+            "--mix",
+            "stdlib/apriori.srm:4",
+        ],
+        None,
+    );
+    assert!(
+        stdout(&text).contains("setup 1, 4 robots of each team running stdlib/apriori.srm: reward"),
+        "{}",
+        stdout(&text)
+    );
+    for (mix, says) in [
+        (
+            "stdlib/apriori.srm:10",
+            "has 10 robots: 10 running other rules leave none",
+        ),
+        ("stdlib/apriori.srm", "as FILE:COUNT"),
+        ("missing.srm:2", "cannot read `missing.srm`"),
+    ] {
+        let o = srmc(&["assess", "stdlib/apriori.srm", "--mix", mix], None);
+        assert_eq!(code(&o), 2, "{mix}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{mix}: {}", stderr(&o));
+    }
+}

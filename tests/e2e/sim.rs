@@ -102,6 +102,81 @@ fn each_robot_s_part_adds_up_to_the_team_s() {
     assert!(!stdout(&plain).contains("by_robot"));
 }
 
+/// `--mix FILE:COUNT`: the robots mixed in are named, marked by robot and
+/// in the JSON, and a state of theirs points at their rules; the outputs
+/// that name one rulebase's rules are refused with it.
+#[test]
+fn a_mixed_team_names_its_robots_on_other_rules() {
+    let dir = temp_dir("sim-mix");
+    let state = dir.join("s.toml");
+    let mix = ["--mix", "examples/random_rulebase.srm:3"];
+    let o = srmc(
+        &[
+            &[
+                "sim",
+                "stdlib/apriori.srm",
+                "--by-robot",
+                "--state-at",
+                "6:10",
+            ][..],
+            &[state.to_str().unwrap()],
+            &mix,
+        ]
+        .concat(),
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let report = stdout(&o);
+    assert!(
+        report.contains("mixed in: robots 3, 6, 9 run examples/random_rulebase.srm"),
+        "{report}"
+    );
+    let marked: Vec<&str> = (report.lines())
+        .filter(|l| l.ends_with("  yes"))
+        .map(|l| l.split_whitespace().next().unwrap())
+        .collect();
+    assert_eq!(marked, ["3", "6", "9"], "{report}");
+    let text = std::fs::read_to_string(&state).unwrap();
+    assert!(
+        text.contains("`srmc explain examples/random_rulebase.srm --state"),
+        "{text}"
+    );
+    let json = srmc(
+        &[&["sim", "stdlib/apriori.srm", "--format", "json"][..], &mix].concat(),
+        None,
+    );
+    let v: serde_json::Value = serde_json::from_str(&stdout(&json)).unwrap();
+    assert_eq!(v["mix"]["robots"], serde_json::json!([3, 6, 9]));
+    for flag in ["--decisions", "--animate", "--record"] {
+        let out = dir.join("out").to_str().unwrap().to_string();
+        let o = srmc(
+            &[&["sim", "stdlib/apriori.srm", flag, &out][..], &mix].concat(),
+            None,
+        );
+        assert_eq!(code(&o), 2, "{flag}");
+        assert!(
+            stderr(&o).contains("cannot be used with"),
+            "{flag}: {}",
+            stderr(&o)
+        );
+    }
+    let all = srmc(
+        &[
+            "sim",
+            "stdlib/apriori.srm",
+            "--mix",
+            "stdlib/apriori.srm:10",
+        ],
+        None,
+    );
+    assert_eq!(code(&all), 2);
+    assert!(
+        stderr(&all).contains("the team has 10 robots"),
+        "{}",
+        stderr(&all)
+    );
+}
+
 #[test]
 fn the_svg_draws_every_robot_and_target() {
     let dir = temp_dir("sim_svg");

@@ -7,12 +7,14 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use srm_sim::animation::Labels;
+use srm_sim::mixed::{Mixed, spread};
 use srm_sim::{RuleController, Scenario, SimConfig, World};
 
 use crate::capture::{Capture, Moment};
 use crate::cmd::check::{Color, Format};
 use crate::decision_log::DecisionLog;
 use crate::fsutil::{AtomicFile, cannot_write, write_atomic};
+use crate::mix_args::{Mix, MixArgs};
 use crate::noise_args::NoiseArgs;
 use crate::program_file::rulebase;
 use crate::world_files::{self, Fault};
@@ -65,23 +67,27 @@ pub struct Args {
     steps: usize,
     #[command(flatten)]
     noise: NoiseArgs,
+    #[command(flatten)]
+    mix: MixArgs,
     /// Draw the floor plan, start poses, trajectories and targets to FILE.
     #[arg(long, value_name = "FILE")]
     svg: Option<PathBuf>,
     /// Write every decision to FILE as CSV: per robot and step its pose, how
-    /// many rules were active, the rule that fired, its action and witness.
-    #[arg(long, value_name = "FILE")]
+    /// many rules were active, the rule that fired, its action and witness
+    /// (not with `--mix`).
+    #[arg(long, value_name = "FILE", conflicts_with = "mix")]
     decisions: Option<PathBuf>,
     /// Record every decision with the percept it was made on to FILE, a
     /// JSON line each (the format a robot records in, through the C or
     /// Python interface), for `srmc replay OTHER.srm FILE` to run other
-    /// rules on.
-    #[arg(long, value_name = "FILE")]
+    /// rules on (not with `--mix`).
+    #[arg(long, value_name = "FILE", conflicts_with = "mix")]
     record: Option<PathBuf>,
     /// Write the episode as an animated SVG to FILE: the robots move along
     /// their trajectories, each coloured by the rule it fires, and targets
-    /// change colour when detected and cleared (plays in a browser).
-    #[arg(long, value_name = "FILE")]
+    /// change colour when detected and cleared (plays in a browser; not
+    /// with `--mix`).
+    #[arg(long, value_name = "FILE", conflicts_with = "mix")]
     animate: Option<PathBuf>,
     /// With --animate: how many times faster than simulated time it plays
     /// (from 0.01 to 1000; 1000 steps of 0.1 s take 10 s at 10).
@@ -213,6 +219,16 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
             eprintln!("error: `{name}` cannot drive the simulated robots: {e}");
             ExitCode::from(1)
         })?;
+    let robots = scenario.robots.len();
+    let mixed_in = match &args.mix.mix {
+        None => None,
+        Some(mix) => Some(mixed_in(mix, robots, args.color)?),
+    };
+    let is_other = spread(robots, args.mix.mix.as_ref().map_or(0, |m| m.robots));
+    let others = (mixed_in.as_ref()).map(|(program, strengths)| {
+        RuleController::new(program, strengths, robots)
+            .expect("the mixed-in rules were checked against the simulator")
+    });
     let config = SimConfig {
         noise: args.noise.config(),
         trace: traced(args),
@@ -245,12 +261,21 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
             (out, Some(log), seen)
         }
         None => {
-            let (out, seen) = capturing(&mut world, &mut controller, &moments);
+            let (out, seen) = match others {
+                None => capturing(&mut world, &mut controller, &moments),
+                Some(mut other) => {
+                    let mut mixed = Mixed::new(&mut controller, &mut other, &is_other);
+                    capturing(&mut world, &mut mixed, &moments)
+                }
+            };
             (out, None, seen)
         }
     };
     let noise = (args.noise.name()).map_or(String::new(), |n| format!(", {n} on"));
     let parts = args.by_robot.then(|| world.robot_parts());
+    let mixed: Vec<usize> = (is_other.iter().enumerate())
+        .filter_map(|(i, &o)| o.then_some(i))
+        .collect();
     match args.format {
         Format::Text => {
             print_outcome(
@@ -259,8 +284,12 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
                 config.dt,
                 &format!("seed {}{noise}", args.seed),
             );
+            if let Some(mix) = &args.mix.mix {
+                let list: Vec<String> = mixed.iter().map(usize::to_string).collect();
+                println!("mixed in: robots {} run {}", list.join(", "), mix.file);
+            }
             if let Some(parts) = &parts {
-                print_parts(parts);
+                print_parts(parts, args.mix.mix.as_ref().map(|_| &is_other[..]));
             }
         }
         Format::Json => {
@@ -278,6 +307,9 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
                 "reward": out.reward,
                 "baseline": srm_sim::BASELINE,
             });
+            if let Some(mix) = &args.mix.mix {
+                json["mix"] = serde_json::json!({"file": mix.file, "robots": mixed});
+            }
             if let Some(parts) = &parts {
                 let rows = parts.iter().map(|p| {
                     serde_json::json!({
@@ -320,14 +352,17 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
                 m.robot, m.step, out.steps
             ))
         })?;
+        let rules = match &args.mix.mix {
+            Some(mix) if is_other[m.robot] => &mix.file,
+            _ => &args.file,
+        };
         let comments = [
             format!(
                 "Robot {}'s percept at step {} of {}, seed {}{noise}, as its rule engine saw it (srmc sim).",
                 m.robot, m.step, scenario.name, args.seed
             ),
             format!(
-                "`srmc explain {} --state {}` shows what the rules make of it.",
-                args.file,
+                "`srmc explain {rules} --state {}` shows what the rules make of it.",
                 path.display()
             ),
         ];
@@ -336,6 +371,24 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
         write(path, &text, &done)?;
     }
     Ok(())
+}
+
+/// The rules `mix` puts robots on, with their strengths, if they can drive
+/// the simulated robots and leave the team of `robots` one of its own.
+fn mixed_in(
+    mix: &Mix,
+    robots: usize,
+    color: Color,
+) -> Result<(srm_runtime::Program, Vec<f64>), ExitCode> {
+    let program = mix.program(color)?;
+    if mix.robots >= robots {
+        return Err(usage(format!(
+            "--mix {}:{}: the team has {robots} robots, and the rules run need one",
+            mix.file, mix.robots
+        )));
+    }
+    let strengths = program.strengths().to_vec();
+    Ok((program, strengths))
 }
 
 /// Refuses, before the episode, outputs that are inputs of the run, that
@@ -414,12 +467,18 @@ fn print_outcome(scenario: &Scenario, out: &srm_sim::Outcome, dt: f64, run: &str
     );
 }
 
-/// What each robot did, a row each, on standard output.
-fn print_parts(parts: &[srm_sim::RobotPart]) {
-    println!("\nrobot  cleared  detected first  detected alone  difference reward");
+/// What each robot did, a row each, on standard output; with `mixed`, the
+/// robots mixed in marked.
+fn print_parts(parts: &[srm_sim::RobotPart], mixed: Option<&[bool]>) {
+    let marks = if mixed.is_some() { "  mixed in" } else { "" };
+    println!("\nrobot  cleared  detected first  detected alone  difference reward{marks}");
     for (i, p) in parts.iter().enumerate() {
+        let mark = match mixed {
+            Some(m) if m[i] => "  yes",
+            _ => "",
+        };
         println!(
-            "{i:>5}  {:>7}  {:>14}  {:>14}  {:>17.3}",
+            "{i:>5}  {:>7}  {:>14}  {:>14}  {:>17.3}{mark}",
             p.cleared, p.first_detected, p.alone_detected, p.difference
         );
     }

@@ -3,7 +3,8 @@
 //! episode's reward is there) or plot many rulebases.
 //!
 //! ```text
-//! {"setup", "noise" (null without), "scenarios", "seeds": [1, ...],
+//! {"setup", "noise" (null without), "mix" (null without: {"file", "robots"}),
+//!  "scenarios", "seeds": [1, ...],
 //!  "rulebases": [{"file", "rules", "mean", "std", "n", "scenario_means": [...],
 //!                 "rewards": [[per seed] per scenario],
 //!                 "against_first"?: {"difference", "t", "df", "p", "ci95"} or null,
@@ -22,6 +23,7 @@ use srm_learn::experiment::stats::{Alternative, paired};
 use srm_runtime::Program;
 
 use super::{ablate, scenario_means};
+use crate::mix_args::Mix;
 
 /// What was assessed, on which episodes, and what came of it.
 pub struct Assessed<'a> {
@@ -40,6 +42,8 @@ pub struct Assessed<'a> {
     pub usage: bool,
     /// The first rulebase's rewards with each rule left out, with `--ablate`.
     pub without: Option<&'a [Vec<f64>]>,
+    /// The robots of each team on other rules, with `--mix`.
+    pub mix: Option<&'a Mix>,
 }
 
 /// The report as one JSON object.
@@ -75,6 +79,7 @@ pub fn report(a: &Assessed) -> Value {
     let mut out = json!({
         "setup": a.setup,
         "noise": a.noise,
+        "mix": a.mix.map(|m| json!({"file": m.file, "robots": m.robots})),
         "scenarios": a.scenarios,
         "seeds": a.seeds,
         "rulebases": rulebases,

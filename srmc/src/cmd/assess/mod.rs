@@ -21,6 +21,7 @@ use crate::cmd::check::{Color, Format};
 use srm_compiler::check::Checked;
 
 use crate::cmd::build::checked_rules;
+use crate::mix_args::MixArgs;
 use crate::noise_args::NoiseArgs;
 use crate::program_file::{rulebase, simulated};
 use crate::words;
@@ -44,9 +45,11 @@ pub struct Args {
     seeds: u64,
     #[command(flatten)]
     noise: NoiseArgs,
+    #[command(flatten)]
+    mix: MixArgs,
     /// Also print, per rule of each file, in how many robot-steps it fired
-    /// and matched in these episodes: which rules carry the behaviour, and
-    /// which never fire.
+    /// and matched in these episodes (with `--mix`, of the robots running
+    /// it): which rules carry the behaviour, and which never fire.
     #[arg(long)]
     usage: bool,
     /// Also score the rules with each one left out in turn, on the same
@@ -112,6 +115,22 @@ pub fn run(args: Args) -> ExitCode {
                 return ExitCode::from(2);
             }
         };
+    let eval = match &args.mix.mix {
+        None => eval,
+        Some(mix) => {
+            let program = match mix.program(args.color) {
+                Ok(p) => p,
+                Err(code) => return code,
+            };
+            match eval.with_companions(program, mix.robots) {
+                Ok(e) => e,
+                Err(e) => {
+                    eprintln!("error: --mix {}:{}: {e}", mix.file, mix.robots);
+                    return ExitCode::from(2);
+                }
+            }
+        }
+    };
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let n = eval.n_scenarios();
     let runs = programs.len() + ablated.as_ref().map_or(0, Vec::len);
@@ -137,16 +156,18 @@ pub fn run(args: Args) -> ExitCode {
             usages: &usages,
             usage: args.usage,
             without: without.as_deref(),
+            mix: args.mix.mix.as_ref(),
         });
         println!("{report}");
         return ExitCode::SUCCESS;
     }
     let setup = format!(
-        "setup {}{}",
+        "setup {}{}{}",
         args.setup,
         args.noise
             .name()
-            .map_or(String::new(), |n| format!(" with {n}"))
+            .map_or(String::new(), |n| format!(" with {n}")),
+        (args.mix.mix.as_ref()).map_or(String::new(), |m| format!(", {}", m.describe()))
     );
     let over = format!(
         "over {} x {}",
