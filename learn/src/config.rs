@@ -51,6 +51,9 @@ pub const MAX_RULES_IN_ALL: usize = 1_000_000;
 /// The largest `[operators]` rate. Rates are relative, so this allows any
 /// ratio that matters, and their sum stays a finite number.
 pub const MAX_OPERATOR_RATE: f64 = 1e6;
+/// The most robots `[mix]` may put on other rules: as many as a generated
+/// scenario holds.
+pub const MAX_MIX_ROBOTS: usize = 1_000;
 
 /// A validated configuration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -87,6 +90,25 @@ pub struct Config {
     /// Where `expect` is written in the configuration, to label errors.
     #[serde(skip)]
     pub expect_span: Option<Range<usize>>,
+    /// Robots of every team that run fixed rules while the rest learn
+    /// (`[mix]`): a role learned beside the team's others. `srmc` reads the
+    /// rules. Left out of the serialized form when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mix: Option<MixConfig>,
+    /// Where `mix.rules` and `mix.robots` are written in the
+    /// configuration, to label errors.
+    #[serde(skip)]
+    pub mix_span: Option<Range<usize>>,
+    #[serde(skip)]
+    pub mix_robots_span: Option<Range<usize>>,
+}
+
+/// `[mix]`: `robots` robots of every team run the rules of the file `rules`
+/// (relative to the configuration's folder), spread over the team.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MixConfig {
+    pub rules: String,
+    pub robots: usize,
 }
 
 /// The genetic algorithm's parameters (the GA loop of LearnRules).
@@ -216,6 +238,7 @@ struct RawConfig {
     noise: Option<bool>,
     apriori: Option<Spanned<String>>,
     expect: Option<Spanned<String>>,
+    mix: Option<RawMix>,
     #[serde(default)]
     ga: RawGa,
     #[serde(default)]
@@ -225,6 +248,13 @@ struct RawConfig {
 
 /// `[operators]`, each rate with its span.
 type RawOperators = PerMutation<Option<Spanned<f64>>>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMix {
+    rules: Spanned<String>,
+    robots: Spanned<usize>,
+}
 
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
@@ -287,6 +317,9 @@ impl Default for Config {
             apriori_span: None,
             expect: None,
             expect_span: None,
+            mix: None,
+            mix_span: None,
+            mix_robots_span: None,
         }
     }
 }
@@ -476,6 +509,25 @@ impl Config {
             }
         }
 
+        if let Some(m) = &raw.mix {
+            c.mix_span = Some(m.rules.span());
+            c.mix_robots_span = Some(m.robots.span());
+            let mut robots = 0;
+            let robots_ok = errors.take(
+                &mut robots,
+                &Some(m.robots.clone()),
+                "mix.robots",
+                within(1, MAX_MIX_ROBOTS),
+            );
+            if m.rules.get_ref().trim().is_empty() {
+                let message = "must name a rule file, such as \"old_rules.srm\"".to_string();
+                errors.push("mix.rules", m.rules.span(), message);
+            } else if robots_ok {
+                let rules = m.rules.get_ref().clone();
+                c.mix = Some(MixConfig { rules, robots });
+            }
+        }
+
         let (g, rg) = (&mut c.ga, &raw.ga);
         let population_ok = errors.take(
             &mut g.population,
@@ -644,10 +696,21 @@ impl Config {
         errors.or_value(c)
     }
 
-    /// The setups learned on, for headers: `setup 1`, or `setups 1 + 4b`.
+    /// The setups learned on, for headers: `setup 1`, or `setups 1 + 4b`;
+    /// with `[mix]`, `setup 1, 3 robots of each team on old.srm`.
     pub fn setup_label(&self) -> String {
         let s = if self.setups.len() == 1 { "" } else { "s" };
-        format!("setup{s} {}", self.setups.join(" + "))
+        let setups = format!("setup{s} {}", self.setups.join(" + "));
+        match &self.mix {
+            None => setups,
+            Some(m) => {
+                let s = if m.robots == 1 { "" } else { "s" };
+                format!(
+                    "{setups}, {} robot{s} of each team on {}",
+                    m.robots, m.rules
+                )
+            }
+        }
     }
 
     /// Takes `setup` or `setups`, each setup known and listed once; whether
@@ -996,6 +1059,30 @@ mod tests {
         let mut d = a.clone();
         d.rl.reward = Reward::Difference;
         assert_ne!(a.fingerprint(), d.fingerprint());
+    }
+
+    #[test]
+    fn a_mix_names_its_rules_and_robots() {
+        let src = "[mix]\nrules = \"old.srm\"\nrobots = 3\n";
+        let c = Config::parse(src, SETUPS).unwrap();
+        let mix = c.mix.clone().unwrap();
+        assert_eq!((mix.rules.as_str(), mix.robots), ("old.srm", 3));
+        assert_eq!(c.mix_span.clone().map(|s| &src[s]), Some("\"old.srm\""));
+        assert_eq!(c.setup_label(), "setup 1, 3 robots of each team on old.srm");
+        assert_ne!(c.fingerprint(), Config::default().fingerprint());
+        assert_eq!(
+            errors("[mix]\nrules = \"\"\nrobots = 0\n"),
+            [
+                "mix.robots: 0: must be at least 1 (got 0)",
+                "mix.rules: \"\": must name a rule file, such as \"old_rules.srm\"",
+            ]
+        );
+        let e = &Config::parse("[mix]\nrules = \"old.srm\"\n", SETUPS).unwrap_err()[0];
+        assert!(
+            e.message.contains("missing field `robots`"),
+            "{}",
+            e.message
+        );
     }
 
     /// The default configuration's fingerprint as it was before `rl.reward`

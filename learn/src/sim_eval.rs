@@ -148,6 +148,14 @@ impl SimEvaluator {
         spread(robots, self.companions.as_ref().map_or(0, |c| c.robots))
     }
 
+    /// The fewest robots a scenario has (0 with no scenario).
+    pub fn fewest_robots(&self) -> usize {
+        (self.scenarios.iter())
+            .map(|s| s.robots.len())
+            .min()
+            .unwrap_or(0)
+    }
+
     /// The number of scenarios.
     pub fn n_scenarios(&self) -> usize {
         self.scenarios.len()

@@ -18,6 +18,7 @@ use srm_learn::expectations::Expectations;
 use srm_learn::learn_rules::{Learner, Progress};
 use srm_learn::rulebase::Rulebase;
 use srm_learn::sim_eval::SimEvaluator;
+use srm_runtime::Program;
 
 use crate::byte_view::{Field, Shown, View};
 use crate::cmd::check::Color;
@@ -127,10 +128,21 @@ pub fn setup_counts(dir: &Path) -> impl Fn(&str) -> Result<usize, String> + '_ {
 }
 
 /// The simulator's evaluator for `config`, read by [`parse_config`] from a
-/// file in `dir`.
-pub fn evaluator(config: &Config, dir: &Path, vocab: &Vocabulary) -> Result<SimEvaluator, Failure> {
+/// file in `dir`, with its `[mix]` robots on `mixed_in` (as
+/// [`crate::rule_file::mix`] reads them).
+pub fn evaluator(
+    config: &Config,
+    dir: &Path,
+    vocab: &Vocabulary,
+    mixed_in: Option<&Program>,
+) -> Result<SimEvaluator, Failure> {
     let load = |setup: &str| world_files::setup(setup, dir).map_err(|f| f.summary());
-    SimEvaluator::new(config, &load, vocab).map_err(Failure::Input)
+    let evaluator = SimEvaluator::new(config, &load, vocab).map_err(Failure::Input)?;
+    match (&config.mix, mixed_in) {
+        (Some(mix), Some(program)) => (evaluator.with_companions(program.clone(), mix.robots))
+            .map_err(|e| Failure::Input(format!("mix.robots = {}: {e}", mix.robots))),
+        _ => Ok(evaluator),
+    }
 }
 
 /// A checkpoint's header fields (`srm_learn::checkpoint`).

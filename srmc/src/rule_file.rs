@@ -1,7 +1,8 @@
 //! Rule files a configuration names: the a priori rules a learning run
 //! starts from (the built-in `stdlib/apriori.srm`, or the file a learning
 //! configuration names in `apriori`), the expectations its result should
-//! meet (`expect`), and the rules an experiment protocol tests instead of
+//! meet (`expect`), the rules some robots run while the rest learn
+//! (`mix.rules`), and the rules an experiment protocol tests instead of
 //! learning (`rules`); read and checked as `srmc check` would.
 
 use std::ops::Range;
@@ -45,6 +46,40 @@ pub fn apriori(config: &Config, dir: &Path, name: &str, src: &str) -> Result<Rul
             name: "`stdlib/apriori.srm`".to_string(),
         }),
     }
+}
+
+/// The program of the rules `config`'s `[mix]` puts robots on (relative to
+/// `dir`), checked for the simulated robots as [`read`], if `mix.robots`
+/// leaves every team a robot of its own; none without `[mix]`. `name` and
+/// `src` are the configuration's.
+pub fn mix(
+    config: &Config,
+    dir: &Path,
+    name: &str,
+    src: &str,
+) -> Result<Option<srm_runtime::Program>, Failure> {
+    let Some(mix) = &config.mix else {
+        return Ok(None);
+    };
+    let fewest =
+        crate::learning::evaluator(config, dir, &standard_vocabulary(), None)?.fewest_robots();
+    if mix.robots >= fewest {
+        let e = ConfigError {
+            key: "mix.robots".to_string(),
+            span: config.mix_robots_span.clone(),
+            message: format!(
+                "a scenario learned on has {fewest} robots: {} on other rules leave it none \
+                 to learn with",
+                mix.robots
+            ),
+        };
+        return Err(config_failure(&[e], name, src));
+    }
+    let span = config.mix_span.clone();
+    let (source, checked) = checked_file(&mix.rules, dir, "mix.rules", span, name, src)?;
+    let program = crate::program_file::simulated(&source, &checked, Color::Auto)
+        .map_err(Failure::Reported)?;
+    Ok(Some(program))
 }
 
 /// The expectations of the file `config` names in `expect` (relative to

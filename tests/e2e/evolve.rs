@@ -5,7 +5,7 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::util::{srmc, stderr, stdout, temp_dir};
+use crate::util::{root, srmc, stderr, stdout, temp_dir};
 
 /// A learning run small enough for a debug build.
 pub const TINY: &str = "seed = 5\nscenarios = [0]\n[ga]\npopulation = 2\ngenerations = 3\n\
@@ -240,6 +240,51 @@ fn difference_rewards_learn_their_own_strengths_on_any_thread_count() {
             .collect()
     };
     assert_ne!(strengths(&one), strengths(&team), "{}", read(&one));
+}
+
+/// `[mix]`: some robots of every team run fixed rules while the rest
+/// learn; the header says so, the run is as deterministic, and a mix that
+/// leaves a team no robot to learn with is an error on its value.
+#[test]
+fn rules_are_learned_beside_robots_on_other_rules() {
+    let dir = temp_dir("evolve-mix");
+    std::fs::copy(root().join("stdlib/apriori.srm"), dir.join("old.srm")).unwrap();
+    let config = write_config(
+        &dir,
+        &format!("{TINY}[mix]\nrules = \"old.srm\"\nrobots = 4\n"),
+    );
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    assert!(evolve(&config, &one, &["--threads", "1"]).status.success());
+    assert!(evolve(&config, &two, &["--threads", "2"]).status.success());
+    let read = |d: &Path| std::fs::read_to_string(d.join("best.srm")).unwrap();
+    assert_eq!(read(&one), read(&two));
+    assert!(
+        read(&one).starts_with(&format!(
+            "// Evolved by srmc evolve from {config}: setup 1, 4 robots of each team on old.srm, seed 5."
+        )),
+        "{}",
+        read(&one)
+    );
+    let alone = dir.join("alone");
+    assert!(
+        evolve(&write_config(&dir, TINY), &alone, &[])
+            .status
+            .success()
+    );
+    assert_ne!(read(&one), read(&alone));
+
+    let all = write_config(
+        &dir,
+        &format!("{TINY}[mix]\nrules = \"old.srm\"\nrobots = 10\n"),
+    );
+    let o = evolve(&all, &dir.join("all"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("[E802]") && err.contains("`mix.robots`"),
+        "{err}"
+    );
+    assert!(err.contains("has 10 robots"), "{err}");
 }
 
 #[test]

@@ -297,6 +297,19 @@ fn assess_reproduces(out: &Path, column: &str, rules: &Path) {
     assess_reproduces_on(out, column, rules, "6", Path::new(""));
 }
 
+/// The protocol tests whole teams on one rulebase, so rules learned beside
+/// other robots (`[mix]`) are refused, with where to go instead.
+#[test]
+fn a_learning_configuration_with_a_mix_is_refused() {
+    let (dir, protocol) = setup("experiment-mix");
+    let mixed = format!("{LEARNING}[mix]\nrules = \"old.srm\"\nrobots = 2\n");
+    std::fs::write(dir.join("learning.toml"), mixed).unwrap();
+    let o = experiment(&protocol, &dir.join("out"), &[]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("srmc assess --mix"), "{}", stderr(&o));
+    assert!(!dir.join("out").join("learning").exists());
+}
+
 #[test]
 fn the_a_priori_column_is_the_rules_learning_started_from() {
     let (dir, protocol) = setup("experiment-apriori");

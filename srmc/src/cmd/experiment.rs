@@ -191,10 +191,16 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
         None => None,
     };
     let learning = learning::parse_config(&learning_src, &file, &dir)?;
+    if learning.mix.is_some() {
+        return Err(Failure::Input(format!(
+            "{file} puts robots on other rules (`[mix]`), and the protocol tests whole teams on \
+             one rulebase: learn with `srmc evolve`, and compare with `srmc assess --mix`"
+        )));
+    }
     let apriori = crate::rule_file::apriori(&learning, &dir, &file, &learning_src)?;
     let expects = crate::rule_file::expectations(&learning, &dir, &file, &learning_src)?;
     let vocab = srm_compiler::check::standard_vocabulary();
-    let evaluator = learning::evaluator(&learning, &dir, &vocab)?;
+    let evaluator = learning::evaluator(&learning, &dir, &vocab, None)?;
     Ok(Setup {
         learning_name: format!(
             "{learning_name}: {}, seed {}, population {}, {} generations",

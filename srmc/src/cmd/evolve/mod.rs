@@ -79,6 +79,8 @@ struct Context<'a> {
     /// The configuration, with `--seed` applied: run 0's.
     config: Config,
     apriori: RuleFile,
+    /// The rules `[mix]` puts robots on.
+    mixed_in: Option<srm_runtime::Program>,
     /// The expectations the result should meet, and how their file is named.
     expects: (Expectations, String),
     vocab: std::sync::Arc<Vocabulary>,
@@ -106,12 +108,14 @@ fn evolve(args: &Args) -> Result<(), Failure> {
 
     let apriori = crate::rule_file::apriori(&config, &dir, &name, &src)?;
     let expects = crate::rule_file::expectations(&config, &dir, &name, &src)?;
+    let mixed_in = crate::rule_file::mix(&config, &dir, &name, &src)?;
     let cx = Context {
         args,
         name,
         dir,
         config,
         apriori,
+        mixed_in,
         expects,
         vocab: srm_compiler::check::standard_vocabulary(),
     };
@@ -145,7 +149,7 @@ fn one_run(
     label: &str,
     bars: Option<&MultiProgress>,
 ) -> Result<Checkpoint, Failure> {
-    let evaluator = learning::evaluator(config, &cx.dir, &cx.vocab)?;
+    let evaluator = learning::evaluator(config, &cx.dir, &cx.vocab, cx.mixed_in.as_ref())?;
     let learner = learner(cx, config, &evaluator);
     std::fs::create_dir_all(out).map_err(|e| io("create", out, e))?;
     let ckpt_path = out.join(CHECKPOINT);

@@ -72,7 +72,7 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
         }
     }
 
-    let evaluator = learning::evaluator(base, &cx.dir, &cx.vocab)?;
+    let evaluator = learning::evaluator(base, &cx.dir, &cx.vocab, cx.mixed_in.as_ref())?;
     let learner = learner(cx, base, &evaluator);
     let bar = learning::episode_bar(
         ((n + 1) * learner.final_episodes()) as u64,
