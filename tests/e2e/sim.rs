@@ -160,6 +160,22 @@ fn a_mixed_team_names_its_robots_on_other_rules() {
             stderr(&o)
         );
     }
+    let old = dir.join("old.srm");
+    std::fs::copy(root().join("stdlib/apriori.srm"), &old).unwrap();
+    let mix_old = format!("{}:2", old.display());
+    let svg = ["--svg", old.to_str().unwrap()];
+    let o = srmc(
+        &[&["sim", "stdlib/apriori.srm", "--mix", &mix_old][..], &svg].concat(),
+        None,
+    );
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("is an input of this run"),
+        "{}",
+        stderr(&o)
+    );
+    let apriori = std::fs::read(root().join("stdlib/apriori.srm")).unwrap();
+    assert_eq!(std::fs::read(&old).unwrap(), apriori, "not written over");
     let all = srmc(
         &[
             "sim",

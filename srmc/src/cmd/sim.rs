@@ -409,7 +409,10 @@ fn check_outputs(args: &Args, states: &[(Moment, PathBuf)]) -> Result<(), ExitCo
             .map(|(_, file)| ("--state-at", file.as_path())),
     );
     for (i, &(flag, output)) in outputs.iter().enumerate() {
-        let mut inputs = std::iter::once(Path::new(&args.file)).chain(args.layout.as_deref());
+        let mix = args.mix.mix.as_ref().map(|m| Path::new(&m.file));
+        let mut inputs = (std::iter::once(Path::new(&args.file)))
+            .chain(args.layout.as_deref())
+            .chain(mix);
         if inputs.any(|input| crate::fsutil::same_file(input, output)) {
             return Err(usage(format!(
                 "`{}` is an input of this run: give another `{flag} FILE`",
