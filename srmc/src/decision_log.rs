@@ -21,16 +21,21 @@ pub const HEADER: &str =
 struct Row {
     step: usize,
     robot: usize,
+    /// Whether the robot runs the mixed-in rules.
+    other: bool,
     active: usize,
     decision: Option<Decision>,
     /// The witness track's range and bearing.
     witness_at: Option<(f64, f64)>,
 }
 
-/// A [`Controller`] that runs a [`RuleController`] and keeps a row of each
-/// of its decisions, or records each, or both.
+/// A [`Controller`] that runs a [`RuleController`] (and, for a mixed team,
+/// another for the robots mixed in) and keeps a row of each of its
+/// decisions, or records each, or both.
 pub struct DecisionLog<'c, 'p> {
     controller: &'c mut RuleController<'p>,
+    /// The mixed-in robots' controller, and which robots they are.
+    others: Option<(&'c mut RuleController<'p>, &'c [bool])>,
     /// Whether rows are kept.
     keep_rows: bool,
     rows: Vec<Row>,
@@ -51,10 +56,70 @@ impl<'c, 'p> DecisionLog<'c, 'p> {
     pub fn new(controller: &'c mut RuleController<'p>, capacity: Option<usize>) -> Self {
         DecisionLog {
             controller,
+            others: None,
             keep_rows: capacity.is_some(),
             rows: Vec::with_capacity(capacity.unwrap_or(0)),
             recorder: None,
         }
+    }
+
+    /// Asks `others` for the robots `is_other` marks (`srm_sim::mixed`).
+    pub fn mixed(mut self, others: &'c mut RuleController<'p>, is_other: &'c [bool]) -> Self {
+        self.others = Some((others, is_other));
+        self
+    }
+
+    /// Whether robot `robot` runs the mixed-in rules.
+    fn is_other(&self, robot: usize) -> bool {
+        (self.others.as_ref()).is_some_and(|(_, marks)| marks.get(robot) == Some(&true))
+    }
+
+    /// The controller of robot `robot`.
+    fn of_robot(&mut self, robot: usize) -> &mut RuleController<'p> {
+        let other = self.is_other(robot);
+        match &mut self.others {
+            Some((others, _)) if other => others,
+            _ => self.controller,
+        }
+    }
+
+    /// The program of the team's robots, or of the mixed-in ones.
+    fn program(&self, other: bool) -> &'p Program {
+        match &self.others {
+            Some((others, _)) if other => others.program(),
+            _ => self.controller.program(),
+        }
+    }
+
+    /// Every rule's name, the team's first, then the mixed-in robots',
+    /// marked so: what [`DecisionLog::fired`] indexes.
+    pub fn rule_names(&self) -> Vec<String> {
+        let names = |p: &Program, mark: &str| -> Vec<String> {
+            (0..p.n_rules())
+                .map(|r| format!("{}{mark}", p.rule_name(r)))
+                .collect()
+        };
+        let mut all = names(self.controller.program(), "");
+        if self.others.is_some() {
+            all.extend(names(self.program(true), " (mixed in)"));
+        }
+        all
+    }
+
+    /// Per robot (of `robots`), per step from 0: the rule that fired, as
+    /// [`DecisionLog::rule_names`] indexes them.
+    pub fn fired(&self, robots: usize) -> Vec<Vec<Option<usize>>> {
+        let team = self.controller.program().n_rules();
+        self.by_robot(robots, |r| {
+            let offset = if r.other { team } else { 0 };
+            r.decision.map(|d| d.rule + offset)
+        })
+    }
+
+    /// Per robot (of `robots`), per step from 0: the witness track's range
+    /// and bearing.
+    pub fn witnesses(&self, robots: usize) -> Vec<Vec<Option<(f64, f64)>>> {
+        self.by_robot(robots, |r| r.witness_at)
     }
 
     /// Records every decision, as a line of `file`, besides.
@@ -79,15 +144,16 @@ impl<'c, 'p> DecisionLog<'c, 'p> {
 
     /// The log as CSV, [`HEADER`] first: positions in metres and headings in
     /// degrees from `world`'s trace (the pose at the start of the step), rule
-    /// and action names from `program`; empty fields where no rule fired or
-    /// the rule has no witness.
-    pub fn csv(&self, world: &World, program: &Program) -> String {
+    /// and action names from the robot's program; empty fields where no rule
+    /// fired or the rule has no witness.
+    pub fn csv(&self, world: &World) -> String {
         let paths: Vec<Vec<srm_sim::Pose>> = (0..world.robots().len())
             .map(|i| world.trajectory(i).collect())
             .collect();
-        let actions = &program.signature().actions;
         let mut out = format!("{HEADER}\n");
         for r in &self.rows {
+            let program = self.program(r.other);
+            let actions = &program.signature().actions;
             let pose = paths[r.robot][r.step];
             out.push_str(&format!(
                 "{},{},{:.3},{:.3},{:.1},{},",
@@ -127,18 +193,14 @@ impl<'c, 'p> DecisionLog<'c, 'p> {
 }
 
 impl DecisionLog<'_, '_> {
-    /// Per robot (of `robots`), per step from 0: what `of` makes of its
-    /// decision there.
-    pub fn by_robot<T: Clone + Default>(
-        &self,
-        robots: usize,
-        of: impl Fn(Option<Decision>, Option<(f64, f64)>) -> T,
-    ) -> Vec<Vec<T>> {
+    /// Per robot (of `robots`), per step from 0: what `of` makes of its row
+    /// there.
+    fn by_robot<T: Clone + Default>(&self, robots: usize, of: impl Fn(&Row) -> T) -> Vec<Vec<T>> {
         let mut out = vec![Vec::new(); robots];
         for r in &self.rows {
             let steps = &mut out[r.robot];
             steps.resize(steps.len().max(r.step + 1), T::default());
-            steps[r.step] = of(r.decision, r.witness_at);
+            steps[r.step] = of(r);
         }
         out
     }
@@ -152,12 +214,15 @@ impl Controller for DecisionLog<'_, '_> {
         percept: &Percept,
         rng: &mut ChaCha8Rng,
     ) -> Option<Command> {
-        let command = self.controller.decide(robot, t, percept, rng);
-        let decision = self.controller.last_decision(robot);
+        let other = self.is_other(robot);
+        let controller = self.of_robot(robot);
+        let command = controller.decide(robot, t, percept, rng);
+        let decision = controller.last_decision(robot);
+        let active = controller.last_active(robot).count();
+        let program = self.program(other);
         if let Some(r) = &mut self.recorder
             && r.error.is_none()
         {
-            let program = self.controller.program();
             r.line.clear();
             srm_runtime::record::write_line(
                 &mut r.line,
@@ -182,7 +247,8 @@ impl Controller for DecisionLog<'_, '_> {
         self.rows.push(Row {
             step: t,
             robot,
-            active: self.controller.last_active(robot).count(),
+            other,
+            active,
             decision,
             witness_at,
         });

@@ -103,8 +103,8 @@ fn each_robot_s_part_adds_up_to_the_team_s() {
 }
 
 /// `--mix FILE:COUNT`: the robots mixed in are named, marked by robot and
-/// in the JSON, and a state of theirs points at their rules; the outputs
-/// that name one rulebase's rules are refused with it.
+/// in the JSON, and a state, decision, animation label or recording line
+/// of theirs is of their rules.
 #[test]
 fn a_mixed_team_names_its_robots_on_other_rules() {
     let dir = temp_dir("sim-mix");
@@ -147,19 +147,47 @@ fn a_mixed_team_names_its_robots_on_other_rules() {
     );
     let v: serde_json::Value = serde_json::from_str(&stdout(&json)).unwrap();
     assert_eq!(v["mix"]["robots"], serde_json::json!([3, 6, 9]));
-    for flag in ["--decisions", "--animate", "--record"] {
-        let out = dir.join("out").to_str().unwrap().to_string();
+    // The outputs that name rules name each robot's own: a recording of
+    // the mixed team replays under the mixed-in rules exactly for their
+    // robots' decisions, and under the team's for the rest.
+    let (csv, svg, run) = (dir.join("d.csv"), dir.join("a.svg"), dir.join("r.jsonl"));
+    let outputs = [
+        "--decisions",
+        csv.to_str().unwrap(),
+        "--animate",
+        svg.to_str().unwrap(),
+        "--record",
+        run.to_str().unwrap(),
+    ];
+    let o = srmc(
+        &[&["sim", "stdlib/apriori.srm"][..], &mix, &outputs].concat(),
+        None,
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let csv = std::fs::read_to_string(&csv).unwrap();
+    for row in csv
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(1) == Some("3"))
+    {
+        let rule = row.split(',').nth(6).unwrap();
+        assert!(rule.is_empty() || rule.starts_with("Random"), "{row}");
+    }
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        svg.contains("(mixed in)"),
+        "the legend marks the mixed-in rules"
+    );
+    let same = |rules: &str| -> u64 {
         let o = srmc(
-            &[&["sim", "stdlib/apriori.srm", flag, &out][..], &mix].concat(),
+            &["replay", rules, run.to_str().unwrap(), "--format", "json"],
             None,
         );
-        assert_eq!(code(&o), 2, "{flag}");
-        assert!(
-            stderr(&o).contains("cannot be used with"),
-            "{flag}: {}",
-            stderr(&o)
-        );
-    }
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        v["same"].as_u64().unwrap()
+    };
+    assert_eq!(same("examples/random_rulebase.srm"), 3 * 1000);
+    assert_eq!(same("stdlib/apriori.srm"), 7 * 1000);
     let old = dir.join("old.srm");
     std::fs::copy(root().join("stdlib/apriori.srm"), &old).unwrap();
     let mix_old = format!("{}:2", old.display());

@@ -73,21 +73,19 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     svg: Option<PathBuf>,
     /// Write every decision to FILE as CSV: per robot and step its pose, how
-    /// many rules were active, the rule that fired, its action and witness
-    /// (not with `--mix`).
-    #[arg(long, value_name = "FILE", conflicts_with = "mix")]
+    /// many rules were active, the rule that fired, its action and witness.
+    #[arg(long, value_name = "FILE")]
     decisions: Option<PathBuf>,
     /// Record every decision with the percept it was made on to FILE, a
     /// JSON line each (the format a robot records in, through the C or
     /// Python interface), for `srmc replay OTHER.srm FILE` to run other
-    /// rules on (not with `--mix`).
-    #[arg(long, value_name = "FILE", conflicts_with = "mix")]
+    /// rules on.
+    #[arg(long, value_name = "FILE")]
     record: Option<PathBuf>,
     /// Write the episode as an animated SVG to FILE: the robots move along
     /// their trajectories, each coloured by the rule it fires, and targets
-    /// change colour when detected and cleared (plays in a browser; not
-    /// with `--mix`).
-    #[arg(long, value_name = "FILE", conflicts_with = "mix")]
+    /// change colour when detected and cleared (plays in a browser).
+    #[arg(long, value_name = "FILE")]
     animate: Option<PathBuf>,
     /// With --animate: how many times faster than simulated time it plays
     /// (from 0.01 to 1000; 1000 steps of 0.1 s take 10 s at 10).
@@ -225,7 +223,7 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
         Some(mix) => Some(mixed_in(mix, robots, args.color)?),
     };
     let is_other = spread(robots, args.mix.mix.as_ref().map_or(0, |m| m.robots));
-    let others = (mixed_in.as_ref()).map(|(program, strengths)| {
+    let mut others = (mixed_in.as_ref()).map(|(program, strengths)| {
         RuleController::new(program, strengths, robots)
             .expect("the mixed-in rules were checked against the simulator")
     });
@@ -244,7 +242,10 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
         None => None,
     };
     let log = (rows.is_some() || recording.is_some()).then(|| {
-        let log = DecisionLog::new(&mut controller, rows);
+        let mut log = DecisionLog::new(&mut controller, rows);
+        if let Some(other) = others.as_mut() {
+            log = log.mixed(other, &is_other);
+        }
         match recording {
             Some(file) => log.recording(file),
             None => log,
@@ -261,10 +262,10 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
             (out, Some(log), seen)
         }
         None => {
-            let (out, seen) = match others {
+            let (out, seen) = match others.as_mut() {
                 None => capturing(&mut world, &mut controller, &moments),
-                Some(mut other) => {
-                    let mut mixed = Mixed::new(&mut controller, &mut other, &is_other);
+                Some(other) => {
+                    let mut mixed = Mixed::new(&mut controller, other, &is_other);
                     capturing(&mut world, &mut mixed, &moments)
                 }
             };
@@ -328,12 +329,9 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
         write(path, &srm_sim::svg::render(&world), "drew")?;
     }
     if let (Some(path), Some(log)) = (&args.animate, &log) {
-        let names: Vec<String> = (0..program.n_rules())
-            .map(|r| program.rule_name(r).to_string())
-            .collect();
-        let robots = scenario.robots.len();
-        let fired = log.by_robot(robots, |d, _| d.map(|d| d.rule));
-        let witness = log.by_robot(robots, |_, at| at);
+        let names = log.rule_names();
+        let fired = log.fired(robots);
+        let witness = log.witnesses(robots);
         let labels = Labels {
             names: &names,
             fired: &fired,
@@ -343,7 +341,7 @@ fn simulate(args: &Args) -> Result<(), ExitCode> {
         write(path, &svg, "animated")?;
     }
     if let (Some(path), Some(log)) = (&args.decisions, log) {
-        write(path, &log.csv(&world, &program), "wrote the decisions to")?;
+        write(path, &log.csv(&world), "wrote the decisions to")?;
     }
     for ((m, path), percept) in states.iter().zip(&seen) {
         let percept = percept.as_ref().ok_or_else(|| {
