@@ -6,8 +6,8 @@
 use proptest::prelude::*;
 use srm_learn::config::{
     Config, ConfigError, MAX_CREATE_PER_GENERATION, MAX_CROSSOVER_RULES, MAX_FINAL_EPISODES,
-    MAX_GENERATIONS, MAX_INITIAL_RANDOM_RULES, MAX_OPERATOR_RATE, MAX_POPULATION, MAX_RL_EPISODES,
-    MAX_RULE_CAP, MAX_RULES_IN_ALL,
+    MAX_GENERATIONS, MAX_INITIAL_RANDOM_RULES, MAX_MIX_ROBOTS, MAX_OPERATOR_RATE, MAX_POPULATION,
+    MAX_RL_EPISODES, MAX_RULE_CAP, MAX_RULES_IN_ALL,
 };
 use srm_learn::create::Operator;
 use srm_learn::experiment::Protocol;
@@ -63,6 +63,14 @@ const PIECES: &[&str] = &[
     "setup = \"mine.toml\"\n",
     "apriori = \"mine.srm\"\n",
     "apriori = \"\"\n",
+    "reward = \"difference\"\n",
+    "reward = \"local\"\n",
+    "[mix]\n",
+    "robots = 3\n",
+    "robots = 0\n",
+    "robots = 100000000000\n",
+    "mix = { rules = \"old.srm\", robots = 2 }\n",
+    "mix = { rules = \"\", robots = 2 }\n",
     "final_episodes = 5\n",
     "final_episodes = 100000000000\n",
     "add_exist = 1e300\n",
@@ -117,6 +125,10 @@ proptest! {
                 prop_assert!(rates.sum::<f64>() > 0.0);
                 prop_assert!(c.apriori.as_ref().is_none_or(|a| !a.trim().is_empty()));
                 prop_assert!(!c.scenarios.is_empty());
+                let mix_ok = |m: &srm_learn::config::MixConfig| {
+                    (1..=MAX_MIX_ROBOTS).contains(&m.robots) && !m.rules.trim().is_empty()
+                };
+                prop_assert!(c.mix.as_ref().is_none_or(mix_ok), "{:?}", c.mix);
             }
             Err(e) => prop_assert!(located(&e, &src), "{e:?} in\n{src}"),
         }
