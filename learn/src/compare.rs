@@ -123,7 +123,7 @@ fn shadowed<'a>(
             .expect("a program of the simulator's vocabulary")
     };
     let mut shadowed = Shadow::new(controller(driver), controller(shadow), k);
-    let reward = world.run_episode(&mut shadowed).reward;
+    let reward = eval.run(&mut world, e.scenario, &mut shadowed).reward;
     (reward, shadowed.tally)
 }
 

@@ -8,7 +8,7 @@ use srm_runtime::Program;
 use srm_sim::experience::Record;
 use srm_sim::mixed::{Mixed, spread};
 use srm_sim::rules::RuleController;
-use srm_sim::{NoiseConfig, Scenario, Setup, SimConfig, World};
+use srm_sim::{Controller, NoiseConfig, Outcome, Scenario, Setup, SimConfig, World};
 
 use crate::config::Config;
 use crate::evaluate::{Episode, Evaluate, Evaluation, RobotShare, State};
@@ -161,11 +161,27 @@ impl SimEvaluator {
         self.scenarios.len()
     }
 
-    /// The most robot-steps an episode of scenario `scenario` decides:
-    /// its robots times its `t_max`.
+    /// The most robot-steps the rules evaluated decide in an episode of
+    /// scenario `scenario`: their robots (the team's less its companions)
+    /// times its `t_max`.
     pub fn most_robot_steps(&self, scenario: usize) -> u64 {
         let s = &self.scenarios[scenario];
-        (s.robots.len() * s.max_steps) as u64
+        let companions = self.companions.as_ref().map_or(0, |c| c.robots);
+        (s.robots.len().saturating_sub(companions) * s.max_steps) as u64
+    }
+
+    /// Runs `world`'s episode (of scenario `scenario`) to its end, `team`
+    /// deciding for the rules evaluated and, with companions, their rules
+    /// for their robots.
+    pub fn run(&self, world: &mut World, scenario: usize, team: &mut dyn Controller) -> Outcome {
+        let Some(c) = &self.companions else {
+            return world.run_episode(team);
+        };
+        let robots = world.robots().len();
+        let mut others = RuleController::new(&c.program, &c.strengths, robots)
+            .expect("the companions were checked against the simulator");
+        let is_other = self.companions_of(scenario);
+        world.run_episode(&mut Mixed::new(team, &mut others, &is_other))
     }
 
     /// The world of `episode`, at its start.
@@ -204,16 +220,7 @@ impl Evaluate for SimEvaluator {
         let mut pool = controller.new_pool(SAMPLED_STATES);
         pool.clear(self.seed, episode.key);
         let mut controller = controller.with_pool(pool);
-        let outcome = match &self.companions {
-            None => world.run_episode(&mut controller),
-            Some(c) => {
-                let robots = world.robots().len();
-                let mut others = RuleController::new(&c.program, &c.strengths, robots)
-                    .expect("the companions were checked against the simulator");
-                let is_other = self.companions_of(episode.scenario);
-                world.run_episode(&mut Mixed::new(&mut controller, &mut others, &is_other))
-            }
-        };
+        let outcome = self.run(&mut world, episode.scenario, &mut controller);
         let pool = controller.take_pool().expect("the pool was attached");
         let states = pool.matched().chain(pool.unmatched()).map(owned).collect();
         let robots = (world.robot_parts().iter().enumerate())

@@ -4,6 +4,7 @@
 
 use std::process::ExitCode;
 
+use srm_learn::sim_eval::SimEvaluator;
 use srm_runtime::Program;
 
 use crate::cmd::check::Color;
@@ -18,6 +19,28 @@ pub struct MixArgs {
     /// as in a fleet part way through an update, or a team of two roles.
     #[arg(long, value_name = "FILE:COUNT", value_parser = parse)]
     pub mix: Option<Mix>,
+}
+
+impl MixArgs {
+    /// `eval` with the mix's robots on its rules, if there is a mix; a mix
+    /// of rules that do not load, or that leaves a scenario no robot of its
+    /// own, is reported (exit code 2, or the rules' diagnostics).
+    pub fn apply(&self, eval: SimEvaluator, color: Color) -> Result<SimEvaluator, ExitCode> {
+        let Some(mix) = &self.mix else {
+            return Ok(eval);
+        };
+        let program = mix.program(color)?;
+        eval.with_companions(program, mix.robots).map_err(|e| {
+            eprintln!("error: --mix {}:{}: {e}", mix.file, mix.robots);
+            ExitCode::from(2)
+        })
+    }
+
+    /// How reports add it to the setup's name: `, 3 robots of each team
+    /// running old.srm`, or nothing.
+    pub fn suffix(&self) -> String {
+        (self.mix.as_ref()).map_or(String::new(), |m| format!(", {}", m.describe()))
+    }
 }
 
 /// Which rules the mixed-in robots run, and how many of each team do.

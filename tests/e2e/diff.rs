@@ -357,3 +357,44 @@ fn bad_input_is_refused_clearly() {
         assert!(stderr(&o).contains("--setup"), "{}", stderr(&o));
     }
 }
+
+/// `--mix` with `--setup`: both rulebases drive beside the same robots on
+/// other rules, whose decisions are not compared; without `--setup` it is
+/// refused, as nothing is simulated.
+#[test]
+fn rulebases_are_compared_beside_robots_on_other_rules() {
+    let steps = |o: &std::process::Output| -> u64 {
+        let text = stdout(o);
+        let line = (text.lines())
+            .find(|l| l.starts_with("where the old rules drive"))
+            .unwrap_or_else(|| panic!("{text}"));
+        let of = line.split(" of ").nth(1).unwrap();
+        of.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let pair = ["diff", "stdlib/apriori.srm", "examples/random_rulebase.srm"];
+    let on = ["--setup", "6", "--seeds", "1"];
+    let alone = srmc(&[&pair[..], &on].concat(), None);
+    let mixed = srmc(
+        &[&pair[..], &on, &["--mix", "stdlib/apriori.srm:2"]].concat(),
+        None,
+    );
+    assert!(
+        stdout(&mixed).contains("On setup 6, 2 robots of each team running stdlib/apriori.srm, "),
+        "{}",
+        stdout(&mixed)
+    );
+    assert!(
+        steps(&mixed) < steps(&alone),
+        "only the 3 robots of each team on the rules compared"
+    );
+    let no_setup = srmc(
+        &[&pair[..], &["--mix", "stdlib/apriori.srm:2"]].concat(),
+        None,
+    );
+    assert_eq!(code(&no_setup), 2);
+    assert!(
+        stderr(&no_setup).contains("--mix needs --setup"),
+        "{}",
+        stderr(&no_setup)
+    );
+}

@@ -440,3 +440,57 @@ fn a_program_prunes_as_its_rules() {
     // The same, but for the a priori file's `USE` of the standard vocabulary.
     assert_eq!(pruned, body(&from_rules).replace("USE Pioneer3AT\n\n", ""));
 }
+
+/// `--mix FILE:COUNT`, or a learning configuration's `[mix]` with
+/// `--config`: the rules are pruned beside robots on other rules, as they
+/// were learned, and the header says so; the two together are refused.
+#[test]
+fn rules_are_pruned_beside_the_robots_they_were_learned_with() {
+    let dir = temp_dir("prune-mix");
+    let go = go_rules(&dir);
+    let beside = "2 robots of each team running stdlib/apriori.srm";
+    let o = prune(&go, &dir.join("a.srm"), &["--mix", "stdlib/apriori.srm:2"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains(&format!("setup 6, {beside}, ")),
+        "{}",
+        stdout(&o)
+    );
+    let alone = prune(&go, &dir.join("b.srm"), &[]);
+    let mean =
+        |o: &std::process::Output| figure_after(&stdout(o), "Mean reward in those 5 episodes: ");
+    assert_ne!(
+        mean(&o),
+        mean(&alone),
+        "beside other robots the team scores otherwise"
+    );
+
+    std::fs::copy(root().join("stdlib/apriori.srm"), dir.join("old.srm")).unwrap();
+    let config = dir.join("learn.toml");
+    std::fs::write(
+        &config,
+        "setup = \"6\"\n[mix]\nrules = \"old.srm\"\nrobots = 2\n",
+    )
+    .unwrap();
+    let config = config.to_str().unwrap();
+    let args = [
+        "prune", &go, "--config", config, "--seeds", "1", "--passes", "1", "-q",
+    ];
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("2 robots of each team running old.srm"),
+        "{}",
+        stdout(&o)
+    );
+    let both = srmc(
+        &[&args[..], &["--mix", "stdlib/apriori.srm:1"]].concat(),
+        None,
+    );
+    assert_eq!(code(&both), 2);
+    assert!(
+        stderr(&both).contains("cannot be used with"),
+        "{}",
+        stderr(&both)
+    );
+}

@@ -115,21 +115,9 @@ pub fn run(args: Args) -> ExitCode {
                 return ExitCode::from(2);
             }
         };
-    let eval = match &args.mix.mix {
-        None => eval,
-        Some(mix) => {
-            let program = match mix.program(args.color) {
-                Ok(p) => p,
-                Err(code) => return code,
-            };
-            match eval.with_companions(program, mix.robots) {
-                Ok(e) => e,
-                Err(e) => {
-                    eprintln!("error: --mix {}:{}: {e}", mix.file, mix.robots);
-                    return ExitCode::from(2);
-                }
-            }
-        }
+    let eval = match args.mix.apply(eval, args.color) {
+        Ok(e) => e,
+        Err(code) => return code,
     };
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let n = eval.n_scenarios();
@@ -167,7 +155,7 @@ pub fn run(args: Args) -> ExitCode {
         args.noise
             .name()
             .map_or(String::new(), |n| format!(" with {n}")),
-        (args.mix.mix.as_ref()).map_or(String::new(), |m| format!(", {}", m.describe()))
+        args.mix.suffix()
     );
     let over = format!(
         "over {} x {}",

@@ -28,6 +28,7 @@ use crate::cmd::assess::ASSESS_SEED;
 use crate::cmd::build::checked_rules;
 use crate::cmd::check::{Color, Format};
 use crate::load::Source;
+use crate::mix_args::MixArgs;
 use crate::noise_args::NoiseArgs;
 use crate::program_file::simulated;
 use crate::world_files;
@@ -58,6 +59,8 @@ pub struct Args {
     seeds: u64,
     #[command(flatten)]
     noise: NoiseArgs,
+    #[command(flatten)]
+    mix: MixArgs,
     /// Also say, for each expectation (`EXPECT`) of this file, whether it
     /// holds for the old rules and for the new ones.
     #[arg(long, value_name = "SPEC.srm")]
@@ -134,6 +137,10 @@ pub fn run(args: Args) -> ExitCode {
     }
     if args.setup.is_none() && args.noise.config().is_some() {
         eprintln!("error: --noise and --noise-scale need --setup: without it nothing is simulated");
+        return ExitCode::from(2);
+    }
+    if args.setup.is_none() && args.mix.mix.is_some() {
+        eprintln!("error: --mix needs --setup: without it nothing is simulated");
         return ExitCode::from(2);
     }
     let (old, new) = match Side::read(&args.old, args.color)
@@ -246,16 +253,18 @@ fn simulate(
         eprintln!("error: {e}");
         ExitCode::from(2)
     })?;
+    let eval = args.mix.apply(eval, args.color)?;
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let total = (2 * eval.n_scenarios() * seeds.len()) as u64;
     let bar = crate::learning::episode_bar(total, "episodes", false);
     let c = compare(&eval, Rules::of(&p), Rules::of(&q), &seeds, &|| bar.inc(1));
     bar.finish_and_clear();
     let on = format!(
-        "setup {setup}{}",
+        "setup {setup}{}{}",
         args.noise
             .name()
-            .map_or(String::new(), |n| format!(" with {n}"))
+            .map_or(String::new(), |n| format!(" with {n}")),
+        args.mix.suffix()
     );
     let episodes = Episodes {
         on,

@@ -37,6 +37,7 @@ use crate::cmd::check::Color;
 use crate::fsutil::relative_to_file;
 use crate::learning::{self, Failure, io};
 use crate::load::Source;
+use crate::mix_args::MixArgs;
 use crate::noise_args::NoiseArgs;
 use crate::number_arg::between;
 use crate::program_file::simulated;
@@ -81,10 +82,12 @@ pub struct Args {
     expect: Option<String>,
     #[command(flatten)]
     noise: NoiseArgs,
-    /// Score on the setups, scenarios and noise of this learning
+    #[command(flatten)]
+    mix: MixArgs,
+    /// Score on the setups, scenarios, noise and mix of this learning
     /// configuration, as `srmc evolve CONFIG` learned on them, instead of
-    /// --setup and --noise.
-    #[arg(long, value_name = "CONFIG", conflicts_with_all = ["setup", "noise", "noise_scale"])]
+    /// --setup, --noise and --mix.
+    #[arg(long, value_name = "CONFIG", conflicts_with_all = ["setup", "noise", "noise_scale", "mix"])]
     config: Option<PathBuf>,
     /// Also write the pruned rules here, and beside it the journal of every
     /// removal tried (`PRUNED.prune.csv`), which `--resume` continues from.
@@ -133,6 +136,15 @@ fn prune_file(args: &Args) -> Result<(), Failure> {
         &vocab,
     )
     .map_err(Failure::Io)?;
+    let eval = match scoring.mixed_in {
+        Some((program, robots)) => eval
+            .with_companions(program, robots)
+            .map_err(Failure::Input)?,
+        None => args
+            .mix
+            .apply(eval, args.color)
+            .map_err(Failure::Reported)?,
+    };
     let episodes = Episodes {
         eval: &eval,
         vocab: &vocab,
@@ -283,6 +295,8 @@ struct ScoredOn {
     /// The scenarios of those setups (all when `None`).
     scenarios: Option<Vec<usize>>,
     noise: Option<NoiseConfig>,
+    /// The configuration's `[mix]`: the rules its robots run, and how many.
+    mixed_in: Option<(srm_runtime::Program, usize)>,
     /// How the report names it: "setup 1", "setups 1, 4b of my.toml with noise".
     label: String,
 }
@@ -305,18 +319,26 @@ fn scoring_on(args: &Args) -> Result<ScoredOn, Failure> {
             setups: load(&args.setup, Path::new(""))?,
             scenarios: None,
             noise: args.noise.config(),
-            label: setups_named(&args.setup) + &with(args.noise.name()),
+            mixed_in: None,
+            label: setups_named(&args.setup) + &with(args.noise.name()) + &args.mix.suffix(),
         });
     };
     let name = path.display().to_string();
     let dir = path.parent().unwrap_or(Path::new(""));
-    let config = learning::parse_config(&learning::read_config(path)?, &name, dir)?;
+    let src = learning::read_config(path)?;
+    let config = learning::parse_config(&src, &name, dir)?;
+    let mixed_in = crate::rule_file::mix(&config, dir, &name, &src)?;
+    let mix = (config.mix.as_ref()).map_or(String::new(), |m| {
+        let robots = crate::words::count(m.robots, "robot");
+        format!(", {robots} of each team running {}", m.rules)
+    });
     Ok(ScoredOn {
         setups: load(&config.setups, dir)?,
         scenarios: Some(config.scenarios.clone()),
         noise: config.noise.then(NoiseConfig::default),
+        mixed_in: mixed_in.zip(config.mix.as_ref().map(|m| m.robots)),
         label: format!(
-            "{} of {name}{}",
+            "{} of {name}{}{mix}",
             setups_named(&config.setups),
             with(config.noise.then(|| "noise".to_string()))
         ),
