@@ -35,7 +35,7 @@ pub struct SimEvaluator {
 }
 
 /// Fixed rules that some robots of every team run: a mixed team.
-pub struct Companions {
+struct Companions {
     program: Program,
     strengths: Vec<f64>,
     /// How many robots of each scenario run them ([`spread`] says which).
