@@ -697,7 +697,7 @@ impl Config {
     }
 
     /// The setups learned on, for headers: `setup 1`, or `setups 1 + 4b`;
-    /// with `[mix]`, `setup 1, 3 robots of each team on old.srm`.
+    /// with `[mix]`, `setup 1, 3 robots of each team running old.srm`.
     pub fn setup_label(&self) -> String {
         let s = if self.setups.len() == 1 { "" } else { "s" };
         let setups = format!("setup{s} {}", self.setups.join(" + "));
@@ -706,7 +706,7 @@ impl Config {
             Some(m) => {
                 let s = if m.robots == 1 { "" } else { "s" };
                 format!(
-                    "{setups}, {} robot{s} of each team on {}",
+                    "{setups}, {} robot{s} of each team running {}",
                     m.robots, m.rules
                 )
             }
@@ -1068,7 +1068,10 @@ mod tests {
         let mix = c.mix.clone().unwrap();
         assert_eq!((mix.rules.as_str(), mix.robots), ("old.srm", 3));
         assert_eq!(c.mix_span.clone().map(|s| &src[s]), Some("\"old.srm\""));
-        assert_eq!(c.setup_label(), "setup 1, 3 robots of each team on old.srm");
+        assert_eq!(
+            c.setup_label(),
+            "setup 1, 3 robots of each team running old.srm"
+        );
         assert_ne!(c.fingerprint(), Config::default().fingerprint());
         assert_eq!(
             errors("[mix]\nrules = \"\"\nrobots = 0\n"),

@@ -260,7 +260,7 @@ fn rules_are_learned_beside_robots_on_other_rules() {
     assert_eq!(read(&one), read(&two));
     assert!(
         read(&one).starts_with(&format!(
-            "// Evolved by srmc evolve from {config}: setup 1, 4 robots of each team on old.srm, seed 5."
+            "// Evolved by srmc evolve from {config}: setup 1, 4 robots of each team running old.srm, seed 5."
         )),
         "{}",
         read(&one)

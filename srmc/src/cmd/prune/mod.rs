@@ -329,8 +329,11 @@ fn scoring_on(args: &Args) -> Result<ScoredOn, Failure> {
     let config = learning::parse_config(&src, &name, dir)?;
     let mixed_in = crate::rule_file::mix(&config, dir, &name, &src)?;
     let mix = (config.mix.as_ref()).map_or(String::new(), |m| {
-        let robots = crate::words::count(m.robots, "robot");
-        format!(", {robots} of each team running {}", m.rules)
+        let mix = crate::mix_args::Mix {
+            file: m.rules.clone(),
+            robots: m.robots,
+        };
+        format!(", {}", mix.describe())
     });
     Ok(ScoredOn {
         setups: load(&config.setups, dir)?,
