@@ -218,7 +218,6 @@ impl Controller for DecisionLog<'_, '_> {
         let controller = self.of_robot(robot);
         let command = controller.decide(robot, t, percept, rng);
         let decision = controller.last_decision(robot);
-        let active = controller.last_active(robot).count();
         let program = self.program(other);
         if let Some(r) = &mut self.recorder
             && r.error.is_none()
@@ -239,6 +238,7 @@ impl Controller for DecisionLog<'_, '_> {
         if !self.keep_rows {
             return command;
         }
+        let active = self.of_robot(robot).last_active(robot).count();
         let attr = |name: &str| TRACK_ATTRS.iter().position(|a| *a == name);
         let witness_at = decision.and_then(|d| d.witness).and_then(|w| {
             let track = percept.track(w);
