@@ -111,6 +111,17 @@ pub struct MixConfig {
     pub robots: usize,
 }
 
+impl MixConfig {
+    /// How reports name a mix: `3 robots of each team running old.srm`.
+    pub fn describe(&self) -> String {
+        let s = if self.robots == 1 { "" } else { "s" };
+        format!(
+            "{} robot{s} of each team running {}",
+            self.robots, self.rules
+        )
+    }
+}
+
 /// The genetic algorithm's parameters (the GA loop of LearnRules).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GaConfig {
@@ -703,13 +714,7 @@ impl Config {
         let setups = format!("setup{s} {}", self.setups.join(" + "));
         match &self.mix {
             None => setups,
-            Some(m) => {
-                let s = if m.robots == 1 { "" } else { "s" };
-                format!(
-                    "{setups}, {} robot{s} of each team running {}",
-                    m.robots, m.rules
-                )
-            }
+            Some(m) => format!("{setups}, {}", m.describe()),
         }
     }
 

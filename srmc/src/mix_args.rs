@@ -4,6 +4,7 @@
 
 use std::process::ExitCode;
 
+use srm_learn::config::MixConfig;
 use srm_learn::sim_eval::SimEvaluator;
 use srm_runtime::Program;
 
@@ -59,8 +60,11 @@ impl Mix {
 
     /// How reports say it: `3 robots of each team running old.srm`.
     pub fn describe(&self) -> String {
-        let robots = crate::words::count(self.robots, "robot");
-        format!("{robots} of each team running {}", self.file)
+        let mix = MixConfig {
+            rules: self.file.clone(),
+            robots: self.robots,
+        };
+        mix.describe()
     }
 }
 

@@ -258,10 +258,17 @@ fn srmc_assess_reproduces_a_row() {
     assess_reproduces(&out, "learned_mean", &out.join("learned.srm"));
 }
 
-/// `srmc assess RULES --setup SETUP --seeds 1 --noise` prints the mean of
+/// `srmc assess RULES --setup SETUP --seeds 1 --noise EXTRA` prints the mean of
 /// `column` in the noisy `setup` row (as the report names it) of the
 /// report's `results.csv`; `setup` is relative to `from` for `assess`.
-pub fn assess_reproduces_on(out: &Path, column: &str, rules: &Path, setup: &str, from: &Path) {
+pub fn assess_reproduces_on(
+    out: &Path,
+    column: &str,
+    rules: &Path,
+    setup: &str,
+    from: &Path,
+    extra: &[&str],
+) {
     let csv = String::from_utf8(read(out, "results.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let at = header.iter().position(|h| *h == column).unwrap();
@@ -273,7 +280,7 @@ pub fn assess_reproduces_on(out: &Path, column: &str, rules: &Path, setup: &str,
         .collect();
     let mean: f64 = row[at].parse().unwrap();
     let named = from.join(setup);
-    let args = [
+    let mut args = vec![
         "assess",
         rules.to_str().unwrap(),
         "--setup",
@@ -282,6 +289,7 @@ pub fn assess_reproduces_on(out: &Path, column: &str, rules: &Path, setup: &str,
         "1",
         "--noise",
     ];
+    args.extend_from_slice(extra);
     let o = srmc(&args, None);
     ok(&o);
     let expected = format!("reward {mean:.3} ± ");
@@ -294,20 +302,54 @@ pub fn assess_reproduces_on(out: &Path, column: &str, rules: &Path, setup: &str,
 
 /// [`assess_reproduces_on`] the noisy setup 6 row.
 fn assess_reproduces(out: &Path, column: &str, rules: &Path) {
-    assess_reproduces_on(out, column, rules, "6", Path::new(""));
+    assess_reproduces_on(out, column, rules, "6", Path::new(""), &[]);
 }
 
-/// The protocol tests whole teams on one rulebase, so rules learned beside
-/// other robots (`[mix]`) are refused, with where to go instead.
+/// A learning configuration's `[mix]` holds in every test: the learned and
+/// the a priori rules are each tested beside its robots, as `srmc assess
+/// --mix` reproduces; a mix that leaves a tested setup's team no robot of
+/// its own is refused before anything runs.
 #[test]
-fn a_learning_configuration_with_a_mix_is_refused() {
+fn a_mix_is_learned_beside_and_tested_beside() {
     let (dir, protocol) = setup("experiment-mix");
+    let old = dir.join("old.srm");
+    std::fs::write(
+        &old,
+        "RULE Wander (strength = 0.3)\nTHEN Action = MoveStraight (Speed = 0.5)\n",
+    )
+    .unwrap();
     let mixed = format!("{LEARNING}[mix]\nrules = \"old.srm\"\nrobots = 2\n");
     std::fs::write(dir.join("learning.toml"), mixed).unwrap();
-    let o = experiment(&protocol, &dir.join("out"), &[]);
+    let out = dir.join("out");
+    ok(&experiment(&protocol, &out, &[]));
+    let md = String::from_utf8(read(&out, "results.md")).unwrap();
+    assert!(
+        md.contains("Mixed teams: every test has 2 robots of each team running old.srm instead"),
+        "{md}"
+    );
+    assert!(
+        md.contains("setup 1, 2 robots of each team running old.srm, seed 5"),
+        "the learning names it too:\n{md}"
+    );
+    let mix = format!("{}:2", old.display());
+    for (column, rules) in [
+        ("learned_mean", out.join("learned.srm")),
+        ("apriori_mean", PathBuf::from("stdlib/apriori.srm")),
+    ] {
+        assess_reproduces_on(&out, column, &rules, "6", Path::new(""), &["--mix", &mix]);
+    }
+
+    let five = format!("{LEARNING}[mix]\nrules = \"old.srm\"\nrobots = 5\n");
+    std::fs::write(dir.join("learning.toml"), five).unwrap();
+    let o = experiment(&protocol, &dir.join("five"), &[]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("srmc assess --mix"), "{}", stderr(&o));
-    assert!(!dir.join("out").join("learning").exists());
+    let e = stderr(&o);
+    assert!(e.starts_with("[E802] Error: `mix.robots`: setup 6, which the protocol tests, has a scenario of 5 robots"), "{e}");
+    assert!(
+        e.contains("robots = 5"),
+        "labelled in the configuration:\n{e}"
+    );
+    assert!(!dir.join("five").join("learning").exists());
 }
 
 #[test]

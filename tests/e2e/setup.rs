@@ -342,7 +342,7 @@ fn an_experiment_tests_setup_files_beside_the_papers() {
     assert_eq!(jobs, 6, "one file a job, in the jobs folder");
 
     // The row is what `srmc assess` gives on the same setup file.
-    assess_reproduces_on(&out, "learned_mean", &rules, "setups/home.toml", &dir);
+    assess_reproduces_on(&out, "learned_mean", &rules, "setups/home.toml", &dir, &[]);
 
     // Other scenarios under the same name: their jobs are refused, not reused.
     let edited = text(&home).replace("max_steps = 1000", "max_steps = 800");

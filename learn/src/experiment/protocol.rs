@@ -137,8 +137,15 @@ impl Job {
 
     /// The key a valid result of this job carries: it changes with anything
     /// that changes the rewards (the rules, the setup and its scenarios,
-    /// noise, the seeds).
-    pub fn key(&self, protocol: &Protocol, rules_hash: u64, scenarios: u64) -> u64 {
+    /// noise, the seeds, the robots mixed in). Without a mix it is what it
+    /// was before mixes, so earlier experiments' job files stay valid.
+    pub fn key(
+        &self,
+        protocol: &Protocol,
+        rules_hash: u64,
+        scenarios: u64,
+        mix: Option<&TestedMix>,
+    ) -> u64 {
         let parts = (
             FORMAT,
             self.rules.name(),
@@ -149,7 +156,11 @@ impl Job {
             rules_hash,
             scenarios,
         );
-        srm_runtime::hash(&postcard::to_allocvec(&parts).expect("a tuple serializes"))
+        let bytes = match mix {
+            None => postcard::to_allocvec(&parts),
+            Some(m) => postcard::to_allocvec(&(parts, m.hash, m.robots)),
+        };
+        srm_runtime::hash(&bytes.expect("a tuple serializes"))
     }
 }
 
@@ -421,6 +432,27 @@ impl TestedRules {
     }
 }
 
+/// The fixed rules that some robots of every tested team run instead (the
+/// learning configuration's `[mix]`), as `srmc assess --mix` puts them.
+pub struct TestedMix {
+    pub program: Program,
+    pub robots: usize,
+    /// A hash of the program (its strengths included), part of the job keys.
+    pub hash: u64,
+}
+
+impl TestedMix {
+    /// `robots` robots of every team on `program`.
+    pub fn new(program: Program, robots: usize) -> TestedMix {
+        let hash = srm_runtime::hash(&program.to_bytes());
+        TestedMix {
+            program,
+            robots,
+            hash,
+        }
+    }
+}
+
 /// The rewards of one job: one row per scenario, one value per seed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JobResult {
@@ -523,22 +555,27 @@ impl std::error::Error for JobError {}
 
 impl JobResult {
     /// Runs `job` with `rules` under `protocol` on `setup` (the one the
-    /// job's test names), in parallel over scenarios and seeds; the rewards
-    /// do not depend on the thread count.
+    /// job's test names), beside the robots of `mix` if any, in parallel
+    /// over scenarios and seeds; the rewards do not depend on the thread
+    /// count.
     pub fn run(
         job: &Job,
         protocol: &Protocol,
         rules: &TestedRules,
         setup: &Setup,
+        mix: Option<&TestedMix>,
     ) -> Result<JobResult, String> {
         let started = Instant::now();
-        let eval = SimEvaluator::from_setups(
+        let mut eval = SimEvaluator::from_setups(
             std::slice::from_ref(setup),
             None,
             job.test.noise.then(srm_sim::NoiseConfig::default),
             protocol.seed,
             &rules.vocab,
         )?;
+        if let Some(m) = mix {
+            eval = eval.with_companions(m.program.clone(), m.robots)?;
+        }
         let seeds = protocol.seed_list();
         let (all, _) = rewards(
             &eval,
@@ -552,6 +589,7 @@ impl JobResult {
             protocol,
             rules.hash,
             srm_sim::scenario::digest_of(&setup.scenarios),
+            mix,
         );
         let rewards: Vec<Vec<f64>> = all.chunks(seeds.len()).map(<[f64]>::to_vec).collect();
         Ok(JobResult {
@@ -794,9 +832,9 @@ mod tests {
     fn keys_change_with_what_changes_rewards() {
         let p = parse("").unwrap();
         let job = &p.jobs()[0];
-        let k = job.key(&p, 7, 0);
-        assert_ne!(k, job.key(&p, 8, 0));
-        assert_ne!(k, job.key(&p, 7, 1), "other scenarios");
+        let k = job.key(&p, 7, 0, None);
+        assert_ne!(k, job.key(&p, 8, 0, None));
+        assert_ne!(k, job.key(&p, 7, 1, None), "other scenarios");
         assert_ne!(
             k,
             job.key(
@@ -805,7 +843,8 @@ mod tests {
                     ..p.clone()
                 },
                 7,
-                0
+                0,
+                None
             )
         );
         assert_ne!(
@@ -816,10 +855,30 @@ mod tests {
                     ..p.clone()
                 },
                 7,
-                0
+                0,
+                None
             )
         );
-        assert_ne!(k, p.jobs()[1].key(&p, 7, 0));
+        assert_ne!(k, p.jobs()[1].key(&p, 7, 0, None));
+        // Job files of experiments from before mixes keep their keys.
+        assert_eq!(k, 0xe37a_5d14_c270_5917);
+        let program = |source: String| TestedRules::apriori(source).unwrap().program;
+        let apriori = program(crate::APRIORI_SOURCE.to_string());
+        let mixed = job.key(&p, 7, 0, Some(&TestedMix::new(apriori.clone(), 2)));
+        assert_ne!(k, mixed);
+        let more = TestedMix::new(apriori, 3);
+        assert_ne!(
+            mixed,
+            job.key(&p, 7, 0, Some(&more)),
+            "more robots mixed in"
+        );
+        let weaker = crate::APRIORI_SOURCE.replacen("strength = 0.95", "strength = 0.94", 1);
+        let other = TestedMix::new(program(weaker), 2);
+        assert_ne!(
+            mixed,
+            job.key(&p, 7, 0, Some(&other)),
+            "other strengths mixed in"
+        );
         assert_eq!(
             k,
             job.key(
@@ -828,7 +887,8 @@ mod tests {
                     ..p.clone()
                 },
                 7,
-                0
+                0,
+                None
             )
         );
     }
@@ -836,7 +896,7 @@ mod tests {
     /// The result of `job` of `p` (seeds 1 and 2, key of rulebase hash 1),
     /// checksummed.
     fn job_result(p: &Protocol, job: &Job, rewards: Vec<Vec<f64>>, seconds: f64) -> JobResult {
-        let key = job.key(p, 1, 0);
+        let key = job.key(p, 1, 0, None);
         JobResult {
             format: FORMAT.to_string(),
             key,

@@ -20,6 +20,10 @@ pub struct LearnedSummary {
     /// The setups learned on (the paper: `["1"]`; none for given rules).
     pub setups: Vec<String>,
     pub rules: usize,
+    /// The robots of every tested team on other rules (the learning
+    /// configuration's `[mix]`), as the report names them: `2 robots of
+    /// each team running old.srm`.
+    pub mix: Option<String>,
 }
 
 /// Where the rules of the learned column come from.
@@ -275,6 +279,15 @@ impl Report {
             },
             self.baseline
         );
+        if let Some(mix) = &l.mix {
+            let _ = writeln!(
+                md,
+                "Mixed teams: every test has {mix} instead (the learning configuration's \
+                 `[mix]`), spread over the team as `srmc assess --mix` puts them, so each \
+                 column is its rules beside those robots; the claims below are the paper's, \
+                 made for whole teams.\n"
+            );
+        }
 
         let _ = writeln!(md, "## Table 1 with the results\n");
         let mut head = String::from(
@@ -590,7 +603,23 @@ pub(crate) mod tests {
             apriori: "`stdlib/apriori.srm`".into(),
             setups: vec!["1".into()],
             rules: 12,
+            mix: None,
         }
+    }
+
+    #[test]
+    fn a_mix_is_named_with_what_it_means_for_the_claims() {
+        let mut r = report("", |_, _| 0.5);
+        assert!(!r.markdown().contains("Mixed teams"));
+        r.learned.mix = Some("2 robots of each team running old.srm".into());
+        let md = r.markdown();
+        assert!(
+            md.contains(
+                "Mixed teams: every test has 2 robots of each team running old.srm instead (the \
+                 learning configuration's `[mix]`), spread over the team"
+            ),
+            "{md}"
+        );
     }
 
     #[test]

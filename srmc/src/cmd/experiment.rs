@@ -21,7 +21,7 @@ use srm_learn::checkpoint::Checkpoint;
 use srm_learn::config::{Config, ConfigError, DEFAULT_TOML};
 use srm_learn::evaluate::Evaluate;
 use srm_learn::expectations::Expectations;
-use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, Test, TestedRules};
+use srm_learn::experiment::protocol::{PAPER_TOML, SetupInfo, Test, TestedMix, TestedRules};
 use srm_learn::experiment::table::{LearnedSummary, Origin};
 use srm_learn::experiment::{Job, JobError, JobResult, Protocol, Report, Rules, Shard, figures};
 use srm_learn::learn_rules::Learner;
@@ -110,9 +110,17 @@ struct Setup {
     given: Option<RuleFile>,
     /// The setups tested, by the name the protocol gives them.
     tested_setups: Vec<(String, srm_sim::Setup)>,
+    /// The robots of every team on other rules, learning and tested
+    /// (`[mix]` of the learning configuration), and how the report names them.
+    mix: Option<(TestedMix, String)>,
 }
 
 impl Setup {
+    /// The robots on other rules in every test, if any.
+    fn tested_mix(&self) -> Option<&TestedMix> {
+        self.mix.as_ref().map(|(m, _)| m)
+    }
+
     /// The tested setup the protocol names `name`.
     fn tested_setup(&self, name: &str) -> &srm_sim::Setup {
         let found = self.tested_setups.iter().find(|(n, _)| n == name);
@@ -191,16 +199,21 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
         None => None,
     };
     let learning = learning::parse_config(&learning_src, &file, &dir)?;
-    if learning.mix.is_some() {
-        return Err(Failure::Input(format!(
-            "{file} puts robots on other rules (`[mix]`), and the protocol tests whole teams on \
-             one rulebase: learn with `srmc evolve`, and compare with `srmc assess --mix`"
-        )));
-    }
+    let mixed_in = crate::rule_file::mix(&learning, &dir, &file, &learning_src)?;
     let apriori = crate::rule_file::apriori(&learning, &dir, &file, &learning_src)?;
     let expects = crate::rule_file::expectations(&learning, &dir, &file, &learning_src)?;
     let vocab = srm_compiler::check::standard_vocabulary();
-    let evaluator = learning::evaluator(&learning, &dir, &vocab, None)?;
+    let evaluator = learning::evaluator(&learning, &dir, &vocab, mixed_in.as_ref())?;
+    let mix = match (&learning.mix, mixed_in) {
+        (Some(m), Some(program)) => {
+            let errors = setups_too_small(&tested_setups, m.robots, &learning);
+            if !errors.is_empty() {
+                return Err(config_failure(&errors, &file, &learning_src));
+            }
+            Some((TestedMix::new(program, m.robots), m.describe()))
+        }
+        _ => None,
+    };
     Ok(Setup {
         learning_name: format!(
             "{learning_name}: {}, seed {}, population {}, {} generations",
@@ -217,7 +230,31 @@ fn read_setup(args: &Args) -> Result<Setup, Failure> {
         evaluator,
         given,
         tested_setups,
+        mix,
     })
+}
+
+/// An error on `mix.robots` for each tested setup that `robots` on other
+/// rules would leave a scenario without a robot on the rules tested.
+fn setups_too_small(
+    tested: &[(String, srm_sim::Setup)],
+    robots: usize,
+    learning: &Config,
+) -> Vec<ConfigError> {
+    let fewest = |s: &srm_sim::Setup| s.scenarios.iter().map(|c| c.robots.len()).min();
+    (tested.iter())
+        .filter_map(|(name, s)| Some((name, fewest(s)?)))
+        .filter(|&(_, fewest)| fewest <= robots)
+        .map(|(name, fewest)| ConfigError {
+            key: "mix.robots".to_string(),
+            span: learning.mix_robots_span.clone(),
+            message: format!(
+                "setup {name}, which the protocol tests, has a scenario of {fewest} robots: \
+                 {robots} on other rules leave it none to test; mix fewer, or leave setup \
+                 {name} out of the protocol's `setups`"
+            ),
+        })
+        .collect()
 }
 
 fn experiment(args: &Args) -> Result<(), Failure> {
@@ -253,7 +290,7 @@ fn experiment(args: &Args) -> Result<(), Failure> {
     let mut pending = Vec::new();
     for &j in &mine {
         let job = &jobs[j];
-        if read_job(out, job, protocol, tested.get(job.rules), &infos[j])?.is_none() {
+        if read_job(out, job, &setup, tested.get(job.rules), &infos[j])?.is_none() {
             pending.push(j);
         }
     }
@@ -262,7 +299,7 @@ fn experiment(args: &Args) -> Result<(), Failure> {
     let mut results = Vec::new();
     let mut missing = Vec::new();
     for (j, job) in jobs.iter().enumerate() {
-        match read_job(out, job, protocol, tested.get(job.rules), &infos[j])? {
+        match read_job(out, job, &setup, tested.get(job.rules), &infos[j])? {
             Some(r) => results.push(r),
             None => missing.push(job.id()),
         }
@@ -293,6 +330,7 @@ fn experiment(args: &Args) -> Result<(), Failure> {
         origin,
         apriori: setup.apriori.name.clone(),
         rules: tested.learned.strengths.len(),
+        mix: setup.mix.as_ref().map(|(_, name)| name.clone()),
     };
     let test_infos: Vec<SetupInfo> = protocol
         .tests
@@ -496,20 +534,23 @@ fn write_learning_outputs(out: &Path, state: &Checkpoint, setup: &Setup) -> Resu
     Ok(())
 }
 
+/// The result of `job` in `out`, if it ran; one that is not a result of
+/// this job (`rules` on its setup, of `info`) under `setup` is an error.
 fn read_job(
     out: &Path,
     job: &Job,
-    protocol: &Protocol,
+    setup: &Setup,
     rules: &TestedRules,
     info: &SetupInfo,
 ) -> Result<Option<JobResult>, Failure> {
+    let protocol = &setup.protocol;
     let path = out.join(JOBS).join(job.file_name());
     let bytes = match crate::fsutil::read(&path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(io("read", &path, e)),
     };
-    let key = job.key(protocol, rules.hash, info.digest);
+    let key = job.key(protocol, rules.hash, info.digest, setup.tested_mix());
     JobResult::from_json(&bytes, job, key, info.scenarios, protocol.seeds as usize)
         .map(Some)
         .map_err(|e| job_failure(&path, &bytes, &e))
@@ -576,8 +617,14 @@ fn run_jobs(
         let job = &jobs[j];
         bar.set_message(format!("job {}/{}: {}", done + 1, pending.len(), job.id()));
         let world = setup.tested_setup(&job.test.setup);
-        let result =
-            JobResult::run(job, protocol, tested.get(job.rules), world).map_err(Failure::Input)?;
+        let result = JobResult::run(
+            job,
+            protocol,
+            tested.get(job.rules),
+            world,
+            setup.tested_mix(),
+        )
+        .map_err(Failure::Input)?;
         let path = out.join(JOBS).join(job.file_name());
         learning::write(&path, result.to_json().as_bytes())?;
         bar.inc(episodes(j));
