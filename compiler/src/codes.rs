@@ -403,6 +403,16 @@ codes! {
          range or set of values a rule can say (a range with a hole in it), or a strength lies \
          outside [0, 1]: it was not written by `srmc build`. Build it again from its rules.";
 
+    /// A runs table (`runs.csv` of `srmc evolve --runs`) that cannot be read.
+    RunsTable = "E714", Error, "runs table not readable",
+        "`srmc assess` takes folders of `srmc evolve --runs N` in place of rule files, to \
+         compare learning configurations: it scores the result of every run that the folder's \
+         `runs.csv` lists (`seed-S/best.srm` for each row's seed). That table is written once \
+         every run is done; this one does not read as it (its header starts `run,seed,`, each \
+         row's second field is a seed, each seed once): it was edited or damaged. Run `srmc \
+         evolve --runs N --out FOLDER` again with the same configuration: finished runs are \
+         reused, and the table is written anew.";
+
     /// A configuration that is not TOML, or has an unknown key or a value of the wrong type.
     ConfigSyntax = "E801", Error, "configuration not readable",
         "A learning configuration (`srmc evolve CONFIG`) or an experiment protocol (`srmc \

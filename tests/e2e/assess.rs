@@ -475,3 +475,123 @@ fn a_mixed_team_is_assessed_beside_its_other_robots() {
         assert!(stderr(&o).contains(says), "{mix}: {}", stderr(&o));
     }
 }
+
+/// Learning small enough for a debug build: one generation of two rulebases.
+const ONE_GENERATION: &str = "seed = 5\nscenarios = [0]\n[ga]\npopulation = 2\ngenerations = 1\n\
+                              create_per_generation = 1\n[rl]\nmax_episodes = 0\n";
+
+/// `srmc evolve CONFIG --runs RUNS --out DIR/NAME` of `config` written to
+/// DIR/NAME.toml; the folder's path.
+fn runs(dir: &std::path::Path, name: &str, config: &str, runs: &str) -> String {
+    let file = dir.join(format!("{name}.toml"));
+    std::fs::write(&file, config).unwrap();
+    let out = dir.join(name).to_str().unwrap().to_string();
+    let args = [
+        "evolve",
+        file.to_str().unwrap(),
+        "--runs",
+        runs,
+        "--out",
+        &out,
+        "-q",
+    ];
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    out
+}
+
+/// The JSON report of `srmc assess ARGS --seeds 1 --format json`.
+fn assessed(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["assess"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--seeds", "1", "--format", "json"]);
+    let o = srmc(&all, None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).unwrap()
+}
+
+/// Folders of `srmc evolve --runs` compare learning configurations: each
+/// run's result scored as `srmc assess` scores its file, each folder over its
+/// runs, and against the first paired by the seeds both ran.
+#[test]
+fn folders_of_runs_are_compared_run_by_run() {
+    let dir = temp_dir("assess-runs");
+    let a = runs(&dir, "a", ONE_GENERATION, "2");
+    let b = runs(
+        &dir,
+        "b",
+        &format!("{ONE_GENERATION}[operators]\nadd_exist = 0\n"),
+        "3",
+    );
+    let report = assessed(&[&a, &b]);
+    let folders = report["folders"].as_array().unwrap();
+    let seeds = |f: &serde_json::Value| -> Vec<u64> {
+        let runs = f["runs"].as_array().unwrap();
+        runs.iter().map(|r| r["seed"].as_u64().unwrap()).collect()
+    };
+    assert_eq!(
+        (seeds(&folders[0]), seeds(&folders[1])),
+        (vec![5, 6], vec![5, 6, 7])
+    );
+    for (folder, seed) in [(&a, 6), (&b, 7)] {
+        let file = format!("{folder}/seed-{seed}/best.srm");
+        let alone = assessed(&[&file])["rulebases"][0]["mean"].as_f64().unwrap();
+        let f = folders
+            .iter()
+            .find(|f| f["folder"] == folder.as_str())
+            .unwrap();
+        let run = f["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["seed"] == seed)
+            .unwrap();
+        assert_eq!(run["mean"].as_f64().unwrap(), alone, "{file}");
+    }
+    let means: Vec<f64> = (folders[1]["runs"].as_array().unwrap().iter())
+        .map(|r| r["mean"].as_f64().unwrap())
+        .collect();
+    let mean = folders[1]["mean"].as_f64().unwrap();
+    assert!(
+        (mean - means.iter().sum::<f64>() / 3.0).abs() < 1e-12,
+        "{mean} {means:?}"
+    );
+    let against = &folders[1]["against_first"];
+    assert_eq!(against["test"], "paired", "{against}");
+    assert_eq!(against["common_seeds"], serde_json::json!([5, 6]));
+    assert_eq!(against["df"].as_f64(), Some(1.0), "{against}");
+
+    let o = srmc(&["assess", &a, &b, "--seeds", "1"], None);
+    let text = stdout(&o);
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with('7') && l.contains(" - ")),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("{b} - {a}: ")) && text.contains("paired by seed over 2 runs"),
+        "{text}"
+    );
+
+    // Folders and files do not mix; a folder is no rule file to ablate.
+    for extra in [vec!["stdlib/apriori.srm"], vec!["--ablate"]] {
+        let mut args = vec!["assess", a.as_str()];
+        args.extend(extra);
+        assert_eq!(code(&srmc(&args, None)), 2);
+    }
+    // A folder without runs, and a damaged table, are errors that say so.
+    let o = srmc(&["assess", dir.to_str().unwrap()], None);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("is not a finished `srmc evolve --runs` folder"),
+        "{}",
+        stderr(&o)
+    );
+    let table = std::path::Path::new(&a).join("runs.csv");
+    let csv = std::fs::read_to_string(&table).unwrap();
+    std::fs::write(&table, csv.replacen("\n2,6,", "\n2,six,", 1)).unwrap();
+    let o = srmc(&["assess", &a], None);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(stderr(&o).starts_with("[E714] Error: "), "{}", stderr(&o));
+    assert!(stderr(&o).contains("`six` is none"), "{}", stderr(&o));
+}

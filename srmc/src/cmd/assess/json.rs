@@ -12,6 +12,19 @@
 //!  "ablation"?: [{"rule", "reward", "change", "same", "p", "fired"}]}
 //! ```
 //!
+//! With folders of runs in place of rule files (`runs.rs`):
+//!
+//! ```text
+//! {"setup", "noise", "mix", "scenarios", "seeds",
+//!  "folders": [{"folder", "mean", "std", "n" (runs),
+//!               "runs": [{"seed", "file", "mean", "std", "scenario_means"}],
+//!               "against_first"?: {"difference", "test" ("paired" or "welch"),
+//!                                  "common_seeds", "t", "df", "p", "ci95"}}]}
+//! ```
+//!
+//! (`mean` and `std` of a folder are over its runs' means; `t` and the
+//! rest of `against_first` null with too few runs for a test.)
+//!
 //! `against_first` is on every rulebase but the first (null with one
 //! scenario: no test); `usage` with `--usage`; `ablation` with `--ablate`,
 //! most costly absence first, `p` null when the episodes went as with the
@@ -22,6 +35,7 @@ use srm_learn::assess::{Summary, Usage};
 use srm_learn::experiment::stats::{Alternative, paired};
 use srm_runtime::Program;
 
+use super::runs::{Against, Folder};
 use super::{ablate, scenario_means};
 use crate::mix_args::Mix;
 
@@ -79,7 +93,7 @@ pub fn report(a: &Assessed) -> Value {
     let mut out = json!({
         "setup": a.setup,
         "noise": a.noise,
-        "mix": a.mix.map(|m| json!({"file": m.file, "robots": m.robots})),
+        "mix": mix(a.mix),
         "scenarios": a.scenarios,
         "seeds": a.seeds,
         "rulebases": rulebases,
@@ -117,4 +131,63 @@ fn usage(program: &Program, usage: &Usage) -> Value {
             })
         })
         .collect()
+}
+
+/// The report of folders of runs (`srmc assess RUNS/...`) as one JSON
+/// object: `rewards[folder][run]` scenario-major, `means[folder][run]`.
+pub fn runs_report(
+    args: &super::Args,
+    folders: &[Folder],
+    rewards: &[Vec<Vec<f64>>],
+    means: &[Vec<f64>],
+    scenarios: usize,
+    seeds: &[u64],
+) -> Value {
+    let per = seeds.len();
+    let listed: Vec<Value> = (folders.iter().enumerate())
+        .map(|(k, f)| {
+            let runs: Vec<Value> = (f.runs.iter().zip(&rewards[k]))
+                .map(|((seed, _), r)| {
+                    let s = Summary::of(r);
+                    json!({
+                        "seed": seed,
+                        "file": format!("{}/seed-{seed}/best.srm", f.name),
+                        "mean": s.mean,
+                        "std": s.std,
+                        "scenario_means": scenario_means(r, per),
+                    })
+                })
+                .collect();
+            let s = Summary::of(&means[k]);
+            let mut out =
+                json!({"folder": f.name, "mean": s.mean, "std": s.std, "n": s.n, "runs": runs});
+            if k > 0 {
+                let a = Against::of((&folders[0], &means[0]), (f, &means[k]));
+                let t = a.test.as_ref();
+                out["against_first"] = json!({
+                    "difference": s.mean - Summary::of(&means[0]).mean,
+                    "test": if a.common.len() >= 2 { "paired" } else { "welch" },
+                    "common_seeds": a.common,
+                    "t": t.map(|t| t.t),
+                    "df": t.map(|t| t.df),
+                    "p": t.map(|t| t.p),
+                    "ci95": t.map(|t| t.ci95),
+                });
+            }
+            out
+        })
+        .collect();
+    json!({
+        "setup": args.setup,
+        "noise": args.noise.name(),
+        "mix": mix(args.mix.mix.as_ref()),
+        "scenarios": scenarios,
+        "seeds": seeds,
+        "folders": listed,
+    })
+}
+
+/// The mix, or null without one.
+fn mix(mix: Option<&Mix>) -> Value {
+    mix.map_or(Value::Null, |m| json!({"file": m.file, "robots": m.robots}))
 }

@@ -3,14 +3,18 @@
 //! and several seeds, as mean ± standard deviation. Several rulebases are
 //! run on the same episodes and compared with the first by a paired t test
 //! on scenario means (the unit of EXPERIMENTS.md: in the noiseless
-//! simulator, seeds only redraw tie breaks).
+//! simulator, seeds only redraw tie breaks). Folders of `srmc evolve --runs`
+//! compare learning configurations instead, a learning run the unit
+//! (`runs.rs`).
 
 mod ablate;
 mod json;
+mod runs;
 
 use std::path::Path;
 use std::process::ExitCode;
 
+use srm_compiler::vocab::Vocabulary;
 use srm_learn::assess::{Summary, Usage, rewards};
 use srm_learn::experiment::protocol::MAX_SEEDS;
 use srm_learn::experiment::stats::{Alternative, paired};
@@ -32,7 +36,10 @@ use crate::world_files;
 #[derive(clap::Args)]
 pub struct Args {
     /// The rule files (`-` reads standard input), or compiled `.srmb`s of the
-    /// standard vocabulary; several are compared with the first.
+    /// standard vocabulary; several are compared with the first. Or folders
+    /// of `srmc evolve --runs N`, to compare learning configurations: every
+    /// run's result on the same episodes, each folder over its runs, and
+    /// each against the first, paired by seed.
     #[arg(required = true)]
     files: Vec<String>,
     /// The Table 1 setup: 1, 2, 3 (or 3-15 .. 3-35), 4a, 4b, 4c, 5a, 5b, 5c, 6;
@@ -78,6 +85,10 @@ pub fn run(args: Args) -> ExitCode {
         eprintln!("error: --ablate takes one rule file, whose rules it leaves out in turn");
         return ExitCode::from(2);
     }
+    let folders = args.files.iter().filter(|f| Path::new(f).is_dir()).count();
+    if folders > 0 {
+        return assess_runs(&args, folders);
+    }
     let mut programs: Vec<Program> = Vec::with_capacity(args.files.len());
     let mut vocab = None;
     let mut ablated = None;
@@ -103,19 +114,7 @@ pub fn run(args: Args) -> ExitCode {
     let Some(vocab) = vocab else {
         return ExitCode::from(2);
     };
-    let setup = match world_files::setup(&args.setup, Path::new("")) {
-        Ok(s) => s,
-        Err(f) => return f.report(args.color),
-    };
-    let eval =
-        match SimEvaluator::from_setups(&[setup], None, args.noise.config(), ASSESS_SEED, &vocab) {
-            Ok(e) => e,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
-            }
-        };
-    let eval = match args.mix.apply(eval, args.color) {
+    let eval = match evaluator(&args, &vocab) {
         Ok(e) => e,
         Err(code) => return code,
     };
@@ -149,19 +148,7 @@ pub fn run(args: Args) -> ExitCode {
         println!("{report}");
         return ExitCode::SUCCESS;
     }
-    let setup = format!(
-        "setup {}{}{}",
-        args.setup,
-        args.noise
-            .name()
-            .map_or(String::new(), |n| format!(" with {n}")),
-        args.mix.suffix()
-    );
-    let over = format!(
-        "over {} x {}",
-        words::count(n, "scenario"),
-        words::count(seeds.len(), "seed")
-    );
+    let (setup, over) = (setup_name(&args), over(n, seeds.len()));
     if let [one] = &all[..] {
         for (k, chunk) in one.chunks(seeds.len()).enumerate() {
             println!("scenario {k}: {}", Summary::of(chunk));
@@ -192,6 +179,92 @@ pub fn run(args: Args) -> ExitCode {
         print!("\n{table}");
     }
     ExitCode::SUCCESS
+}
+
+/// `srmc assess RUNS/...`: every run's result of each folder on the same
+/// episodes, summarised per folder over its runs and compared with the
+/// first (`runs.rs`).
+fn assess_runs(args: &Args, folders: usize) -> ExitCode {
+    if folders < args.files.len() {
+        eprintln!("error: give rule files or folders of `srmc evolve --runs`, not both");
+        return ExitCode::from(2);
+    }
+    if args.usage || args.ablate {
+        eprintln!("error: --usage and --ablate take rule files, not folders of runs");
+        return ExitCode::from(2);
+    }
+    let mut read = Vec::with_capacity(folders);
+    for f in &args.files {
+        match runs::read(f, args.color) {
+            Ok(folder) => read.push(folder),
+            Err(code) => return code,
+        }
+    }
+    let eval = match evaluator(args, &srm_compiler::check::standard_vocabulary()) {
+        Ok(e) => e,
+        Err(code) => return code,
+    };
+    let seeds: Vec<u64> = (1..=args.seeds).collect();
+    let n = eval.n_scenarios();
+    let total: usize = read.iter().map(|f| f.runs.len() * n * seeds.len()).sum();
+    let bar = crate::learning::episode_bar(total as u64, "episodes", false);
+    let rewards: Vec<Vec<Vec<f64>>> = (read.iter())
+        .map(|f| {
+            (f.runs.iter())
+                .map(|(_, p)| rewards(&eval, n, p, p.strengths(), &seeds, &|| bar.inc(1)).0)
+                .collect()
+        })
+        .collect();
+    bar.finish_and_clear();
+    let means: Vec<Vec<f64>> = (rewards.iter())
+        .map(|f| f.iter().map(|r| Summary::of(r).mean).collect())
+        .collect();
+    if args.format == Format::Json {
+        let report = json::runs_report(args, &read, &rewards, &means, n, &seeds);
+        println!("{report}");
+        return ExitCode::SUCCESS;
+    }
+    print!("{}", runs::table(&read, &means));
+    println!(
+        "{}, every run's result on the same episodes, its mean reward {}",
+        setup_name(args),
+        over(n, seeds.len())
+    );
+    ExitCode::SUCCESS
+}
+
+/// The evaluator of `args`' setup, noise and mix; errors reported, the
+/// error is the exit code.
+fn evaluator(args: &Args, vocab: &Vocabulary) -> Result<SimEvaluator, ExitCode> {
+    let setup = match world_files::setup(&args.setup, Path::new("")) {
+        Ok(s) => s,
+        Err(f) => return Err(f.report(args.color)),
+    };
+    let eval = SimEvaluator::from_setups(&[setup], None, args.noise.config(), ASSESS_SEED, vocab)
+        .map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })?;
+    args.mix.apply(eval, args.color)
+}
+
+/// `setup 1 with noise, 3 robots of each team running old.srm`.
+fn setup_name(args: &Args) -> String {
+    format!(
+        "setup {}{}{}",
+        args.setup,
+        (args.noise.name()).map_or(String::new(), |n| format!(" with {n}")),
+        args.mix.suffix()
+    )
+}
+
+/// `over 6 scenarios x 5 seeds`.
+fn over(scenarios: usize, seeds: usize) -> String {
+    format!(
+        "over {} x {}",
+        words::count(scenarios, "scenario"),
+        words::count(seeds, "seed")
+    )
 }
 
 /// The program of rule file `file` for the simulated robots, and its
