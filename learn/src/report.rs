@@ -1,6 +1,7 @@
 //! What a learning run reports: one record per generation, as CSV and as a
 //! learning-curve plot (SVG, by plotters).
 
+use plotters::coord::types::{RangedCoordf64, RangedCoordusize};
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -59,71 +60,62 @@ pub fn to_csv(log: &[GenerationRecord]) -> String {
 /// The learning curve as an SVG document: best, mean and worst fitness per
 /// generation, with the paper's 0.35 baseline as a red line.
 pub fn learning_curve_svg(log: &[GenerationRecord], baseline: f64, title: &str) -> String {
+    svg(|root| draw_curve(root, log, baseline, title))
+}
+
+/// The learning curves of several runs of one configuration as an SVG
+/// document: each run's best fitness per generation as a thin line, and
+/// over the runs that reached each generation the mean of their best and
+/// of their population means, with the paper's baseline as a red line.
+pub fn runs_curve_svg(logs: &[&[GenerationRecord]], baseline: f64, title: &str) -> String {
+    svg(|root| draw_runs(root, logs, baseline, title))
+}
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+type Chart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordusize, RangedCoordf64>>;
+/// What drawing on an SVG string returns (it cannot fail).
+type Drawn = Result<(), DrawingAreaErrorKind<std::io::Error>>;
+
+/// The SVG text of what `draw` draws on a 720 × 420 plot.
+fn svg(draw: impl FnOnce(&Area<'_>) -> Drawn) -> String {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (720, 420)).into_drawing_area();
-        draw_curve(&root, log, baseline, title).expect("drawing to a string cannot fail");
+        draw(&root).expect("drawing to a string cannot fail");
         root.present().expect("drawing to a string cannot fail");
     }
     svg
 }
 
-fn draw_curve<DB: DrawingBackend>(
-    root: &DrawingArea<DB, plotters::coord::Shift>,
-    log: &[GenerationRecord],
-    baseline: f64,
+/// The fitness axes over generations 0 to `last` and fitness 0 to a
+/// little above `top` (at least 0.5, at most 1), titled.
+fn axes<'a, 'b>(
+    root: &'a Area<'b>,
     title: &str,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    last: usize,
+    top: f64,
+) -> Result<Chart<'a, 'b>, DrawingAreaErrorKind<std::io::Error>> {
     root.fill(&WHITE)?;
-    let last = log.last().map_or(1, |r| r.generation).max(1);
-    let top = log
-        .iter()
-        .map(|r| r.best)
-        .fold(baseline, f64::max)
-        .clamp(0.5, 1.0);
     let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(36)
         .y_label_area_size(48)
-        .build_cartesian_2d(0usize..last, 0.0..top * 1.05)?;
+        .build_cartesian_2d(0usize..last.max(1), 0.0..top.clamp(0.5, 1.0) * 1.05)?;
     chart
         .configure_mesh()
         .x_desc("generation")
         .y_desc("fitness (equation 2)")
         .draw()?;
-    let series = [
-        (
-            "best",
-            BLUE,
-            log.iter()
-                .map(|r| (r.generation, r.best))
-                .collect::<Vec<_>>(),
-        ),
-        (
-            "mean",
-            GREEN,
-            log.iter().map(|r| (r.generation, r.mean)).collect(),
-        ),
-        (
-            "worst",
-            BLACK,
-            log.iter().map(|r| (r.generation, r.worst)).collect(),
-        ),
-    ];
-    for (name, color, points) in series {
-        chart
-            .draw_series(LineSeries::new(
-                points.iter().copied(),
-                color.stroke_width(2),
-            ))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
-        chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
-    }
+    Ok(chart)
+}
+
+/// The baseline as a red line across the plot, and the legend.
+fn baseline_and_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, baseline: f64, last: usize) -> Drawn {
     chart
         .draw_series(LineSeries::new(
-            [(0, baseline), (last, baseline)],
+            [(0, baseline), (last.max(1), baseline)],
             RED.stroke_width(1),
         ))?
         .label(format!("baseline {baseline}"))
@@ -133,8 +125,95 @@ fn draw_curve<DB: DrawingBackend>(
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .position(SeriesLabelPosition::LowerRight)
-        .draw()?;
-    Ok(())
+        .draw()
+}
+
+/// A curve of one run's log: its name, colour, and value per generation.
+type Series = (&'static str, RGBColor, fn(&GenerationRecord) -> f64);
+
+fn draw_curve(root: &Area<'_>, log: &[GenerationRecord], baseline: f64, title: &str) -> Drawn {
+    let last = log.last().map_or(1, |r| r.generation);
+    let top = log.iter().map(|r| r.best).fold(baseline, f64::max);
+    let mut chart = axes(root, title, last, top)?;
+    let series: [Series; 3] = [
+        ("best", BLUE, |r| r.best),
+        ("mean", GREEN, |r| r.mean),
+        ("worst", BLACK, |r| r.worst),
+    ];
+    for (name, color, value) in series {
+        let points: Vec<(usize, f64)> = log.iter().map(|r| (r.generation, value(r))).collect();
+        chart
+            .draw_series(LineSeries::new(
+                points.iter().copied(),
+                color.stroke_width(2),
+            ))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
+        chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+    }
+    baseline_and_legend(&mut chart, baseline, last)
+}
+
+/// Per generation (1 to the last any run reached), the mean of `value`
+/// over the runs that reached it.
+fn mean_over_runs(
+    logs: &[&[GenerationRecord]],
+    value: impl Fn(&GenerationRecord) -> f64,
+) -> Vec<(usize, f64)> {
+    let last = logs
+        .iter()
+        .filter_map(|l| l.last())
+        .map(|r| r.generation)
+        .max();
+    (1..=last.unwrap_or(0))
+        .filter_map(|g| {
+            let at: Vec<f64> = (logs.iter())
+                .filter_map(|l| l.iter().find(|r| r.generation == g))
+                .map(&value)
+                .collect();
+            (!at.is_empty()).then(|| (g, at.iter().sum::<f64>() / at.len() as f64))
+        })
+        .collect()
+}
+
+fn draw_runs(root: &Area<'_>, logs: &[&[GenerationRecord]], baseline: f64, title: &str) -> Drawn {
+    let records = || logs.iter().flat_map(|l| l.iter());
+    let last = records().map(|r| r.generation).max().unwrap_or(1);
+    let top = records().map(|r| r.best).fold(baseline, f64::max);
+    let mut chart = axes(root, title, last, top)?;
+    let faint = BLUE.mix(0.3);
+    for (k, log) in logs.iter().enumerate() {
+        let line = chart.draw_series(LineSeries::new(
+            log.iter().map(|r| (r.generation, r.best)),
+            faint.stroke_width(1),
+        ))?;
+        if k == 0 {
+            line.label("best, each run")
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], faint));
+        }
+    }
+    let n = logs.len();
+    for (name, color, points) in [
+        (
+            format!("best, mean of {n} runs"),
+            BLUE,
+            mean_over_runs(logs, |r| r.best),
+        ),
+        (
+            format!("population mean, mean of {n} runs"),
+            GREEN,
+            mean_over_runs(logs, |r| r.mean),
+        ),
+    ] {
+        chart
+            .draw_series(LineSeries::new(
+                points.iter().copied(),
+                color.stroke_width(3),
+            ))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
+    }
+    baseline_and_legend(&mut chart, baseline, last)
 }
 
 #[cfg(test)]
@@ -176,5 +255,25 @@ mod tests {
         assert!(svg.starts_with("<svg"), "{}", &svg[..60.min(svg.len())]);
         assert!(svg.contains("baseline 0.35"));
         assert!(svg.contains("setup 1"));
+    }
+
+    #[test]
+    fn the_runs_curve_averages_each_generation_over_the_runs_that_reached_it() {
+        let long = [record(1, 0.2), record(2, 0.4), record(3, 0.6)];
+        let short = [record(1, 0.4)];
+        let best = mean_over_runs(&[&long, &short], |r| r.best);
+        assert_eq!(best, vec![(1, 0.30000000000000004), (2, 0.4), (3, 0.6)]);
+        let svg = runs_curve_svg(&[&long, &short], 0.35, "2 runs");
+        assert!(svg.starts_with("<svg"), "{}", &svg[..60.min(svg.len())]);
+        for label in [
+            "best, each run",
+            "best, mean of 2 runs",
+            "population mean, mean of 2 runs",
+        ] {
+            assert!(svg.contains(label), "{label}");
+        }
+        // A faint line per run (and its legend's), and the two means bold.
+        assert_eq!(svg.matches("opacity=\"0.3\"").count(), 2 + 1, "{svg}");
+        assert_eq!(svg.matches("stroke-width=\"3\"").count(), 2, "{svg}");
     }
 }

@@ -40,6 +40,17 @@ fn each_run_is_the_single_run_of_its_seed_and_the_best_is_picked() {
         assert_eq!(log_without_times(&run), log_without_times(&single));
     }
 
+    // The learning curves: each run's and their means, over seeds 5 to 7.
+    let curves = String::from_utf8(read(&out.join("curves.svg"))).unwrap();
+    assert!(curves.starts_with("<svg"), "{curves}");
+    assert!(curves.contains("setup 1, seeds 5 to 7"), "{curves}");
+    assert!(curves.contains("best, mean of 3 runs"), "{curves}");
+    assert_eq!(
+        curves.matches("opacity=\"0.3\"").count(),
+        3 + 1,
+        "a line a run"
+    );
+
     // The table: a row per run, the picked one named in the header.
     let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
@@ -190,6 +201,17 @@ fn folders_and_counts_it_cannot_use_are_refused() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("--fresh"), "{}", stderr(&o));
     assert_eq!(read(&mine.join("best.srm")), b"// my rules\n");
+    let plot = dir.join("plot");
+    std::fs::create_dir_all(&plot).unwrap();
+    std::fs::write(plot.join("curves.svg"), "<svg/>").unwrap();
+    let o = evolve(&config, &plot, &["--runs", "2"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("holds curves.svg but no runs.csv"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(read(&plot.join("curves.svg")), b"<svg/>");
 
     let off = write_config(&dir, &TINY.replace("[ga]\n", "[ga]\nfinal_episodes = 0\n"));
     let o = evolve(&off, &dir.join("off"), &["--runs", "2"]);

@@ -4,7 +4,8 @@
 //! OUT/seed-S` makes it (and started, resumed or reused as such). Then the pick (`srm_learn::runs`):
 //! each run's result scored again on the same fresh episodes, the best
 //! printed and written to `best.srm` (with its mean on further held-out
-//! episodes), every run's figures to `runs.csv`.
+//! episodes), every run's figures to `runs.csv`, and the runs' learning
+//! curves, each and their mean, to `curves.svg`.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -14,6 +15,7 @@ use rayon::prelude::*;
 
 use srm_learn::assess::Summary;
 use srm_learn::learn_rules::Progress;
+use srm_learn::report::{GenerationRecord, runs_curve_svg};
 use srm_learn::rulebase::Rulebase;
 use srm_learn::runs::{MAX_RUNS, Pick, run_config};
 
@@ -22,6 +24,8 @@ use crate::learning::{self, Failure, io};
 
 /// The table of the runs, written beside the best rulebase.
 const RUNS_CSV: &str = "runs.csv";
+/// The runs' learning curves, beside it.
+const CURVES_SVG: &str = "curves.svg";
 
 /// `--runs`: 1 to [`MAX_RUNS`].
 pub fn runs_arg() -> clap::builder::RangedI64ValueParser<u16> {
@@ -37,6 +41,8 @@ struct Run {
     fitness: Option<f64>,
     /// Its result's mean on its own final choice's episodes.
     chosen: Option<f64>,
+    /// Its generations' records, for the runs' learning curves.
+    log: Vec<GenerationRecord>,
 }
 
 /// Runs `n` runs (at least 2) and picks the best result.
@@ -92,6 +98,15 @@ pub(super) fn evolve(cx: &Context, n: usize) -> Result<(), Failure> {
 
     let best = learning::result_text(&pick.choice.rulebase, header(cx, &runs, &pick), &cx.expects);
     learning::write(&out.join(RUNS_CSV), table(&runs, &pick).as_bytes())?;
+    let logs: Vec<&[GenerationRecord]> = runs.iter().map(|r| r.log.as_slice()).collect();
+    let title = format!(
+        "srmc evolve --runs {n}: {}, seeds {} to {}",
+        base.setup_label(),
+        runs[0].seed,
+        runs[n - 1].seed
+    );
+    let curves = runs_curve_svg(&logs, srm_sim::BASELINE, &title);
+    learning::write(&out.join(CURVES_SVG), curves.as_bytes())?;
     learning::write(&out.join("best.srm"), best.as_bytes())?;
     print!("{best}");
     Ok(())
@@ -124,12 +139,13 @@ fn finish(
         generation,
         fitness: rb.fitness,
         chosen: state.choice.as_ref().map(|c| c.scored.mean),
+        log: state.log.clone(),
     };
     Ok((run, (rb.clone(), generation)))
 }
 
-/// Refuses an output folder that holds a single run, or a `best.srm` that
-/// no runs account for (unless `fresh`).
+/// Refuses an output folder that holds a single run, or a `best.srm` or
+/// `curves.svg` that no runs account for (unless `fresh`).
 fn check_folder(out: &Path, fresh: bool) -> Result<(), Failure> {
     std::fs::create_dir_all(out).map_err(|e| io("create", out, e))?;
     if out.join(CHECKPOINT).exists() {
@@ -138,14 +154,20 @@ fn check_folder(out: &Path, fresh: bool) -> Result<(), Failure> {
             out.display()
         )));
     }
-    if !fresh && !out.join(RUNS_CSV).exists() && out.join("best.srm").exists() {
-        return Err(Failure::Input(format!(
-            "{} holds best.srm but no {RUNS_CSV}: pass --fresh to write over it, or choose \
-             another --out",
-            out.display()
-        )));
+    if fresh || out.join(RUNS_CSV).exists() {
+        return Ok(());
     }
-    Ok(())
+    match ["best.srm", CURVES_SVG]
+        .into_iter()
+        .find(|f| out.join(f).exists())
+    {
+        Some(f) => Err(Failure::Input(format!(
+            "{} holds {f} but no {RUNS_CSV}: pass --fresh to write over it, or choose another \
+             --out",
+            out.display()
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// The picked rulebase's header: where it comes from, how it was picked, and
