@@ -111,15 +111,37 @@ fn axes<'a, 'b>(
     Ok(chart)
 }
 
+/// `points` joined by a line of `color` and `width`, in the legend as
+/// `name` if named.
+fn line(
+    chart: &mut Chart<'_, '_>,
+    points: &[(usize, f64)],
+    color: RGBAColor,
+    width: u32,
+    name: Option<&str>,
+) -> Drawn {
+    let drawn = chart.draw_series(LineSeries::new(
+        points.iter().copied(),
+        color.stroke_width(width),
+    ))?;
+    if let Some(name) = name {
+        drawn
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
+    }
+    Ok(())
+}
+
 /// The baseline as a red line across the plot, and the legend.
 fn baseline_and_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, baseline: f64, last: usize) -> Drawn {
-    chart
-        .draw_series(LineSeries::new(
-            [(0, baseline), (last.max(1), baseline)],
-            RED.stroke_width(1),
-        ))?
-        .label(format!("baseline {baseline}"))
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
+    let across = [(0, baseline), (last.max(1), baseline)];
+    line(
+        chart,
+        &across,
+        RED.to_rgba(),
+        1,
+        Some(&format!("baseline {baseline}")),
+    )?;
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.8))
@@ -142,13 +164,7 @@ fn draw_curve(root: &Area<'_>, log: &[GenerationRecord], baseline: f64, title: &
     ];
     for (name, color, value) in series {
         let points: Vec<(usize, f64)> = log.iter().map(|r| (r.generation, value(r))).collect();
-        chart
-            .draw_series(LineSeries::new(
-                points.iter().copied(),
-                color.stroke_width(2),
-            ))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
+        line(&mut chart, &points, color.to_rgba(), 2, Some(name))?;
         chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
     }
     baseline_and_legend(&mut chart, baseline, last)
@@ -181,16 +197,10 @@ fn draw_runs(root: &Area<'_>, logs: &[&[GenerationRecord]], baseline: f64, title
     let last = records().map(|r| r.generation).max().unwrap_or(1);
     let top = records().map(|r| r.best).fold(baseline, f64::max);
     let mut chart = axes(root, title, last, top)?;
-    let faint = BLUE.mix(0.3);
     for (k, log) in logs.iter().enumerate() {
-        let line = chart.draw_series(LineSeries::new(
-            log.iter().map(|r| (r.generation, r.best)),
-            faint.stroke_width(1),
-        ))?;
-        if k == 0 {
-            line.label("best, each run")
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], faint));
-        }
+        let points: Vec<(usize, f64)> = log.iter().map(|r| (r.generation, r.best)).collect();
+        let name = (k == 0).then_some("best, each run");
+        line(&mut chart, &points, BLUE.mix(0.3), 1, name)?;
     }
     let n = logs.len();
     for (name, color, points) in [
@@ -205,13 +215,7 @@ fn draw_runs(root: &Area<'_>, logs: &[&[GenerationRecord]], baseline: f64, title
             mean_over_runs(logs, |r| r.mean),
         ),
     ] {
-        chart
-            .draw_series(LineSeries::new(
-                points.iter().copied(),
-                color.stroke_width(3),
-            ))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
+        line(&mut chart, &points, color.to_rgba(), 3, Some(&name))?;
     }
     baseline_and_legend(&mut chart, baseline, last)
 }
