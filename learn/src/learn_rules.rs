@@ -296,9 +296,7 @@ impl Learner<'_> {
         state.done = g >= c.ga.generations || best >= c.ga.stop_at_fitness;
         let mut exchanged = 0;
         if !state.done {
-            let mut rng = rng(c.seed, Purpose::Select, &[g as u64]);
-            population = select(&population, c.ga.elitism, &mut rng);
-            exchanged = crossover(&mut population, c.ga.elitism, c.ga.crossover_rules);
+            (population, exchanged) = self.next_population(&population, g);
             state.elites = c.ga.elitism;
         }
         state.population = population;
@@ -364,6 +362,52 @@ impl Learner<'_> {
         let (rb, fitness_episodes) = self.rescore(rb, g, progress);
         counts.episodes += fitness_episodes.episodes;
         (rb, counts)
+    }
+
+    /// Lines 16–17 after generation `g`: the population selected from
+    /// `scored` and crossed over, and the rules crossover exchanged.
+    fn next_population(&self, scored: &[Rulebase], g: usize) -> (Vec<Rulebase>, usize) {
+        let c = self.config;
+        let mut rng = rng(c.seed, Purpose::Select, &[g as u64]);
+        let mut population = select(scored, c.ga.elitism, &mut rng);
+        let exchanged = crossover(&mut population, c.ga.elitism, c.ga.crossover_rules);
+        (population, exchanged)
+    }
+
+    /// A run that finished under this configuration with fewer generations
+    /// (`ga.generations` its generations done, every other setting alike),
+    /// made the state this configuration's run has after as many: the last
+    /// generation's selection and crossover done as a longer run does them,
+    /// the final choice undone. So continued, it ends exactly as a run of
+    /// this many generations from the start. A run that stopped on its
+    /// fitness stops there in the longer run too, and is returned as it is.
+    /// `None` for any other state.
+    pub fn extended(&self, mut state: Checkpoint) -> Option<Checkpoint> {
+        let g = state.generation;
+        let mut shorter = self.config.clone();
+        shorter.ga.generations = g;
+        let theirs = fingerprint(
+            &shorter,
+            self.apriori,
+            &self.expects.written,
+            self.evaluator.fingerprint(),
+        );
+        if state.config_fingerprint != theirs || !state.done || g >= self.config.ga.generations {
+            return None;
+        }
+        state.config_fingerprint = self.fingerprint();
+        let stopped = (state.log.last()).is_some_and(|r| r.best >= self.config.ga.stop_at_fitness);
+        if !stopped {
+            let (population, exchanged) = self.next_population(&state.population, g);
+            state.population = population;
+            state.elites = self.config.ga.elitism;
+            if let Some(last) = state.log.last_mut() {
+                last.exchanged = exchanged;
+            }
+            state.done = false;
+            state.choice = None;
+        }
+        Some(state)
     }
 
     /// Line 11: the fitness, the mean reward over every configured scenario

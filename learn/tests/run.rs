@@ -457,3 +457,84 @@ fn a_long_run_keeps_the_fittest_candidates_only() {
     assert!(state.candidates.iter().any(|(rb, _)| rb.fitness == best));
     assert!(state.choice.is_some());
 }
+
+/// `state` with its wall times left out, which are all that differ
+/// between two runs of one configuration.
+fn without_times(mut state: Checkpoint) -> Checkpoint {
+    state.log.iter_mut().for_each(|r| r.seconds = 0.0);
+    state
+}
+
+#[test]
+fn a_finished_run_continued_for_more_generations_ends_as_a_longer_run() {
+    let apriori =
+        srm_compiler::parse("RULE Go (strength = 0.5)\nTHEN Action = MoveStraight (Speed = 0.5)\n")
+            .0;
+    let apriori: Vec<_> = (apriori.items.into_iter())
+        .filter_map(|i| match i {
+            Item::Rule(r) => Some(r),
+            _ => None,
+        })
+        .collect();
+    let mut short = config(2);
+    short.ga.population = 4;
+    short.ga.generations = 2;
+    short.ga.stop_at_fitness = 2.0;
+    let mut long = short.clone();
+    long.ga.generations = 5;
+    let finished = run_to_the_end(&short, &apriori);
+    assert!(finished.finished(&short) && finished.choice.is_some());
+
+    let evaluator = ByStrength {
+        episodes: Mutex::new(Vec::new()),
+    };
+    let expects = Expectations::default();
+    let learner = |config| Learner {
+        config,
+        vocab: standard_vocabulary(),
+        apriori: &apriori,
+        expects: &expects,
+        evaluator: &evaluator,
+    };
+    let longer = learner(&long);
+    let extended = longer
+        .extended(finished.clone())
+        .expect("a shorter run of it");
+    assert_eq!(extended.config_fingerprint, longer.fingerprint());
+    assert!(!extended.done && extended.choice.is_none());
+    let continued = (longer.run(extended, &|_| {}, &mut |_| Ok::<(), ()>(()))).unwrap();
+    assert_eq!(
+        without_times(continued),
+        without_times(run_to_the_end(&long, &apriori))
+    );
+
+    // Only a finished, shorter run of the same configuration continues.
+    assert_eq!(
+        learner(&short).extended(finished.clone()),
+        None,
+        "as long already"
+    );
+    let mut other = long.clone();
+    other.rl.learning_rate = 0.3;
+    assert_eq!(
+        learner(&other).extended(finished.clone()),
+        None,
+        "another configuration"
+    );
+    let mut unfinished = finished.clone();
+    unfinished.done = false;
+    assert_eq!(longer.extended(unfinished), None);
+    // One whose last generation also reached `stop_at_fitness` stops there
+    // in the longer run too: it is that run's end already.
+    let mut reached = short.clone();
+    reached.ga.generations = 1;
+    reached.ga.stop_at_fitness = 0.0;
+    let stopped = run_to_the_end(&reached, &apriori);
+    let mut reached_long = reached.clone();
+    reached_long.ga.generations = 3;
+    let same = learner(&reached_long).extended(stopped.clone()).unwrap();
+    assert!(same.finished(&reached_long));
+    let straight = run_to_the_end(&reached_long, &apriori);
+    assert_eq!((straight.generation, straight.choice.is_some()), (1, true));
+    assert_eq!(without_times(same), without_times(straight));
+}

@@ -200,6 +200,50 @@ fn the_seed_flag_is_the_configs_seed() {
     assert!(stderr(&o).contains("[E708]"), "{}", stderr(&o));
 }
 
+/// A finished run continues for more generations (`--generations` with
+/// `--resume`, as after a learning curve that was still rising) to exactly
+/// the run of that many from the start; it is never shortened, and without
+/// `--resume` it is not continued.
+#[test]
+fn a_finished_run_continues_for_more_generations_as_a_longer_run() {
+    let dir = temp_dir("evolve-more");
+    let config = write_config(&dir, TINY);
+    let (more, straight) = (dir.join("more"), dir.join("straight"));
+    assert!(
+        evolve(&config, &more, &["--generations", "2"])
+            .status
+            .success()
+    );
+    let o = evolve(&config, &more, &["--generations", "4"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("finished run of fewer generations: pass --resume to continue it to 4"),
+        "{}",
+        stderr(&o)
+    );
+    let o = evolve(&config, &more, &["--generations", "4", "--resume"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        evolve(&config, &straight, &["--generations", "4"])
+            .status
+            .success()
+    );
+    let read = |d: &Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    assert_eq!(stdout(&o).as_bytes(), read(&more, "best.srm"));
+    for file in ["best.srm", "curve.svg"] {
+        assert_eq!(read(&more, file), read(&straight, file), "{file}");
+    }
+    assert_eq!(log_without_times(&more), log_without_times(&straight));
+    assert_eq!(log_without_times(&more).lines().count(), 1 + 4);
+    let o = evolve(&config, &more, &["--generations", "3", "--resume"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("[E708]"),
+        "never shortened: {}",
+        stderr(&o)
+    );
+}
+
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let dir = temp_dir("evolve-threads");

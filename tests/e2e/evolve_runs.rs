@@ -158,7 +158,7 @@ fn runs_side_by_side_give_the_same_results() {
     std::fs::create_dir_all(dir.join("other")).unwrap();
     let other = write_config(
         &dir.join("other"),
-        &TINY.replace("generations = 3", "generations = 2"),
+        &TINY.replace("max_episodes = 1", "max_episodes = 2"),
     );
     assert!(
         evolve(&other, &failing.join("seed-6"), &["--seed", "6"])

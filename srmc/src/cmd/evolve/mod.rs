@@ -11,8 +11,8 @@ use std::process::ExitCode;
 
 use indicatif::MultiProgress;
 use srm_compiler::vocab::Vocabulary;
-use srm_learn::checkpoint::Checkpoint;
-use srm_learn::config::{Config, DEFAULT_TOML};
+use srm_learn::checkpoint::{Checkpoint, CheckpointError};
+use srm_learn::config::{Config, DEFAULT_TOML, MAX_GENERATIONS};
 use srm_learn::expectations::Expectations;
 use srm_learn::learn_rules::Learner;
 use srm_learn::sim_eval::SimEvaluator;
@@ -30,6 +30,11 @@ pub struct Args {
     /// run resumes only with the same `--seed`.
     #[arg(long)]
     seed: Option<u64>,
+    /// Generations, instead of the configuration's `ga.generations`; with
+    /// --resume, a finished run of fewer generations continues to this many,
+    /// ending exactly as a run of this many from the start.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=MAX_GENERATIONS as u64))]
+    generations: Option<u64>,
     /// Independent runs, 1 to 64, of seeds SEED, SEED + 1, ..., one after
     /// another (or `--jobs` at a time), each in its own folder `seed-S` of
     /// the output folder (as `--seed S` would make it); the result is the
@@ -103,6 +108,9 @@ fn evolve(args: &Args) -> Result<(), Failure> {
     let mut config = learning::parse_config(&src, &name, &dir)?;
     if let Some(seed) = args.seed {
         config.seed = seed;
+    }
+    if let Some(generations) = args.generations {
+        config.ga.generations = generations as usize;
     }
     learning::start_threads(args.threads)?;
 
@@ -202,6 +210,19 @@ fn outputs(
     )
 }
 
+/// The checkpoint in `bytes` to resume under `learner`'s configuration: a
+/// run of it, or a finished run of it with fewer generations, to continue
+/// to its generations (`Learner::extended`).
+fn resumable(learner: &Learner, bytes: &[u8]) -> Result<Checkpoint, CheckpointError> {
+    match Checkpoint::from_bytes(bytes, learner.fingerprint()) {
+        Err(e @ CheckpointError::Foreign { found, .. }) => Checkpoint::from_bytes(bytes, found)
+            .ok()
+            .and_then(|shorter| learner.extended(shorter))
+            .ok_or(e),
+        read => read,
+    }
+}
+
 /// The files a run writes besides its checkpoint.
 const OUTPUTS: [&str; 3] = ["best.srm", "log.csv", "curve.svg"];
 
@@ -233,14 +254,25 @@ fn start_state(learner: &Learner, path: &Path, args: &Args) -> Result<Checkpoint
     let not_started = args.runs > 1 && !path.exists();
     if args.resume && !not_started {
         let bytes = crate::fsutil::read(path).map_err(|e| io("resume: cannot read", path, e))?;
-        return Checkpoint::from_bytes(&bytes, learner.fingerprint())
+        return resumable(learner, &bytes)
             .map_err(|e| checkpoint_failure(path, &bytes, &e, "resume"));
     }
     if path.exists() && !args.fresh {
         // One that cannot be resumed either says so (E707, E708).
         let bytes = crate::fsutil::read(path).map_err(|e| io("read", path, e))?;
-        let earlier = Checkpoint::from_bytes(&bytes, learner.fingerprint())
-            .map_err(|e| checkpoint_failure(path, &bytes, &e, "reuse or resume"))?;
+        let earlier = match Checkpoint::from_bytes(&bytes, learner.fingerprint()) {
+            Err(CheckpointError::Foreign { .. }) if resumable(learner, &bytes).is_ok() => {
+                return Err(Failure::Input(format!(
+                    "{} holds this configuration's finished run of fewer generations: pass \
+                     --resume to continue it to {}, or --fresh to start over",
+                    path.display(),
+                    learner.config.ga.generations
+                )));
+            }
+            earlier => {
+                earlier.map_err(|e| checkpoint_failure(path, &bytes, &e, "reuse or resume"))?
+            }
+        };
         if !earlier.finished(learner.config) {
             return Err(Failure::Input(format!(
                 "{} holds this configuration's unfinished run: pass --resume to continue it, \
