@@ -162,7 +162,7 @@ pub fn runs_report(
             let mut out =
                 json!({"folder": f.name, "mean": s.mean, "std": s.std, "n": s.n, "runs": runs});
             if k > 0 {
-                let a = Against::of((&folders[0], &means[0]), (f, &means[k]));
+                let a = Against::of((&folders[0].seeds(), &means[0]), (&f.seeds(), &means[k]));
                 let t = a.test.as_ref();
                 out["against_first"] = json!({
                     "difference": s.mean - Summary::of(&means[0]).mean,

@@ -30,6 +30,13 @@ pub struct Folder {
     pub runs: Vec<(u64, Program)>,
 }
 
+impl Folder {
+    /// The seeds of its runs, in its order.
+    pub fn seeds(&self) -> Vec<u64> {
+        self.runs.iter().map(|(seed, _)| *seed).collect()
+    }
+}
+
 /// Reads `folder`'s finished runs; a damaged `runs.csv` or a result that
 /// does not load is reported here, and the error is the exit code.
 pub fn read(folder: &str, color: Color) -> Result<Folder, ExitCode> {
@@ -144,14 +151,14 @@ pub struct Against {
 }
 
 impl Against {
-    /// `mean` holds each folder's run means, in its runs' order.
-    pub fn of(first: (&Folder, &[f64]), other: (&Folder, &[f64])) -> Against {
-        let mean_of = |(f, means): (&Folder, &[f64]), seed: u64| {
-            let k = f.runs.iter().position(|(s, _)| *s == seed)?;
+    /// One folder's runs (their seeds, and their mean rewards in the same
+    /// order) against the first folder's.
+    pub fn of(first: (&[u64], &[f64]), other: (&[u64], &[f64])) -> Against {
+        let mean_of = |(seeds, means): (&[u64], &[f64]), seed: u64| {
+            let k = seeds.iter().position(|s| *s == seed)?;
             Some(means[k])
         };
-        let common: Vec<u64> = (first.0.runs.iter())
-            .map(|(s, _)| *s)
+        let common: Vec<u64> = (first.0.iter().copied())
             .filter(|&s| mean_of(other, s).is_some())
             .collect();
         let test = if common.len() >= 2 {
@@ -213,8 +220,9 @@ pub fn table(folders: &[Folder], means: &[Vec<f64>]) -> String {
     for (f, s) in folders.iter().zip(&summaries) {
         out.push_str(&format!("{}: {s}\n", f.name));
     }
+    let seeds_of: Vec<Vec<u64>> = folders.iter().map(Folder::seeds).collect();
     for (k, f) in folders.iter().enumerate().skip(1) {
-        let against = Against::of((&folders[0], &means[0]), (f, &means[k]));
+        let against = Against::of((&seeds_of[0], &means[0]), (&seeds_of[k], &means[k]));
         let diff = Summary::of(&means[k]).mean - Summary::of(&means[0]).mean;
         out.push_str(&format!(
             "{} - {}: {diff:+.3} ({})\n",
@@ -261,6 +269,33 @@ mod tests {
         );
         let (_, says) = at("run,seed,generations\n");
         assert_eq!(says, "the table lists no run");
+    }
+
+    #[test]
+    fn runs_pair_up_by_seed_and_otherwise_are_compared_as_samples() {
+        let first: (&[u64], &[f64]) = (&[1, 2, 3], &[0.5, 0.6, 0.7]);
+        // Seeds 3 and 2 in common, in another order: paired on them.
+        let a = Against::of(first, (&[3, 2, 9], &[0.9, 0.7, 0.0]));
+        assert_eq!(a.common, [2, 3]);
+        let t = a.test.unwrap();
+        assert_eq!((t.df, t.estimate), (1.0, 0.15000000000000002));
+        assert!(
+            a.describe()
+                .starts_with("paired by seed over 2 runs: t(1) = ")
+        );
+        // No seed in common: Welch's test on every run of each.
+        let w = Against::of(first, (&[7, 8], &[0.2, 0.4]));
+        assert!(w.common.is_empty());
+        assert!((w.test.unwrap().estimate - (0.3 - 0.6)).abs() < 1e-12);
+        assert!(
+            w.describe()
+                .starts_with("Welch's test: fewer than two seeds in common: ")
+        );
+        let one = Against::of(first, (&[5], &[0.2]));
+        assert_eq!(
+            (one.test, one.describe().as_str()),
+            (None, "too few runs for a test")
+        );
     }
 
     proptest! {
