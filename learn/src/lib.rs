@@ -24,6 +24,7 @@ pub mod rulebase;
 pub mod runs;
 pub mod select;
 pub mod sim_eval;
+pub mod strip_plot;
 
 use srm_compiler::ast;
 

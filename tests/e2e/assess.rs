@@ -82,6 +82,40 @@ fn several_rulebases_are_compared_on_the_same_episodes() {
         "setup 6, every rulebase on the same episodes, over 5 scenarios x 1 seed"
     );
 
+    // `--plot`: a circle per scenario mean of each, a mean per rulebase.
+    let plot = dir.join("plot.svg");
+    let with_plot = [
+        "assess",
+        "stdlib/apriori.srm",
+        w,
+        "--plot",
+        plot.to_str().unwrap(),
+    ];
+    let o = srmc(&[&with_plot[..], &setup].concat(), None);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(stdout(&o), out, "the report is the same");
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert_eq!(svg.matches("r=\"3\"").count(), 2 * 5 + 1, "{svg}");
+    assert_eq!(svg.matches("r=\"5\"").count(), 2, "{svg}");
+    assert!(
+        svg.contains("scenario means") && svg.contains("setup 6"),
+        "{svg}"
+    );
+    let o = srmc(
+        &[
+            "assess",
+            w,
+            "--setup",
+            "6",
+            "--seeds",
+            "1",
+            "--plot",
+            "/no/such/dir/p.svg",
+        ],
+        None,
+    );
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+
     // A bad file among them is reported, and nothing is run.
     let o = srmc(&["assess", "stdlib/apriori.srm", "no/such.srm"], None);
     assert_eq!(code(&o), 2);
@@ -561,7 +595,22 @@ fn folders_of_runs_are_compared_run_by_run() {
     assert_eq!(against["common_seeds"], serde_json::json!([5, 6]));
     assert_eq!(against["df"].as_f64(), Some(1.0), "{against}");
 
-    let o = srmc(&["assess", &a, &b, "--seeds", "1"], None);
+    let plot = dir.join("runs.svg");
+    let args = [
+        "assess",
+        &a,
+        &b,
+        "--seeds",
+        "1",
+        "--plot",
+        plot.to_str().unwrap(),
+    ];
+    let o = srmc(&args, None);
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    // A circle per run (2 + 3) and the legend's; a mean per folder.
+    assert_eq!(svg.matches("r=\"3\"").count(), 5 + 1, "{svg}");
+    assert_eq!(svg.matches("r=\"5\"").count(), 2, "{svg}");
+    assert!(svg.contains("runs (a run&apos;s mean reward)"), "{svg}");
     let text = stdout(&o);
     assert!(
         text.lines()

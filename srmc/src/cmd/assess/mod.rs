@@ -19,12 +19,14 @@ use srm_learn::assess::{Summary, Usage, rewards};
 use srm_learn::experiment::protocol::MAX_SEEDS;
 use srm_learn::experiment::stats::{Alternative, paired};
 use srm_learn::sim_eval::SimEvaluator;
+use srm_learn::strip_plot::{Column, strip_plot_svg};
 use srm_runtime::Program;
 
 use crate::cmd::check::{Color, Format};
 use srm_compiler::check::Checked;
 
 use crate::cmd::build::checked_rules;
+use crate::learning::Failure;
 use crate::mix_args::MixArgs;
 use crate::noise_args::NoiseArgs;
 use crate::program_file::{rulebase, simulated};
@@ -63,6 +65,11 @@ pub struct Args {
     /// episodes: what each rule contributes (one rule file, as written).
     #[arg(long)]
     ablate: bool,
+    /// Also draw FILE.svg: a column per rulebase (or folder of runs), each
+    /// of its scenario means (or runs' means) a circle, and its mean with
+    /// the 95% confidence interval.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<std::path::PathBuf>,
     /// The report as text, or as one JSON object (every episode's reward,
     /// the statistics, and with `--usage` and `--ablate` their tables).
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -131,6 +138,11 @@ pub fn run(args: Args) -> ExitCode {
         .as_ref()
         .map(|rules| ablate::without_each(rules, &vocab, &eval, &seeds, &|| bar.inc(1)));
     bar.finish_and_clear();
+    let columns = (args.files.iter().zip(&all))
+        .map(|(file, rewards)| (file, scenario_means(rewards, seeds.len())));
+    if let Err(code) = plot(&args, columns, "scenario means") {
+        return code;
+    }
     if args.format == Format::Json {
         let report = json::report(&json::Assessed {
             setup: &args.setup,
@@ -219,6 +231,10 @@ fn assess_runs(args: &Args, folders: usize) -> ExitCode {
     let means: Vec<Vec<f64>> = (rewards.iter())
         .map(|f| f.iter().map(|r| Summary::of(r).mean).collect())
         .collect();
+    let columns = args.files.iter().zip(means.iter().cloned());
+    if let Err(code) = plot(args, columns, "runs (a run's mean reward)") {
+        return code;
+    }
     if args.format == Format::Json {
         let report = json::runs_report(args, &read, &rewards, &means, n, &seeds);
         println!("{report}");
@@ -231,6 +247,27 @@ fn assess_runs(args: &Args, folders: usize) -> ExitCode {
         over(n, seeds.len())
     );
     ExitCode::SUCCESS
+}
+
+/// With `--plot`, draws `columns` (a label and its values, each one
+/// `what`) to its file; a file that cannot be written is the exit code.
+fn plot<'a>(
+    args: &Args,
+    columns: impl Iterator<Item = (&'a String, Vec<f64>)>,
+    what: &str,
+) -> Result<(), ExitCode> {
+    let Some(path) = &args.plot else {
+        return Ok(());
+    };
+    let columns: Vec<Column> = columns
+        .map(|(label, values)| Column {
+            label: label.clone(),
+            values,
+        })
+        .collect();
+    let title = format!("{}, on the same episodes", setup_name(args));
+    let svg = strip_plot_svg(&columns, srm_sim::BASELINE, &title, what);
+    crate::learning::write(path, svg.as_bytes()).map_err(Failure::exit)
 }
 
 /// The evaluator of `args`' setup, noise and mix; errors reported, the
