@@ -3,6 +3,8 @@
 //! scenario's mean, or a run's), and its mean with the 95% confidence
 //! interval of the mean, over the paper's 0.35 baseline as a red line.
 
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::assess::Summary;
@@ -35,6 +37,44 @@ fn mean_and_ci(values: &[f64]) -> (f64, f64) {
     (Summary::of(values).mean, ci)
 }
 
+/// A chart of categories side by side: a column at each integer x.
+pub(crate) type CategoryChart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The chart of a figure of categories side by side: one column per
+/// label, named under it (`x_desc` below them all), and rewards from 0 to
+/// `top` up the side.
+pub(crate) fn category_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    labels: &[String],
+    x_desc: &str,
+    top: f64,
+) -> Result<CategoryChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let n = labels.len();
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(48)
+        .build_cartesian_2d(-0.5..n as f64 - 0.5, 0.0..top)?;
+    let label = |x: &f64| {
+        let i = x.round();
+        let on_column = (x - i).abs() < 1e-9 && i >= 0.0;
+        (on_column.then(|| labels.get(i as usize)).flatten())
+            .map_or_else(String::new, String::clone)
+    };
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .light_line_style(WHITE)
+        // At most n + 1 labels: plotters' tick step is then 1, one per column.
+        .x_labels(n + 1)
+        .x_desc(x_desc)
+        .y_desc("reward (equation 2)")
+        .x_label_formatter(&label)
+        .draw()?;
+    Ok(chart)
+}
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     columns: &[Column],
@@ -52,27 +92,9 @@ fn draw<DB: DrawingBackend>(
         .fold(baseline.max(1.0), f64::max)
         // Room above the values for the legend.
         * 1.3;
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(48)
-        .build_cartesian_2d(-0.5..n as f64 - 0.5, 0.0..top)?;
-    let label = |x: &f64| {
-        let i = x.round();
-        let on_column = (x - i).abs() < 1e-9 && i >= 0.0;
-        (on_column.then(|| columns.get(i as usize)).flatten())
-            .map_or_else(String::new, |c| c.label.clone())
-    };
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .light_line_style(WHITE)
-        // At most n + 1 labels: plotters' tick step is then 1, one per column.
-        .x_labels(n + 1)
-        .y_desc("reward (equation 2)")
-        .x_label_formatter(&label)
-        .draw()?;
+    let root = root.titled(title, ("sans-serif", 18))?;
+    let labels: Vec<String> = columns.iter().map(|c| c.label.clone()).collect();
+    let mut chart = category_chart(&root, &labels, "", top)?;
     chart
         .draw_series(LineSeries::new(
             [(-0.5, baseline), (n as f64 - 0.5, baseline)],

@@ -8,6 +8,7 @@ use plotters::prelude::*;
 use crate::assess::Summary;
 use crate::experiment::protocol::Rules;
 use crate::experiment::table::{Cell, Report};
+use crate::strip_plot::category_chart;
 
 /// One figure: its file name and its SVG text.
 pub struct Figure {
@@ -154,30 +155,8 @@ fn draw<DB: DrawingBackend>(
         .fold(1.0, f64::max)
         * 1.05;
     let n = cats.len();
-    let mut chart = ChartBuilder::on(&plot)
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(48)
-        .build_cartesian_2d(-0.5..n as f64 - 0.5, 0.0..top)?;
-    let label = |x: &f64| {
-        let i = x.round();
-        if (x - i).abs() < 1e-9 && i >= 0.0 {
-            cats.get(i as usize)
-                .map_or_else(String::new, |c| c.label.clone())
-        } else {
-            String::new()
-        }
-    };
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .light_line_style(WHITE)
-        // At most n + 1 labels: plotters' tick step is then 1, one per category.
-        .x_labels(n + 1)
-        .x_desc(x_desc)
-        .y_desc("reward (equation 2)")
-        .x_label_formatter(&label)
-        .draw()?;
+    let labels: Vec<String> = cats.iter().map(|c| c.label.clone()).collect();
+    let mut chart = category_chart(&plot, &labels, x_desc, top)?;
 
     chart.draw_series(LineSeries::new(
         [(-0.5, r.baseline), (n as f64 - 0.5, r.baseline)],
