@@ -364,8 +364,9 @@ impl Learner<'_> {
         (rb, counts)
     }
 
-    /// Lines 16–17 after generation `g`: the population selected from
-    /// `scored` and crossed over, and the rules crossover exchanged.
+    /// `p := Crossover(Select(p))` after generation `g`: the population
+    /// selected from `scored` and crossed over, and the rules crossover
+    /// exchanged.
     fn next_population(&self, scored: &[Rulebase], g: usize) -> (Vec<Rulebase>, usize) {
         let c = self.config;
         let mut rng = rng(c.seed, Purpose::Select, &[g as u64]);
