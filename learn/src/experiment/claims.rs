@@ -6,7 +6,7 @@
 use std::fmt::Write;
 
 use crate::experiment::protocol::Rules;
-use crate::experiment::stats::{self, Alternative, TTest, fmt_p};
+use crate::experiment::stats::{self, Alternative, TTest, p_clause};
 use crate::experiment::table::{Cell, Report};
 
 /// How the results stand to a claim.
@@ -104,10 +104,10 @@ fn mean_std(c: &Cell) -> String {
 /// `+0.052 (95% CI ± 0.110, p = 0.31)`.
 fn diff(t: &TTest) -> String {
     format!(
-        "{:+.3} (95% CI ± {:.3}, p = {})",
+        "{:+.3} (95% CI ± {:.3}, {})",
         t.estimate,
         t.ci95,
-        fmt_p(t.p)
+        p_clause(t.p)
     )
 }
 
@@ -151,10 +151,10 @@ fn test_sets(r: &Report) -> Claim {
         match c.versus_baseline(r.baseline) {
             Some(t) if t.p < r.protocol.alpha => above.push(row.name()),
             Some(t) => not.push(format!(
-                "{} ({:.3}, p = {})",
+                "{} ({:.3}, {})",
                 row.name(),
                 t.estimate,
-                fmt_p(t.p)
+                p_clause(t.p)
             )),
             None => not.push(format!("{} (n < 2)", row.name())),
         }

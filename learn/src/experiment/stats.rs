@@ -42,10 +42,10 @@ impl TTest {
     /// `t(5) = 3.10, p = 0.014`.
     pub fn describe(&self) -> String {
         format!(
-            "t({}) = {:.2}, p = {}",
+            "t({}) = {:.2}, {}",
             fmt_df(self.df),
             self.t,
-            fmt_p(self.p)
+            p_clause(self.p)
         )
     }
 }
@@ -58,12 +58,12 @@ fn fmt_df(df: f64) -> String {
     }
 }
 
-/// A p value for people: three significant figures, `< 0.001` below that.
-pub fn fmt_p(p: f64) -> String {
+/// A p value for people: `p = 0.026` (three decimals), `p < 0.001` below that.
+pub fn p_clause(p: f64) -> String {
     if p < 0.001 {
-        "< 0.001".to_string()
+        "p < 0.001".to_string()
     } else {
-        format!("{p:.3}")
+        format!("p = {p:.3}")
     }
 }
 
@@ -219,7 +219,7 @@ mod tests {
         assert_eq!((same.t, same.p), (f64::INFINITY, 0.0));
         let equal = paired(&[0.4, 0.6], &[0.4, 0.6], Alternative::TwoSided).unwrap();
         assert_eq!((equal.t, equal.p), (0.0, 1.0));
-        assert_eq!(fmt_p(0.0004), "< 0.001");
-        assert_eq!(same.describe(), "t(2) = inf, p = < 0.001");
+        assert_eq!(p_clause(0.0004), "p < 0.001");
+        assert_eq!(same.describe(), "t(2) = inf, p < 0.001");
     }
 }

@@ -525,7 +525,7 @@ impl Report {
 /// `+0.138 (p = 0.041)`.
 fn diff_text(t: Option<TTest>) -> String {
     match t {
-        Some(t) => format!("{:+.3} (p = {})", t.estimate, stats::fmt_p(t.p)),
+        Some(t) => format!("{:+.3} ({})", t.estimate, stats::p_clause(t.p)),
         None => "n < 2".to_string(),
     }
 }
@@ -708,7 +708,7 @@ pub(crate) mod tests {
             "{md}"
         );
         assert!(md.contains("| 6 (noise model) |"), "{md}");
-        assert!(md.contains("+0.100 (p = < 0.001)"), "{md}");
+        assert!(md.contains("+0.100 (p < 0.001)"), "{md}");
         assert!(!md.contains("Learning used setups"), "{md}");
         let csv = r.csv();
         let lines: Vec<&str> = csv.lines().collect();

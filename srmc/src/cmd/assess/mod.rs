@@ -391,11 +391,9 @@ pub fn comparison(files: &[String], all: &[Vec<f64>], per: usize) -> String {
         out.push_str(&format!("{file} - {}: {diff:+.3}", files[0]));
         match paired(m, &means[0], Alternative::TwoSided) {
             Some(t) => out.push_str(&format!(
-                " (paired t test on the {} scenario means: t({}) = {:.2}, p = {:.3}, 95% CI ±{:.3})\n",
+                " (paired t test on the {} scenario means: {}, 95% CI ±{:.3})\n",
                 m.len(),
-                t.df,
-                t.t,
-                t.p,
+                t.describe(),
                 t.ci95
             )),
             None => out.push_str(" (one scenario: no test)\n"),

@@ -4,7 +4,7 @@
 use srm_compiler::ast::{File, Item};
 use srm_compiler::print::print_file_annotated;
 use srm_learn::assess::{Summary, Usage};
-use srm_learn::experiment::stats::{Alternative, paired};
+use srm_learn::experiment::stats::{Alternative, p_clause, paired};
 use srm_learn::prune::{self, Pruned};
 
 use super::journal::Entry;
@@ -166,9 +166,9 @@ impl Report<'_> {
         let (b, p) = (Summary::of(&self.check[0]), Summary::of(&self.check[1]));
         let test = match paired(&after, &before, Alternative::TwoSided) {
             Some(t) => format!(
-                "paired t test on the {} scenario means: p = {:.3}",
+                "paired t test on the {} scenario means: {}",
                 after.len(),
-                t.p
+                p_clause(t.p)
             ),
             None => "one scenario: no test".to_string(),
         };
