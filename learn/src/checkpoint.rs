@@ -125,6 +125,16 @@ impl Checkpoint {
         out
     }
 
+    /// Reads a checkpoint whatever configuration wrote it (the fingerprint
+    /// its header names), checked as [`Checkpoint::from_bytes`] checks it
+    /// otherwise: to read a finished run's log, not to resume it.
+    pub fn from_bytes_of_any(bytes: &[u8]) -> Result<Checkpoint, CheckpointError> {
+        let named = (bytes.get(MAGIC.len()..MAGIC.len() + 8)).map_or(0, |b| {
+            u64::from_le_bytes(b.try_into().expect("eight bytes"))
+        });
+        Checkpoint::from_bytes(bytes, named)
+    }
+
     /// Reads a checkpoint written under the configuration with fingerprint
     /// `expected`.
     pub fn from_bytes(bytes: &[u8], expected: u64) -> Result<Checkpoint, CheckpointError> {
@@ -213,6 +223,23 @@ mod tests {
     fn a_checkpoint_reads_back_exactly() {
         let cp = sample();
         assert_eq!(Checkpoint::from_bytes(&cp.to_bytes(), 42), Ok(cp));
+    }
+
+    #[test]
+    fn any_configuration_s_checkpoint_reads_but_not_a_damaged_one() {
+        let bytes = sample().to_bytes();
+        assert_eq!(Checkpoint::from_bytes_of_any(&bytes), Ok(sample()));
+        for n in 0..bytes.len() {
+            assert!(
+                Checkpoint::from_bytes_of_any(&bytes[..n]).is_err(),
+                "{n} bytes"
+            );
+        }
+        for i in 0..bytes.len() {
+            let mut bad = bytes.clone();
+            bad[i] ^= 0x10;
+            assert!(Checkpoint::from_bytes_of_any(&bad).is_err(), "byte {i}");
+        }
     }
 
     #[test]

@@ -71,6 +71,40 @@ pub fn runs_curve_svg(logs: &[&[GenerationRecord]], baseline: f64, title: &str) 
     svg(|root| draw_runs(root, logs, baseline, title))
 }
 
+/// The learning curves of several configurations, each run several times,
+/// as an SVG document: for each (its label, its runs' logs) the mean best
+/// fitness per generation over the runs that reached it, a colour each,
+/// with the paper's baseline as a red line.
+pub fn configurations_curve_svg(
+    configurations: &[(String, Vec<&[GenerationRecord]>)],
+    baseline: f64,
+    title: &str,
+) -> String {
+    svg(|root| {
+        let records = || {
+            configurations
+                .iter()
+                .flat_map(|(_, logs)| logs.iter())
+                .flat_map(|l| l.iter())
+        };
+        let last = records().map(|r| r.generation).max().unwrap_or(1);
+        let top = records().map(|r| r.best).fold(baseline, f64::max);
+        let mut chart = axes(root, title, last, top)?;
+        for (k, (label, logs)) in configurations.iter().enumerate() {
+            let color = Palette99::pick(k).to_rgba();
+            let name = format!("{label}: best, mean of {}", logs.len());
+            line(
+                &mut chart,
+                &mean_over_runs(logs, |r| r.best),
+                color,
+                2,
+                Some(&name),
+            )?;
+        }
+        baseline_and_legend(&mut chart, baseline, last)
+    })
+}
+
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 type Chart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordusize, RangedCoordf64>>;
@@ -259,6 +293,26 @@ mod tests {
         assert!(svg.starts_with("<svg"), "{}", &svg[..60.min(svg.len())]);
         assert!(svg.contains("baseline 0.35"));
         assert!(svg.contains("setup 1"));
+    }
+
+    #[test]
+    fn configurations_get_a_line_each() {
+        let long = [record(1, 0.2), record(2, 0.4), record(3, 0.6)];
+        let short = [record(1, 0.4)];
+        let configurations = vec![
+            ("default".to_string(), vec![&long[..], &short[..]]),
+            ("ga_only".to_string(), vec![&short[..]]),
+        ];
+        let svg = configurations_curve_svg(&configurations, 0.35, "compared");
+        for label in [
+            "default: best, mean of 2",
+            "ga_only: best, mean of 1",
+            "compared",
+        ] {
+            assert!(svg.contains(label), "{label}");
+        }
+        // A line of width 2 per configuration.
+        assert_eq!(svg.matches("stroke-width=\"2\"").count(), 2, "{svg}");
     }
 
     #[test]

@@ -622,6 +622,35 @@ fn folders_of_runs_are_compared_run_by_run() {
         "{text}"
     );
 
+    // `--curves`: each folder's learning curve, from its runs' checkpoints.
+    let curves = dir.join("curves.svg");
+    let args = [
+        "assess",
+        &a,
+        &b,
+        "--seeds",
+        "1",
+        "--curves",
+        curves.to_str().unwrap(),
+    ];
+    assert_eq!(code(&srmc(&args, None)), 0);
+    let svg = std::fs::read_to_string(&curves).unwrap();
+    for label in [
+        format!("{a}: best, mean of 2"),
+        format!("{b}: best, mean of 3"),
+    ] {
+        assert!(svg.contains(&label), "{label}\n{svg}");
+    }
+    let o = srmc(&["assess", "stdlib/apriori.srm", "--curves", "c.svg"], None);
+    assert_eq!(code(&o), 2, "rule files have no learning curves");
+    let checkpoint = std::path::Path::new(&b).join("seed-7/checkpoint.srmck");
+    let mut bytes = std::fs::read(&checkpoint).unwrap();
+    *bytes.last_mut().unwrap() ^= 1;
+    std::fs::write(&checkpoint, bytes).unwrap();
+    let o = srmc(&args, None);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(stderr(&o).starts_with("[E707] Error: "), "{}", stderr(&o));
+
     // Folders and files do not mix; a folder is no rule file to ablate.
     for extra in [vec!["stdlib/apriori.srm"], vec!["--ablate"]] {
         let mut args = vec!["assess", a.as_str()];

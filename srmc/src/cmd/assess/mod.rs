@@ -18,6 +18,7 @@ use srm_compiler::vocab::Vocabulary;
 use srm_learn::assess::{Summary, Usage, rewards};
 use srm_learn::experiment::protocol::MAX_SEEDS;
 use srm_learn::experiment::stats::{Alternative, paired};
+use srm_learn::report::{GenerationRecord, configurations_curve_svg};
 use srm_learn::sim_eval::SimEvaluator;
 use srm_learn::strip_plot::{Column, strip_plot_svg};
 use srm_runtime::Program;
@@ -70,6 +71,10 @@ pub struct Args {
     /// the 95% confidence interval.
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<std::path::PathBuf>,
+    /// With folders of runs, also draw FILE.svg: each folder's learning
+    /// curve, the mean best fitness per generation over its runs.
+    #[arg(long, value_name = "FILE.svg")]
+    curves: Option<std::path::PathBuf>,
     /// The report as text, or as one JSON object (every episode's reward,
     /// the statistics, and with `--usage` and `--ablate` their tables).
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -95,6 +100,12 @@ pub fn run(args: Args) -> ExitCode {
     let folders = args.files.iter().filter(|f| Path::new(f).is_dir()).count();
     if folders > 0 {
         return assess_runs(&args, folders);
+    }
+    if args.curves.is_some() {
+        eprintln!(
+            "error: --curves takes folders of `srmc evolve --runs`, whose runs' logs it draws"
+        );
+        return ExitCode::from(2);
     }
     let mut programs: Vec<Program> = Vec::with_capacity(args.files.len());
     let mut vocab = None;
@@ -212,6 +223,9 @@ fn assess_runs(args: &Args, folders: usize) -> ExitCode {
             Err(code) => return code,
         }
     }
+    if let Err(code) = curves(args, &read) {
+        return code;
+    }
     let eval = match evaluator(args, &srm_compiler::check::standard_vocabulary()) {
         Ok(e) => e,
         Err(code) => return code,
@@ -267,6 +281,23 @@ fn plot<'a>(
         .collect();
     let title = format!("{}, on the same episodes", setup_name(args));
     let svg = strip_plot_svg(&columns, srm_sim::BASELINE, &title, what);
+    crate::learning::write(path, svg.as_bytes()).map_err(Failure::exit)
+}
+
+/// With `--curves`, draws each folder's learning curve over its runs to
+/// its file; a checkpoint that cannot be read or a file that cannot be
+/// written is the exit code.
+fn curves(args: &Args, folders: &[runs::Folder]) -> Result<(), ExitCode> {
+    let Some(path) = &args.curves else {
+        return Ok(());
+    };
+    let logs: Vec<Vec<Vec<GenerationRecord>>> =
+        folders.iter().map(runs::logs).collect::<Result<_, _>>()?;
+    let configurations: Vec<(String, Vec<&[GenerationRecord]>)> = (folders.iter().zip(&logs))
+        .map(|(f, l)| (f.name.clone(), l.iter().map(Vec::as_slice).collect()))
+        .collect();
+    let title = "learning curves: the mean best fitness of each folder's runs";
+    let svg = configurations_curve_svg(&configurations, srm_sim::BASELINE, title);
     crate::learning::write(path, svg.as_bytes()).map_err(Failure::exit)
 }
 

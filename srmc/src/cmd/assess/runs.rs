@@ -14,11 +14,14 @@ use srm_compiler::codes::Code;
 use srm_compiler::diag::Diagnostic;
 use srm_compiler::render;
 use srm_learn::assess::Summary;
+use srm_learn::checkpoint::Checkpoint;
 use srm_learn::experiment::stats::{Alternative, TTest, paired, welch};
+use srm_learn::report::GenerationRecord;
 use srm_runtime::Program;
 
 use crate::cmd::check::Color;
 use crate::fsutil::TextError;
+use crate::learning::{Failure, checkpoint_failure, io};
 use crate::program_file::rulebase;
 
 /// The table `srmc evolve --runs` writes once every run and the pick are done.
@@ -68,6 +71,25 @@ pub fn read(folder: &str, color: Color) -> Result<Folder, ExitCode> {
         name: folder.to_string(),
         runs,
     })
+}
+
+/// Each run's log of its generations, from its checkpoint
+/// (`seed-S/checkpoint.srmck`, whatever configuration wrote it); a
+/// checkpoint that cannot be read is reported (`E707`), and the error is
+/// the exit code.
+pub fn logs(folder: &Folder) -> Result<Vec<Vec<GenerationRecord>>, ExitCode> {
+    let read = |seed: u64| -> Result<Vec<GenerationRecord>, Failure> {
+        let path = Path::new(&folder.name)
+            .join(format!("seed-{seed}"))
+            .join("checkpoint.srmck");
+        let bytes = crate::fsutil::read(&path).map_err(|e| io("read", &path, e))?;
+        Checkpoint::from_bytes_of_any(&bytes)
+            .map(|state| state.log)
+            .map_err(|e| checkpoint_failure(&path, &bytes, &e, "read the log"))
+    };
+    (folder.runs.iter())
+        .map(|&(seed, _)| read(seed).map_err(Failure::exit))
+        .collect()
 }
 
 /// What is wrong in a runs table, and where.
