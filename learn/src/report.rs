@@ -81,14 +81,10 @@ pub fn configurations_curve_svg(
     title: &str,
 ) -> String {
     svg(|root| {
-        let records = || {
-            configurations
-                .iter()
-                .flat_map(|(_, logs)| logs.iter())
-                .flat_map(|l| l.iter())
-        };
-        let last = records().map(|r| r.generation).max().unwrap_or(1);
-        let top = records().map(|r| r.best).fold(baseline, f64::max);
+        let logs = configurations
+            .iter()
+            .flat_map(|(_, logs)| logs.iter().copied());
+        let (last, top) = extent(logs, baseline);
         let mut chart = axes(root, title, last, top)?;
         for (k, (label, logs)) in configurations.iter().enumerate() {
             let color = Palette99::pick(k).to_rgba();
@@ -204,6 +200,14 @@ fn draw_curve(root: &Area<'_>, log: &[GenerationRecord], baseline: f64, title: &
     baseline_and_legend(&mut chart, baseline, last)
 }
 
+/// The last generation any of `logs` reached (at least 1), and the best
+/// fitness in them or the baseline, the higher: how far the axes go.
+fn extent<'a>(logs: impl Iterator<Item = &'a [GenerationRecord]>, baseline: f64) -> (usize, f64) {
+    logs.flatten().fold((1, baseline), |(last, top), r| {
+        (last.max(r.generation), top.max(r.best))
+    })
+}
+
 /// Per generation (1 to the last any run reached), the mean of `value`
 /// over the runs that reached it.
 fn mean_over_runs(
@@ -227,9 +231,7 @@ fn mean_over_runs(
 }
 
 fn draw_runs(root: &Area<'_>, logs: &[&[GenerationRecord]], baseline: f64, title: &str) -> Drawn {
-    let records = || logs.iter().flat_map(|l| l.iter());
-    let last = records().map(|r| r.generation).max().unwrap_or(1);
-    let top = records().map(|r| r.best).fold(baseline, f64::max);
+    let (last, top) = extent(logs.iter().copied(), baseline);
     let mut chart = axes(root, title, last, top)?;
     for (k, log) in logs.iter().enumerate() {
         let points: Vec<(usize, f64)> = log.iter().map(|r| (r.generation, r.best)).collect();

@@ -16,9 +16,9 @@ pub struct Column {
     pub values: Vec<f64>,
 }
 
-/// The columns as an SVG document titled `title`, the values described on
-/// the y axis by `y_desc` and each circle's meaning in the legend by `what`
-/// ("scenario means", "runs").
+/// The columns as an SVG document titled `title`, a circle's meaning named
+/// in the legend by `what` ("scenario means", "runs"), wider with more
+/// columns.
 pub fn strip_plot_svg(columns: &[Column], baseline: f64, title: &str, what: &str) -> String {
     let mut svg = String::new();
     {
