@@ -151,7 +151,7 @@ pub fn runs_report(
                     let s = Summary::of(r);
                     json!({
                         "seed": seed,
-                        "file": format!("{}/seed-{seed}/best.srm", f.name),
+                        "file": f.result_file(*seed).display().to_string(),
                         "mean": s.mean,
                         "std": s.std,
                         "scenario_means": scenario_means(r, per),
@@ -166,7 +166,7 @@ pub fn runs_report(
                 let t = a.test.as_ref();
                 out["against_first"] = json!({
                     "difference": s.mean - Summary::of(&means[0]).mean,
-                    "test": if a.common.len() >= 2 { "paired" } else { "welch" },
+                    "test": if a.is_paired() { "paired" } else { "welch" },
                     "common_seeds": a.common,
                     "t": t.map(|t| t.t),
                     "df": t.map(|t| t.df),

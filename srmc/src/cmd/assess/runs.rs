@@ -7,7 +7,7 @@
 //! on all their runs when they share fewer than two).
 
 use std::ops::Range;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use srm_compiler::codes::Code;
@@ -38,6 +38,16 @@ impl Folder {
     pub fn seeds(&self) -> Vec<u64> {
         self.runs.iter().map(|(seed, _)| *seed).collect()
     }
+
+    /// The file of the result of its run of `seed`.
+    pub fn result_file(&self, seed: u64) -> PathBuf {
+        self.run_dir(seed).join("best.srm")
+    }
+
+    /// The folder of its run of `seed`.
+    fn run_dir(&self, seed: u64) -> PathBuf {
+        Path::new(&self.name).join(format!("seed-{seed}"))
+    }
 }
 
 /// Reads `folder`'s finished runs; a damaged `runs.csv` or a result that
@@ -59,18 +69,16 @@ pub fn read(folder: &str, color: Color) -> Result<Folder, ExitCode> {
         }
     };
     let seeds = seeds(&text).map_err(|d| report(&path, &text, &d, color))?;
-    let mut runs = Vec::with_capacity(seeds.len());
-    for seed in seeds {
-        let file = Path::new(folder)
-            .join(format!("seed-{seed}"))
-            .join("best.srm");
-        let (program, _) = rulebase(&file.display().to_string(), color)?;
-        runs.push((seed, program));
-    }
-    Ok(Folder {
+    let mut read = Folder {
         name: folder.to_string(),
-        runs,
-    })
+        runs: Vec::with_capacity(seeds.len()),
+    };
+    for seed in seeds {
+        let file = read.result_file(seed).display().to_string();
+        let (program, _) = rulebase(&file, color)?;
+        read.runs.push((seed, program));
+    }
+    Ok(read)
 }
 
 /// Each run's log of its generations, from its checkpoint
@@ -79,9 +87,7 @@ pub fn read(folder: &str, color: Color) -> Result<Folder, ExitCode> {
 /// the exit code.
 pub fn logs(folder: &Folder) -> Result<Vec<Vec<GenerationRecord>>, ExitCode> {
     let read = |seed: u64| -> Result<Vec<GenerationRecord>, Failure> {
-        let path = Path::new(&folder.name)
-            .join(format!("seed-{seed}"))
-            .join("checkpoint.srmck");
+        let path = folder.run_dir(seed).join("checkpoint.srmck");
         let bytes = crate::fsutil::read(&path).map_err(|e| io("read", &path, e))?;
         Checkpoint::from_bytes_of_any(&bytes)
             .map(|state| state.log)
@@ -193,12 +199,17 @@ impl Against {
         Against { common, test }
     }
 
+    /// Whether the test pairs runs by seed (else it is Welch's).
+    pub fn is_paired(&self) -> bool {
+        self.common.len() >= 2
+    }
+
     /// `paired by seed over 8 runs: t(7) = -2.81, p = 0.026, 95% CI ±0.135`.
     pub fn describe(&self) -> String {
         let Some(t) = &self.test else {
             return "too few runs for a test".to_string();
         };
-        let how = if self.common.len() >= 2 {
+        let how = if self.is_paired() {
             format!("paired by seed over {} runs", self.common.len())
         } else {
             "Welch's test: fewer than two seeds in common".to_string()
