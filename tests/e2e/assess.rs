@@ -595,7 +595,9 @@ fn folders_of_runs_are_compared_run_by_run() {
     assert_eq!(against["common_seeds"], serde_json::json!([5, 6]));
     assert_eq!(against["df"].as_f64(), Some(1.0), "{against}");
 
-    let plot = dir.join("runs.svg");
+    // The text, with `--plot` (a circle per run, a mean per folder) and
+    // `--curves` (each folder's learning curve, from its runs' checkpoints).
+    let (plot, curves) = (dir.join("runs.svg"), dir.join("curves.svg"));
     let args = [
         "assess",
         &a,
@@ -604,13 +606,10 @@ fn folders_of_runs_are_compared_run_by_run() {
         "1",
         "--plot",
         plot.to_str().unwrap(),
+        "--curves",
+        curves.to_str().unwrap(),
     ];
     let o = srmc(&args, None);
-    let svg = std::fs::read_to_string(&plot).unwrap();
-    // A circle per run (2 + 3) and the legend's; a mean per folder.
-    assert_eq!(svg.matches("r=\"3\"").count(), 5 + 1, "{svg}");
-    assert_eq!(svg.matches("r=\"5\"").count(), 2, "{svg}");
-    assert!(svg.contains("runs (a run&apos;s mean reward)"), "{svg}");
     let text = stdout(&o);
     assert!(
         text.lines()
@@ -621,19 +620,11 @@ fn folders_of_runs_are_compared_run_by_run() {
         text.contains(&format!("{b} - {a}: ")) && text.contains("paired by seed over 2 runs"),
         "{text}"
     );
-
-    // `--curves`: each folder's learning curve, from its runs' checkpoints.
-    let curves = dir.join("curves.svg");
-    let args = [
-        "assess",
-        &a,
-        &b,
-        "--seeds",
-        "1",
-        "--curves",
-        curves.to_str().unwrap(),
-    ];
-    assert_eq!(code(&srmc(&args, None)), 0);
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    // A circle per run (2 + 3) and the legend's; a mean per folder.
+    assert_eq!(svg.matches("r=\"3\"").count(), 5 + 1, "{svg}");
+    assert_eq!(svg.matches("r=\"5\"").count(), 2, "{svg}");
+    assert!(svg.contains("runs (a run&apos;s mean reward)"), "{svg}");
     let svg = std::fs::read_to_string(&curves).unwrap();
     for label in [
         format!("{a}: best, mean of 2"),
